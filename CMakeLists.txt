@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.22)
+project(claydem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CLAYDEM_SANITIZE "Build with address + undefined behaviour sanitizers" OFF)
+option(CLAYDEM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# -ffp-contract=off: no fused multiply-add contraction, so that the same source gives the
+# same bits whatever the vectorisation or chunking chosen for a thread count.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(CLAYDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+file(GLOB_RECURSE CLAYDEM_SOURCES CONFIGURE_DEPENDS src/claydem/*.cpp)
+add_library(claydem_lib STATIC ${CLAYDEM_SOURCES})
+set_target_properties(claydem_lib PROPERTIES OUTPUT_NAME claydem)
+target_include_directories(claydem_lib PUBLIC src)
+target_link_libraries(claydem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
+                      nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+
+# The built-in default scenario is embedded in the program.
+set(CLAYDEM_DEFAULT_SCENARIO ${CMAKE_SOURCE_DIR}/scenarios/demo.toml)
+file(READ ${CLAYDEM_DEFAULT_SCENARIO} CLAYDEM_DEFAULT_SCENARIO_TEXT)
+configure_file(app/default_scenario.cpp.in ${CMAKE_BINARY_DIR}/generated/default_scenario.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CLAYDEM_DEFAULT_SCENARIO})
+
+add_executable(claydem app/main.cpp ${CMAKE_BINARY_DIR}/generated/default_scenario.cpp)
+target_link_libraries(claydem PRIVATE claydem_lib CLI11::CLI11)
+
+enable_testing()
+add_subdirectory(tests)
+if(CLAYDEM_BUILD_BENCH AND NOT CLAYDEM_SANITIZE)
+  add_subdirectory(bench)
+endif()

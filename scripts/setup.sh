@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package claydem needs to build, test and benchmark.
+# Run as root on a bare machine (CI does); a no-op when everything is present.
+set -euo pipefail
+PKGS=(g++ cmake ninja-build pkg-config
+      libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
+      libgtest-dev libgmock-dev libbenchmark-dev python3)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

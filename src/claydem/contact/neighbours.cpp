@@ -1,0 +1,134 @@
+#include "claydem/contact/neighbours.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace claydem::contact {
+
+void NeighbourFinder::bin(const core::Particles& p, double skin) {
+  const int32_t n = static_cast<int32_t>(p.size());
+  if (n == 0) {
+    items_.clear();
+    return;
+  }
+  double xmin = p.x[0], xmax = p.x[0], ymin = p.y[0], ymax = p.y[0], rmax = 0.0;
+  for (int32_t k = 0; k < n; ++k) {
+    xmin = std::min(xmin, p.x[k]);
+    xmax = std::max(xmax, p.x[k]);
+    ymin = std::min(ymin, p.y[k]);
+    ymax = std::max(ymax, p.y[k]);
+    rmax = std::max(rmax, p.r[k]);
+  }
+  double h = 2.0 * rmax + skin;
+  // Keep the grid at most ~4 cells per particle, even if a particle strayed far away.
+  const double area = (xmax - xmin + h) * (ymax - ymin + h);
+  if (area / (h * h) > 4.0 * n + 16.0) h = std::sqrt(area / (4.0 * n + 16.0));
+  nx_ = static_cast<int32_t>((xmax - xmin) / h) + 1;
+  ny_ = static_cast<int32_t>((ymax - ymin) / h) + 1;
+  const int32_t nx = nx_, ny = ny_;
+  const int64_t ncell = static_cast<int64_t>(nx) * ny;
+  cell_of_.resize(n);
+  cell_start_.assign(ncell + 1, 0);
+  for (int32_t k = 0; k < n; ++k) {
+    const int32_t cx = std::min(nx - 1, static_cast<int32_t>((p.x[k] - xmin) / h));
+    const int32_t cy = std::min(ny - 1, static_cast<int32_t>((p.y[k] - ymin) / h));
+    cell_of_[k] = cy * nx + cx;
+    ++cell_start_[cell_of_[k] + 1];
+  }
+  for (int64_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  items_.resize(n);
+  {
+    std::vector<int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (int32_t k = 0; k < n; ++k) items_[fill[cell_of_[k]]++] = k;
+  }
+}
+
+void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<int32_t>& out_i,
+                            std::vector<int32_t>& out_j) {
+  const int32_t n = static_cast<int32_t>(p.size());
+  out_i.clear();
+  out_j.clear();
+  if (n == 0) {
+    items_.clear();
+    return;
+  }
+  bin(p, skin);
+  const int32_t nx = nx_, ny = ny_;
+  const int nt = omp_get_max_threads();
+  ti_.resize(nt);
+  tj_.resize(nt);
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num(), T = omp_get_num_threads();
+    auto& bi = ti_[t];
+    auto& bj = tj_[t];
+    bi.clear();
+    bj.clear();
+    const int32_t lo = static_cast<int32_t>(static_cast<int64_t>(n) * t / T);
+    const int32_t hi = static_cast<int32_t>(static_cast<int64_t>(n) * (t + 1) / T);
+    for (int32_t i = lo; i < hi; ++i) {
+      const int32_t c = cell_of_[i];
+      const int32_t cx = c % nx, cy = c / nx;
+      const size_t first = bj.size();
+      const double xi = p.x[i], yi = p.y[i], ri = p.r[i];
+      const int32_t bodyi = p.body[i];
+      for (int32_t yy = std::max(0, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy)
+        for (int32_t xx = std::max(0, cx - 1); xx <= std::min(nx - 1, cx + 1); ++xx) {
+          const int32_t cc = yy * nx + xx;
+          for (int32_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
+            const int32_t j = items_[s];
+            if (j <= i) continue;
+            if (bodyi >= 0 && p.body[j] == bodyi) continue;
+            const double dx = p.x[j] - xi, dy = p.y[j] - yi, cut = ri + p.r[j] + skin;
+            if (dx * dx + dy * dy < cut * cut) bj.push_back(j);
+          }
+        }
+      std::sort(bj.begin() + first, bj.end());
+      bi.resize(bj.size(), i);
+    }
+  }
+  size_t total = 0;
+  for (int t = 0; t < nt; ++t) total += ti_[t].size();
+  out_i.reserve(total);
+  out_j.reserve(total);
+  for (int t = 0; t < nt; ++t) {
+    out_i.insert(out_i.end(), ti_[t].begin(), ti_[t].end());
+    out_j.insert(out_j.end(), tj_[t].begin(), tj_[t].end());
+  }
+}
+
+void NeighbourFinder::build_walls(const core::Particles& p, const std::vector<core::Wall>& walls,
+                                  double skin, std::vector<int32_t>& out_p,
+                                  std::vector<int32_t>& out_w) {
+  out_p.clear();
+  out_w.clear();
+  const int32_t n = static_cast<int32_t>(p.size());
+  for (int32_t k = 0; k < n; ++k)
+    for (int32_t w = 0; w < static_cast<int32_t>(walls.size()); ++w) {
+      const WallGap g = wall_gap(walls[w], {p.x[k], p.y[k]});
+      if (g.dist < p.r[k] + skin) {
+        out_p.push_back(k);
+        out_w.push_back(w);
+      }
+    }
+}
+
+void brute_force_pairs(const core::Particles& p, double skin, std::vector<int32_t>& out_i,
+                       std::vector<int32_t>& out_j) {
+  out_i.clear();
+  out_j.clear();
+  const int32_t n = static_cast<int32_t>(p.size());
+  for (int32_t i = 0; i < n; ++i)
+    for (int32_t j = i + 1; j < n; ++j) {
+      if (p.body[i] >= 0 && p.body[i] == p.body[j]) continue;
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], cut = p.r[i] + p.r[j] + skin;
+      if (dx * dx + dy * dy < cut * cut) {
+        out_i.push_back(i);
+        out_j.push_back(j);
+      }
+    }
+}
+
+}  // namespace claydem::contact

@@ -1,0 +1,592 @@
+#include "claydem/step/simulation.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <stdexcept>
+
+namespace claydem::step {
+
+using contact::ContactFlag;
+using core::Vec2;
+
+namespace {
+constexpr int64_t kBlock = 2048;  // fixed block size of every deterministic reduction
+
+int64_t blocks_of(int64_t n) { return (n + kBlock - 1) / kBlock; }
+
+double sum_blocks(const std::vector<double>& b, int64_t nb) {
+  double s = 0.0;
+  for (int64_t k = 0; k < nb; ++k) s += b[k];
+  return s;
+}
+
+// sign(F v) as -1, 0, +1
+inline double sgn(double v) { return (v > 0.0) - (v < 0.0); }
+}  // namespace
+
+void Simulation::default_laws() {
+  const size_t nm = materials.size();
+  laws.assign(nm * nm, {});
+  for (size_t a = 0; a < nm; ++a)
+    for (size_t b = 0; b < nm; ++b) {
+      auto& L = laws[a * nm + b];
+      L.kn = contact::series(materials[a].kn, materials[b].kn);
+      L.ks = contact::series(materials[a].ks, materials[b].ks);
+      L.mu = std::min(materials[a].mu, materials[b].mu);
+    }
+}
+
+int32_t Simulation::add_cluster(const std::vector<core::DiscShape>& discs, double density,
+                                int32_t material) {
+  const core::AreaProps ap = core::union_of_discs(discs);
+  auto& c = clusters;
+  const int32_t b = static_cast<int32_t>(c.size());
+  c.x.push_back(ap.centroid.x);
+  c.y.push_back(ap.centroid.y);
+  c.theta.push_back(0.0);
+  for (auto* v : {&c.vx, &c.vy, &c.omega, &c.fx, &c.fy, &c.tq}) v->push_back(0.0);
+  const double m = density * ap.area;
+  c.mass.push_back(m);
+  c.inertia.push_back(density * ap.polar_moment);
+  c.first.push_back(static_cast<int32_t>(c.member_particle.size()));
+  c.count.push_back(static_cast<int32_t>(discs.size()));
+  for (const auto& d : discs) {
+    const size_t k = particles.add_disc(d.centre.x, d.centre.y, d.r, density, material);
+    particles.inv_mass[k] = 0.0;
+    particles.inv_inertia[k] = 0.0;
+    particles.mass_eff[k] = m;
+    particles.body[k] = b;
+    c.member_particle.push_back(static_cast<int32_t>(k));
+    c.member_dx.push_back(d.centre.x - ap.centroid.x);
+    c.member_dy.push_back(d.centre.y - ap.centroid.y);
+  }
+  dirty_ = true;
+  return b;
+}
+
+// ---------------------------------------------------------------- neighbours
+
+bool Simulation::need_rebuild() const {
+  return dirty_ || std::sqrt(max_disp2_) + wall_disp_since_build_ > 0.5 * settings.skin;
+}
+
+void Simulation::reorder() {
+  auto& p = particles;
+  const std::vector<int32_t> perm = finder_.cell_order(p, settings.skin);
+  const size_t n = p.size();
+  std::vector<int32_t> inv(n);
+  for (size_t k = 0; k < n; ++k) inv[perm[k]] = static_cast<int32_t>(k);
+  p.permute(perm);
+  for (auto& m : clusters.member_particle) m = inv[m];
+  // Remap the contact history; the shear scalar is invariant under swapping i and j
+  // (both the tangent and the force on "i" change sign).
+  auto& c = contacts;
+  const size_t nc = c.size();
+  std::vector<uint64_t> key(nc);
+  for (size_t k = 0; k < nc; ++k) {
+    int32_t a = inv[c.i[k]], b = inv[c.j[k]];
+    if (a > b) std::swap(a, b);
+    c.i[k] = a;
+    c.j[k] = b;
+    key[k] = (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
+  }
+  std::vector<size_t> order(nc);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
+  auto& s = contacts_scratch_;
+  s.resize(nc);
+  for (size_t k = 0; k < nc; ++k) {
+    const size_t o = order[k];
+    s.i[k] = c.i[o];
+    s.j[k] = c.j[o];
+    s.fs[k] = c.fs[o];
+    s.fn[k] = c.fn[o];
+    s.flags[k] = c.flags[o];
+  }
+  std::swap(c, s);
+  auto& w = wall_contacts;
+  const size_t nw = w.size();
+  key.resize(nw);
+  for (size_t k = 0; k < nw; ++k) {
+    w.p[k] = inv[w.p[k]];
+    key[k] = (static_cast<uint64_t>(w.p[k]) << 32) | static_cast<uint32_t>(w.w[k]);
+  }
+  order.resize(nw);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
+  auto& ws = wall_contacts_scratch_;
+  ws.resize(nw);
+  for (size_t k = 0; k < nw; ++k) {
+    const size_t o = order[k];
+    ws.p[k] = w.p[o];
+    ws.w[k] = w.w[o];
+    ws.fs[k] = w.fs[o];
+    ws.fn[k] = w.fn[o];
+    ws.flags[k] = w.flags[o];
+  }
+  std::swap(w, ws);
+}
+
+void Simulation::rebuild() {
+  if (!(settings.skin > 0.0)) throw std::invalid_argument("Verlet skin must be > 0");
+  auto& p = particles;
+  for (size_t k = 0; k < p.size(); ++k)
+    if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]))
+      throw std::runtime_error("particle " + std::to_string(p.id[k]) +
+                               " has a non-finite position at step " +
+                               std::to_string(step_count) +
+                               " (the run blew up: timestep too large for the stiffness?)");
+  if (settings.reorder_every > 0 && rebuilds % settings.reorder_every == 0) reorder();
+  finder_.build(p, settings.skin, new_i_, new_j_);
+  contact::merge_pairs(contacts, new_i_, new_j_, contacts_scratch_);
+  contacts.index(p.size());
+  contact::NeighbourFinder::build_walls(p, walls, settings.skin, new_i_, new_j_);
+  contact::merge_pairs(wall_contacts, new_i_, new_j_, wall_contacts_scratch_);
+  wall_contacts.index(p.size());
+  x_build_ = p.x;
+  y_build_ = p.y;
+  max_disp2_ = 0.0;
+  wall_disp_since_build_ = 0.0;
+  dirty_ = false;
+  ++rebuilds;
+}
+
+// ---------------------------------------------------------------- forces
+
+void Simulation::contact_forces() {
+  auto& p = particles;
+  auto& c = contacts;
+  const int64_t nc = static_cast<int64_t>(c.size());
+  const int64_t nb = blocks_of(nc);
+  block_a_.resize(std::max<int64_t>(nb, 1));
+  const double dt = settings.dt;
+  const size_t nm = materials.size();
+  const contact::PairLaw* laws_ptr = laws.data();
+  int64_t nevents = 0;
+#pragma omp parallel for schedule(static) reduction(+ : nevents)
+  for (int64_t b = 0; b < nb; ++b) {
+    double slip_work = 0.0;
+    const int64_t hi = std::min(nc, (b + 1) * kBlock);
+    for (int64_t k = b * kBlock; k < hi; ++k) {
+      const int32_t i = c.i[k], j = c.j[k];
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+      const double d2 = dx * dx + dy * dy, rsum = p.r[i] + p.r[j];
+      uint8_t flags = c.flags[k];
+      if (!(flags & contact::kBonded) && d2 >= rsum * rsum) {  // open, unbonded: no force
+        c.fs[k] = 0.0;
+        c.fn[k] = 0.0;
+        c.flags[k] = static_cast<uint8_t>(flags & ~contact::kTouching);
+        c.fx[k] = c.fy[k] = c.ti[k] = c.tj[k] = 0.0;
+        continue;
+      }
+      const double dist = std::sqrt(d2);
+      const double nx = dx / dist, ny = dy / dist;  // from i to j
+      const double tx = -ny, ty = nx;
+      const double overlap = rsum - dist;
+      const double li = p.r[i] - 0.5 * overlap, lj = p.r[j] - 0.5 * overlap;
+      // velocity of j relative to i at the contact point
+      const double spin = -lj * p.omega[j] - li * p.omega[i];
+      const double rvx = p.vx[j] - p.vx[i] + spin * tx;
+      const double rvy = p.vy[j] - p.vy[i] + spin * ty;
+      const double closing = -(rvx * nx + rvy * ny);
+      const double vs = rvx * tx + rvy * ty;
+      const double mi = p.mass_eff[i], mj = p.mass_eff[j];
+      const contact::PairLaw& L = laws_ptr[p.material[i] * nm + p.material[j]];
+      double fs = c.fs[k];
+      const contact::LawResult res = contact::apply_law(L, overlap, closing, vs, dt,
+                                                        mi * mj / (mi + mj),
+                                                        std::min(p.r[i], p.r[j]), fs, flags);
+      slip_work += res.slip_work;
+      if (flags & (contact::kEventTensile | contact::kEventShear)) ++nevents;
+      c.fs[k] = fs;
+      c.fn[k] = res.fn_elastic;
+      c.flags[k] = flags;
+      c.fx[k] = -res.fn * nx + fs * tx;
+      c.fy[k] = -res.fn * ny + fs * ty;
+      c.ti[k] = li * fs;
+      c.tj[k] = lj * fs;
+    }
+    block_a_[b] = slip_work;
+  }
+  friction_work_ += sum_blocks(block_a_, nb);
+  pending_events_ = nevents;
+}
+
+void Simulation::wall_forces() {
+  auto& p = particles;
+  auto& c = wall_contacts;
+  const int64_t nc = static_cast<int64_t>(c.size());
+  const double dt = settings.dt;
+  const size_t nm = materials.size();
+  for (auto& w : walls) {
+    w.force = {};
+    w.moment = 0.0;
+    w.stiffness_sum = 0.0;
+    w.contacts = 0;
+  }
+  double slip_work = 0.0;
+  // Few contacts: a serial loop in contact order (deterministic wall sums).
+  for (int64_t k = 0; k < nc; ++k) {
+    const int32_t i = c.p[k];
+    core::Wall& w = walls[c.w[k]];
+    const contact::WallGap g = contact::wall_gap(w, {p.x[i], p.y[i]});
+    const double overlap = p.r[i] - g.dist;
+    uint8_t flags = c.flags[k];
+    if (!(flags & contact::kBonded) && overlap <= 0.0) {
+      c.fs[k] = c.fn[k] = c.fx[k] = c.fy[k] = c.tq[k] = 0.0;
+      c.flags[k] = static_cast<uint8_t>(flags & ~contact::kTouching);
+      continue;
+    }
+    const double nx = g.n.x, ny = g.n.y, tx = -ny, ty = nx;
+    const double l = p.r[i] - 0.5 * overlap;
+    // particle relative to wall at the contact point: v - l w t - v_wall
+    const double rvx = p.vx[i] - l * p.omega[i] * tx - w.velocity.x;
+    const double rvy = p.vy[i] - l * p.omega[i] * ty - w.velocity.y;
+    const double closing = -(rvx * nx + rvy * ny);
+    const double vs = rvx * tx + rvy * ty;
+    const contact::PairLaw& L = laws[p.material[i] * nm + w.material];
+    double fs = c.fs[k];
+    const contact::LawResult res =
+        contact::apply_law(L, overlap, closing, vs, dt, p.mass_eff[i], p.r[i], fs, flags);
+    slip_work += res.slip_work;
+    c.fs[k] = fs;
+    c.fn[k] = res.fn_elastic;
+    c.flags[k] = flags & static_cast<uint8_t>(~(contact::kEventTensile | contact::kEventShear));
+    // the wall plays "i": force on the particle is +fn n - fs t, torque l fs
+    const double fx = res.fn * nx - fs * tx, fy = res.fn * ny - fs * ty;
+    c.fx[k] = fx;
+    c.fy[k] = fy;
+    c.tq[k] = l * fs;
+    w.force.x -= fx;
+    w.force.y -= fy;
+    const Vec2 arm = g.point - w.reference();
+    w.moment -= arm.x * fy - arm.y * fx;
+    w.stiffness_sum += L.kn;
+    ++w.contacts;
+  }
+  friction_work_ += slip_work;
+}
+
+// ---------------------------------------------------------------- integration
+
+void Simulation::integrate() {
+  auto& p = particles;
+  const auto& c = contacts;
+  const auto& wc = wall_contacts;
+  const int64_t n = static_cast<int64_t>(p.size());
+  const int64_t nb = blocks_of(n);
+  block_a_.resize(std::max<int64_t>(nb, 1));
+  block_b_.resize(std::max<int64_t>(nb, 1));
+  block_c_.resize(std::max<int64_t>(nb, 1));
+  const double dt = settings.dt, alpha = settings.local_damping;
+  const double gx = settings.gravity.x, gy = settings.gravity.y;
+#pragma omp parallel for schedule(static)
+  for (int64_t b = 0; b < nb; ++b) {
+    double damp = 0.0, ke = 0.0, disp2 = 0.0;
+    const int64_t hi = std::min(n, (b + 1) * kBlock);
+    for (int64_t i = b * kBlock; i < hi; ++i) {
+      double fx = 0.0, fy = 0.0, tq = 0.0;
+      for (int32_t k = c.start[i]; k < c.start[i + 1]; ++k) {
+        fx += c.fx[k];
+        fy += c.fy[k];
+        tq += c.ti[k];
+      }
+      for (int32_t s = c.jstart[i]; s < c.jstart[i + 1]; ++s) {
+        const int32_t k = c.jlist[s];
+        fx -= c.fx[k];
+        fy -= c.fy[k];
+        tq += c.tj[k];
+      }
+      for (int32_t k = wc.start[i]; k < wc.start[i + 1]; ++k) {
+        fx += wc.fx[k];
+        fy += wc.fy[k];
+        tq += wc.tq[k];
+      }
+      p.fx[i] = fx;
+      p.fy[i] = fy;
+      p.tq[i] = tq;
+      if (p.body[i] >= 0) continue;  // cluster member: integrated with its body
+      const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+      const double m = 1.0 / im;
+      double Fx = fx + m * gx, Fy = fy + m * gy, T = tq;
+      const double vx0 = p.vx[i], vy0 = p.vy[i], w0 = p.omega[i];
+      const double dFx = -alpha * Fx * sgn(Fx * vx0);
+      const double dFy = -alpha * Fy * sgn(Fy * vy0);
+      const double dT = -alpha * T * sgn(T * w0);
+      Fx += dFx;
+      Fy += dFy;
+      T += dT;
+      const uint8_t fix = p.fixity[i];
+      const double vx1 = (fix & core::kFixVx) ? vx0 : vx0 + Fx * im * dt;
+      const double vy1 = (fix & core::kFixVy) ? vy0 : vy0 + Fy * im * dt;
+      const double w1 = (fix & core::kFixSpin) ? w0 : w0 + T * ii * dt;
+      const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
+      damp -= (dFx * vxm + dFy * vym + dT * wm) * dt;
+      ke += 0.5 * m * (vxm * vxm + vym * vym) + 0.5 / ii * wm * wm;
+      p.vx[i] = vx1;
+      p.vy[i] = vy1;
+      p.omega[i] = w1;
+      p.x[i] += vx1 * dt;
+      p.y[i] += vy1 * dt;
+      p.theta[i] += w1 * dt;
+      const double ddx = p.x[i] - x_build_[i], ddy = p.y[i] - y_build_[i];
+      disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
+    }
+    block_a_[b] = damp;
+    block_b_[b] = ke;
+    block_c_[b] = disp2;
+  }
+  damping_work_ += sum_blocks(block_a_, nb);
+  kinetic_ = sum_blocks(block_b_, nb);
+  max_disp2_ = 0.0;
+  for (int64_t b = 0; b < nb; ++b) max_disp2_ = std::max(max_disp2_, block_c_[b]);
+  if (clusters.size() > 0) integrate_clusters();
+}
+
+void Simulation::integrate_clusters() {
+  auto& p = particles;
+  auto& cl = clusters;
+  const double dt = settings.dt, alpha = settings.local_damping;
+  const double gx = settings.gravity.x, gy = settings.gravity.y;
+  double damp = 0.0, ke = 0.0, disp2 = max_disp2_;
+  // Serial: clusters are few compared with contacts, and this keeps the order fixed.
+  for (size_t b = 0; b < cl.size(); ++b) {
+    double Fx = cl.mass[b] * gx, Fy = cl.mass[b] * gy, T = 0.0;
+    for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+      const int32_t k = cl.member_particle[m];
+      Fx += p.fx[k];
+      Fy += p.fy[k];
+      T += (p.x[k] - cl.x[b]) * p.fy[k] - (p.y[k] - cl.y[b]) * p.fx[k] + p.tq[k];
+    }
+    cl.fx[b] = Fx - cl.mass[b] * gx;
+    cl.fy[b] = Fy - cl.mass[b] * gy;
+    cl.tq[b] = T;
+    const double vx0 = cl.vx[b], vy0 = cl.vy[b], w0 = cl.omega[b];
+    const double dFx = -alpha * Fx * sgn(Fx * vx0), dFy = -alpha * Fy * sgn(Fy * vy0);
+    const double dT = -alpha * T * sgn(T * w0);
+    Fx += dFx;
+    Fy += dFy;
+    T += dT;
+    const double vx1 = vx0 + Fx / cl.mass[b] * dt, vy1 = vy0 + Fy / cl.mass[b] * dt;
+    const double w1 = w0 + T / cl.inertia[b] * dt;
+    const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
+    damp -= (dFx * vxm + dFy * vym + dT * wm) * dt;
+    ke += 0.5 * cl.mass[b] * (vxm * vxm + vym * vym) + 0.5 * cl.inertia[b] * wm * wm;
+    cl.vx[b] = vx1;
+    cl.vy[b] = vy1;
+    cl.omega[b] = w1;
+    cl.x[b] += vx1 * dt;
+    cl.y[b] += vy1 * dt;
+    cl.theta[b] += w1 * dt;
+    const double cs = std::cos(cl.theta[b]), sn = std::sin(cl.theta[b]);
+    for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+      const int32_t k = cl.member_particle[m];
+      const double ox = cs * cl.member_dx[m] - sn * cl.member_dy[m];
+      const double oy = sn * cl.member_dx[m] + cs * cl.member_dy[m];
+      p.x[k] = cl.x[b] + ox;
+      p.y[k] = cl.y[b] + oy;
+      p.vx[k] = vx1 - w1 * oy;
+      p.vy[k] = vy1 + w1 * ox;
+      p.omega[k] = w1;
+      p.theta[k] = cl.theta[b];
+      const double ddx = p.x[k] - x_build_[k], ddy = p.y[k] - y_build_[k];
+      disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
+    }
+  }
+  damping_work_ += damp;
+  kinetic_ += ke;
+  max_disp2_ = disp2;
+}
+
+void Simulation::move_walls() {
+  const double dt = settings.dt;
+  double wmax = 0.0;
+  for (auto& w : walls) {
+    if (w.control == core::WallControl::kServo) {
+      const double measured = -dot(w.force, w.normal);  // particles pushing on the wall
+      double kmax = 0.0;
+      for (const auto& L : laws) kmax = std::max(kmax, L.kn);
+      const double ksum = std::max(w.stiffness_sum, kmax);
+      const double gain = w.servo_gain_factor / (ksum * dt);
+      double vn = gain * (w.servo_target_N - measured);
+      vn = std::clamp(vn, -w.servo_max_speed, w.servo_max_speed);
+      w.velocity = vn * w.normal;
+    }
+    // work done on the particles: force on particles (-force) . velocity
+    wall_work_ -= dot(w.force, w.velocity) * dt;
+    const Vec2 dp = dt * w.velocity;
+    w.p0 += dp;
+    w.p1 += dp;
+    w.displacement += dp;
+    wmax = std::max(wmax, norm(dp));
+  }
+  wall_disp_since_build_ += wmax;
+}
+
+void Simulation::log_events() {
+  auto& p = particles;
+  auto& c = contacts;
+  for (size_t k = 0; k < c.size() && pending_events_ > 0; ++k) {
+    const uint8_t f = c.flags[k];
+    if (!(f & (contact::kEventTensile | contact::kEventShear))) continue;
+    const int32_t i = c.i[k], j = c.j[k];
+    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    const double li = p.r[i] - 0.5 * (p.r[i] + p.r[j] - dist);
+    BondEvent e;
+    e.step = step_count;
+    e.time = time;
+    e.x = p.x[i] + li * dx / dist;
+    e.y = p.y[i] + li * dy / dist;
+    e.id_i = std::min(p.id[i], p.id[j]);
+    e.id_j = std::max(p.id[i], p.id[j]);
+    e.material_i = p.material[i];
+    e.material_j = p.material[j];
+    e.mode = (f & contact::kEventTensile) ? FailureMode::kTensile : FailureMode::kShear;
+    e.fn = c.fn[k];
+    e.fs = c.fs[k];
+    (e.mode == FailureMode::kTensile ? broken_tensile : broken_shear)++;
+    events.push_back(e);
+    c.flags[k] = static_cast<uint8_t>(f & ~(contact::kEventTensile | contact::kEventShear));
+    --pending_events_;
+  }
+  pending_events_ = 0;
+}
+
+void Simulation::step() {
+  if (!(settings.dt > 0.0)) throw std::invalid_argument("timestep must be > 0");
+  if (need_rebuild()) rebuild();
+  contact_forces();
+  if (pending_events_ > 0) log_events();
+  wall_forces();
+  integrate();
+  move_walls();
+  ++step_count;
+  time += settings.dt;
+}
+
+// ---------------------------------------------------------------- bonds, diagnostics
+
+int64_t Simulation::install_bonds(int32_t ma, int32_t mb, double gap_tolerance) {
+  const double saved_skin = settings.skin;
+  if (gap_tolerance > settings.skin) settings.skin = gap_tolerance * 1.01;
+  rebuild();
+  settings.skin = saved_skin;
+  dirty_ = gap_tolerance > saved_skin;
+  auto& p = particles;
+  auto& c = contacts;
+  int64_t n = 0;
+  for (size_t k = 0; k < c.size(); ++k) {
+    const int32_t i = c.i[k], j = c.j[k];
+    const int32_t a = p.material[i], b = p.material[j];
+    const bool match = (ma < 0 || a == ma || b == ma) && (mb < 0 || a == mb || b == mb) &&
+                       (ma < 0 || mb < 0 || (a == ma && b == mb) || (a == mb && b == ma));
+    if (!match || !law(a, b).bondable()) continue;
+    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    const double gap = std::sqrt(dx * dx + dy * dy) - p.r[i] - p.r[j];
+    if (gap > gap_tolerance) continue;
+    if (!(c.flags[k] & contact::kBonded)) ++n;
+    c.flags[k] |= contact::kBonded | contact::kWasBonded;
+  }
+  return n;
+}
+
+int64_t Simulation::bonds_intact() const {
+  int64_t n = 0;
+  for (uint8_t f : contacts.flags) n += (f & contact::kBonded) ? 1 : 0;
+  return n;
+}
+
+int64_t Simulation::contacts_touching() const {
+  int64_t n = 0;
+  for (uint8_t f : contacts.flags) n += (f & contact::kTouching) ? 1 : 0;
+  return n;
+}
+
+double Simulation::unbalanced_ratio() const {
+  const auto& p = particles;
+  double fsum = 0.0;
+  int64_t nbody = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.body[i] >= 0 || p.fixity[i] == (core::kFixVx | core::kFixVy | core::kFixSpin))
+      continue;
+    const double m = 1.0 / p.inv_mass[i];
+    fsum += std::hypot(p.fx[i] + m * settings.gravity.x, p.fy[i] + m * settings.gravity.y);
+    ++nbody;
+  }
+  for (size_t b = 0; b < clusters.size(); ++b) {
+    const double m = clusters.mass[b];
+    fsum += std::hypot(clusters.fx[b] + m * settings.gravity.x,
+                       clusters.fy[b] + m * settings.gravity.y);
+    ++nbody;
+  }
+  double csum = 0.0;
+  int64_t ncont = 0;
+  const auto& c = contacts;
+  for (size_t k = 0; k < c.size(); ++k)
+    if (c.flags[k] & contact::kTouching) {
+      csum += std::hypot(c.fx[k], c.fy[k]);
+      ++ncont;
+    }
+  const auto& w = wall_contacts;
+  for (size_t k = 0; k < w.size(); ++k)
+    if (w.flags[k] & contact::kTouching) {
+      csum += std::hypot(w.fx[k], w.fy[k]);
+      ++ncont;
+    }
+  if (ncont == 0 || nbody == 0 || csum == 0.0) return 0.0;
+  return (fsum / nbody) / (csum / ncont);
+}
+
+Energies Simulation::energies() const {
+  Energies e;
+  e.kinetic = kinetic_;
+  e.damping = damping_work_;
+  e.friction = friction_work_;
+  e.wall_work = wall_work_;
+  const auto& p = particles;
+  const auto spring = [](const contact::PairLaw& L, double fn, double fs) {
+    double u = 0.0;
+    if (L.kn > 0.0) u += 0.5 * fn * fn / L.kn;
+    if (L.ks > 0.0) u += 0.5 * fs * fs / L.ks;
+    return u;
+  };
+  const auto& c = contacts;
+  for (size_t k = 0; k < c.size(); ++k)
+    if (c.flags[k] & contact::kTouching)
+      e.strain += spring(law(p.material[c.i[k]], p.material[c.j[k]]), c.fn[k], c.fs[k]);
+  const auto& w = wall_contacts;
+  for (size_t k = 0; k < w.size(); ++k)
+    if (w.flags[k] & contact::kTouching)
+      e.strain += spring(law(p.material[w.p[k]], walls[w.w[k]].material), w.fn[k], w.fs[k]);
+  const Vec2 g = settings.gravity;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] < 0) e.potential -= (p.x[i] * g.x + p.y[i] * g.y) / p.inv_mass[i];
+  for (size_t b = 0; b < clusters.size(); ++b)
+    e.potential -= (clusters.x[b] * g.x + clusters.y[b] * g.y) * clusters.mass[b];
+  return e;
+}
+
+uint64_t Simulation::state_hash() const {
+  uint64_t h = 1469598103934665603ull;
+  const auto mix = [&h](const void* data, size_t bytes) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (size_t k = 0; k < bytes; ++k) {
+      h ^= b[k];
+      h *= 1099511628211ull;
+    }
+  };
+  const auto& p = particles;
+  for (const auto* v : {&p.x, &p.y, &p.vx, &p.vy, &p.theta, &p.omega})
+    mix(v->data(), v->size() * sizeof(double));
+  mix(p.id.data(), p.id.size() * sizeof(int32_t));
+  mix(contacts.fs.data(), contacts.fs.size() * sizeof(double));
+  mix(contacts.flags.data(), contacts.flags.size());
+  return h;
+}
+
+}  // namespace claydem::step

@@ -1,0 +1,141 @@
+// claydem::step::Simulation -- the model state and the engine step.
+//
+// Pipeline of one step (data flows one way):
+//   neighbours (rebuild when the largest displacement since the last build, particles
+//   plus walls, exceeds skin/2) -> particle-particle contact forces (law per material
+//   pair, one pass over the flat contact array) -> particle-wall contact forces ->
+//   per-particle reduction in fixed order + gravity + local damping + leapfrog for free
+//   discs -> rigid clusters (sum of member loads, integrate the body, place members)
+//   -> walls move (prescribed velocity or servo) -> bond-failure events logged.
+// Leapfrog (central difference, as PFC2D): velocities live at half steps,
+//   v(t+dt/2) = v(t-dt/2) + dt F(t)/m,  x(t+dt) = x(t) + dt v(t+dt/2).
+// Local non-viscous damping per degree of freedom: F_k <- F_k (1 - alpha sign(F_k v_k)),
+// applied to the total unbalanced force (gravity included, as PFC2D does).
+// Determinism: every sum over particles or contacts is taken in a fixed order (per
+// particle: its contacts as i, then as j, then its walls; global sums by fixed blocks),
+// so results are bitwise identical for any OpenMP thread count.
+// Units: SI, 2D with unit thickness (forces N/m, energies J/m, masses kg/m).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "claydem/contact/contacts.h"
+#include "claydem/contact/laws.h"
+#include "claydem/contact/neighbours.h"
+#include "claydem/core/clusters.h"
+#include "claydem/core/material.h"
+#include "claydem/core/particles.h"
+#include "claydem/core/walls.h"
+
+namespace claydem::step {
+
+enum class FailureMode : uint8_t { kTensile, kShear };
+
+struct BondEvent {
+  int64_t step;
+  double time;     // s
+  double x, y;     // contact point, m
+  int32_t id_i, id_j;  // stable particle ids
+  int32_t material_i, material_j;
+  FailureMode mode;
+  double fn, fs;   // elastic normal force (tension < 0) and shear force at failure, N/m
+};
+
+struct Energies {
+  double kinetic = 0.0;     // translational + rotational, J/m (synchronised velocities)
+  double strain = 0.0;      // contact springs (bonded ones included), J/m
+  double potential = 0.0;   // gravity, relative to y = 0, J/m
+  double damping = 0.0;     // cumulative local + viscous damping dissipation, J/m
+  double friction = 0.0;    // cumulative friction slip dissipation, J/m
+  double wall_work = 0.0;   // cumulative work done by walls on particles, J/m
+};
+
+struct Settings {
+  core::Vec2 gravity{0.0, -9.81};  // m/s^2
+  double dt = 0.0;                 // s (set by the caller, e.g. from estimate_timestep)
+  double local_damping = 0.7;      // alpha in [0, 1)
+  double skin = 0.0;               // m, Verlet skin
+  int reorder_every = 10;          // reorder particles by cell every n rebuilds (0: never)
+};
+
+class Simulation {
+ public:
+  core::Particles particles;
+  core::Clusters clusters;
+  std::vector<core::Wall> walls;
+  std::vector<core::Material> materials;
+  std::vector<contact::PairLaw> laws;  // materials.size()^2, symmetric
+  contact::ContactList contacts;
+  contact::WallContactList wall_contacts;
+  std::vector<BondEvent> events;
+  Settings settings;
+
+  int64_t step_count = 0;
+  double time = 0.0;
+  int64_t rebuilds = 0;
+  int64_t broken_tensile = 0, broken_shear = 0;
+
+  const contact::PairLaw& law(int32_t ma, int32_t mb) const {
+    return laws[static_cast<size_t>(ma) * materials.size() + mb];
+  }
+  contact::PairLaw& law(int32_t ma, int32_t mb) {
+    return laws[static_cast<size_t>(ma) * materials.size() + mb];
+  }
+  // Default pair laws from the materials: series stiffnesses, mu = min of the two, no bond.
+  void default_laws();
+
+  // Adds a rigid cluster of the given discs (centres in world coordinates); returns its
+  // index. Mass and inertia are those of the union of the discs.
+  int32_t add_cluster(const std::vector<core::DiscShape>& discs, double density,
+                      int32_t material);
+
+  // Largest stable timestep estimate times `safety` (see timestep.cpp for the formula).
+  double estimate_timestep(double safety) const;
+
+  void step();
+  void run(int64_t n) {
+    for (int64_t k = 0; k < n; ++k) step();
+  }
+  // Forces a neighbour rebuild now (after editing particles or walls by hand).
+  void rebuild();
+
+  // Installs a bond on every candidate pair of materials (ma, mb) (either order; -1 =
+  // any) whose law has a failure rule and whose gap ri + rj - d >= -gap_tolerance.
+  // Returns the number of bonds installed.
+  int64_t install_bonds(int32_t ma, int32_t mb, double gap_tolerance);
+
+  int64_t bonds_intact() const;
+  int64_t contacts_touching() const;
+  // Mean |unbalanced force| over free bodies / mean |contact force| over touching
+  // contacts (PFC2D's ratio); 0 when there is no contact force.
+  double unbalanced_ratio() const;
+  // Energies at the end of the last step (kinetic from synchronised velocities).
+  Energies energies() const;
+  // FNV-1a hash of the bits of positions, velocities, rotations and contact history.
+  uint64_t state_hash() const;
+
+ private:
+  bool need_rebuild() const;
+  void contact_forces();
+  void wall_forces();
+  void integrate();
+  void integrate_clusters();
+  void move_walls();
+  void log_events();
+  void reorder();
+
+  contact::NeighbourFinder finder_;
+  contact::ContactList contacts_scratch_;
+  contact::WallContactList wall_contacts_scratch_;
+  std::vector<int32_t> new_i_, new_j_;
+  std::vector<double> x_build_, y_build_;
+  double wall_disp_since_build_ = 0.0;
+  double max_disp2_ = 0.0;
+  bool dirty_ = true;
+  int64_t pending_events_ = 0;
+  std::vector<double> block_a_, block_b_, block_c_;  // fixed-block partial sums
+  double kinetic_ = 0.0, damping_work_ = 0.0, friction_work_ = 0.0, wall_work_ = 0.0;
+};
+
+}  // namespace claydem::step
