@@ -1,1 +1,84 @@
-int main() { return 0; }
+// The claydem command: parses the command line, then calls the library.
+//   claydem run [SCENARIO.toml] [--out DIR] [--threads N] [--quiet]
+//   claydem check SCENARIO.toml      validate only
+//   claydem keys                     the scenario reference (Markdown)
+// Exit status: 0 success, 2 bad input or a run that blew up, 1 other failures.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "claydem/io/keys.h"
+#include "claydem/io/scenario_reader.h"
+#include "claydem/lab/runner.h"
+
+namespace claydem::app {
+extern const char* const kDefaultScenario;
+}
+
+int main(int argc, char** argv) {
+  using namespace claydem;
+  CLI::App app{"claydem: discrete element engine and virtual laboratory for cohesive soils"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "claydem 0.1.0");
+
+  std::string scenario_path, out_dir;
+  int threads = 0;
+  bool quiet = false;
+  CLI::App* run = app.add_subcommand("run", "run a scenario (default: the built-in demo)");
+  run->add_option("scenario", scenario_path, "scenario TOML file (omit for the built-in one)");
+  run->add_option("--out", out_dir, "results folder (default results/<scenario name>)");
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  run->add_flag("--quiet", quiet, "no progress line");
+
+  std::string check_path;
+  CLI::App* check = app.add_subcommand("check", "validate a scenario file and exit");
+  check->add_option("scenario", check_path, "scenario TOML file")->required();
+
+  CLI::App* keys = app.add_subcommand("keys", "print the scenario reference (Markdown)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*keys) {
+      std::cout << io::key_reference_markdown();
+      return 0;
+    }
+    if (*check) {
+      const io::Scenario sc = io::read_scenario_file(check_path);
+      std::printf("%s: valid (%zu discs, %zu clusters, %zu walls, %zu stages)\n",
+                  check_path.c_str(), sc.discs.size(), sc.clusters.size(), sc.walls.size(),
+                  sc.stages.size());
+      return 0;
+    }
+    io::Scenario sc = scenario_path.empty()
+                          ? io::read_scenario_text(app::kDefaultScenario, "<built-in demo>")
+                          : io::read_scenario_file(scenario_path);
+    lab::RunOptions opt;
+    opt.threads = threads;
+    opt.quiet = quiet;
+    opt.out_dir = !out_dir.empty() ? out_dir
+                  : scenario_path.empty()
+                      ? "results/demo"
+                      : "results/" + std::filesystem::path(scenario_path).stem().string();
+    const lab::RunReport rep = lab::run_scenario(sc, opt);
+    if (!quiet)
+      std::fprintf(stderr, "claydem: %lld steps in %.2f s; results in %s\n",
+                   static_cast<long long>(rep.steps), rep.wall_seconds,
+                   std::filesystem::path(rep.summary_path).parent_path().c_str());
+    return 0;
+  } catch (const io::InputError& e) {
+    std::fprintf(stderr, "claydem: error: %s\n", e.what());
+    return 2;
+  } catch (const lab::RunError& e) {
+    std::fprintf(stderr, "claydem: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "claydem: failed: %s\n", e.what());
+    return 1;
+  }
+}

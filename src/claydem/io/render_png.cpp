@@ -1,0 +1,116 @@
+#include "claydem/io/render_png.h"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+namespace claydem::io {
+
+void render_png(const step::Simulation& sim, const std::string& path, const std::string& title,
+                int width_px) {
+  const auto& p = sim.particles;
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (size_t i = 0; i < p.size(); ++i) {
+    xmin = std::min(xmin, p.x[i] - p.r[i]);
+    xmax = std::max(xmax, p.x[i] + p.r[i]);
+    ymin = std::min(ymin, p.y[i] - p.r[i]);
+    ymax = std::max(ymax, p.y[i] + p.r[i]);
+  }
+  for (const auto& w : sim.walls)
+    if (w.kind == core::WallKind::kSegment)
+      for (const auto& q : {w.p0, w.p1}) {
+        xmin = std::min(xmin, q.x);
+        xmax = std::max(xmax, q.x);
+        ymin = std::min(ymin, q.y);
+        ymax = std::max(ymax, q.y);
+      }
+  if (!(xmax > xmin) || !(ymax > ymin)) return;
+  const double margin = 0.03 * std::max(xmax - xmin, ymax - ymin);
+  xmin -= margin;
+  xmax += margin;
+  ymin -= margin;
+  ymax += margin;
+  const double scale = width_px / (xmax - xmin);
+  const int title_h = 40;
+  const int height_px = std::clamp(static_cast<int>((ymax - ymin) * scale), 50, 8000) + title_h;
+  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_px, height_px);
+  cairo_t* cr = cairo_create(surf);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 18);
+  cairo_move_to(cr, 10, 26);
+  cairo_show_text(cr, title.c_str());
+  auto X = [&](double x) { return (x - xmin) * scale; };
+  auto Y = [&](double y) { return title_h + (ymax - y) * scale; };
+  static const double palette[][3] = {{0.80, 0.62, 0.38}, {0.55, 0.55, 0.60}, {0.45, 0.65, 0.85},
+                                      {0.55, 0.75, 0.45}, {0.75, 0.55, 0.75}, {0.85, 0.80, 0.40}};
+  std::vector<int> broken(p.size(), 0);
+  {
+    std::vector<int32_t> index_of(p.size());
+    for (size_t i = 0; i < p.size(); ++i) index_of[p.id[i]] = static_cast<int32_t>(i);
+    for (const auto& e : sim.events) {
+      ++broken[index_of[e.id_i]];
+      ++broken[index_of[e.id_j]];
+    }
+  }
+  cairo_set_line_width(cr, std::max(1.0, 0.08 * scale * 0.01));
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double* c = palette[p.material[i] % 6];
+    cairo_new_path(cr);
+    cairo_arc(cr, X(p.x[i]), Y(p.y[i]), std::max(0.5, p.r[i] * scale), 0, 2 * std::numbers::pi);
+    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+    cairo_fill_preserve(cr);
+    if (broken[i] > 0)
+      cairo_set_source_rgb(cr, 0.85, 0.0, 0.0);
+    else
+      cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    cairo_set_line_width(cr, broken[i] > 0 ? 2.0 : 0.5);
+    cairo_stroke(cr);
+  }
+  for (const auto& e : sim.events) {
+    cairo_new_path(cr);
+    if (e.mode == step::FailureMode::kTensile) {
+      cairo_set_source_rgb(cr, 0.9, 0.0, 0.0);
+      cairo_arc(cr, X(e.x), Y(e.y), 2.5, 0, 2 * std::numbers::pi);
+      cairo_fill(cr);
+    } else {
+      cairo_set_source_rgb(cr, 1.0, 0.55, 0.0);
+      cairo_set_line_width(cr, 1.5);
+      cairo_move_to(cr, X(e.x) - 3, Y(e.y) - 3);
+      cairo_line_to(cr, X(e.x) + 3, Y(e.y) + 3);
+      cairo_move_to(cr, X(e.x) - 3, Y(e.y) + 3);
+      cairo_line_to(cr, X(e.x) + 3, Y(e.y) - 3);
+      cairo_stroke(cr);
+    }
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 3.0);
+  for (const auto& w : sim.walls) {
+    cairo_new_path(cr);
+    if (w.kind == core::WallKind::kSegment) {
+      cairo_move_to(cr, X(w.p0.x), Y(w.p0.y));
+      cairo_line_to(cr, X(w.p1.x), Y(w.p1.y));
+    } else {
+      const core::Vec2 t{-w.normal.y, w.normal.x};
+      const double L = 4.0 * (xmax - xmin + ymax - ymin);
+      cairo_move_to(cr, X(w.p0.x - L * t.x), Y(w.p0.y - L * t.y));
+      cairo_line_to(cr, X(w.p0.x + L * t.x), Y(w.p0.y + L * t.y));
+    }
+    cairo_stroke(cr);
+  }
+  cairo_destroy(cr);
+  const std::string tmp = path + ".tmp";
+  const cairo_status_t st = cairo_surface_write_to_png(surf, tmp.c_str());
+  cairo_surface_destroy(surf);
+  if (st != CAIRO_STATUS_SUCCESS || std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot write " + path + ": " + cairo_status_to_string(st));
+}
+
+}  // namespace claydem::io

@@ -1,0 +1,81 @@
+// claydem::io::Scenario -- a validated scenario, as read from a TOML file.
+//
+// Plain data, every value already checked against the key table (io/keys.cpp): units as
+// in the key names (SI). Names (materials, walls) are resolved to indices by the reader.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "claydem/contact/laws.h"
+#include "claydem/core/material.h"
+#include "claydem/core/walls.h"
+
+namespace claydem::io {
+
+struct PairSpec {
+  int32_t a = 0, b = 0;
+  bool contact_stiffness = false;  // kn/ks given as contact stiffnesses (else series)
+  double kn = 0.0, ks = 0.0;
+  std::optional<double> mu;
+  contact::BondRule rule = contact::BondRule::kNone;
+  double an = 0.0, as = 0.0, damping_ratio = 0.0;
+  int line = 0;
+};
+
+struct DiscSpec {
+  double x, y, r;
+  int32_t material;
+  double vx = 0.0, vy = 0.0, omega = 0.0;
+};
+
+struct ClusterSpec {
+  std::vector<double> x, y, r;  // member discs, world coordinates
+  int32_t material;
+  double vx = 0.0, vy = 0.0, omega = 0.0;
+};
+
+struct BondSpec {
+  int32_t a = -1, b = -1;  // materials, -1 = any
+  double gap_tolerance = 0.0;
+};
+
+struct WallControlSpec {
+  int32_t wall = 0;
+  bool servo = false;
+  core::Vec2 velocity;
+  double servo_force = 0.0, servo_max_speed = 0.0, servo_gain = 0.5;
+};
+
+struct StageSpec {
+  std::string name;
+  double local_damping = 0.7;
+  int64_t max_steps = 0;        // 0 = no limit
+  double max_time = 0.0;        // s, 0 = no limit
+  int64_t min_steps = 0;
+  double stop_unbalanced_ratio = 0.0;  // 0 = not used
+  int64_t check_every = 100;
+  int64_t history_every = 100;
+  std::vector<BondSpec> bonds;
+  std::vector<WallControlSpec> walls;
+};
+
+struct Scenario {
+  std::string file;             // path it was read from ("<built-in>" for the default)
+  std::string title;
+  uint64_t seed = 1;
+  double timestep_safety = 0.2;
+  double timestep = 0.0;        // > 0: forced
+  double skin = 0.0;            // 0: derived (0.5 * smallest radius)
+  core::Vec2 gravity{0.0, -9.81};
+  int reorder_every = 10;
+  std::vector<core::Material> materials;
+  std::vector<PairSpec> pairs;
+  std::vector<DiscSpec> discs;
+  std::vector<ClusterSpec> clusters;
+  std::vector<core::Wall> walls;
+  std::vector<StageSpec> stages;
+};
+
+}  // namespace claydem::io

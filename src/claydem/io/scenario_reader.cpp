@@ -1,0 +1,530 @@
+#include "claydem/io/scenario_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "claydem/contact/neighbours.h"
+#include "claydem/generate/lattice.h"
+#include "claydem/io/keys.h"
+
+namespace claydem::io {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+std::string node_text(const toml::node& n) {
+  std::ostringstream s;
+  if (n.is_string())
+    s << '"' << n.value<std::string>().value_or("") << '"';
+  else if (n.is_table())
+    s << "{...}";
+  else if (n.is_array())
+    s << "[...]";
+  else if (n.is_integer())
+    s << n.value<int64_t>().value();
+  else if (n.is_floating_point())
+    s << fmt(n.value<double>().value());
+  else if (n.is_boolean())
+    s << (n.value<bool>().value() ? "true" : "false");
+  else
+    s << "(value)";
+  return s.str();
+}
+
+class Section {
+ public:
+  Section(const std::string& file, const toml::table& t, std::string section, std::string where,
+          std::vector<std::string> subsections = {})
+      : file_(file), t_(t), sec_(std::move(section)), where_(std::move(where)),
+        subs_(std::move(subsections)) {}
+
+  [[noreturn]] void fail_at(int line, const std::string& msg) const {
+    throw InputError(file_ + ":" + std::to_string(line) + ": " + msg);
+  }
+  [[noreturn]] void fail(std::string_view key, const std::string& msg) const {
+    const toml::node* n = t_.get(key);
+    const int line = n ? static_cast<int>(n->source().begin.line) : table_line();
+    std::string what = "key '" + path(key) + "'";
+    if (n) what += " = " + node_text(*n);
+    fail_at(line, what + ": " + msg);
+  }
+  int table_line() const { return static_cast<int>(t_.source().begin.line); }
+  std::string path(std::string_view key) const {
+    return where_.empty() ? std::string(key) : where_ + "." + std::string(key);
+  }
+  const std::string& where() const { return where_; }
+  const std::string& file() const { return file_; }
+  bool has(std::string_view key) const { return t_.get(key) != nullptr; }
+
+  double number(std::string_view key) {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    if (!n) return s.def;
+    if (!n->is_number()) fail(key, "must be a number");
+    const double v = n->value<double>().value();
+    check_range(key, s, v);
+    return v;
+  }
+  std::optional<double> opt_number(std::string_view key) {
+    if (!has(key)) {
+      seen_.insert(std::string(key));
+      return std::nullopt;
+    }
+    return number(key);
+  }
+  int64_t integer(std::string_view key) {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    if (!n) return static_cast<int64_t>(s.def);
+    if (!n->is_integer()) fail(key, "must be an integer");
+    const int64_t v = n->value<int64_t>().value();
+    check_range(key, s, static_cast<double>(v));
+    return v;
+  }
+  std::string string(std::string_view key, std::string def = "") {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    if (!n) return def;
+    if (!n->is_string()) fail(key, "must be a string");
+    return n->value<std::string>().value();
+  }
+  std::optional<core::Vec2> vec2(std::string_view key) {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    if (!n) return std::nullopt;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
+      fail(key, "must be an array of two numbers [x, y]");
+    const core::Vec2 v{(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    check_range(key, s, v.x);
+    check_range(key, s, v.y);
+    return v;
+  }
+  std::vector<std::string> string_list(std::string_view key, size_t count) {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    if (!n) return {};
+    const toml::array* a = n->as_array();
+    bool ok = a && a->size() == count;
+    if (ok)
+      for (const auto& e : *a) ok = ok && e.is_string();
+    if (!ok) fail(key, "must be an array of " + std::to_string(count) + " strings");
+    std::vector<std::string> out;
+    for (const auto& e : *a) out.push_back(e.value<std::string>().value());
+    return out;
+  }
+  std::vector<std::array<double, 3>> triples(std::string_view key) {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    std::vector<std::array<double, 3>> out;
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) fail(key, "must be a non-empty array of [x, y, r] arrays");
+    for (const auto& e : *a) {
+      const toml::array* t = e.as_array();
+      bool ok = t && t->size() == 3;
+      if (ok)
+        for (const auto& x : *t) ok = ok && x.is_number();
+      if (!ok) fail(key, "every member must be [x_m, y_m, r_m] (three numbers)");
+      std::array<double, 3> v{};
+      for (int k = 0; k < 3; ++k) v[k] = (*t)[k].value<double>().value();
+      for (double x : v) check_range(key, s, x);
+      if (!(v[2] > 0.0)) fail(key, "member radius " + fmt(v[2]) + " must be > 0");
+      out.push_back(v);
+    }
+    return out;
+  }
+  // Every key of the table must have been read (or be a known sub-section).
+  void finish() const {
+    for (auto&& [k, v] : t_) {
+      const std::string key(k.str());
+      if (seen_.count(key)) continue;
+      if (std::find(subs_.begin(), subs_.end(), key) != subs_.end()) continue;
+      std::string allowed;
+      for (const auto& s : key_table())
+        if (s.section == sec_) allowed += (allowed.empty() ? "" : ", ") + std::string(s.key);
+      for (const auto& s : subs_) allowed += ", " + s;
+      const int line = static_cast<int>(v.source().begin.line);
+      if (find_key(sec_, key))
+        fail_at(line, "key '" + path(key) + "' does not apply here (see the other keys of " +
+                          where_ + ")");
+      fail_at(line, "unknown key '" + path(key) + "'; allowed keys: " + allowed);
+    }
+  }
+
+ private:
+  const KeySpec& spec(std::string_view key) const {
+    const KeySpec* s = find_key(sec_, key);
+    if (!s) throw std::logic_error("key table lacks " + sec_ + "." + std::string(key));
+    return *s;
+  }
+  const toml::node* get(std::string_view key, const KeySpec& s) {
+    seen_.insert(std::string(key));
+    const toml::node* n = t_.get(key);
+    if (!n && s.required)
+      fail_at(table_line(), "missing required key '" + path(key) + "' (" + std::string(s.doc) +
+                                ")");
+    return n;
+  }
+  void check_range(std::string_view key, const KeySpec& s, double v) const {
+    const bool ok = std::isfinite(v) && (s.lo_open ? v > s.lo : v >= s.lo) &&
+                    (s.hi_open ? v < s.hi : v <= s.hi);
+    if (!ok) fail(key, "out of range; allowed " + range_text(s));
+  }
+
+  const std::string& file_;
+  const toml::table& t_;
+  std::string sec_, where_;
+  std::vector<std::string> subs_;
+  std::set<std::string> seen_;
+};
+
+// Iterates an optional array of tables `name` of `parent`.
+template <class F>
+void each_table(const Section& parent, const toml::table& t, const std::string& name,
+                const std::string& section, F&& f, std::vector<std::string> subs = {}) {
+  const toml::node* n = t.get(name);
+  if (!n) return;
+  const toml::array* a = n->as_array();
+  const std::string prefix = parent.where().empty() ? name : parent.where() + "." + name;
+  if (!a || !a->is_array_of_tables())
+    parent.fail_at(static_cast<int>(n->source().begin.line),
+                   "'" + prefix + "' must be an array of tables ([[" + section + "]])");
+  for (size_t k = 0; k < a->size(); ++k) {
+    const toml::table& sub = *(*a)[k].as_table();
+    Section s(parent.file(), sub, section, prefix + "[" + std::to_string(k) + "]", subs);
+    f(s, sub, k);
+    s.finish();
+  }
+}
+
+int32_t material_index(const Scenario& sc, Section& s, std::string_view key,
+                       const std::string& name) {
+  for (size_t m = 0; m < sc.materials.size(); ++m)
+    if (sc.materials[m].name == name) return static_cast<int32_t>(m);
+  std::string known;
+  for (const auto& m : sc.materials) known += (known.empty() ? "" : ", ") + m.name;
+  s.fail(key, "no material of that name; defined: " + known);
+}
+
+contact::BondRule parse_rule(Section& s, const std::string& v) {
+  if (v == "none") return contact::BondRule::kNone;
+  if (v == "pfc") return contact::BondRule::kPfc;
+  if (v == "law1") return contact::BondRule::kLaw1;
+  if (v == "law2") return contact::BondRule::kLaw2;
+  if (v == "law3") return contact::BondRule::kLaw3;
+  s.fail("bond_rule", "unknown rule; allowed: none, pfc, law1, law2, law3");
+}
+
+void read_csv(Scenario& sc, Section& s, const std::string& rel, const std::string& base_dir) {
+  namespace fs = std::filesystem;
+  const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(base_dir) / rel;
+  std::ifstream in(p);
+  if (!in) s.fail("file", "cannot open " + p.string());
+  std::string line;
+  int ln = 0;
+  const std::string name = p.string();
+  auto bad = [&](const std::string& msg) {
+    throw InputError(name + ":" + std::to_string(ln) + ": " + msg + " (referenced by " +
+                     s.file() + ", " + s.path("file") + ")");
+  };
+  if (!std::getline(in, line)) {
+    ln = 1;
+    bad("empty file; expected the header x,y,r,material");
+  }
+  ++ln;
+  line.erase(std::remove(line.begin(), line.end(), '\r'), line.end());
+  line.erase(std::remove(line.begin(), line.end(), ' '), line.end());
+  if (line != "x,y,r,material") bad("header must be x,y,r,material, found '" + line + "'");
+  while (std::getline(in, line)) {
+    ++ln;
+    line.erase(std::remove(line.begin(), line.end(), '\r'), line.end());
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    std::stringstream ss(line);
+    std::string f[4], extra;
+    for (auto& x : f)
+      if (!std::getline(ss, x, ',')) bad("expected 4 fields x,y,r,material: '" + line + "'");
+    if (std::getline(ss, extra, ',')) bad("more than 4 fields: '" + line + "'");
+    double v[3];
+    for (int k = 0; k < 3; ++k) {
+      size_t used = 0;
+      try {
+        v[k] = std::stod(f[k], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || f[k].find_first_not_of(" \t", used) != std::string::npos ||
+          !std::isfinite(v[k]))
+        bad(std::string("field ") + "xyr"[k] + " = '" + f[k] + "' is not a finite number");
+    }
+    if (!(v[2] > 0.0)) bad("radius r = " + f[2] + " must be > 0");
+    std::string mat = f[3];
+    mat.erase(std::remove(mat.begin(), mat.end(), ' '), mat.end());
+    int32_t m = -1;
+    for (size_t k = 0; k < sc.materials.size(); ++k)
+      if (sc.materials[k].name == mat) m = static_cast<int32_t>(k);
+    if (m < 0) bad("unknown material '" + mat + "'");
+    sc.discs.push_back({v[0], v[1], v[2], m});
+  }
+}
+
+void check_overlaps(const Scenario& sc) {
+  // Discs overlapping by more than half the smaller radius are almost surely a mistake
+  // (a duplicated row, wrong units): they would explode at the first step.
+  core::Particles p;
+  for (const auto& d : sc.discs) p.add_disc(d.x, d.y, d.r, 1.0, 0);
+  for (size_t c = 0; c < sc.clusters.size(); ++c)
+    for (size_t k = 0; k < sc.clusters[c].r.size(); ++k) {
+      const size_t i = p.add_disc(sc.clusters[c].x[k], sc.clusters[c].y[k], sc.clusters[c].r[k],
+                                  1.0, 0);
+      p.body[i] = static_cast<int32_t>(c);
+    }
+  contact::NeighbourFinder f;
+  std::vector<int32_t> pi, pj;
+  f.build(p, 0.0, pi, pj);
+  for (size_t k = 0; k < pi.size(); ++k) {
+    const int32_t i = pi[k], j = pj[k];
+    const double d = std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]);
+    const double ov = p.r[i] + p.r[j] - d;
+    if (ov > 0.5 * std::min(p.r[i], p.r[j]))
+      throw InputError(sc.file + ": particles " + std::to_string(i) + " at (" + fmt(p.x[i]) +
+                       ", " + fmt(p.y[i]) + ") and " + std::to_string(j) + " at (" +
+                       fmt(p.x[j]) + ", " + fmt(p.y[j]) + ") overlap by " + fmt(ov) +
+                       " m, more than half the smaller radius; allowed overlap < " +
+                       fmt(0.5 * std::min(p.r[i], p.r[j])) + " m (duplicate definition?)");
+  }
+}
+
+Scenario parse(const toml::table& root, const std::string& file, const std::string& base_dir) {
+  Scenario sc;
+  sc.file = file;
+  Section top(file, root, "", "",
+              {"simulation", "material", "pair", "disc", "particles_csv", "cluster", "hex_block",
+               "wall", "stage"});
+  sc.title = top.string("title");
+  if (const toml::node* n = root.get("simulation")) {
+    if (!n->is_table()) top.fail("simulation", "must be a table [simulation]");
+    Section s(file, *n->as_table(), "simulation", "simulation");
+    sc.seed = static_cast<uint64_t>(s.integer("seed"));
+    sc.timestep_safety = s.number("timestep_safety");
+    sc.timestep = s.number("timestep_s");
+    sc.skin = s.number("skin_m");
+    if (auto g = s.vec2("gravity_m_per_s2")) sc.gravity = *g;
+    sc.reorder_every = static_cast<int>(s.integer("reorder_every"));
+    s.finish();
+  }
+  if (!root.get("material")) top.fail_at(1, "missing required section [[material]]");
+  each_table(top, root, "material", "material", [&](Section& s, const toml::table&, size_t) {
+    core::Material m;
+    m.name = s.string("name");
+    for (const auto& o : sc.materials)
+      if (o.name == m.name) s.fail("name", "duplicate material name");
+    m.density = s.number("density_kg_per_m3");
+    m.kn = s.number("kn_N_per_m");
+    m.ks = s.number("ks_N_per_m");
+    m.mu = s.number("mu");
+    sc.materials.push_back(m);
+  });
+  each_table(top, root, "pair", "pair", [&](Section& s, const toml::table& t, size_t) {
+    PairSpec p;
+    p.line = static_cast<int>(t.source().begin.line);
+    const auto names = s.string_list("materials", 2);
+    p.a = material_index(sc, s, "materials", names[0]);
+    p.b = material_index(sc, s, "materials", names[1]);
+    for (const auto& o : sc.pairs)
+      if ((o.a == p.a && o.b == p.b) || (o.a == p.b && o.b == p.a))
+        s.fail("materials", "this pair is already defined at line " + std::to_string(o.line));
+    const std::string stiff = s.string("stiffness", "series");
+    if (stiff != "series" && stiff != "contact")
+      s.fail("stiffness", "allowed values: \"series\", \"contact\"");
+    p.contact_stiffness = stiff == "contact";
+    if (p.contact_stiffness) {
+      if (!s.has("kn_N_per_m") || !s.has("ks_N_per_m"))
+        s.fail("stiffness", "\"contact\" needs kn_N_per_m and ks_N_per_m");
+      p.kn = s.number("kn_N_per_m");
+      p.ks = s.number("ks_N_per_m");
+    } else if (s.has("kn_N_per_m") || s.has("ks_N_per_m")) {
+      s.fail(s.has("kn_N_per_m") ? "kn_N_per_m" : "ks_N_per_m",
+             "only with stiffness = \"contact\" (series stiffness comes from the materials)");
+    }
+    p.mu = s.opt_number("mu");
+    p.rule = parse_rule(s, s.string("bond_rule", "none"));
+    p.an = s.number("an_N_per_m");
+    p.as = s.number("as_N_per_m");
+    if (p.rule == contact::BondRule::kNone && (p.an > 0.0 || p.as > 0.0))
+      s.fail(p.an > 0.0 ? "an_N_per_m" : "as_N_per_m",
+             "bond strengths need a bond_rule (pfc, law1, law2, law3)");
+    p.damping_ratio = s.number("damping_ratio");
+    sc.pairs.push_back(p);
+  });
+  each_table(top, root, "disc", "disc", [&](Section& s, const toml::table&, size_t) {
+    DiscSpec d{s.number("x_m"), s.number("y_m"), s.number("r_m"),
+               material_index(sc, s, "material", s.string("material"))};
+    d.vx = s.number("vx_m_per_s");
+    d.vy = s.number("vy_m_per_s");
+    d.omega = s.number("omega_rad_per_s");
+    sc.discs.push_back(d);
+  });
+  each_table(top, root, "particles_csv", "particles_csv",
+             [&](Section& s, const toml::table&, size_t) {
+               read_csv(sc, s, s.string("file"), base_dir);
+             });
+  each_table(top, root, "hex_block", "hex_block", [&](Section& s, const toml::table&, size_t k) {
+    const int32_t m = material_index(sc, s, "material", s.string("material"));
+    const core::Vec2 o = s.vec2("origin_m").value_or(core::Vec2{});
+    const auto nx = s.integer("nx"), ny = s.integer("ny");
+    if (nx * ny > 50'000'000) s.fail("ny", "nx * ny above 5e7 discs");
+    for (const auto& d : generate::hex_block(o, static_cast<int>(nx), static_cast<int>(ny),
+                                             s.number("r_m"), s.number("jitter"),
+                                             sc.seed * 1000003ull + k))
+      sc.discs.push_back({d.centre.x, d.centre.y, d.r, m});
+  });
+  each_table(top, root, "cluster", "cluster", [&](Section& s, const toml::table&, size_t) {
+    ClusterSpec c;
+    c.material = material_index(sc, s, "material", s.string("material"));
+    for (const auto& t : s.triples("discs")) {
+      c.x.push_back(t[0]);
+      c.y.push_back(t[1]);
+      c.r.push_back(t[2]);
+    }
+    std::vector<core::DiscShape> shape;
+    for (size_t k = 0; k < c.r.size(); ++k) shape.push_back({{c.x[k], c.y[k]}, c.r[k]});
+    try {
+      core::union_of_discs(shape);
+    } catch (const std::invalid_argument& e) {
+      s.fail("discs", e.what());
+    }
+    c.vx = s.number("vx_m_per_s");
+    c.vy = s.number("vy_m_per_s");
+    c.omega = s.number("omega_rad_per_s");
+    sc.clusters.push_back(c);
+  });
+  each_table(top, root, "wall", "wall", [&](Section& s, const toml::table&, size_t) {
+    core::Wall w;
+    w.name = s.string("name");
+    for (const auto& o : sc.walls)
+      if (o.name == w.name) s.fail("name", "duplicate wall name");
+    const std::string type = s.string("type");
+    if (type == "segment") {
+      w.kind = core::WallKind::kSegment;
+      const auto p0 = s.vec2("p0_m"), p1 = s.vec2("p1_m");
+      if (!p0 || !p1) s.fail("type", "a segment needs p0_m and p1_m");
+      if (core::norm(*p1 - *p0) <= 0.0) s.fail("p1_m", "segment of zero length (p1_m = p0_m)");
+      w.p0 = *p0;
+      w.p1 = *p1;
+      const core::Vec2 e = (1.0 / core::norm(w.p1 - w.p0)) * (w.p1 - w.p0);
+      w.normal = {-e.y, e.x};
+    } else if (type == "line") {
+      w.kind = core::WallKind::kLine;
+      const auto pt = s.vec2("point_m"), n = s.vec2("normal");
+      if (!pt || !n) s.fail("type", "a line needs point_m and normal");
+      if (core::norm(*n) <= 0.0) s.fail("normal", "zero normal");
+      w.p0 = w.p1 = *pt;
+      w.normal = (1.0 / core::norm(*n)) * *n;
+    } else {
+      s.fail("type", "allowed values: \"segment\", \"line\"");
+    }
+    w.material = material_index(sc, s, "material", s.string("material"));
+    w.velocity = s.vec2("velocity_m_per_s").value_or(core::Vec2{});
+    sc.walls.push_back(w);
+  });
+  if (!root.get("stage")) top.fail_at(1, "missing required section [[stage]]");
+  each_table(
+      top, root, "stage", "stage",
+      [&](Section& s, const toml::table& t, size_t) {
+        StageSpec st;
+        st.name = s.string("name");
+        st.local_damping = s.number("local_damping");
+        st.max_steps = s.integer("max_steps");
+        st.max_time = s.number("max_time_s");
+        if (st.max_steps == 0 && st.max_time == 0.0)
+          s.fail_at(s.table_line(), "stage '" + st.name + "' (" + s.where() +
+                                        ") needs max_steps or max_time_s: it would never end");
+        st.min_steps = s.integer("min_steps");
+        st.stop_unbalanced_ratio = s.number("stop_unbalanced_ratio");
+        st.check_every = s.integer("check_every");
+        st.history_every = s.integer("history_every");
+        each_table(s, t, "bond", "stage.bond", [&](Section& b, const toml::table&, size_t) {
+          BondSpec bs;
+          const auto names = b.string_list("materials", 2);
+          if (!names.empty()) {
+            bs.a = material_index(sc, b, "materials", names[0]);
+            bs.b = material_index(sc, b, "materials", names[1]);
+          }
+          bs.gap_tolerance = b.number("gap_tolerance_m");
+          st.bonds.push_back(bs);
+        });
+        each_table(s, t, "wall", "stage.wall", [&](Section& w, const toml::table&, size_t) {
+          WallControlSpec wc;
+          const std::string name = w.string("name");
+          wc.wall = -1;
+          for (size_t k = 0; k < sc.walls.size(); ++k)
+            if (sc.walls[k].name == name) wc.wall = static_cast<int32_t>(k);
+          if (wc.wall < 0) w.fail("name", "no wall of that name");
+          const auto v = w.vec2("velocity_m_per_s");
+          const auto f = w.opt_number("servo_force_N");
+          if (v.has_value() == f.has_value())
+            w.fail_at(w.table_line(), w.where() +
+                                          ": give exactly one of velocity_m_per_s and "
+                                          "servo_force_N");
+          if (v) wc.velocity = *v;
+          if (f) {
+            wc.servo = true;
+            wc.servo_force = *f;
+            const auto vmax = w.opt_number("servo_max_speed_m_per_s");
+            if (!vmax) w.fail("servo_force_N", "a servo needs servo_max_speed_m_per_s");
+            wc.servo_max_speed = *vmax;
+            wc.servo_gain = w.number("servo_gain");
+          }
+          st.walls.push_back(wc);
+        });
+        sc.stages.push_back(st);
+      },
+      {"bond", "wall"});
+  top.finish();
+  if (sc.discs.empty() && sc.clusters.empty())
+    throw InputError(file + ": no particles: give [[disc]], [[particles_csv]], [[hex_block]] "
+                            "or [[cluster]]");
+  check_overlaps(sc);
+  return sc;
+}
+
+}  // namespace
+
+Scenario read_scenario_text(const std::string& text, const std::string& name,
+                            const std::string& base_dir) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(name + ":" + std::to_string(e.source().begin.line) +
+                     ": not valid TOML: " + std::string(e.description()));
+  }
+  return parse(root, name, base_dir);
+}
+
+Scenario read_scenario_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.find('\0') != std::string::npos)
+    throw InputError(path + ":1: not a TOML text file (contains NUL bytes)");
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return read_scenario_text(text, path, dir.empty() ? "." : dir);
+}
+
+}  // namespace claydem::io

@@ -1,0 +1,27 @@
+// claydem::io scenario reader -- TOML (toml++) to a validated Scenario.
+//
+// Every key is checked against the key table (io/keys.h): unknown keys, missing required
+// keys, wrong types, values outside their allowed range, unknown names, duplicate
+// definitions and discs overlapping by more than half the smaller radius all throw
+// InputError with a message "FILE:LINE: key = value: problem; allowed ..." naming the
+// file, line, key, value and allowed range. Nothing is written by the reader.
+#pragma once
+#include <stdexcept>
+#include <string>
+
+#include "claydem/io/scenario.h"
+
+namespace claydem::io {
+
+// Bad input (exit status 2 in the command).
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+Scenario read_scenario_file(const std::string& path);
+// `name` is used in messages; relative CSV paths are resolved against `base_dir`.
+Scenario read_scenario_text(const std::string& text, const std::string& name,
+                            const std::string& base_dir = ".");
+
+}  // namespace claydem::io

@@ -1,0 +1,15 @@
+// claydem::lab::build_simulation -- turns a validated Scenario into a ready Simulation:
+// materials, pair laws (series or contact stiffness, friction, bond rule and strengths,
+// damping), particles, clusters, walls, gravity, skin (default 0.5 x smallest radius).
+// The timestep is set per stage by the runner (estimate or forced value).
+#pragma once
+#include "claydem/io/scenario.h"
+#include "claydem/step/simulation.h"
+
+namespace claydem::lab {
+
+step::Simulation build_simulation(const io::Scenario& sc);
+// The timestep the scenario asks for: forced value, or safety x estimate.
+double scenario_timestep(const io::Scenario& sc, const step::Simulation& sim);
+
+}  // namespace claydem::lab

@@ -1,0 +1,257 @@
+#include "claydem/lab/runner.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "claydem/io/output_dir.h"
+#include "claydem/io/render_png.h"
+#include "claydem/lab/build.h"
+
+namespace claydem::lab {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct History {
+  std::ofstream out;
+  double e0 = 0.0;
+  bool have_e0 = false;
+
+  void header(const step::Simulation& s) {
+    out << "step,time_s,stage,dt_s,kinetic_J,strain_J,potential_J,damping_J,friction_J,"
+           "wall_work_J,energy_error_J,unbalanced_ratio,contacts,bonds_intact,"
+           "broken_tensile,broken_shear";
+    for (const auto& w : s.walls)
+      out << "," << w.name << "_fx_N," << w.name << "_fy_N," << w.name << "_dx_m," << w.name
+          << "_dy_m";
+    out << "\n";
+  }
+  void row(const step::Simulation& s, const std::string& stage) {
+    const step::Energies e = s.energies();
+    // Balance: K + U + P + dissipated - work of walls stays equal to its initial value.
+    // (Viscous contact damping is not yet counted: it shows up in the error.)
+    const double total = e.kinetic + e.strain + e.potential + e.damping + e.friction -
+                         e.wall_work;
+    if (!have_e0) {
+      e0 = total;
+      have_e0 = true;
+    }
+    out << s.step_count << "," << s.time << "," << stage << "," << s.settings.dt << ","
+        << e.kinetic << "," << e.strain << "," << e.potential << "," << e.damping << ","
+        << e.friction << "," << e.wall_work << "," << (total - e0) << ","
+        << s.unbalanced_ratio() << "," << s.contacts_touching() << "," << s.bonds_intact() << ","
+        << s.broken_tensile << "," << s.broken_shear;
+    for (const auto& w : s.walls)
+      out << "," << w.force.x << "," << w.force.y << "," << w.displacement.x << ","
+          << w.displacement.y;
+    out << "\n";
+  }
+};
+
+void check_finite(const step::Simulation& s, const io::Scenario& sc, double stable_dt) {
+  const step::Energies e = s.energies();
+  bool bad = !std::isfinite(e.kinetic) || !std::isfinite(e.strain);
+  for (size_t i = 0; i < s.particles.size() && !bad; ++i)
+    bad = !std::isfinite(s.particles.x[i]) || !std::isfinite(s.particles.y[i]);
+  if (!bad) return;
+  std::ostringstream m;
+  m << sc.file << ": the run blew up at step " << s.step_count
+    << " (non-finite positions or energies). Likely cause: the timestep " << s.settings.dt
+    << " s is too large for the stiffness (stable estimate " << stable_dt
+    << " s), or a stiffness or density is mistyped (units N/m and kg/m^3).";
+  throw RunError(m.str());
+}
+
+void write_events(const step::Simulation& s, const std::string& path) {
+  std::ofstream o(path);
+  o << "step,time_s,x_m,y_m,id_i,id_j,material_i,material_j,mode,fn_N,fs_N\n";
+  o << std::setprecision(10);
+  for (const auto& e : s.events)
+    o << e.step << "," << e.time << "," << e.x << "," << e.y << "," << e.id_i << "," << e.id_j
+      << "," << s.materials[e.material_i].name << "," << s.materials[e.material_j].name << ","
+      << (e.mode == step::FailureMode::kTensile ? "tensile" : "shear") << "," << e.fn << ","
+      << e.fs << "\n";
+  if (!o) throw std::runtime_error("cannot write " + path);
+}
+
+void write_particles(const step::Simulation& s, const std::string& path) {
+  const auto& p = s.particles;
+  std::vector<int32_t> order(p.size());
+  for (size_t i = 0; i < p.size(); ++i) order[p.id[i]] = static_cast<int32_t>(i);
+  std::vector<int> broken(p.size(), 0);
+  for (const auto& e : s.events) {
+    ++broken[e.id_i];
+    ++broken[e.id_j];
+  }
+  std::ofstream o(path);
+  o << "id,x_m,y_m,r_m,vx_m_per_s,vy_m_per_s,theta_rad,omega_rad_per_s,material,cluster,"
+       "broken_bonds\n";
+  o << std::setprecision(12);
+  for (size_t k = 0; k < p.size(); ++k) {
+    const int32_t i = order[k];
+    o << k << "," << p.x[i] << "," << p.y[i] << "," << p.r[i] << "," << p.vx[i] << ","
+      << p.vy[i] << "," << p.theta[i] << "," << p.omega[i] << ","
+      << s.materials[p.material[i]].name << "," << p.body[i] << "," << broken[k] << "\n";
+  }
+  if (!o) throw std::runtime_error("cannot write " + path);
+}
+
+std::string human(double v) {
+  std::ostringstream s;
+  s << std::setprecision(3) << v;
+  return s.str();
+}
+
+}  // namespace
+
+RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const auto t_start = Clock::now();
+  step::Simulation sim = build_simulation(sc);
+  io::OutputDir dir(opt.out_dir);
+  History hist;
+  hist.out.open(dir.path("history.csv"));
+  hist.out << std::setprecision(10);
+  hist.header(sim);
+  nlohmann::json stages = nlohmann::json::array();
+  int64_t total_steps = 0;
+  auto last_progress = Clock::now();
+  for (const auto& st : sc.stages) {
+    sim.settings.local_damping = st.local_damping;
+    for (const auto& wc : st.walls) {
+      core::Wall& w = sim.walls[wc.wall];
+      if (wc.servo) {
+        w.control = core::WallControl::kServo;
+        w.servo_target_N = wc.servo_force;
+        w.servo_max_speed = wc.servo_max_speed;
+        w.servo_gain_factor = wc.servo_gain;
+      } else {
+        w.control = core::WallControl::kVelocity;
+        w.velocity = wc.velocity;
+      }
+    }
+    const double stable_dt = sim.estimate_timestep(1.0);
+    sim.settings.dt = scenario_timestep(sc, sim);
+    int64_t bonds = 0;
+    for (const auto& b : st.bonds) bonds += sim.install_bonds(b.a, b.b, b.gap_tolerance);
+    const int64_t step0 = sim.step_count;
+    const double t0 = sim.time;
+    const auto stage_wall0 = Clock::now();
+    std::string reason;
+    double ratio = -1.0;
+    for (;;) {
+      sim.step();
+      const int64_t n = sim.step_count - step0;
+      if (n % st.history_every == 0) hist.row(sim, st.name);
+      if (n % st.check_every == 0) {
+        check_finite(sim, sc, stable_dt);
+        if (st.stop_unbalanced_ratio > 0.0 && n >= st.min_steps) {
+          ratio = sim.unbalanced_ratio();
+          if (ratio > 0.0 && ratio < st.stop_unbalanced_ratio) {
+            reason = "unbalanced_ratio";
+            break;
+          }
+        }
+      }
+      if (st.max_steps > 0 && n >= st.max_steps) {
+        reason = "max_steps";
+        break;
+      }
+      if (st.max_time > 0.0 && sim.time - t0 >= st.max_time * (1.0 - 1e-12)) {
+        reason = "max_time";
+        break;
+      }
+      if (!opt.quiet && (n & 255) == 0) {
+        const auto now = Clock::now();
+        if (now - last_progress > std::chrono::seconds(1)) {
+          last_progress = now;
+          const double el = std::chrono::duration<double>(now - stage_wall0).count();
+          std::fprintf(stderr,
+                       "\r[%s] step %lld  t = %s s  %s particle-steps/s  broken bonds %lld   ",
+                       st.name.c_str(), static_cast<long long>(n), human(sim.time).c_str(),
+                       human(static_cast<double>(n) * sim.particles.size() / el).c_str(),
+                       static_cast<long long>(sim.broken_tensile + sim.broken_shear));
+          std::fflush(stderr);
+        }
+      }
+    }
+    check_finite(sim, sc, stable_dt);
+    if ((sim.step_count - step0) % st.history_every != 0) hist.row(sim, st.name);
+    const int64_t n = sim.step_count - step0;
+    total_steps += n;
+    const double el = std::chrono::duration<double>(Clock::now() - stage_wall0).count();
+    if (!opt.quiet) {
+      std::fprintf(stderr, "\r[%s] done: %lld steps, %s s simulated, %s s wall (%s)%20s\n",
+                   st.name.c_str(), static_cast<long long>(n), human(sim.time - t0).c_str(),
+                   human(el).c_str(), reason.c_str(), "");
+    }
+    stages.push_back({{"name", st.name},
+                      {"steps", n},
+                      {"simulated_time_s", sim.time - t0},
+                      {"wall_time_s", el},
+                      {"timestep_s", sim.settings.dt},
+                      {"stop_reason", reason},
+                      {"unbalanced_ratio", sim.unbalanced_ratio()},
+                      {"bonds_installed", bonds}});
+  }
+  hist.out.close();
+  if (!hist.out) throw std::runtime_error("cannot write " + dir.path("history.csv"));
+  write_events(sim, dir.path("events.csv"));
+  write_particles(sim, dir.path("particles_final.csv"));
+  io::render_png(sim, dir.path("final.png"),
+                 (sc.title.empty() ? sc.file : sc.title) + "  (t = " + human(sim.time) + " s, " +
+                     std::to_string(sim.broken_tensile + sim.broken_shear) + " broken bonds)");
+  const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
+  const step::Energies e = sim.energies();
+  nlohmann::json walls = nlohmann::json::array();
+  for (const auto& w : sim.walls)
+    walls.push_back({{"name", w.name},
+                     {"force_N", {w.force.x, w.force.y}},
+                     {"displacement_m", {w.displacement.x, w.displacement.y}},
+                     {"contacts", w.contacts}});
+  nlohmann::json summary = {
+      {"claydem_version", "0.1.0"},
+      {"scenario", sc.file},
+      {"title", sc.title},
+      {"seed", sc.seed},
+      {"threads", omp_get_max_threads()},
+      {"particles", sim.particles.size()},
+      {"clusters", sim.clusters.size()},
+      {"steps", total_steps},
+      {"simulated_time_s", sim.time},
+      {"wall_time_s", wall},
+      {"particle_steps_per_s", wall > 0 ? total_steps * double(sim.particles.size()) / wall : 0},
+      {"neighbour_rebuilds", sim.rebuilds},
+      {"contacts_touching", sim.contacts_touching()},
+      {"bonds_intact", sim.bonds_intact()},
+      {"broken_bonds_tensile", sim.broken_tensile},
+      {"broken_bonds_shear", sim.broken_shear},
+      {"energies_J",
+       {{"kinetic", e.kinetic},
+        {"strain", e.strain},
+        {"potential", e.potential},
+        {"damping_dissipated", e.damping},
+        {"friction_dissipated", e.friction},
+        {"wall_work", e.wall_work}}},
+      {"walls", walls},
+      {"stages", stages},
+      {"state_hash", std::to_string(sim.state_hash())},
+      {"files", {"history.csv", "events.csv", "particles_final.csv", "final.png"}}};
+  io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
+  dir.commit();
+  RunReport rep;
+  rep.wall_seconds = wall;
+  rep.steps = total_steps;
+  rep.summary_path = (dir.target() / "summary.json").string();
+  return rep;
+}
+
+}  // namespace claydem::lab
