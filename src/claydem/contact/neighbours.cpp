@@ -59,7 +59,7 @@ void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<i
   const int nt = omp_get_max_threads();
   ti_.resize(nt);
   tj_.resize(nt);
-#pragma omp parallel
+#pragma omp parallel if (n > 4096)
   {
     const int t = omp_get_thread_num(), T = omp_get_num_threads();
     auto& bi = ti_[t];

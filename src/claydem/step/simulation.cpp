@@ -155,6 +155,31 @@ void Simulation::rebuild() {
   ++rebuilds;
 }
 
+void Simulation::rescale(double f) {
+  auto& p = particles;
+  const double f2 = f * f, f4 = f2 * f2;
+  for (size_t i = 0; i < p.size(); ++i) {
+    p.r[i] *= f;
+    p.inv_mass[i] /= f2;
+    p.inv_inertia[i] /= f4;
+    p.mass_eff[i] *= f2;
+  }
+  auto& cl = clusters;
+  for (size_t b = 0; b < cl.size(); ++b) {
+    cl.mass[b] *= f2;
+    cl.inertia[b] *= f4;
+    const double cs = std::cos(cl.theta[b]), sn = std::sin(cl.theta[b]);
+    for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+      cl.member_dx[m] *= f;
+      cl.member_dy[m] *= f;
+      const int32_t k = cl.member_particle[m];
+      p.x[k] = cl.x[b] + cs * cl.member_dx[m] - sn * cl.member_dy[m];
+      p.y[k] = cl.y[b] + sn * cl.member_dx[m] + cs * cl.member_dy[m];
+    }
+  }
+  dirty_ = true;
+}
+
 // ---------------------------------------------------------------- forces
 
 void Simulation::contact_forces() {
@@ -167,7 +192,7 @@ void Simulation::contact_forces() {
   const size_t nm = materials.size();
   const contact::PairLaw* laws_ptr = laws.data();
   int64_t nevents = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nevents)
+#pragma omp parallel for schedule(static) reduction(+ : nevents) if (nb > 1)
   for (int64_t b = 0; b < nb; ++b) {
     double slip_work = 0.0;
     const int64_t hi = std::min(nc, (b + 1) * kBlock);
@@ -284,7 +309,7 @@ void Simulation::integrate() {
   block_c_.resize(std::max<int64_t>(nb, 1));
   const double dt = settings.dt, alpha = settings.local_damping;
   const double gx = settings.gravity.x, gy = settings.gravity.y;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb > 1)
   for (int64_t b = 0; b < nb; ++b) {
     double damp = 0.0, ke = 0.0, disp2 = 0.0;
     const int64_t hi = std::min(n, (b + 1) * kBlock);

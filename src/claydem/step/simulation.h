@@ -99,6 +99,9 @@ class Simulation {
   }
   // Forces a neighbour rebuild now (after editing particles or walls by hand).
   void rebuild();
+  // Scales every particle (radius, cluster member offsets) by `factor` about its own
+  // centre / its cluster's centroid; masses scale by factor^2, inertias by factor^4.
+  void rescale(double factor);
 
   // Installs a bond on every candidate pair of materials (ma, mb) (either order; -1 =
   // any) whose law has a failure rule and whose gap ri + rj - d >= -gap_tolerance.

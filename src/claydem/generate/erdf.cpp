@@ -1,0 +1,259 @@
+#include "claydem/generate/erdf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "claydem/step/simulation.h"
+
+namespace claydem::generate {
+
+namespace {
+
+using core::DiscShape;
+using core::Vec2;
+
+struct Shape {  // at unit scale, centred on its centroid
+  std::vector<DiscShape> discs;
+  double area;
+  double bound;  // radius of a circle about the centroid containing the shape
+};
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(5);
+  s << v;
+  return s.str();
+}
+
+std::vector<Shape> draw_shapes(const ErdfSpec& sp, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Shape> out;
+  out.reserve(sp.count);
+  if (!sp.clusters) {
+    for (int64_t k = 0; k < sp.count; ++k) {
+      const double r = 0.5 * (1.0 + (sp.diameter_ratio - 1.0) * u(rng));
+      out.push_back({{{{0.0, 0.0}, r}}, std::numbers::pi * r * r, r});
+    }
+    return out;
+  }
+  // Exactly half big clusters, half small, in random order.
+  std::vector<char> big(sp.count, 0);
+  for (int64_t k = 0; k < sp.count / 2; ++k) big[k] = 1;
+  std::shuffle(big.begin(), big.end(), rng);
+  for (int64_t k = 0; k < sp.count; ++k) {
+    const double R1 = 0.5 * (big[k] ? sp.cluster_size_ratio : 1.0);
+    const double R2 = sp.cluster_ratio * R1;
+    const double ang = 2.0 * std::numbers::pi * u(rng);
+    const Vec2 e{std::cos(ang), std::sin(ang)};
+    std::vector<DiscShape> d = {{{0.0, 0.0}, R1}, {(R1 + R2) * e, R2}};
+    const core::AreaProps ap = core::union_of_discs(d);
+    double bound = 0.0;
+    for (auto& x : d) {
+      x.centre = x.centre - ap.centroid;
+      bound = std::max(bound, core::norm(x.centre) + x.r);
+    }
+    out.push_back({d, ap.area, bound});
+  }
+  return out;
+}
+
+// Random sequential placement of the bounding circles at scale s; false if it jams.
+bool place(const std::vector<Shape>& shapes, double s, Vec2 lo, Vec2 hi, std::mt19937_64& rng,
+           std::vector<Vec2>& centres) {
+  double bmax = 0.0;
+  for (const auto& sh : shapes) bmax = std::max(bmax, sh.bound * s);
+  const double h = 2.0 * bmax;
+  const int nx = std::max(1, static_cast<int>((hi.x - lo.x) / h));
+  const int ny = std::max(1, static_cast<int>((hi.y - lo.y) / h));
+  std::vector<std::vector<int>> grid(static_cast<size_t>(nx) * ny);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  centres.assign(shapes.size(), {});
+  auto cell = [&](Vec2 c) {
+    const int cx = std::clamp(static_cast<int>((c.x - lo.x) / (hi.x - lo.x) * nx), 0, nx - 1);
+    const int cy = std::clamp(static_cast<int>((c.y - lo.y) / (hi.y - lo.y) * ny), 0, ny - 1);
+    return std::pair{cx, cy};
+  };
+  // Place the biggest first: far fewer rejections.
+  std::vector<size_t> order(shapes.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return shapes[a].bound > shapes[b].bound; });
+  for (size_t k : order) {
+    const double b = shapes[k].bound * s;
+    if (hi.x - lo.x <= 2 * b || hi.y - lo.y <= 2 * b) return false;
+    bool ok = false;
+    for (int attempt = 0; attempt < 2000 && !ok; ++attempt) {
+      const Vec2 c{lo.x + b + (hi.x - lo.x - 2 * b) * u(rng),
+                   lo.y + b + (hi.y - lo.y - 2 * b) * u(rng)};
+      const auto [cx, cy] = cell(c);
+      ok = true;
+      const int reach = 1 + static_cast<int>(std::ceil(b / h));
+      for (int yy = std::max(0, cy - reach); yy <= std::min(ny - 1, cy + reach) && ok; ++yy)
+        for (int xx = std::max(0, cx - reach); xx <= std::min(nx - 1, cx + reach) && ok; ++xx)
+          for (int other : grid[static_cast<size_t>(yy) * nx + xx]) {
+            const double d = shapes[other].bound * s + b;
+            if (core::norm2(centres[other] - c) < d * d) {
+              ok = false;
+              break;
+            }
+          }
+      if (ok) {
+        centres[k] = c;
+        grid[static_cast<size_t>(cy) * nx + cx].push_back(static_cast<int>(k));
+      }
+    }
+    if (!ok) return false;
+  }
+  return true;
+}
+
+double wall_pressure(const step::Simulation& sim, double W, double H) {
+  // walls 0..3: bottom, top, left, right (normals inward)
+  auto fn = [&](int k) { return std::max(0.0, -core::dot(sim.walls[k].force, sim.walls[k].normal)); };
+  const double sy = 0.5 * (fn(0) + fn(1)) / W, sx = 0.5 * (fn(2) + fn(3)) / H;
+  return 0.5 * (sx + sy);
+}
+
+core::Wall line(Vec2 p, Vec2 n) {
+  core::Wall w;
+  w.kind = core::WallKind::kLine;
+  w.p0 = w.p1 = p;
+  w.normal = n;
+  w.material = 1;
+  return w;
+}
+
+}  // namespace
+
+double porosity_in_box(const ErdfResult& r, Vec2 lo, Vec2 hi) {
+  double solid = 0.0;
+  for (const auto& d : r.discs) solid += std::numbers::pi * d.r * d.r;
+  for (const auto& c : r.clusters) solid += core::union_of_discs(c).area;
+  return 1.0 - solid / ((hi.x - lo.x) * (hi.y - lo.y));
+}
+
+ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::PairLaw& law) {
+  if (sp.count <= 0) throw ErdfError("ERDF: count must be > 0");
+  if (!(sp.hi.x > sp.lo.x && sp.hi.y > sp.lo.y)) throw ErdfError("ERDF: empty box");
+  if (!(sp.porosity > 0.0 && sp.porosity < 1.0))
+    throw ErdfError("ERDF: porosity " + num(sp.porosity) + " outside (0, 1)");
+  const double W = sp.hi.x - sp.lo.x, H = sp.hi.y - sp.lo.y;
+  std::mt19937_64 rng(sp.seed);
+  const std::vector<Shape> shapes = draw_shapes(sp, rng);
+  double a1 = 0.0;
+  for (const auto& s : shapes) a1 += s.area;
+  const double s_target = std::sqrt((1.0 - sp.porosity) * W * H / a1);
+  // Initial placement at a reduced size: start at 60 % of the final radii (solid fraction
+  // 0.36 of the target) and shrink until random placement succeeds.
+  double s = 0.6 * s_target;
+  std::vector<Vec2> centres;
+  while (!place(shapes, s, sp.lo, sp.hi, rng, centres)) {
+    s *= 0.85;
+    if (s < 1e-3 * s_target) throw ErdfError("ERDF: cannot place the particles in the box");
+  }
+  step::Simulation sim;
+  sim.materials = {mat, {"erdf_wall", mat.density, mat.kn, mat.ks, 0.0}};
+  sim.default_laws();
+  sim.law(0, 0) = law;
+  sim.law(0, 0).rule = contact::BondRule::kNone;
+  sim.law(0, 0).beta = 0.0;
+  for (auto* L : {&sim.law(0, 1), &sim.law(1, 0)}) {
+    L->kn = law.kn;
+    L->ks = law.ks;
+    L->mu = 0.0;
+  }
+  sim.law(1, 1) = sim.law(0, 1);
+  for (size_t k = 0; k < shapes.size(); ++k) {
+    if (!sp.clusters) {
+      sim.particles.add_disc(centres[k].x, centres[k].y, shapes[k].discs[0].r * s, mat.density, 0);
+      continue;
+    }
+    std::vector<DiscShape> d = shapes[k].discs;
+    for (auto& x : d) {
+      x.centre = centres[k] + s * x.centre;
+      x.r *= s;
+    }
+    sim.add_cluster(d, mat.density, 0);
+  }
+  sim.walls = {line(sp.lo, {0, 1}), line({sp.lo.x, sp.hi.y}, {0, -1}), line(sp.lo, {1, 0}),
+               line({sp.hi.x, sp.lo.y}, {-1, 0})};
+  sim.settings.gravity = {0.0, 0.0};
+  sim.settings.local_damping = 0.7;
+  double rmin = 1e300;
+  for (double r : sim.particles.r) rmin = std::min(rmin, r);
+  sim.settings.skin = 0.5 * rmin * s_target / s;
+  sim.settings.dt = sim.estimate_timestep(0.2);
+  double mu = law.mu;
+  ErdfResult res;
+  res.lowest_mu = mu;
+  int jammed_at_min = 0;
+  while (s < s_target) {
+    if (sim.step_count > sp.max_steps)
+      throw ErdfError("ERDF: target porosity " + num(sp.porosity) + " not reached in " +
+                      std::to_string(sp.max_steps) + " steps (porosity " +
+                      num(1.0 - (s / s_target) * (s / s_target) * (1.0 - sp.porosity)) + ")");
+    sim.run(sp.steps_per_cycle);
+    const double p = wall_pressure(sim, W, H);
+    if (p < sp.stress_Pa) {
+      const double f = std::min(1.0 + sp.growth_per_cycle * (1.0 - p / sp.stress_Pa), s_target / s);
+      sim.rescale(f);
+      s *= f;
+      sim.settings.dt = sim.estimate_timestep(0.2);
+      jammed_at_min = 0;
+    } else if (mu > sp.mu_min) {
+      mu *= 1.0 - sp.friction_decrease;
+      sim.law(0, 0).mu = mu;
+      res.lowest_mu = std::min(res.lowest_mu, mu);
+    } else if (++jammed_at_min > 200) {
+      const double n_reached = 1.0 - (s / s_target) * (s / s_target) * (1.0 - sp.porosity);
+      throw ErdfError("ERDF: target porosity " + num(sp.porosity) +
+                      " is not reachable with this size distribution: the packing jams at "
+                      "porosity " + num(n_reached) + " under " + num(sp.stress_Pa) +
+                      " Pa even with friction " + num(mu) +
+                      " (raise the porosity, widen the size distribution or raise stress_Pa)");
+    }
+  }
+  // Radii frozen: restore the friction and stabilise.
+  sim.law(0, 0).mu = law.mu;
+  double ratio = 1.0;
+  while (sim.step_count < sp.max_steps) {
+    sim.run(100);
+    ratio = sim.unbalanced_ratio();
+    if (ratio > 0.0 && ratio < sp.stable_ratio) break;
+  }
+  res.unbalanced_ratio = ratio;
+  res.final_stress_Pa = wall_pressure(sim, W, H);
+  res.steps = sim.step_count;
+  const auto& p = sim.particles;
+  std::vector<int32_t> at(p.size());
+  for (size_t i = 0; i < p.size(); ++i) at[p.id[i]] = static_cast<int32_t>(i);
+  res.d_min = 1e300;
+  res.d_max = 0.0;
+  if (!sp.clusters) {
+    for (size_t k = 0; k < p.size(); ++k) {
+      const int32_t i = at[k];
+      res.discs.push_back({{p.x[i], p.y[i]}, p.r[i]});
+      res.d_min = std::min(res.d_min, 2 * p.r[i]);
+      res.d_max = std::max(res.d_max, 2 * p.r[i]);
+    }
+  } else {
+    const auto& cl = sim.clusters;
+    for (size_t b = 0; b < cl.size(); ++b) {
+      std::vector<DiscShape> d;
+      for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+        const int32_t i = cl.member_particle[m];
+        d.push_back({{p.x[i], p.y[i]}, p.r[i]});
+      }
+      res.d_min = std::min(res.d_min, 2 * d[0].r);
+      res.d_max = std::max(res.d_max, 2 * d[0].r);
+      res.clusters.push_back(d);
+    }
+  }
+  res.porosity = porosity_in_box(res, sp.lo, sp.hi);
+  return res;
+}
+
+}  // namespace claydem::generate

@@ -1,0 +1,72 @@
+// claydem::generate::erdf -- radius expansion with friction decrease (ERDF, Chareyre &
+// Villard 2003), the paper's sample generation.
+//
+// In a rectangular box of four frictionless walls, `count` particles (discs with diameters
+// uniform in [D, ratio D], or rigid two-disc clusters D + cluster_ratio D of two sizes in
+// ratio 2, 50% each) are placed at random without overlap at a reduced size, then grown:
+//  * the solid area that gives the target porosity fixes the final size scale s_target
+//    (porosity = 1 - solid area / box area; clusters count with the area of their union);
+//  * every cycle the radii grow by a factor (1 + g (1 - p/p_target)), p the mean wall
+//    stress, while p < p_target (the small isotropic stress), never beyond s_target;
+//  * while the packing is jammed (p >= p_target) short of s_target, the inter-particle
+//    friction is lowered by `friction_decrease` (5%) every cycle so the grains rearrange;
+//  * at s_target the radii are frozen, the friction restored, and the sample stabilised
+//    until the unbalanced-force ratio falls below `stable_ratio`.
+// If the friction has fallen below mu_min and the packing still cannot grow, the target
+// is too dense for the size distribution: ErdfError says so, with the porosity reached.
+// Absolute sizes follow from the box, the count and the porosity: D is an output.
+// Deterministic for a given seed (and any thread count).
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "claydem/contact/laws.h"
+#include "claydem/core/clusters.h"
+#include "claydem/core/material.h"
+
+namespace claydem::generate {
+
+struct ErdfSpec {
+  core::Vec2 lo, hi;              // box corners, m
+  int64_t count = 0;              // discs, or clusters when `clusters`
+  double diameter_ratio = 3.0;    // D_max / D_min of the uniform diameter distribution
+  bool clusters = false;
+  double cluster_ratio = 0.9;     // second disc diameter / first (the paper: 0.9)
+  double cluster_size_ratio = 2.0;  // big clusters / small clusters (the paper: 2, 50% each)
+  double porosity = 0.2;          // target, in (0, 1)
+  double stress_Pa = 5e3;         // small isotropic stress of the growth phase
+  double growth_per_cycle = 0.004;  // largest relative radius growth in one cycle
+  int64_t steps_per_cycle = 50;
+  double friction_decrease = 0.05;  // relative friction decrease per jammed cycle
+  double mu_min = 1e-4;
+  double stable_ratio = 1e-3;     // unbalanced-force ratio of the final stabilisation
+  int64_t max_steps = 2'000'000;
+  uint64_t seed = 1;
+};
+
+struct ErdfResult {
+  std::vector<core::DiscShape> discs;                  // free discs
+  std::vector<std::vector<core::DiscShape>> clusters;  // member discs of each cluster
+  double porosity = 0.0;       // reached (from particle areas, overlaps not removed)
+  double final_stress_Pa = 0.0;
+  double lowest_mu = 0.0;      // friction reached during growth
+  double d_min = 0.0, d_max = 0.0;  // actual diameters (discs) or cluster big-disc diameters
+  int64_t steps = 0;
+  double unbalanced_ratio = 0.0;
+};
+
+class ErdfError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// `mat` the particle material (density, kn, ks, mu); `law` the particle-particle contact
+// law to use (stiffness, final friction); walls are frictionless with the same stiffness.
+ErdfResult erdf(const ErdfSpec& spec, const core::Material& mat, const contact::PairLaw& law);
+
+// Porosity of a set of discs and clusters in a box (clusters by union area).
+double porosity_in_box(const ErdfResult& r, core::Vec2 lo, core::Vec2 hi);
+
+}  // namespace claydem::generate

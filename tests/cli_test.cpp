@@ -1,0 +1,399 @@
+// End-to-end tests of the claydem command (CLAYDEM_BINARY).
+//
+// Bad input (the corpus tests/data/bad/): `claydem run FILE --out DIR` must exit with
+// status 2, print a message naming the file, the line ('file:LINE:'), the key, the value
+// and, for range errors, the allowed range, and leave no output folder at all: neither
+// DIR nor DIR.partial-* (nor DIR.old-*).
+//
+// Good input: the demo scenario runs and writes its result files, the broken-bond counts
+// of summary.json agree with events.csv, the state hash does not depend on the thread
+// count, `claydem check` accepts a good file, and docs/scenario_reference.md is the output
+// of `claydem keys`.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = CLAYDEM_SOURCE_DIR;
+const fs::path kBad = kSource / "tests" / "data" / "bad";
+const fs::path kGood = kSource / "tests" / "data" / "good";
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A fresh, empty temporary folder, removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path_ = fs::temp_directory_path() /
+            ("claydem_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+struct Result {
+  int status = -1;  // exit status, or -1 when the program did not exit normally
+  std::string out, err;
+};
+
+// Runs `claydem ARGS` with stdout and stderr captured into files of `tmp`.
+Result claydem(const std::string& args, const TempDir& tmp) {
+  const fs::path out = tmp.path() / "stdout.txt", err = tmp.path() / "stderr.txt";
+  const std::string cmd = quote(CLAYDEM_BINARY) + " " + args + " >" + quote(out.string()) +
+                          " 2>" + quote(err.string()) + " </dev/null";
+  const int rc = std::system(cmd.c_str());
+  Result r;
+  r.status = (rc != -1 && WIFEXITED(rc)) ? WEXITSTATUS(rc) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string regex_escape(const std::string& s) {
+  static const std::string special = R"(\^$.|?*+()[]{})";
+  std::string o;
+  for (char c : s) {
+    if (special.find(c) != std::string::npos) o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+// "a|b": true if `text` contains a or b.
+bool contains_any(const std::string& text, const std::string& alternatives) {
+  size_t start = 0;
+  for (;;) {
+    const size_t bar = alternatives.find('|', start);
+    const std::string alt = alternatives.substr(start, bar - start);
+    if (!alt.empty() && text.find(alt) != std::string::npos) return true;
+    if (bar == std::string::npos) return false;
+    start = bar + 1;
+  }
+}
+
+// Everything next to `out` whose name starts with "<name of out>." (staging or old
+// folders of OutputDir: "<out>.partial-<pid>", "<out>.old-<pid>"), and `out` itself.
+std::vector<std::string> output_leftovers(const fs::path& out) {
+  std::vector<std::string> found;
+  if (fs::exists(out)) found.push_back(out.string());
+  const std::string prefix = out.filename().string() + ".";
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) found.push_back(e.path().string());
+  return found;
+}
+
+// ---------------------------------------------------------------------------------------
+// The bad-input corpus.
+
+struct BadCase {
+  const char* file;      // under tests/data/bad/
+  const char* key;       // key (or section) the message must name; nullptr: none applies
+  bool range;            // a range error: the message must say "allowed ..."
+  std::vector<std::string> expect;  // further substrings ("a|b": either)
+  const char* csv = nullptr;        // the CSV file the error is in, if any
+  bool has_line = true;  // false only where no line exists (the file does not exist)
+};
+
+// clang-format off
+const std::vector<BadCase> kBadCases = {
+  // wrong types
+  {"wrong_type_number.toml", "material[0].kn_N_per_m", false, {"\"1.0e7\"", "number"}},
+  {"wrong_type_integer.toml", "simulation.seed", false, {"1.5", "integer"}},
+  {"wrong_type_string.toml", "material[0].name", false, {"= 7", "string"}},
+  {"wrong_type_vec2.toml", "simulation.gravity_m_per_s2", false, {"-9.81"}},
+  {"simulation_not_table.toml", "simulation", false, {"= 1"}},
+  {"material_not_array.toml", "material", false, {"[[material]]"}},
+  // unknown keys
+  {"unknown_key_top.toml", "titel", false, {"title"}},
+  {"unknown_key_section.toml", "material[0].friction", false, {"mu"}},
+  {"unknown_key_simulation.toml", "simulation.sed", false, {"seed"}},
+  {"unknown_section.toml", "walls", false, {"wall"}},
+  // missing sections and keys
+  {"missing_material.toml", "[[material]]", false, {}},
+  {"missing_stage.toml", "[[stage]]", false, {}},
+  {"missing_key.toml", "material[0].mu", false, {"missing"}},
+  {"empty.toml", "[[material]]", false, {}},
+  {"no_particles.toml", nullptr, false, {"no particles"}},
+  // values out of range
+  {"negative_stiffness.toml", "material[0].kn_N_per_m", true, {"-10000000|-1e+07|-1.0e7"}},
+  {"zero_radius.toml", "disc[0].r_m", true, {"= 0"}},
+  {"negative_density.toml", "material[0].density_kg_per_m3", true, {"-2000"}},
+  {"jitter_ge_1.toml", "hex_block[0].jitter", true, {"= 1", "[0, 1)"}},
+  {"history_every_zero.toml", "stage[0].history_every", true, {"= 0"}},
+  {"max_steps_negative.toml", "stage[0].max_steps", true, {"-5"}},
+  {"nan_number.toml", "material[0].mu", true, {"nan"}},
+  {"inf_number.toml", "material[0].kn_N_per_m", true, {"inf"}},
+  // 1e400: a TOML parse error, or inf and then a range error; either names the value.
+  {"huge_number.toml", nullptr, false, {"1.0e400|= inf"}},
+  {"huge_integer.toml", nullptr, false, {"99999999999999999999"}},
+  // names and duplicates
+  {"unknown_material.toml", "disc[0].material", false, {"sand", "clay"}},
+  {"duplicate_material.toml", "material[1].name", false, {"clay", "duplicate"}},
+  {"duplicate_pair.toml", "pair[1].materials", false, {"\"clay\"", "line 9"}},
+  {"duplicate_pair_swapped.toml", "pair[1].materials", false, {"\"steel\"", "line 16"}},
+  {"duplicate_toml_key.toml", "mu", false, {}},
+  // pair laws
+  {"unknown_bond_rule.toml", "pair[0].bond_rule", false, {"law4", "allowed", "law2"}},
+  {"an_without_bond_rule.toml", "pair[0].an_N_per_m", false, {"100000|1e+05", "bond_rule"}},
+  // walls
+  {"segment_zero_length.toml", "wall[0].p1_m", false, {"0.5", "zero length"}},
+  {"line_zero_normal.toml", "wall[0].normal", false, {"[0", "zero normal"}},
+  {"wall_unknown_type.toml", "wall[0].type", false, {"circle", "segment"}},
+  // stages
+  {"stage_no_stop.toml", "max_steps", false, {"max_time_s"}},
+  {"stage_wall_unknown.toml", "stage[0].wall[0].name", false, {"flor"}},
+  {"servo_no_max_speed.toml", "servo_max_speed_m_per_s", false, {"100"}},
+  {"stage_wall_both.toml", "velocity_m_per_s", false, {"servo_force_N"}},
+  // overlapping discs: the second definition, with its line
+  {"overlap.toml", "disc[1]", true, {"overlap"}},
+  // particles CSV
+  {"csv_not_number.toml", "particles_csv[0].file", false, {"abc"}, "csv_not_number.csv"},
+  {"csv_missing_field.toml", "particles_csv[0].file", false, {"0.1,0.0,0.01"},
+   "csv_missing_field.csv"},
+  {"csv_extra_field.toml", "particles_csv[0].file", false, {"clay,7"}, "csv_extra_field.csv"},
+  {"csv_negative_radius.toml", "particles_csv[0].file", false, {"-0.01"},
+   "csv_negative_radius.csv"},
+  {"csv_unknown_material.toml", "particles_csv[0].file", false, {"sand"},
+   "csv_unknown_material.csv"},
+  {"csv_wrong_header.toml", "particles_csv[0].file", false, {"x,y,radius,material"},
+   "csv_wrong_header.csv"},
+  {"csv_empty.toml", "particles_csv[0].file", false, {"header"}, "csv_empty.csv"},
+  {"csv_nan.toml", "particles_csv[0].file", false, {"nan"}, "csv_nan.csv"},
+  // coordinates far beyond the [[disc]] range [-1e9, 1e9]
+  {"csv_huge_coordinate.toml", "particles_csv[0].file", true, {"1e15"},
+   "csv_huge_coordinate.csv"},
+  {"csv_overlap.toml", "particles_csv[0]", true, {"overlap"}, "csv_overlap.csv"},
+  {"csv_missing_file.toml", "particles_csv[0].file", false, {"does_not_exist.csv"}},
+  // not TOML at all
+  {"plain_text.toml", nullptr, false, {"TOML"}},
+  {"binary_garbage.toml", nullptr, false, {"TOML"}},
+  {"binary_no_nul.toml", nullptr, false, {"TOML"}},
+  // a file that does not exist: no line to name
+  {"does_not_exist.toml", nullptr, false, {"cannot open"}, nullptr, false},
+};
+// clang-format on
+
+// Files of tests/data/bad/ that are not bad-input cases of the table.
+const std::set<std::string> kNotInputCases = {"blowup_tiny_density.toml"};
+
+class CliBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(CliBadInput, RunExits2WithFileLineKeyAndLeavesNoOutput) {
+  const BadCase& c = GetParam();
+  const fs::path scenario = kBad / c.file;
+  if (c.has_line) {
+    ASSERT_TRUE(fs::exists(scenario)) << scenario;
+  }
+  TempDir tmp;
+  const fs::path out = tmp.path() / "results";
+  const Result r = claydem("run " + quote(scenario.string()) + " --out " + quote(out.string()) +
+                               " --quiet",
+                           tmp);
+  const std::string& m = r.err;
+  SCOPED_TRACE("stderr: " + m);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(m.find(c.file), std::string::npos) << "message does not name the file " << c.file;
+  if (c.csv) {
+    EXPECT_NE(m.find(c.csv), std::string::npos) << "message does not name the CSV " << c.csv;
+  }
+  if (c.has_line) {
+    std::string names = regex_escape(c.file);
+    if (c.csv) names += "|" + regex_escape(c.csv);
+    EXPECT_TRUE(std::regex_search(m, std::regex("(" + names + "):[0-9]+:")))
+        << "message has no 'file:LINE:'";
+  }
+  if (c.key) {
+    EXPECT_NE(m.find(c.key), std::string::npos) << "message does not name " << c.key;
+  }
+  if (c.range) {
+    EXPECT_NE(m.find("allowed"), std::string::npos) << "message gives no allowed range";
+  }
+  for (const auto& e : c.expect) {
+    EXPECT_TRUE(contains_any(m, e)) << "message lacks '" << e << "'";
+  }
+  const auto left = output_leftovers(out);
+  EXPECT_TRUE(left.empty()) << "output left behind: " << left.front();
+}
+
+TEST_P(CliBadInput, CheckExits2) {
+  const BadCase& c = GetParam();
+  TempDir tmp;
+  const Result r = claydem("check " + quote((kBad / c.file).string()), tmp);
+  EXPECT_EQ(r.status, 2) << "stderr: " << r.err;
+  EXPECT_NE(r.err.find(c.file), std::string::npos) << "stderr: " << r.err;
+}
+
+std::string case_name(const ::testing::TestParamInfo<BadCase>& info) {
+  std::string n = fs::path(info.param.file).stem().string();
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, CliBadInput, ::testing::ValuesIn(kBadCases), case_name);
+
+// Every scenario of the corpus is a case of the table, so none is silently skipped.
+TEST(CliCorpus, EveryBadFileIsInTheTable) {
+  std::set<std::string> listed;
+  for (const auto& c : kBadCases) listed.insert(c.file);
+  for (const auto& e : fs::directory_iterator(kBad)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".toml" && !kNotInputCases.count(name)) {
+      EXPECT_TRUE(listed.count(name)) << name << " is not in kBadCases";
+    }
+  }
+}
+
+// A bad input must not touch an existing results folder either.
+TEST(CliBadInputOutDir, ExistingOutputFolderIsLeftAlone) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "results";
+  fs::create_directories(out);
+  std::ofstream(out / "summary.json") << "{\"old\": true}\n";
+  const Result r = claydem("run " + quote((kBad / "negative_density.toml").string()) +
+                               " --out " + quote(out.string()) + " --quiet",
+                           tmp);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(slurp(out / "summary.json"), "{\"old\": true}\n");
+  size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++n;
+  EXPECT_EQ(n, 1u);
+  for (const auto& e : fs::directory_iterator(tmp.path())) {
+    EXPECT_EQ(e.path().filename().string().rfind("results.", 0), std::string::npos)
+        << e.path();
+  }
+}
+
+// A run that blows up (non-finite positions at the first step) is exit status 2 too
+// (app/main.cpp: "2 bad input or a run that blew up"), with a message naming the file.
+TEST(CliBlowUp, Exits2NamingTheFile) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "results";
+  const Result r = claydem("run " + quote((kBad / "blowup_tiny_density.toml").string()) +
+                               " --out " + quote(out.string()) + " --quiet",
+                           tmp);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("blowup_tiny_density.toml"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "a failed run must not leave a results folder";
+}
+
+// ---------------------------------------------------------------------------------------
+// Good input.
+
+int data_rows(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  int n = -1;  // the header
+  while (std::getline(in, line))
+    if (!line.empty()) ++n;
+  return std::max(n, 0);
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+TEST(CliRun, DemoWritesAllResultsAndEventsMatchSummary) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "demo";
+  const Result r = claydem(
+      "run " + quote((kSource / "scenarios" / "demo.toml").string()) + " --out " +
+          quote(out.string()) + " --quiet",
+      tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f :
+       {"summary.json", "history.csv", "events.csv", "particles_final.csv", "final.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+    EXPECT_GT(fs::file_size(out / f), 0u) << f;
+  }
+  std::vector<std::string> stray;
+  for (const auto& e : fs::directory_iterator(tmp.path()))
+    if (e.path().filename().string().rfind("demo.", 0) == 0) stray.push_back(e.path().string());
+  EXPECT_TRUE(stray.empty()) << "staging folder left: " << stray.front();
+  const nlohmann::json s = read_json(out / "summary.json");
+  const int64_t broken =
+      s.at("broken_bonds_tensile").get<int64_t>() + s.at("broken_bonds_shear").get<int64_t>();
+  EXPECT_EQ(broken, data_rows(out / "events.csv"));
+  EXPECT_GT(s.at("bonds_intact").get<int64_t>(), 0);
+  EXPECT_EQ(slurp(out / "final.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+}
+
+TEST(CliRun, StateHashDoesNotDependOnThreads) {
+  TempDir tmp;
+  std::string hash[2];
+  for (int t = 1; t <= 2; ++t) {
+    std::string name = "threads";
+    name += std::to_string(t);
+    const fs::path out = tmp.path() / name;
+    const Result r = claydem("run " + quote((kSource / "scenarios" / "demo.toml").string()) +
+                                 " --out " + quote(out.string()) + " --threads " +
+                                 std::to_string(t) + " --quiet",
+                             tmp);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json s = read_json(out / "summary.json");
+    EXPECT_EQ(s.at("threads").get<int>(), t);
+    hash[t - 1] = s.at("state_hash").get<std::string>();
+  }
+  EXPECT_FALSE(hash[0].empty());
+  EXPECT_EQ(hash[0], hash[1]);
+}
+
+TEST(CliCheck, GoodFilesAreValid) {
+  TempDir tmp;
+  for (const fs::path& p : {kGood / "minimal.toml", kSource / "scenarios" / "demo.toml"}) {
+    const Result r = claydem("check " + quote(p.string()), tmp);
+    EXPECT_EQ(r.status, 0) << p << ": " << r.err;
+    EXPECT_NE(r.out.find("valid"), std::string::npos) << r.out;
+  }
+  const Result r = claydem("check " + quote((kGood / "minimal.toml").string()), tmp);
+  EXPECT_NE(r.out.find("3 discs"), std::string::npos) << r.out;
+}
+
+TEST(CliKeys, ReferenceDocIsTheOutputOfKeys) {
+  const fs::path doc = kSource / "docs" / "scenario_reference.md";
+  if (!fs::exists(doc)) GTEST_SKIP() << doc << " does not exist yet";
+  TempDir tmp;
+  const Result r = claydem("keys", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(doc), r.out)
+      << "docs/scenario_reference.md is stale: regenerate it with `claydem keys > "
+         "docs/scenario_reference.md`";
+}
+
+}  // namespace

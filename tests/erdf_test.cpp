@@ -1,0 +1,73 @@
+// ERDF sample generation: reaches the target porosity, refuses an unreachable one.
+#include <gtest/gtest.h>
+
+#include "claydem/generate/erdf.h"
+
+namespace claydem {
+namespace {
+
+core::Material clay() { return {"clay", 2000.0, 1e7, 1e7, 0.2}; }
+contact::PairLaw clay_law() {
+  contact::PairLaw L;
+  L.kn = 5e6;
+  L.ks = 5e6;
+  L.mu = 0.2;
+  return L;
+}
+
+TEST(Erdf, DiscsReachTargetPorosity) {
+  generate::ErdfSpec sp;
+  sp.lo = {0.0, 0.0};
+  sp.hi = {0.4, 0.8};
+  sp.count = 500;
+  sp.porosity = 0.18;
+  sp.seed = 3;
+  const auto r = generate::erdf(sp, clay(), clay_law());
+  ASSERT_EQ(r.discs.size(), 500u);
+  EXPECT_NEAR(r.porosity, 0.18, 0.003);
+  EXPECT_NEAR(r.d_max / r.d_min, 3.0, 0.15);
+  EXPECT_LT(r.unbalanced_ratio, 1e-3);
+  // all inside the box
+  for (const auto& d : r.discs) {
+    EXPECT_GT(d.centre.x, sp.lo.x);
+    EXPECT_LT(d.centre.y, sp.hi.y);
+  }
+}
+
+TEST(Erdf, ClustersReachTargetPorosityFromUnionArea) {
+  generate::ErdfSpec sp;
+  sp.lo = {0.0, 0.0};
+  sp.hi = {0.5, 0.5};
+  sp.count = 300;
+  sp.clusters = true;
+  sp.porosity = 0.2015;
+  sp.seed = 5;
+  core::Material sand{"sand", 2000.0, 5.28e7, 2.64e7, 0.455};
+  contact::PairLaw L;
+  L.kn = 2.64e7;
+  L.ks = 1.32e7;
+  L.mu = 0.455;
+  const auto r = generate::erdf(sp, sand, L);
+  ASSERT_EQ(r.clusters.size(), 300u);
+  EXPECT_NEAR(r.porosity, 0.2015, 0.003);
+  EXPECT_NEAR(r.d_max / r.d_min, 2.0, 1e-9);  // two cluster sizes in ratio 2
+  EXPECT_NEAR(r.clusters[0][1].r / r.clusters[0][0].r, 0.9, 1e-12);
+}
+
+TEST(Erdf, UnreachablePorosityIsReportedNotLooped) {
+  generate::ErdfSpec sp;
+  sp.lo = {0.0, 0.0};
+  sp.hi = {0.3, 0.3};
+  sp.count = 200;
+  sp.porosity = 0.05;  // far denser than any packing of this distribution
+  sp.diameter_ratio = 1.2;
+  try {
+    generate::erdf(sp, clay(), clay_law());
+    FAIL() << "expected ErdfError";
+  } catch (const generate::ErdfError& e) {
+    EXPECT_NE(std::string(e.what()).find("not reachable"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace claydem
