@@ -5,6 +5,7 @@
 // Exit status: 0 success, 2 bad input or a run that blew up, 1 other failures.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -18,6 +19,11 @@ extern const char* const kDefaultScenario;
 
 int main(int argc, char** argv) {
   using namespace claydem;
+  // OpenMP threads that wait at a barrier spin for a short while only, then sleep: a
+  // long spin (GOMP's default) makes every step crawl when the cores are shared with
+  // other work. An explicit OMP_WAIT_POLICY / GOMP_SPINCOUNT from the user wins.
+  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT"))
+    setenv("GOMP_SPINCOUNT", "20000", 0);
   CLI::App app{"claydem: discrete element engine and virtual laboratory for cohesive soils"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "claydem 0.1.0");

@@ -6,4 +6,4 @@ target_link_libraries(claydem_tests PRIVATE claydem_lib GTest::gtest_main)
 target_compile_definitions(claydem_tests PRIVATE
   CLAYDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLAYDEM_BINARY="$<TARGET_FILE:claydem>")
 add_dependencies(claydem_tests claydem)
-gtest_discover_tests(claydem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+gtest_discover_tests(claydem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT GOMP_SPINCOUNT=20000)

@@ -142,7 +142,7 @@ const std::vector<BadCase> kBadCases = {
   {"unknown_key_top.toml", "titel", false, {"title"}},
   {"unknown_key_section.toml", "material[0].friction", false, {"mu"}},
   {"unknown_key_simulation.toml", "simulation.sed", false, {"seed"}},
-  {"unknown_section.toml", "walls", false, {"wall"}},
+  {"unknown_section.toml", "walls", false, {"allowed keys"}},
   // missing sections and keys
   {"missing_material.toml", "[[material]]", false, {}},
   {"missing_stage.toml", "[[stage]]", false, {}},
@@ -172,7 +172,7 @@ const std::vector<BadCase> kBadCases = {
   {"an_without_bond_rule.toml", "pair[0].an_N_per_m", false, {"100000|1e+05", "bond_rule"}},
   // walls
   {"segment_zero_length.toml", "wall[0].p1_m", false, {"0.5", "zero length"}},
-  {"line_zero_normal.toml", "wall[0].normal", false, {"[0", "zero normal"}},
+  {"line_zero_normal.toml", "wall[0].normal", false, {"= [0", "zero normal"}},
   {"wall_unknown_type.toml", "wall[0].type", false, {"circle", "segment"}},
   // stages
   {"stage_no_stop.toml", "max_steps", false, {"max_time_s"}},
@@ -210,6 +210,9 @@ const std::vector<BadCase> kBadCases = {
 
 // Files of tests/data/bad/ that are not bad-input cases of the table.
 const std::set<std::string> kNotInputCases = {"blowup_tiny_density.toml"};
+
+// Test names show the file, not the bytes of the struct.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.file; }
 
 class CliBadInput : public ::testing::TestWithParam<BadCase> {};
 

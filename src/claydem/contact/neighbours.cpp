@@ -22,9 +22,10 @@ void NeighbourFinder::bin(const core::Particles& p, double skin) {
     rmax = std::max(rmax, p.r[k]);
   }
   double h = 2.0 * rmax + skin;
-  // Keep the grid at most ~4 cells per particle, even if a particle strayed far away.
-  const double area = (xmax - xmin + h) * (ymax - ymin + h);
-  if (area / (h * h) > 4.0 * n + 16.0) h = std::sqrt(area / (4.0 * n + 16.0));
+  // Keep the grid at most ~4 cells per particle, even if a particle strayed far away or
+  // the layout is long and thin (coarser cells stay correct, only slower).
+  const double max_cells = 4.0 * n + 16.0;
+  while (((xmax - xmin) / h + 1.0) * ((ymax - ymin) / h + 1.0) > max_cells) h *= 1.5;
   nx_ = static_cast<int32_t>((xmax - xmin) / h) + 1;
   ny_ = static_cast<int32_t>((ymax - ymin) / h) + 1;
   const int32_t nx = nx_, ny = ny_;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "claydem/step/simulation.h"
@@ -197,6 +199,9 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
                       num(1.0 - (s / s_target) * (s / s_target) * (1.0 - sp.porosity)) + ")");
     sim.run(sp.steps_per_cycle);
     const double p = wall_pressure(sim, W, H);
+    if (std::getenv("CLAYDEM_ERDF_DEBUG") && sim.step_count % 2000 == 0)
+      std::fprintf(stderr, "erdf: step %lld s/s_target %.5f p %.1f mu %.3g\n",
+                   static_cast<long long>(sim.step_count), s / s_target, p, mu);
     if (p < sp.stress_Pa) {
       const double f = std::min(1.0 + sp.growth_per_cycle * (1.0 - p / sp.stress_Pa), s_target / s);
       sim.rescale(f);
@@ -216,6 +221,9 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
                       " (raise the porosity, widen the size distribution or raise stress_Pa)");
     }
   }
+  if (std::getenv("CLAYDEM_ERDF_DEBUG"))
+    std::fprintf(stderr, "erdf: growth done at step %lld, mu %g\n",
+                 static_cast<long long>(sim.step_count), mu);
   // Radii frozen: restore the friction and stabilise.
   sim.law(0, 0).mu = law.mu;
   double ratio = 1.0;

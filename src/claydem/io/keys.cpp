@@ -45,7 +45,7 @@ constexpr KeySpec kKeys[] = {
   {"material", "name", T::kString, true, 0, 0, false, false, 0, "", "Unique name."},
   {"material", "density_kg_per_m3", T::kNumber, true, 0, 1e6, true, false, 0, "",
    "Density (kg/m^3); a disc of radius R has mass rho pi R^2 per metre of thickness."},
-  {"material", "kn_N_per_m", T::kNumber, true, 0, 1e15, false, false, 0, "",
+  {"material", "kn_N_per_m", T::kNumber, true, 0, 1e15, true, false, 0, "",
    "Particle normal stiffness kn (N/m)."},
   {"material", "ks_N_per_m", T::kNumber, true, 0, 1e15, false, false, 0, "",
    "Particle shear stiffness ks (N/m)."},
@@ -56,7 +56,7 @@ constexpr KeySpec kKeys[] = {
   {"pair", "stiffness", T::kString, false, 0, 0, false, false, 0, "\"series\"",
    "\"series\": contact stiffness kn1 kn2/(kn1+kn2) from the materials; \"contact\": "
    "kn_N_per_m and ks_N_per_m below are the contact stiffnesses."},
-  {"pair", "kn_N_per_m", T::kNumber, false, 0, 1e15, false, false, 0, "",
+  {"pair", "kn_N_per_m", T::kNumber, false, 0, 1e15, true, false, 0, "",
    "Contact normal stiffness (N/m), with stiffness = \"contact\"."},
   {"pair", "ks_N_per_m", T::kNumber, false, 0, 1e15, false, false, 0, "",
    "Contact shear stiffness (N/m), with stiffness = \"contact\"."},

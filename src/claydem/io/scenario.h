@@ -28,6 +28,8 @@ struct DiscSpec {
   double x, y, r;
   int32_t material;
   double vx = 0.0, vy = 0.0, omega = 0.0;
+  // where it was defined, for messages: "FILE:LINE: what" (what = "disc[3]", ...)
+  std::string origin;
 };
 
 struct ClusterSpec {

@@ -25,13 +25,18 @@ std::string fmt(double v) {
 }
 
 std::string node_text(const toml::node& n) {
+  // (recursive for arrays)
   std::ostringstream s;
   if (n.is_string())
     s << '"' << n.value<std::string>().value_or("") << '"';
   else if (n.is_table())
     s << "{...}";
-  else if (n.is_array())
-    s << "[...]";
+  else if (n.is_array()) {
+    s << "[";
+    const toml::array& a = *n.as_array();
+    for (size_t k = 0; k < a.size(); ++k) s << (k ? ", " : "") << node_text(a[k]);
+    s << "]";
+  }
   else if (n.is_integer())
     s << n.value<int64_t>().value();
   else if (n.is_floating_point())
@@ -269,14 +274,21 @@ void read_csv(Scenario& sc, Section& s, const std::string& rel, const std::strin
           !std::isfinite(v[k]))
         bad(std::string("field ") + "xyr"[k] + " = '" + f[k] + "' is not a finite number");
     }
-    if (!(v[2] > 0.0)) bad("radius r = " + f[2] + " must be > 0");
+    for (int k = 0; k < 2; ++k)
+      if (std::abs(v[k]) > 1e9)
+        bad(std::string("field ") + "xy"[k] + " = " + f[k] + " m out of range; allowed [-1e9, 1e9]");
+    if (!(v[2] > 0.0) || v[2] > 1e6)
+      bad("radius r = " + f[2] + " m out of range; allowed (0, 1e6]");
     std::string mat = f[3];
     mat.erase(std::remove(mat.begin(), mat.end(), ' '), mat.end());
     int32_t m = -1;
     for (size_t k = 0; k < sc.materials.size(); ++k)
       if (sc.materials[k].name == mat) m = static_cast<int32_t>(k);
     if (m < 0) bad("unknown material '" + mat + "'");
-    sc.discs.push_back({v[0], v[1], v[2], m});
+    DiscSpec d{v[0], v[1], v[2], m};
+    d.origin = name + ":" + std::to_string(ln) + ": row of " + s.path("file") + " (" + s.file() +
+               ")";
+    sc.discs.push_back(d);
   }
 }
 
@@ -284,12 +296,17 @@ void check_overlaps(const Scenario& sc) {
   // Discs overlapping by more than half the smaller radius are almost surely a mistake
   // (a duplicated row, wrong units): they would explode at the first step.
   core::Particles p;
-  for (const auto& d : sc.discs) p.add_disc(d.x, d.y, d.r, 1.0, 0);
+  std::vector<std::string> origin;
+  for (const auto& d : sc.discs) {
+    p.add_disc(d.x, d.y, d.r, 1.0, 0);
+    origin.push_back(d.origin);
+  }
   for (size_t c = 0; c < sc.clusters.size(); ++c)
     for (size_t k = 0; k < sc.clusters[c].r.size(); ++k) {
       const size_t i = p.add_disc(sc.clusters[c].x[k], sc.clusters[c].y[k], sc.clusters[c].r[k],
                                   1.0, 0);
       p.body[i] = static_cast<int32_t>(c);
+      origin.push_back(sc.file + ": cluster[" + std::to_string(c) + "]");
     }
   contact::NeighbourFinder f;
   std::vector<int32_t> pi, pj;
@@ -298,12 +315,13 @@ void check_overlaps(const Scenario& sc) {
     const int32_t i = pi[k], j = pj[k];
     const double d = std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]);
     const double ov = p.r[i] + p.r[j] - d;
-    if (ov > 0.5 * std::min(p.r[i], p.r[j]))
-      throw InputError(sc.file + ": particles " + std::to_string(i) + " at (" + fmt(p.x[i]) +
-                       ", " + fmt(p.y[i]) + ") and " + std::to_string(j) + " at (" +
-                       fmt(p.x[j]) + ", " + fmt(p.y[j]) + ") overlap by " + fmt(ov) +
-                       " m, more than half the smaller radius; allowed overlap < " +
-                       fmt(0.5 * std::min(p.r[i], p.r[j])) + " m (duplicate definition?)");
+    const double allowed = 0.5 * std::min(p.r[i], p.r[j]);
+    if (ov > allowed * (1.0 + 1e-9))
+      throw InputError(origin[j] + " at (" + fmt(p.x[j]) + ", " + fmt(p.y[j]) + "), r " +
+                       fmt(p.r[j]) + " m, overlaps " + origin[i] + " at (" + fmt(p.x[i]) +
+                       ", " + fmt(p.y[i]) + "), r " + fmt(p.r[i]) + " m, by " + fmt(ov) +
+                       " m; allowed overlap: up to half the smaller radius, " + fmt(allowed) +
+                       " m (duplicate definition?)");
   }
 }
 
@@ -369,9 +387,10 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     p.damping_ratio = s.number("damping_ratio");
     sc.pairs.push_back(p);
   });
-  each_table(top, root, "disc", "disc", [&](Section& s, const toml::table&, size_t) {
+  each_table(top, root, "disc", "disc", [&](Section& s, const toml::table& t, size_t) {
     DiscSpec d{s.number("x_m"), s.number("y_m"), s.number("r_m"),
                material_index(sc, s, "material", s.string("material"))};
+    d.origin = file + ":" + std::to_string(t.source().begin.line) + ": " + s.where();
     d.vx = s.number("vx_m_per_s");
     d.vy = s.number("vy_m_per_s");
     d.omega = s.number("omega_rad_per_s");
@@ -386,10 +405,13 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     const core::Vec2 o = s.vec2("origin_m").value_or(core::Vec2{});
     const auto nx = s.integer("nx"), ny = s.integer("ny");
     if (nx * ny > 50'000'000) s.fail("ny", "nx * ny above 5e7 discs");
+    const std::string where = file + ":" + std::to_string(s.table_line()) + ": " + s.where();
     for (const auto& d : generate::hex_block(o, static_cast<int>(nx), static_cast<int>(ny),
                                              s.number("r_m"), s.number("jitter"),
-                                             sc.seed * 1000003ull + k))
+                                             sc.seed * 1000003ull + k)) {
       sc.discs.push_back({d.centre.x, d.centre.y, d.r, m});
+      sc.discs.back().origin = where;
+    }
   });
   each_table(top, root, "cluster", "cluster", [&](Section& s, const toml::table&, size_t) {
     ClusterSpec c;
@@ -495,7 +517,7 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
       {"bond", "wall"});
   top.finish();
   if (sc.discs.empty() && sc.clusters.empty())
-    throw InputError(file + ": no particles: give [[disc]], [[particles_csv]], [[hex_block]] "
+    throw InputError(file + ":1: no particles: give [[disc]], [[particles_csv]], [[hex_block]] "
                             "or [[cluster]]");
   check_overlaps(sc);
   return sc;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -38,17 +39,16 @@ struct History {
     const step::Energies e = s.energies();
     // Balance: K + U + P + dissipated - work of walls stays equal to its initial value.
     // (Viscous contact damping is not yet counted: it shows up in the error.)
-    const double total = e.kinetic + e.strain + e.potential + e.damping + e.friction -
-                         e.wall_work;
+    const double total = e.kinetic + e.strain + e.potential + e.damping + e.friction - e.wall_work;
     if (!have_e0) {
       e0 = total;
       have_e0 = true;
     }
-    out << s.step_count << "," << s.time << "," << stage << "," << s.settings.dt << ","
-        << e.kinetic << "," << e.strain << "," << e.potential << "," << e.damping << ","
-        << e.friction << "," << e.wall_work << "," << (total - e0) << ","
-        << s.unbalanced_ratio() << "," << s.contacts_touching() << "," << s.bonds_intact() << ","
-        << s.broken_tensile << "," << s.broken_shear;
+    out << s.step_count << "," << s.time << "," << stage << "," << s.settings.dt << "," << e.kinetic
+        << "," << e.strain << "," << e.potential << "," << e.damping << "," << e.friction << ","
+        << e.wall_work << "," << (total - e0) << "," << s.unbalanced_ratio() << ","
+        << s.contacts_touching() << "," << s.bonds_intact() << "," << s.broken_tensile << ","
+        << s.broken_shear;
     for (const auto& w : s.walls)
       out << "," << w.force.x << "," << w.force.y << "," << w.displacement.x << ","
           << w.displacement.y;
@@ -56,15 +56,60 @@ struct History {
   }
 };
 
-void check_finite(const step::Simulation& s, const io::Scenario& sc, double stable_dt) {
+// Stops a run whose state is no longer physical: non-finite values, or an overlap beyond
+// half the smaller radius (springs that soft let particles pass through each other).
+struct Region {
+  double x0, y0, x1, y1;
+};
+
+// The model's region: bounding box of the particles and segment walls at the start,
+// grown by ten times its size. A particle beyond it has been thrown out of the model.
+Region model_region(const step::Simulation& s) {
+  Region r{1e300, 1e300, -1e300, -1e300};
+  const auto& p = s.particles;
+  for (size_t i = 0; i < p.size(); ++i) {
+    r.x0 = std::min(r.x0, p.x[i] - p.r[i]);
+    r.y0 = std::min(r.y0, p.y[i] - p.r[i]);
+    r.x1 = std::max(r.x1, p.x[i] + p.r[i]);
+    r.y1 = std::max(r.y1, p.y[i] + p.r[i]);
+  }
+  const double L = std::max(r.x1 - r.x0, r.y1 - r.y0);
+  return {r.x0 - 10 * L, r.y0 - 10 * L, r.x1 + 10 * L, r.y1 + 10 * L};
+}
+
+void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable_dt,
+                const Region& region) {
   const step::Energies e = s.energies();
+  std::string what;
   bool bad = !std::isfinite(e.kinetic) || !std::isfinite(e.strain);
   for (size_t i = 0; i < s.particles.size() && !bad; ++i)
     bad = !std::isfinite(s.particles.x[i]) || !std::isfinite(s.particles.y[i]);
-  if (!bad) return;
+  if (bad) what = "non-finite positions or energies";
+  const auto& p = s.particles;
+  for (size_t i = 0; i < p.size() && what.empty(); ++i)
+    if (p.x[i] < region.x0 || p.x[i] > region.x1 || p.y[i] < region.y0 || p.y[i] > region.y1) {
+      std::ostringstream m;
+      m << "particle " << p.id[i] << " was thrown out of the model, at (" << p.x[i] << ", "
+        << p.y[i] << ") m with speed " << std::hypot(p.vx[i], p.vy[i]) << " m/s";
+      what = m.str();
+    }
+  const auto& c = s.contacts;
+  for (size_t k = 0; k < c.size() && what.empty(); ++k) {
+    if (!(c.flags[k] & contact::kTouching)) continue;
+    const int32_t i = c.i[k], j = c.j[k];
+    const double overlap = p.r[i] + p.r[j] - std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]);
+    const double rmin = std::min(p.r[i], p.r[j]);
+    if (overlap > 0.5 * rmin) {
+      std::ostringstream m;
+      m << "particles " << p.id[i] << " and " << p.id[j] << " overlap by " << 100.0 * overlap / rmin
+        << "% of the smaller radius";
+      what = m.str();
+    }
+  }
+  if (what.empty()) return;
   std::ostringstream m;
-  m << sc.file << ": the run blew up at step " << s.step_count
-    << " (non-finite positions or energies). Likely cause: the timestep " << s.settings.dt
+  m << sc.file << ": the run blew up at step " << s.step_count << " (" << what
+    << "). Likely cause: the timestep " << s.settings.dt
     << " s is too large for the stiffness (stable estimate " << stable_dt
     << " s), or a stiffness or density is mistyped (units N/m and kg/m^3).";
   throw RunError(m.str());
@@ -77,8 +122,8 @@ void write_events(const step::Simulation& s, const std::string& path) {
   for (const auto& e : s.events)
     o << e.step << "," << e.time << "," << e.x << "," << e.y << "," << e.id_i << "," << e.id_j
       << "," << s.materials[e.material_i].name << "," << s.materials[e.material_j].name << ","
-      << (e.mode == step::FailureMode::kTensile ? "tensile" : "shear") << "," << e.fn << ","
-      << e.fs << "\n";
+      << (e.mode == step::FailureMode::kTensile ? "tensile" : "shear") << "," << e.fn << "," << e.fs
+      << "\n";
   if (!o) throw std::runtime_error("cannot write " + path);
 }
 
@@ -97,9 +142,9 @@ void write_particles(const step::Simulation& s, const std::string& path) {
   o << std::setprecision(12);
   for (size_t k = 0; k < p.size(); ++k) {
     const int32_t i = order[k];
-    o << k << "," << p.x[i] << "," << p.y[i] << "," << p.r[i] << "," << p.vx[i] << ","
-      << p.vy[i] << "," << p.theta[i] << "," << p.omega[i] << ","
-      << s.materials[p.material[i]].name << "," << p.body[i] << "," << broken[k] << "\n";
+    o << k << "," << p.x[i] << "," << p.y[i] << "," << p.r[i] << "," << p.vx[i] << "," << p.vy[i]
+      << "," << p.theta[i] << "," << p.omega[i] << "," << s.materials[p.material[i]].name << ","
+      << p.body[i] << "," << broken[k] << "\n";
   }
   if (!o) throw std::runtime_error("cannot write " + path);
 }
@@ -116,6 +161,7 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const auto t_start = Clock::now();
   step::Simulation sim = build_simulation(sc);
+  const Region region = model_region(sim);
   io::OutputDir dir(opt.out_dir);
   History hist;
   hist.out.open(dir.path("history.csv"));
@@ -124,83 +170,100 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
   nlohmann::json stages = nlohmann::json::array();
   int64_t total_steps = 0;
   auto last_progress = Clock::now();
-  for (const auto& st : sc.stages) {
-    sim.settings.local_damping = st.local_damping;
-    for (const auto& wc : st.walls) {
-      core::Wall& w = sim.walls[wc.wall];
-      if (wc.servo) {
-        w.control = core::WallControl::kServo;
-        w.servo_target_N = wc.servo_force;
-        w.servo_max_speed = wc.servo_max_speed;
-        w.servo_gain_factor = wc.servo_gain;
-      } else {
-        w.control = core::WallControl::kVelocity;
-        w.velocity = wc.velocity;
+  try {
+    for (const auto& st : sc.stages) {
+      sim.settings.local_damping = st.local_damping;
+      for (const auto& wc : st.walls) {
+        core::Wall& w = sim.walls[wc.wall];
+        if (wc.servo) {
+          w.control = core::WallControl::kServo;
+          w.servo_target_N = wc.servo_force;
+          w.servo_max_speed = wc.servo_max_speed;
+          w.servo_gain_factor = wc.servo_gain;
+        } else {
+          w.control = core::WallControl::kVelocity;
+          w.velocity = wc.velocity;
+        }
       }
-    }
-    const double stable_dt = sim.estimate_timestep(1.0);
-    sim.settings.dt = scenario_timestep(sc, sim);
-    int64_t bonds = 0;
-    for (const auto& b : st.bonds) bonds += sim.install_bonds(b.a, b.b, b.gap_tolerance);
-    const int64_t step0 = sim.step_count;
-    const double t0 = sim.time;
-    const auto stage_wall0 = Clock::now();
-    std::string reason;
-    double ratio = -1.0;
-    for (;;) {
-      sim.step();
-      const int64_t n = sim.step_count - step0;
-      if (n % st.history_every == 0) hist.row(sim, st.name);
-      if (n % st.check_every == 0) {
-        check_finite(sim, sc, stable_dt);
-        if (st.stop_unbalanced_ratio > 0.0 && n >= st.min_steps) {
-          ratio = sim.unbalanced_ratio();
-          if (ratio > 0.0 && ratio < st.stop_unbalanced_ratio) {
-            reason = "unbalanced_ratio";
-            break;
+      const double stable_dt = sim.estimate_timestep(1.0);
+      sim.settings.dt = scenario_timestep(sc, sim);
+      int64_t bonds = 0;
+      for (const auto& b : st.bonds) bonds += sim.install_bonds(b.a, b.b, b.gap_tolerance);
+      const int64_t step0 = sim.step_count;
+      const double t0 = sim.time;
+      const auto stage_wall0 = Clock::now();
+      std::string reason;
+      double ratio = -1.0;
+      if (sc.timestep > stable_dt && !opt.quiet)
+        std::fprintf(stderr,
+                     "claydem: warning: timestep_s = %g s exceeds the stable estimate %g s "
+                     "(sqrt(m/k)); expect a blow-up\n",
+                     sc.timestep, stable_dt);
+      for (;;) {
+        try {
+          sim.step();
+        } catch (const step::BlowUpError& e) {
+          throw RunError(sc.file + ": the run blew up: " + e.what());
+        }
+        const int64_t n = sim.step_count - step0;
+        if (n % st.history_every == 0) hist.row(sim, st.name);
+        if (n % st.check_every == 0) {
+          check_sane(sim, sc, stable_dt, region);
+          if (st.stop_unbalanced_ratio > 0.0 && n >= st.min_steps) {
+            ratio = sim.unbalanced_ratio();
+            if (ratio > 0.0 && ratio < st.stop_unbalanced_ratio) {
+              reason = "unbalanced_ratio";
+              break;
+            }
+          }
+        }
+        if (st.max_steps > 0 && n >= st.max_steps) {
+          reason = "max_steps";
+          break;
+        }
+        if (st.max_time > 0.0 && sim.time - t0 >= st.max_time * (1.0 - 1e-12)) {
+          reason = "max_time";
+          break;
+        }
+        if (!opt.quiet && (n & 255) == 0) {
+          const auto now = Clock::now();
+          if (now - last_progress > std::chrono::seconds(1)) {
+            last_progress = now;
+            const double el = std::chrono::duration<double>(now - stage_wall0).count();
+            std::fprintf(stderr,
+                         "\r[%s] step %lld  t = %s s  %s particle-steps/s  broken bonds %lld   ",
+                         st.name.c_str(), static_cast<long long>(n), human(sim.time).c_str(),
+                         human(static_cast<double>(n) * sim.particles.size() / el).c_str(),
+                         static_cast<long long>(sim.broken_tensile + sim.broken_shear));
+            std::fflush(stderr);
           }
         }
       }
-      if (st.max_steps > 0 && n >= st.max_steps) {
-        reason = "max_steps";
-        break;
+      check_sane(sim, sc, stable_dt, region);
+      if ((sim.step_count - step0) % st.history_every != 0) hist.row(sim, st.name);
+      const int64_t n = sim.step_count - step0;
+      total_steps += n;
+      const double el = std::chrono::duration<double>(Clock::now() - stage_wall0).count();
+      if (!opt.quiet) {
+        std::fprintf(stderr, "\r[%s] done: %lld steps, %s s simulated, %s s wall (%s)%20s\n",
+                     st.name.c_str(), static_cast<long long>(n), human(sim.time - t0).c_str(),
+                     human(el).c_str(), reason.c_str(), "");
       }
-      if (st.max_time > 0.0 && sim.time - t0 >= st.max_time * (1.0 - 1e-12)) {
-        reason = "max_time";
-        break;
-      }
-      if (!opt.quiet && (n & 255) == 0) {
-        const auto now = Clock::now();
-        if (now - last_progress > std::chrono::seconds(1)) {
-          last_progress = now;
-          const double el = std::chrono::duration<double>(now - stage_wall0).count();
-          std::fprintf(stderr,
-                       "\r[%s] step %lld  t = %s s  %s particle-steps/s  broken bonds %lld   ",
-                       st.name.c_str(), static_cast<long long>(n), human(sim.time).c_str(),
-                       human(static_cast<double>(n) * sim.particles.size() / el).c_str(),
-                       static_cast<long long>(sim.broken_tensile + sim.broken_shear));
-          std::fflush(stderr);
-        }
-      }
+      stages.push_back({{"name", st.name},
+                        {"steps", n},
+                        {"simulated_time_s", sim.time - t0},
+                        {"wall_time_s", el},
+                        {"timestep_s", sim.settings.dt},
+                        {"stop_reason", reason},
+                        {"unbalanced_ratio", sim.unbalanced_ratio()},
+                        {"bonds_installed", bonds}});
     }
-    check_finite(sim, sc, stable_dt);
-    if ((sim.step_count - step0) % st.history_every != 0) hist.row(sim, st.name);
-    const int64_t n = sim.step_count - step0;
-    total_steps += n;
-    const double el = std::chrono::duration<double>(Clock::now() - stage_wall0).count();
-    if (!opt.quiet) {
-      std::fprintf(stderr, "\r[%s] done: %lld steps, %s s simulated, %s s wall (%s)%20s\n",
-                   st.name.c_str(), static_cast<long long>(n), human(sim.time - t0).c_str(),
-                   human(el).c_str(), reason.c_str(), "");
-    }
-    stages.push_back({{"name", st.name},
-                      {"steps", n},
-                      {"simulated_time_s", sim.time - t0},
-                      {"wall_time_s", el},
-                      {"timestep_s", sim.settings.dt},
-                      {"stop_reason", reason},
-                      {"unbalanced_ratio", sim.unbalanced_ratio()},
-                      {"bonds_installed", bonds}});
+  } catch (const RunError& e) {
+    // Keep what was written so far, under the staging name, and say where it is.
+    hist.out.close();
+    write_events(sim, dir.path("events.csv"));
+    throw RunError(std::string(e.what()) + " Partial history and events kept in " +
+                   std::filesystem::path(dir.path("")).string());
   }
   hist.out.close();
   if (!hist.out) throw std::runtime_error("cannot write " + dir.path("history.csv"));

@@ -136,7 +136,7 @@ void Simulation::rebuild() {
   auto& p = particles;
   for (size_t k = 0; k < p.size(); ++k)
     if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]))
-      throw std::runtime_error("particle " + std::to_string(p.id[k]) +
+      throw BlowUpError("particle " + std::to_string(p.id[k]) +
                                " has a non-finite position at step " +
                                std::to_string(step_count) +
                                " (the run blew up: timestep too large for the stiffness?)");

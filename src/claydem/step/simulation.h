@@ -17,6 +17,7 @@
 // Units: SI, 2D with unit thickness (forces N/m, energies J/m, masses kg/m).
 #pragma once
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,12 @@ struct BondEvent {
   int32_t material_i, material_j;
   FailureMode mode;
   double fn, fs;   // elastic normal force (tension < 0) and shear force at failure, N/m
+};
+
+// The state became non-physical (non-finite positions): the run cannot go on.
+class BlowUpError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct Energies {
