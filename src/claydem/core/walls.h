@@ -28,6 +28,10 @@ struct Wall {
   int32_t material = 0;
   WallControl control = WallControl::kVelocity;
   Vec2 velocity;     // m/s, prescribed (velocity control) or current (servo)
+  // velocity control with a ramp: the velocity grows linearly from ramp_from to
+  // ramp_to between times ramp_t0 and ramp_t0 + ramp_duration (s)
+  Vec2 ramp_from, ramp_to;
+  double ramp_t0 = 0.0, ramp_duration = 0.0;
   // servo: drive the wall along `normal` so that the normal force the particles exert
   // on it (positive when they push against it) approaches servo_target_N.
   double servo_target_N = 0.0;

@@ -4,8 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
-#include <cstdio>
-#include <cstdlib>
+#include <chrono>
 #include <sstream>
 
 #include "claydem/step/simulation.h"
@@ -186,24 +185,66 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
   sim.settings.local_damping = 0.7;
   double rmin = 1e300;
   for (double r : sim.particles.r) rmin = std::min(rmin, r);
-  sim.settings.skin = 0.5 * rmin * s_target / s;
+  sim.settings.skin = 0.5 * rmin * s_target / s;  // half the final smallest radius
   sim.settings.dt = sim.estimate_timestep(0.2);
+  // Porosity is measured as PFC does, inside a window away from the walls (a band of
+  // one largest diameter along each wall is excluded: the packing is looser against a
+  // flat wall), from the exact area of each disc inside the window.
+  double bmax = 0.0;
+  for (const auto& sh : shapes) bmax = std::max(bmax, sh.bound);
+  const double margin = std::min(2.0 * bmax * s_target, 0.25 * std::min(W, H));
+  const Vec2 wlo{sp.lo.x + margin, sp.lo.y + margin}, whi{sp.hi.x - margin, sp.hi.y - margin};
+  const double warea = (whi.x - wlo.x) * (whi.y - wlo.y);
+  // Area of a disc inside the window: the disc minus its segments beyond each edge
+  // (a disc reaching past two edges at a corner is rare with this margin; its corner
+  // piece is not added back, and the result is clamped at zero).
+  const auto clipped = [&](double x, double y, double r) {
+    double a = std::numbers::pi * r * r;
+    for (const double d : {x - wlo.x, whi.x - x, y - wlo.y, whi.y - y})
+      if (d < r) a -= core::disc_segment(r, d).area;
+    return std::max(0.0, a);
+  };
+  const auto interior_porosity = [&]() {
+    double solid = 0.0;
+    const auto& p = sim.particles;
+    if (!sp.clusters) {
+      for (size_t i = 0; i < p.size(); ++i) solid += clipped(p.x[i], p.y[i], p.r[i]);
+    } else {
+      const auto& cl = sim.clusters;
+      for (size_t b = 0; b < cl.size(); ++b) {
+        double in = 0.0, all = 0.0;
+        for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+          const int32_t i = cl.member_particle[m];
+          in += clipped(p.x[i], p.y[i], p.r[i]);
+          all += std::numbers::pi * p.r[i] * p.r[i];
+        }
+        solid += cl.mass[b] / mat.density * in / all;  // union area x fraction inside
+      }
+    }
+    return 1.0 - solid / warea;
+  };
   double mu = law.mu;
   ErdfResult res;
   res.lowest_mu = mu;
   int jammed_at_min = 0;
-  while (s < s_target) {
+  auto last = std::chrono::steady_clock::now();
+  double n_now = interior_porosity();
+  for (;;) {
     if (sim.step_count > sp.max_steps)
       throw ErdfError("ERDF: target porosity " + num(sp.porosity) + " not reached in " +
-                      std::to_string(sp.max_steps) + " steps (porosity " +
-                      num(1.0 - (s / s_target) * (s / s_target) * (1.0 - sp.porosity)) + ")");
+                      std::to_string(sp.max_steps) + " steps (porosity " + num(n_now) + ")");
     sim.run(sp.steps_per_cycle);
     const double p = wall_pressure(sim, W, H);
-    if (std::getenv("CLAYDEM_ERDF_DEBUG") && sim.step_count % 2000 == 0)
-      std::fprintf(stderr, "erdf: step %lld s/s_target %.5f p %.1f mu %.3g\n",
-                   static_cast<long long>(sim.step_count), s / s_target, p, mu);
+    n_now = interior_porosity();
+    if (sp.progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {
+      last = std::chrono::steady_clock::now();
+      sp.progress(sim.step_count, n_now, mu);
+    }
+    if (n_now <= sp.porosity) break;
     if (p < sp.stress_Pa) {
-      const double f = std::min(1.0 + sp.growth_per_cycle * (1.0 - p / sp.stress_Pa), s_target / s);
+      // grow; the last growth lands on the target (solid area scales as f^2)
+      const double f = std::min(1.0 + sp.growth_per_cycle * (1.0 - p / sp.stress_Pa),
+                                std::sqrt((1.0 - sp.porosity) / (1.0 - n_now)) * (1.0 + 1e-12));
       sim.rescale(f);
       s *= f;
       sim.settings.dt = sim.estimate_timestep(0.2);
@@ -213,24 +254,23 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
       sim.law(0, 0).mu = mu;
       res.lowest_mu = std::min(res.lowest_mu, mu);
     } else if (++jammed_at_min > 200) {
-      const double n_reached = 1.0 - (s / s_target) * (s / s_target) * (1.0 - sp.porosity);
       throw ErdfError("ERDF: target porosity " + num(sp.porosity) +
                       " is not reachable with this size distribution: the packing jams at "
-                      "porosity " + num(n_reached) + " under " + num(sp.stress_Pa) +
+                      "porosity " + num(n_now) + " under " + num(sp.stress_Pa) +
                       " Pa even with friction " + num(mu) +
                       " (raise the porosity, widen the size distribution or raise stress_Pa)");
     }
   }
-  if (std::getenv("CLAYDEM_ERDF_DEBUG"))
-    std::fprintf(stderr, "erdf: growth done at step %lld, mu %g\n",
-                 static_cast<long long>(sim.step_count), mu);
   // Radii frozen: restore the friction and stabilise.
   sim.law(0, 0).mu = law.mu;
+  // Until static (ratio below stable_ratio), or without contacts (a loose sample that no
+  // longer touches itself is static too), or for at most stabilise_steps.
   double ratio = 1.0;
-  while (sim.step_count < sp.max_steps) {
+  const int64_t stab_end = sim.step_count + sp.stabilise_steps;
+  while (sim.step_count < stab_end) {
     sim.run(100);
     ratio = sim.unbalanced_ratio();
-    if (ratio > 0.0 && ratio < sp.stable_ratio) break;
+    if (ratio < sp.stable_ratio) break;
   }
   res.unbalanced_ratio = ratio;
   res.final_stress_Pa = wall_pressure(sim, W, H);
@@ -260,7 +300,8 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
       res.clusters.push_back(d);
     }
   }
-  res.porosity = porosity_in_box(res, sp.lo, sp.hi);
+  res.porosity = interior_porosity();
+  res.porosity_whole_box = porosity_in_box(res, sp.lo, sp.hi);
   return res;
 }
 

@@ -4,20 +4,25 @@
 // In a rectangular box of four frictionless walls, `count` particles (discs with diameters
 // uniform in [D, ratio D], or rigid two-disc clusters D + cluster_ratio D of two sizes in
 // ratio 2, 50% each) are placed at random without overlap at a reduced size, then grown:
-//  * the solid area that gives the target porosity fixes the final size scale s_target
-//    (porosity = 1 - solid area / box area; clusters count with the area of their union);
+//  * porosity = 1 - solid area / window area, measured as PFC does in a window away from
+//    the walls: a band of one largest diameter along each wall is left out, since a
+//    packing is looser against a flat wall (each disc counts with its area inside the
+//    window; a cluster with its union area times the inside fraction of its discs);
 //  * every cycle the radii grow by a factor (1 + g (1 - p/p_target)), p the mean wall
-//    stress, while p < p_target (the small isotropic stress), never beyond s_target;
+//    stress, while p < p_target (the small isotropic stress); the last growth lands on
+//    the target porosity;
 //  * while the packing is jammed (p >= p_target) short of s_target, the inter-particle
 //    friction is lowered by `friction_decrease` (5%) every cycle so the grains rearrange;
-//  * at s_target the radii are frozen, the friction restored, and the sample stabilised
-//    until the unbalanced-force ratio falls below `stable_ratio`.
+//  * at the target the radii are frozen, the friction restored, and the sample stabilised
+//    until the unbalanced-force ratio falls below `stable_ratio` (at most
+//    stabilise_steps: the layered model settles again under gravity anyway).
 // If the friction has fallen below mu_min and the packing still cannot grow, the target
 // is too dense for the size distribution: ErdfError says so, with the porosity reached.
 // Absolute sizes follow from the box, the count and the porosity: D is an output.
 // Deterministic for a given seed (and any thread count).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,14 +47,18 @@ struct ErdfSpec {
   double friction_decrease = 0.05;  // relative friction decrease per jammed cycle
   double mu_min = 1e-4;
   double stable_ratio = 1e-3;     // unbalanced-force ratio of the final stabilisation
+  int64_t stabilise_steps = 20000;  // at most, for the final stabilisation
   int64_t max_steps = 2'000'000;
   uint64_t seed = 1;
+  // Called about once a second of wall time: (step, porosity now, friction now).
+  std::function<void(int64_t, double, double)> progress;
 };
 
 struct ErdfResult {
   std::vector<core::DiscShape> discs;                  // free discs
   std::vector<std::vector<core::DiscShape>> clusters;  // member discs of each cluster
-  double porosity = 0.0;       // reached (from particle areas, overlaps not removed)
+  double porosity = 0.0;       // reached, measured away from the walls (see above)
+  double porosity_whole_box = 0.0;  // solid area / box area, wall bands included
   double final_stress_Pa = 0.0;
   double lowest_mu = 0.0;      // friction reached during growth
   double d_min = 0.0, d_max = 0.0;  // actual diameters (discs) or cluster big-disc diameters

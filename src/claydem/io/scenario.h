@@ -11,6 +11,7 @@
 #include "claydem/contact/laws.h"
 #include "claydem/core/material.h"
 #include "claydem/core/walls.h"
+#include "claydem/generate/erdf.h"
 
 namespace claydem::io {
 
@@ -38,6 +39,12 @@ struct ClusterSpec {
   double vx = 0.0, vy = 0.0, omega = 0.0;
 };
 
+struct ErdfLayerSpec {
+  generate::ErdfSpec spec;
+  int32_t material = 0;
+  std::string where;  // "FILE:LINE: erdf[k]" for messages
+};
+
 struct BondSpec {
   int32_t a = -1, b = -1;  // materials, -1 = any
   double gap_tolerance = 0.0;
@@ -48,6 +55,7 @@ struct WallControlSpec {
   bool servo = false;
   core::Vec2 velocity;
   double servo_force = 0.0, servo_max_speed = 0.0, servo_gain = 0.5;
+  double ramp = 0.0;  // s to reach the velocity from the current one
 };
 
 struct StageSpec {
@@ -63,6 +71,18 @@ struct StageSpec {
   std::vector<WallControlSpec> walls;
 };
 
+// The cap-cover bursting test's analysis ([cap_cover] section).
+struct CapCoverSpec {
+  bool enabled = false;
+  int32_t plate_wall = -1;
+  double plate_width = 0.0;   // m
+  int32_t clay = -1, sand = -1;  // materials (sand -1: none)
+  std::string lift_stage;
+  int64_t crack_min_bonds = 5;
+  double crack_link_diameters = 1.5;
+  double frame_every = 0.01;  // m of plate displacement between snapshots (0: none)
+};
+
 struct Scenario {
   std::string file;             // path it was read from ("<built-in>" for the default)
   std::string title;
@@ -76,8 +96,10 @@ struct Scenario {
   std::vector<PairSpec> pairs;
   std::vector<DiscSpec> discs;
   std::vector<ClusterSpec> clusters;
+  std::vector<ErdfLayerSpec> erdf;  // generated when the model is built
   std::vector<core::Wall> walls;
   std::vector<StageSpec> stages;
+  CapCoverSpec cap_cover;
 };
 
 }  // namespace claydem::io

@@ -73,6 +73,14 @@ class Section {
   const std::string& file() const { return file_; }
   bool has(std::string_view key) const { return t_.get(key) != nullptr; }
 
+  bool boolean(std::string_view key) {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    if (!n) return s.def != 0.0;
+    if (!n->is_boolean()) fail(key, "must be true or false");
+    return n->value<bool>().value();
+  }
+
   double number(std::string_view key) {
     const KeySpec& s = spec(key);
     const toml::node* n = get(key, s);
@@ -330,7 +338,7 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
   sc.file = file;
   Section top(file, root, "", "",
               {"simulation", "material", "pair", "disc", "particles_csv", "cluster", "hex_block",
-               "wall", "stage"});
+               "erdf", "wall", "stage", "cap_cover"});
   sc.title = top.string("title");
   if (const toml::node* n = root.get("simulation")) {
     if (!n->is_table()) top.fail("simulation", "must be a table [simulation]");
@@ -433,6 +441,26 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     c.omega = s.number("omega_rad_per_s");
     sc.clusters.push_back(c);
   });
+  each_table(top, root, "erdf", "erdf", [&](Section& s, const toml::table&, size_t k) {
+    ErdfLayerSpec e;
+    e.where = file + ":" + std::to_string(s.table_line()) + ": " + s.where();
+    e.material = material_index(sc, s, "material", s.string("material"));
+    auto& g = e.spec;
+    g.lo = *s.vec2("box_lo_m");
+    g.hi = *s.vec2("box_hi_m");
+    if (!(g.hi.x > g.lo.x && g.hi.y > g.lo.y))
+      s.fail("box_hi_m", "must be above and to the right of box_lo_m");
+    g.count = s.integer("count");
+    g.porosity = s.number("porosity");
+    g.diameter_ratio = s.number("diameter_ratio");
+    g.clusters = s.boolean("clusters");
+    g.cluster_ratio = s.number("cluster_ratio");
+    g.cluster_size_ratio = s.number("cluster_size_ratio");
+    g.stress_Pa = s.number("stress_Pa");
+    g.max_steps = s.integer("max_steps");
+    g.seed = sc.seed * 1000003ull + 7919ull * (k + 1);
+    sc.erdf.push_back(e);
+  });
   each_table(top, root, "wall", "wall", [&](Section& s, const toml::table&, size_t) {
     core::Wall w;
     w.name = s.string("name");
@@ -502,6 +530,8 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
                                           ": give exactly one of velocity_m_per_s and "
                                           "servo_force_N");
           if (v) wc.velocity = *v;
+          wc.ramp = w.number("ramp_s");
+          if (wc.ramp > 0.0 && !v) w.fail("ramp_s", "applies to velocity_m_per_s only");
           if (f) {
             wc.servo = true;
             wc.servo_force = *f;
@@ -515,10 +545,32 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
         sc.stages.push_back(st);
       },
       {"bond", "wall"});
+  if (const toml::node* n = root.get("cap_cover")) {
+    if (!n->is_table()) top.fail("cap_cover", "must be a table [cap_cover]");
+    Section s(file, *n->as_table(), "cap_cover", "cap_cover");
+    auto& c = sc.cap_cover;
+    c.enabled = true;
+    const std::string plate = s.string("plate_wall");
+    for (size_t k = 0; k < sc.walls.size(); ++k)
+      if (sc.walls[k].name == plate) c.plate_wall = static_cast<int32_t>(k);
+    if (c.plate_wall < 0) s.fail("plate_wall", "no wall of that name");
+    c.plate_width = s.number("plate_width_m");
+    c.clay = material_index(sc, s, "clay_material", s.string("clay_material"));
+    if (s.has("sand_material"))
+      c.sand = material_index(sc, s, "sand_material", s.string("sand_material"));
+    c.lift_stage = s.string("lift_stage");
+    bool found = false;
+    for (const auto& st : sc.stages) found = found || st.name == c.lift_stage;
+    if (!found) s.fail("lift_stage", "no stage of that name");
+    c.crack_min_bonds = s.integer("crack_min_bonds");
+    c.crack_link_diameters = s.number("crack_link_diameters");
+    c.frame_every = s.number("frame_every_m");
+    s.finish();
+  }
   top.finish();
-  if (sc.discs.empty() && sc.clusters.empty())
-    throw InputError(file + ":1: no particles: give [[disc]], [[particles_csv]], [[hex_block]] "
-                            "or [[cluster]]");
+  if (sc.discs.empty() && sc.clusters.empty() && sc.erdf.empty())
+    throw InputError(file + ":1: no particles: give [[disc]], [[particles_csv]], [[hex_block]], "
+                            "[[cluster]] or [[erdf]]");
   check_overlaps(sc);
   return sc;
 }

@@ -1,11 +1,14 @@
 #include "claydem/lab/build.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
+
+#include "claydem/io/scenario_reader.h"
 
 namespace claydem::lab {
 
-step::Simulation build_simulation(const io::Scenario& sc) {
+step::Simulation build_simulation(const io::Scenario& sc, bool quiet) {
   step::Simulation s;
   s.materials = sc.materials;
   s.default_laws();
@@ -37,6 +40,37 @@ step::Simulation build_simulation(const io::Scenario& sc) {
     s.clusters.vx[b] = c.vx;
     s.clusters.vy[b] = c.vy;
     s.clusters.omega[b] = c.omega;
+  }
+  for (const auto& e : sc.erdf) {
+    generate::ErdfSpec spec = e.spec;
+    const core::Material& mat = sc.materials[e.material];
+    if (!quiet)
+      spec.progress = [&](int64_t step, double n, double mu) {
+        std::fprintf(stderr, "\r[%s] ERDF %s: step %lld  porosity %.4f (target %.4f)  mu %.3g   ",
+                     e.where.c_str(), mat.name.c_str(), static_cast<long long>(step), n,
+                     spec.porosity, mu);
+        std::fflush(stderr);
+      };
+    generate::ErdfResult r;
+    try {
+      r = generate::erdf(spec, mat, s.law(e.material, e.material));
+    } catch (const generate::ErdfError& err) {
+      throw io::InputError(e.where + ".porosity = " + std::to_string(spec.porosity) + ": " +
+                           err.what());
+    }
+    if (!quiet)
+      std::fprintf(stderr,
+                   "\r[%s] ERDF %s: %lld particles, porosity %.4f (target %.4f), D %.4g-%.4g m, "
+                   "%lld steps, lowest mu %.3g\n",
+                   e.where.c_str(), mat.name.c_str(), static_cast<long long>(spec.count),
+                   r.porosity, spec.porosity, r.d_min, r.d_max, static_cast<long long>(r.steps),
+                   r.lowest_mu);
+    for (const auto& d : r.discs) s.particles.add_disc(d.centre.x, d.centre.y, d.r, mat.density,
+                                                       e.material);
+    for (const auto& c : r.clusters) s.add_cluster(c, mat.density, e.material);
+    s.generation_reports.push_back({e.where, mat.name, r.porosity, spec.porosity, r.d_min,
+                                    r.d_max, r.steps, r.lowest_mu,
+                                    static_cast<int64_t>(r.discs.size() + r.clusters.size())});
   }
   s.walls = sc.walls;
   s.settings.gravity = sc.gravity;

@@ -8,7 +8,9 @@
 
 namespace claydem::lab {
 
-step::Simulation build_simulation(const io::Scenario& sc);
+// Runs the scenario's ERDF generations (progress on stderr unless quiet); an unreachable
+// porosity is bad input (io::InputError naming the [[erdf]] entry).
+step::Simulation build_simulation(const io::Scenario& sc, bool quiet = true);
 // The timestep the scenario asks for: forced value, or safety x estimate.
 double scenario_timestep(const io::Scenario& sc, const step::Simulation& sim);
 

@@ -8,12 +8,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "claydem/io/output_dir.h"
 #include "claydem/io/render_png.h"
 #include "claydem/lab/build.h"
+#include "claydem/lab/cap_cover.h"
 
 namespace claydem::lab {
 
@@ -23,6 +25,7 @@ using Clock = std::chrono::steady_clock;
 
 struct History {
   std::ofstream out;
+  const CapCoverReport* cap = nullptr;
   double e0 = 0.0;
   bool have_e0 = false;
 
@@ -33,6 +36,7 @@ struct History {
     for (const auto& w : s.walls)
       out << "," << w.name << "_fx_N," << w.name << "_fy_N," << w.name << "_dx_m," << w.name
           << "_dy_m";
+    if (cap) cap->history_header(out);
     out << "\n";
   }
   void row(const step::Simulation& s, const std::string& stage) {
@@ -52,6 +56,7 @@ struct History {
     for (const auto& w : s.walls)
       out << "," << w.force.x << "," << w.force.y << "," << w.displacement.x << ","
           << w.displacement.y;
+    if (cap) cap->history_row(out, s);
     out << "\n";
   }
 };
@@ -160,10 +165,13 @@ std::string human(double v) {
 RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const auto t_start = Clock::now();
-  step::Simulation sim = build_simulation(sc);
+  step::Simulation sim = build_simulation(sc, opt.quiet);
   const Region region = model_region(sim);
   io::OutputDir dir(opt.out_dir);
+  std::optional<CapCoverReport> cap;
+  if (sc.cap_cover.enabled) cap.emplace(sc.cap_cover, dir);
   History hist;
+  hist.cap = cap ? &*cap : nullptr;
   hist.out.open(dir.path("history.csv"));
   hist.out << std::setprecision(10);
   hist.header(sim);
@@ -189,7 +197,8 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
       sim.settings.dt = scenario_timestep(sc, sim);
       int64_t bonds = 0;
       for (const auto& b : st.bonds) bonds += sim.install_bonds(b.a, b.b, b.gap_tolerance);
-      const int64_t step0 = sim.step_count;
+      if (cap) cap->stage_started(sim, st.name);
+    const int64_t step0 = sim.step_count;
       const double t0 = sim.time;
       const auto stage_wall0 = Clock::now();
       std::string reason;
@@ -202,6 +211,7 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
       for (;;) {
         try {
           sim.step();
+          if (cap) cap->after_step(sim);
         } catch (const step::BlowUpError& e) {
           throw RunError(sc.file + ": the run blew up: " + e.what());
         }
@@ -274,6 +284,17 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
                      std::to_string(sim.broken_tensile + sim.broken_shear) + " broken bonds)");
   const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
   const step::Energies e = sim.energies();
+  nlohmann::json generation = nlohmann::json::array();
+  for (const auto& g : sim.generation_reports)
+    generation.push_back({{"where", g.where},
+                          {"material", g.material},
+                          {"count", g.count},
+                          {"porosity", g.porosity},
+                          {"target_porosity", g.target_porosity},
+                          {"d_min_m", g.d_min},
+                          {"d_max_m", g.d_max},
+                          {"steps", g.steps},
+                          {"lowest_mu", g.lowest_mu}});
   nlohmann::json walls = nlohmann::json::array();
   for (const auto& w : sim.walls)
     walls.push_back({{"name", w.name},
@@ -305,11 +326,20 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
         {"friction_dissipated", e.friction},
         {"wall_work", e.wall_work}}},
       {"walls", walls},
+      {"generation", generation},
       {"stages", stages},
       {"state_hash", std::to_string(sim.state_hash())},
       {"files", {"history.csv", "events.csv", "particles_final.csv", "final.png"}}};
+  std::string report_text;
+  if (cap) {
+    const nlohmann::json cc = cap->finish(sim, report_text);
+    for (auto it = cc.begin(); it != cc.end(); ++it) summary[it.key()] = it.value();
+    summary["files"].push_back("load_displacement.png");
+    summary["files"].push_back("report.txt");
+  }
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
   dir.commit();
+  if (!opt.quiet && !report_text.empty()) std::printf("\n%s\n", report_text.c_str());
   RunReport rep;
   rep.wall_seconds = wall;
   rep.steps = total_steps;

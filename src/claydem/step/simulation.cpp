@@ -440,6 +440,9 @@ void Simulation::move_walls() {
       double vn = gain * (w.servo_target_N - measured);
       vn = std::clamp(vn, -w.servo_max_speed, w.servo_max_speed);
       w.velocity = vn * w.normal;
+    } else if (w.ramp_duration > 0.0) {
+      const double f = std::clamp((time + dt - w.ramp_t0) / w.ramp_duration, 0.0, 1.0);
+      w.velocity = w.ramp_from + f * (w.ramp_to - w.ramp_from);
     }
     // work done on the particles: force on particles (-force) . velocity
     wall_work_ -= dot(w.force, w.velocity) * dt;

@@ -58,6 +58,15 @@ struct Energies {
   double wall_work = 0.0;   // cumulative work done by walls on particles, J/m
 };
 
+// What a sample generation did (reported in summary.json).
+struct GenerationReport {
+  std::string where, material;
+  double porosity, target_porosity, d_min, d_max;
+  int64_t steps;
+  double lowest_mu;
+  int64_t count;
+};
+
 struct Settings {
   core::Vec2 gravity{0.0, -9.81};  // m/s^2
   double dt = 0.0;                 // s (set by the caller, e.g. from estimate_timestep)
@@ -76,6 +85,7 @@ class Simulation {
   contact::ContactList contacts;
   contact::WallContactList wall_contacts;
   std::vector<BondEvent> events;
+  std::vector<GenerationReport> generation_reports;
   Settings settings;
 
   int64_t step_count = 0;

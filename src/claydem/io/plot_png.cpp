@@ -1,0 +1,143 @@
+#include "claydem/io/plot_png.h"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+namespace claydem::io {
+
+namespace {
+double nice_step(double range) {
+  const double raw = range / 6.0;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+    if (raw <= m * p) return m * p;
+  return 10 * p;
+}
+}  // namespace
+
+void plot_png(const Plot& plot, const std::string& path, int W, int H) {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const auto& s : plot.series)
+    for (size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      x0 = std::min(x0, s.x[k]);
+      x1 = std::max(x1, s.x[k]);
+      y0 = std::min(y0, s.y[k]);
+      y1 = std::max(y1, s.y[k]);
+    }
+  for (const auto& m : plot.markers) {
+    x0 = std::min(x0, m.x);
+    x1 = std::max(x1, m.x);
+    if (!m.vertical) {
+      y0 = std::min(y0, m.y);
+      y1 = std::max(y1, m.y);
+    }
+  }
+  if (!(x1 > x0)) x1 = x0 + 1.0;
+  if (!(y1 > y0)) y1 = y0 + 1.0;
+  y0 = std::min(y0, 0.0);
+  x0 = std::min(x0, 0.0);
+  const double xs = nice_step(x1 - x0), ys = nice_step(y1 - y0);
+  x0 = std::floor(x0 / xs) * xs;
+  x1 = std::ceil(x1 / xs) * xs;
+  y0 = std::floor(y0 / ys) * ys;
+  y1 = std::ceil(y1 * 1.05 / ys) * ys;
+  const double L = 90, R = 30, T = 50, B = 70;
+  auto X = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
+  auto Y = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
+  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+  cairo_t* cr = cairo_create(surf);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 14);
+  char buf[64];
+  // grid and ticks
+  cairo_set_line_width(cr, 1.0);
+  for (double x = x0; x <= x1 + 1e-9 * xs; x += xs) {
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, X(x), Y(y0));
+    cairo_line_to(cr, X(x), Y(y1));
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    std::snprintf(buf, sizeof buf, "%g", x);
+    cairo_move_to(cr, X(x) - 10, Y(y0) + 20);
+    cairo_show_text(cr, buf);
+  }
+  for (double y = y0; y <= y1 + 1e-9 * ys; y += ys) {
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, X(x0), Y(y));
+    cairo_line_to(cr, X(x1), Y(y));
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    std::snprintf(buf, sizeof buf, "%g", y);
+    cairo_move_to(cr, 10, Y(y) + 5);
+    cairo_show_text(cr, buf);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, X(x0), Y(y1), X(x1) - X(x0), Y(y0) - Y(y1));
+  cairo_stroke(cr);
+  cairo_set_font_size(cr, 16);
+  cairo_move_to(cr, L, 30);
+  cairo_show_text(cr, plot.title.c_str());
+  cairo_move_to(cr, (W - L - R) / 2 + L - 80, H - 20);
+  cairo_show_text(cr, plot.xlabel.c_str());
+  cairo_save(cr);
+  cairo_move_to(cr, 35, H / 2 + 80);
+  cairo_rotate(cr, -std::numbers::pi / 2);
+  cairo_show_text(cr, plot.ylabel.c_str());
+  cairo_restore(cr);
+  cairo_set_font_size(cr, 13);
+  double ly = T + 20;
+  for (const auto& s : plot.series) {
+    cairo_set_source_rgb(cr, s.r, s.g, s.b);
+    cairo_set_line_width(cr, 2.0);
+    bool first = true;
+    for (size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      if (first)
+        cairo_move_to(cr, X(s.x[k]), Y(s.y[k]));
+      else
+        cairo_line_to(cr, X(s.x[k]), Y(s.y[k]));
+      first = false;
+    }
+    cairo_stroke(cr);
+    cairo_move_to(cr, W - R - 330, ly);
+    cairo_line_to(cr, W - R - 300, ly);
+    cairo_stroke(cr);
+    cairo_move_to(cr, W - R - 290, ly + 5);
+    cairo_show_text(cr, s.label.c_str());
+    ly += 20;
+  }
+  for (const auto& m : plot.markers) {
+    cairo_set_source_rgb(cr, m.r, m.g, m.b);
+    if (m.vertical) {
+      const double dash[] = {6.0, 4.0};
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_set_line_width(cr, 1.5);
+      cairo_move_to(cr, X(m.x), Y(y0));
+      cairo_line_to(cr, X(m.x), Y(y1));
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+      cairo_move_to(cr, X(m.x) + 4, Y(y1) + 15 + 15 * (&m - plot.markers.data()) % 60);
+    } else {
+      cairo_arc(cr, X(m.x), Y(m.y), 6, 0, 2 * std::numbers::pi);
+      cairo_fill(cr);
+      cairo_move_to(cr, X(m.x) - 250, Y(m.y) - 10);
+    }
+    cairo_show_text(cr, m.label.c_str());
+  }
+  cairo_destroy(cr);
+  const std::string tmp = path + ".tmp";
+  const cairo_status_t st = cairo_surface_write_to_png(surf, tmp.c_str());
+  cairo_surface_destroy(surf);
+  if (st != CAIRO_STATUS_SUCCESS || std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace claydem::io

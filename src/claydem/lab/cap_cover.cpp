@@ -1,0 +1,266 @@
+#include "claydem/lab/cap_cover.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <sstream>
+
+#include "claydem/io/plot_png.h"
+#include "claydem/io/render_png.h"
+
+namespace claydem::lab {
+
+namespace {
+// The paper's figures (section "Application to a real case") and the field test (Camp 2008).
+constexpr double kFieldFirstCrack_m = 0.02, kFieldFinalLoad_kPa = 42.0, kFieldEnd_m = 0.25;
+constexpr double kPaperFirstCrack_m = 0.017, kPaperFinalLoad_kPa = 40.0, kPaperEnd_m = 0.19;
+
+struct UnionFind {
+  std::vector<int> parent;
+  int find(int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  }
+};
+}  // namespace
+
+CapCoverReport::CapCoverReport(const io::CapCoverSpec& spec, const io::OutputDir& dir)
+    : spec_(spec), dir_(dir) {
+  if (spec_.frame_every > 0.0) std::filesystem::create_directories(dir_.path("frames"));
+}
+
+double CapCoverReport::displacement(const step::Simulation& sim) const {
+  return sim.walls[spec_.plate_wall].displacement.y - y0_plate_;
+}
+
+double CapCoverReport::load_kPa(const step::Simulation& sim) const {
+  // the particles push the plate down: force.y < 0
+  return -sim.walls[spec_.plate_wall].force.y / spec_.plate_width / 1000.0;
+}
+
+void CapCoverReport::stage_started(const step::Simulation& sim, const std::string& stage) {
+  lifting_ = stage == spec_.lift_stage;
+  if (!lifting_) return;
+  lifted_ = true;
+  y0_plate_ = sim.walls[spec_.plate_wall].displacement.y;
+  weight_kPa_ = load_kPa(sim);
+  const auto& p = sim.particles;
+  ref_x_.assign(p.size(), 0.0);
+  ref_y_.assign(p.size(), 0.0);
+  for (size_t i = 0; i < p.size(); ++i) {
+    ref_x_[p.id[i]] = p.x[i];
+    ref_y_[p.id[i]] = p.y[i];
+  }
+  curve_d_ = {0.0};
+  curve_load_ = {weight_kPa_};
+  next_sample_ = 0.001;
+  next_frame_ = 0.0;
+}
+
+void CapCoverReport::after_step(const step::Simulation& sim) {
+  const double d = lifting_ ? displacement(sim) : 0.0;
+  while (event_disp_.size() < sim.events.size()) event_disp_.push_back(d);
+  if (!lifting_) return;
+  acc_load_ += load_kPa(sim);
+  ++acc_n_;
+  if (d >= next_sample_) {
+    curve_d_.push_back(d);
+    curve_load_.push_back(acc_load_ / acc_n_);
+    acc_load_ = 0.0;
+    acc_n_ = 0;
+    next_sample_ += 0.001;
+  }
+  if (spec_.frame_every > 0.0 && d >= next_frame_) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frames/frame_%03d.png", frame_++);
+    char title[160];
+    std::snprintf(title, sizeof title, "plate displacement %.1f cm, load %.1f kN/m2, %lld broken bonds",
+                  100 * d, load_kPa(sim),
+                  static_cast<long long>(sim.broken_tensile + sim.broken_shear));
+    io::render_png(sim, dir_.path(name), title);
+    frames_.push_back({d, name});
+    next_frame_ += spec_.frame_every;
+  }
+}
+
+void CapCoverReport::history_header(std::ostream& out) const {
+  out << ",plate_displacement_m,plate_load_kPa";
+}
+
+void CapCoverReport::history_row(std::ostream& out, const step::Simulation& sim) const {
+  out << "," << (lifted_ ? displacement(sim) : 0.0) << "," << load_kPa(sim);
+}
+
+nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& text) {
+  using nlohmann::json;
+  const auto& p = sim.particles;
+  json out;
+  if (!lifted_) return out;
+  // reference clay layer
+  double bottom = 1e300, top = -1e300, dsum = 0.0;
+  int64_t nclay = 0;
+  std::vector<double> r_of(p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    r_of[p.id[i]] = p.r[i];
+    if (p.material[i] != spec_.clay) continue;
+    bottom = std::min(bottom, ref_y_[p.id[i]] - p.r[i]);
+    top = std::max(top, ref_y_[p.id[i]] + p.r[i]);
+    dsum += 2 * p.r[i];
+    ++nclay;
+  }
+  const double dmean = nclay ? dsum / nclay : 0.0, thick = top - bottom;
+  const double link = spec_.crack_link_diameters * dmean;
+  // clay-clay failures in time order, at reference positions
+  struct F {
+    double x, y, disp;
+    bool tensile;
+  };
+  std::vector<F> f;
+  int64_t tensile = 0, shear = 0, in_sand = 0;
+  for (size_t k = 0; k < sim.events.size(); ++k) {
+    const auto& e = sim.events[k];
+    if (spec_.sand >= 0 && (e.material_i == spec_.sand || e.material_j == spec_.sand)) ++in_sand;
+    if (e.material_i != spec_.clay || e.material_j != spec_.clay) continue;
+    const bool t = e.mode == step::FailureMode::kTensile;
+    (t ? tensile : shear)++;
+    f.push_back({0.5 * (ref_x_[e.id_i] + ref_x_[e.id_j]), 0.5 * (ref_y_[e.id_i] + ref_y_[e.id_j]),
+                 k < event_disp_.size() ? event_disp_[k] : 0.0, t});
+  }
+  UnionFind uf;
+  uf.parent.resize(f.size());
+  std::vector<int> count(f.size(), 1), first(f.size());
+  std::vector<double> ymin(f.size()), ymax(f.size());
+  int crack_root_first = -1;
+  double crack_confirmed = -1.0, through = -1.0;
+  for (size_t k = 0; k < f.size(); ++k) {
+    uf.parent[k] = static_cast<int>(k);
+    first[k] = static_cast<int>(k);
+    ymin[k] = ymax[k] = f[k].y;
+    for (size_t m = 0; m < k; ++m) {
+      if (std::hypot(f[k].x - f[m].x, f[k].y - f[m].y) >= link) continue;
+      int a = uf.find(static_cast<int>(k)), b = uf.find(static_cast<int>(m));
+      if (a == b) continue;
+      if (a < b) std::swap(a, b);
+      uf.parent[a] = b;
+      count[b] += count[a];
+      first[b] = std::min(first[b], first[a]);
+      ymin[b] = std::min(ymin[b], ymin[a]);
+      ymax[b] = std::max(ymax[b], ymax[a]);
+    }
+    const int root = uf.find(static_cast<int>(k));
+    if (crack_root_first < 0 && count[root] >= spec_.crack_min_bonds) {
+      crack_root_first = first[root];
+      crack_confirmed = f[k].disp;
+    }
+    if (through < 0.0 && count[root] >= spec_.crack_min_bonds && ymin[root] - bottom < dmean &&
+        top - ymax[root] < dmean)
+      through = f[k].disp;
+  }
+  double depth = 0.0;
+  int ncracks = 0;
+  for (size_t k = 0; k < f.size(); ++k)
+    if (uf.find(static_cast<int>(k)) == static_cast<int>(k) && count[k] >= spec_.crack_min_bonds) {
+      ++ncracks;
+      depth = std::max(depth, std::min(1.0, (ymax[k] - ymin[k] + dmean) / thick));
+    }
+  // load curve figures
+  size_t imax = 0;
+  for (size_t k = 0; k < curve_load_.size(); ++k)
+    if (curve_load_[k] > curve_load_[imax]) imax = k;
+  const double final_load = curve_load_.back(), final_disp = curve_d_.back();
+  const F* fc = crack_root_first >= 0 ? &f[crack_root_first] : nullptr;
+  out = {{"first_crack_displacement_m", fc ? json(fc->disp) : json(nullptr)},
+         {"first_crack_confirmed_at_m", crack_confirmed >= 0 ? json(crack_confirmed) : json(nullptr)},
+         {"first_crack_mode", fc ? json(fc->tensile ? "tensile" : "shear") : json(nullptr)},
+         {"first_crack_x_m", fc ? json(fc->x) : json(nullptr)},
+         {"first_failure_displacement_m", f.empty() ? json(nullptr) : json(f[0].disp)},
+         {"weight_load_kPa", weight_kPa_},
+         {"final_load_kPa", final_load},
+         {"final_displacement_m", final_disp},
+         {"max_load_kPa", curve_load_[imax]},
+         {"displacement_at_max_load_m", curve_d_[imax]},
+         {"broken_bonds_tensile", tensile},
+         {"broken_bonds_shear", shear},
+         {"broken_bonds_in_sand", in_sand},
+         {"cracks", ncracks},
+         {"crack_depth_ratio", depth},
+         {"through_crack_displacement_m", through >= 0 ? json(through) : json(nullptr)},
+         {"clay_layer_m", {bottom, top}},
+         {"clay_mean_diameter_m", dmean},
+         {"crack_link_distance_m", link},
+         {"reference",
+          {{"field", {{"first_crack_m", kFieldFirstCrack_m},
+                      {"final_load_kPa", kFieldFinalLoad_kPa},
+                      {"end_displacement_m", kFieldEnd_m}}},
+           {"paper_dem", {{"first_crack_m", kPaperFirstCrack_m},
+                          {"final_load_kPa", kPaperFinalLoad_kPa},
+                          {"end_displacement_m", kPaperEnd_m}}}}}};
+  // load-displacement plot (the paper's Figure 7)
+  io::Plot plot;
+  plot.title = "Cap-cover bursting test: plate load against plate displacement";
+  plot.xlabel = "plate displacement (cm)";
+  plot.ylabel = "load on the plate (kN/m2)";
+  io::Series s{"claydem", {}, {}};
+  for (size_t k = 0; k < curve_d_.size(); ++k) {
+    s.x.push_back(100 * curve_d_[k]);
+    s.y.push_back(curve_load_[k]);
+  }
+  plot.series.push_back(s);
+  plot.markers.push_back({"field: first crack 2 cm", 100 * kFieldFirstCrack_m, 0, true, 0.1, 0.6, 0.1});
+  plot.markers.push_back({"paper DEM: first crack 1.7 cm", 100 * kPaperFirstCrack_m, 0, true, 0.5, 0.5, 0.5});
+  if (fc) plot.markers.push_back({"claydem: first crack", 100 * fc->disp, 0, true, 0.85, 0.0, 0.0});
+  plot.markers.push_back({"field: 42 kN/m2 at 25 cm", 100 * kFieldEnd_m, kFieldFinalLoad_kPa, false, 0.1, 0.6, 0.1});
+  plot.markers.push_back({"paper DEM: ~40 kN/m2 at 19 cm", 100 * kPaperEnd_m, kPaperFinalLoad_kPa, false, 0.5, 0.5, 0.5});
+  io::plot_png(plot, dir_.path("load_displacement.png"));
+  // snapshot at the first crack: the first frame once the crack is confirmed
+  if (crack_confirmed >= 0)
+    for (const auto& [d, name] : frames_)
+      if (d >= crack_confirmed) {
+        std::filesystem::copy_file(dir_.path(name), dir_.path("first_crack.png"),
+                                   std::filesystem::copy_options::overwrite_existing);
+        break;
+      }
+  // one-screen report
+  std::ostringstream t;
+  char line[200];
+  auto cm = [](double m) { return 100.0 * m; };
+  t << "claydem cap-cover bursting test                 claydem     paper (DEM)    field\n";
+  if (fc)
+    std::snprintf(line, sizeof line, "first crack at plate displacement          %7.2f cm     %5.1f cm     %5.1f cm\n",
+                  cm(fc->disp), cm(kPaperFirstCrack_m), cm(kFieldFirstCrack_m));
+  else
+    std::snprintf(line, sizeof line, "first crack at plate displacement             none     %5.1f cm     %5.1f cm\n",
+                  cm(kPaperFirstCrack_m), cm(kFieldFirstCrack_m));
+  t << line;
+  std::snprintf(line, sizeof line, "load at the end (%5.1f cm)                 %7.1f kPa   ~%4.0f kPa     %4.0f kPa\n",
+                cm(final_disp), final_load, kPaperFinalLoad_kPa, kFieldFinalLoad_kPa);
+  t << line;
+  std::snprintf(line, sizeof line, "                                                        (at %2.0f cm)    (at %2.0f cm)\n",
+                cm(kPaperEnd_m), cm(kFieldEnd_m));
+  t << line;
+  std::snprintf(line, sizeof line, "max load                                   %7.1f kPa at %.1f cm\n",
+                curve_load_[imax], cm(curve_d_[imax]));
+  t << line;
+  std::snprintf(line, sizeof line, "weight of the layers on the plate          %7.1f kPa\n", weight_kPa_);
+  t << line;
+  std::snprintf(line, sizeof line, "first crack: %s at x = %.2f m; %d crack(s), deepest %.0f%% of the clay\n",
+                fc ? (fc->tensile ? "tensile" : "shear") : "-", fc ? fc->x : 0.0, ncracks, 100 * depth);
+  t << line;
+  if (through >= 0)
+    std::snprintf(line, sizeof line, "a crack crosses the whole clay layer at   %7.2f cm: the barrier is no longer tight\n",
+                  cm(through));
+  else
+    std::snprintf(line, sizeof line, "no crack crosses the whole clay layer\n");
+  t << line;
+  std::snprintf(line, sizeof line, "broken bonds in the clay: %lld tensile, %lld shear; in the sand: %lld\n",
+                static_cast<long long>(tensile), static_cast<long long>(shear),
+                static_cast<long long>(in_sand));
+  t << line;
+  text = t.str();
+  io::write_file_atomic(dir_.path("report.txt"), text);
+  return out;
+}
+
+}  // namespace claydem::lab

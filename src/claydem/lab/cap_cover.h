@@ -1,0 +1,60 @@
+// claydem::lab::CapCoverReport -- the analysis of the cap-cover bursting test (the
+// paper's Figures 7-9): plate load against plate displacement, first crack, crack depth
+// through the clay layer, snapshots, and a one-screen report against paper and field.
+//
+// Definitions (docs/cap_cover.md):
+//  * plate load (kPa) = vertical force of the particles on the plate per metre of profile
+//    / plate width / 1000, averaged over each millimetre of plate displacement;
+//  * reference state = the model at the start of the lift stage; failures are located at
+//    the reference positions of their two particles (material coordinates);
+//  * a crack = a set of clay-clay bond failures linked pairwise closer than
+//    crack_link_diameters x the mean clay diameter, with at least crack_min_bonds members;
+//    the first crack is the earliest failure of the first set to reach that size, and
+//    first_crack_displacement_m is the plate displacement at that failure (isolated failures
+//    that never grow into a crack are not the first crack);
+//  * crack depth ratio = vertical extent of a crack in the reference clay layer (plus one
+//    mean diameter) / layer thickness, at most 1; the barrier loses tightness when a crack
+//    comes within one mean diameter of both the bottom and the top of the layer.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "claydem/io/output_dir.h"
+#include "claydem/io/scenario.h"
+#include "claydem/step/simulation.h"
+
+namespace claydem::lab {
+
+class CapCoverReport {
+ public:
+  CapCoverReport(const io::CapCoverSpec& spec, const io::OutputDir& dir);
+  void stage_started(const step::Simulation& sim, const std::string& stage);
+  void after_step(const step::Simulation& sim);
+  void history_header(std::ostream& out) const;
+  void history_row(std::ostream& out, const step::Simulation& sim) const;
+  // Analysis, plots, report.txt; returns the figures for summary.json and the text report.
+  nlohmann::json finish(const step::Simulation& sim, std::string& text);
+
+ private:
+  double load_kPa(const step::Simulation& sim) const;
+  double displacement(const step::Simulation& sim) const;
+
+  io::CapCoverSpec spec_;
+  const io::OutputDir& dir_;
+  bool lifting_ = false, lifted_ = false;
+  double y0_plate_ = 0.0;
+  double weight_kPa_ = 0.0;
+  std::vector<double> ref_x_, ref_y_;  // by particle id
+  std::vector<double> event_disp_;     // plate displacement at each event
+  std::vector<double> curve_d_, curve_load_;
+  double acc_load_ = 0.0;
+  int64_t acc_n_ = 0;
+  double next_sample_ = 0.0;
+  double next_frame_ = 0.0;
+  int frame_ = 0;
+  std::vector<std::pair<double, std::string>> frames_;  // displacement, file
+};
+
+}  // namespace claydem::lab
