@@ -35,7 +35,7 @@ target_link_libraries(claydem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlpl
                       nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 
 # The built-in default scenario is embedded in the program.
-set(CLAYDEM_DEFAULT_SCENARIO ${CMAKE_SOURCE_DIR}/scenarios/demo.toml)
+set(CLAYDEM_DEFAULT_SCENARIO ${CMAKE_SOURCE_DIR}/scenarios/cap_cover.toml)
 file(READ ${CLAYDEM_DEFAULT_SCENARIO} CLAYDEM_DEFAULT_SCENARIO_TEXT)
 configure_file(app/default_scenario.cpp.in ${CMAKE_BINARY_DIR}/generated/default_scenario.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CLAYDEM_DEFAULT_SCENARIO})

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 #include <filesystem>
 #include <iostream>
 
@@ -22,8 +23,12 @@ int main(int argc, char** argv) {
   // OpenMP threads that wait at a barrier spin for a short while only, then sleep: a
   // long spin (GOMP's default) makes every step crawl when the cores are shared with
   // other work. An explicit OMP_WAIT_POLICY / GOMP_SPINCOUNT from the user wins.
-  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT"))
+  // libgomp reads its environment when it loads, so the program starts itself again
+  // with the setting (once; if that fails it simply goes on with the default).
+  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) {
     setenv("GOMP_SPINCOUNT", "20000", 0);
+    execv("/proc/self/exe", argv);
+  }
   CLI::App app{"claydem: discrete element engine and virtual laboratory for cohesive soils"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "claydem 0.1.0");
@@ -31,7 +36,7 @@ int main(int argc, char** argv) {
   std::string scenario_path, out_dir;
   int threads = 0;
   bool quiet = false;
-  CLI::App* run = app.add_subcommand("run", "run a scenario (default: the built-in demo)");
+  CLI::App* run = app.add_subcommand("run", "run a scenario (default: the built-in cap-cover bursting test)");
   run->add_option("scenario", scenario_path, "scenario TOML file (omit for the built-in one)");
   run->add_option("--out", out_dir, "results folder (default results/<scenario name>)");
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
@@ -62,14 +67,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     io::Scenario sc = scenario_path.empty()
-                          ? io::read_scenario_text(app::kDefaultScenario, "<built-in demo>")
+                          ? io::read_scenario_text(app::kDefaultScenario, "<built-in cap_cover.toml>")
                           : io::read_scenario_file(scenario_path);
     lab::RunOptions opt;
     opt.threads = threads;
     opt.quiet = quiet;
     opt.out_dir = !out_dir.empty() ? out_dir
                   : scenario_path.empty()
-                      ? "results/demo"
+                      ? "results/cap_cover"
                       : "results/" + std::filesystem::path(scenario_path).stem().string();
     const lab::RunReport rep = lab::run_scenario(sc, opt);
     if (!quiet)

@@ -188,6 +188,9 @@ int main(int argc, char** argv) {
                        ? "local 0.2 (gravity damped too)"
                        : "viscous normal beta 0.18 of critical, no local damping";
   out["file"] = file;
+  // OpenMP waiting policy in force (libgomp reads these when it loads, before main()).
+  for (const char* v : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT", "OMP_PROC_BIND"})
+    out["env"][v] = std::getenv(v) ? std::getenv(v) : "";
   out["dt"] = bench::kDt;
   out["median_loop_s"] = med;
   out["median_s_per_step"] = med / steps;

@@ -4,8 +4,10 @@
    python3 bench/report.py --runs DIR --peers /work/shared/peers/README.md --out FILE.json
                            [--command "how the runs were made"]
 
-DIR holds one <problem>_N<n>_t<threads>_r<rep>.json per run (and optionally a .busy file
-with the machine's busy fraction before the run). The peers' figures (LAMMPS, LIGGGHTS,
+DIR holds one JSON per run (any name; a <name>.busy file beside it may give the machine's
+busy fraction before the run). A run is CONTENDED when its process CPU time / wall time
+< 0.9 x threads (someone else had the cores); the medians use the uncontended runs only
+(all runs when none is clean), and the table says how many were clean. The peers' figures (LAMMPS, LIGGGHTS,
 YADE particle-steps/s, peak RSS) are parsed from section 7 of the peers' README; the peer
 codes themselves are not run. Prints a markdown table (ratio = claydem / peer, > 1 means
 claydem is faster) and writes every run, the medians and the matched peer figures to FILE.
@@ -44,9 +46,13 @@ def machine():
 
 
 def git_commit(repo):
+    """HEAD at report time and whether src/ had uncommitted edits (read-only git calls)."""
     try:
-        return subprocess.run(["git", "-C", repo, "rev-parse", "HEAD"], capture_output=True,
+        head = subprocess.run(["git", "-C", repo, "rev-parse", "HEAD"], capture_output=True,
                               text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", repo, "status", "--porcelain", "--", "src"],
+                               capture_output=True, text=True, check=True).stdout.strip() != ""
+        return dict(head=head, src_dirty=dirty)
     except Exception:
         return None
 
@@ -70,7 +76,9 @@ def main():
             if os.path.exists(busy):
                 r["machine_busy_before"] = float(open(busy).read())
             r["source"] = os.path.basename(fn)
-        key = (j["problem"], j["n"], j["steps"], j["threads"])
+            r["cpu_per_wall"] = r["cpu_s"] / r["loop_s"]
+            r["contended"] = r["cpu_per_wall"] < 0.9 * j["threads"]
+        key = (j["problem"], j["n"], j["steps"], j["threads"], j["damping"])
         g = groups.setdefault(key, dict(problem=j["problem"], n=j["n"], steps=j["steps"],
                                         threads=j["threads"], damping=j["damping"], dt=j["dt"],
                                         runs=[]))
@@ -79,14 +87,18 @@ def main():
     peers = peers_table(a.peers)
     order = {"p3": 0, "p1": 1, "p2": 2}
     configs = []
-    for key in sorted(groups, key=lambda k: (order[k[0]], k[1], k[3])):
+    for key in sorted(groups, key=lambda k: (order[k[0]], k[4].startswith("viscous"), k[1], k[3])):
         g = groups[key]
-        runs = g["runs"]
+        clean = [r for r in g["runs"] if not r["contended"]]
+        g["clean_runs"] = len(clean)
+        runs = clean if clean else g["runs"]
         loops = [r["loop_s"] for r in runs]
         med = statistics.median(loops)
         g["median_loop_s"] = med
         g["median_particle_steps_per_s"] = g["n"] * g["steps"] / med
         g["all_particle_steps_per_s"] = [r["particle_steps_per_s"] for r in runs]
+        g["contended_particle_steps_per_s"] = [r["particle_steps_per_s"] for r in g["runs"]
+                                               if r["contended"]]
         g["peak_rss_mib"] = max(r["peak_rss_mib"] for r in runs)
         g["bytes_per_particle_rss"] = max(r["bytes_per_particle_rss"] for r in runs)
         g["bytes_per_particle_public_state"] = max(r["bytes_per_particle_public_state"] for r in runs)
@@ -116,9 +128,11 @@ def main():
             "LIGGGHTS | ratio | YADE | ratio |")
     lines = [head, "|" + "---|" * 15]
     for g in configs:
-        cells = [g["problem"].upper(), str(g["n"]), str(g["steps"]), str(g["threads"]),
-                 "%s (%s)" % (fmt(g["median_particle_steps_per_s"]),
-                              ", ".join(fmt(v) for v in g["all_particle_steps_per_s"])),
+        pname = g["problem"].upper() + (" viscous" if g["damping"].startswith("viscous") else "")
+        cells = [pname, str(g["n"]), str(g["steps"]), str(g["threads"]),
+                 "%s (%s; %d/%d clean)" % (fmt(g["median_particle_steps_per_s"]),
+                                           ", ".join(fmt(v) for v in g["all_particle_steps_per_s"]),
+                                           g["clean_runs"], len(g["runs"])),
                  "%.4f" % g["z_end"], str(g["rebuilds"]), "%.1f" % g["peak_rss_mib"],
                  "%.0f / %.0f" % (g["bytes_per_particle_rss"], g["bytes_per_particle_public_state"])]
         for code in ("LAMMPS", "LIGGGHTS", "YADE"):
@@ -134,6 +148,8 @@ def main():
     print("2-core machine; peer codes not installed or run here). Peers' threads = 1 or 2 MPI ranks")
     print("(LAMMPS, LIGGGHTS) or OpenMP threads (YADE). ratio = claydem / peer (> 1: claydem faster).")
     print("P2 peers: LAMMPS = central harmonic bonds; YADE = P2NM (no-moment contact bond).")
+    print("claydem median over uncontended runs (cpu/wall >= 0.9 x threads); the parentheses list")
+    print("those runs. 'viscous' rows: claydem with a normal dashpot (beta 0.18) instead of local damping.")
     print()
     print("\n".join(lines))
 

@@ -9,10 +9,15 @@
 #
 # Environment: BUILD (build dir with bench/claydem_peers_bench, default <repo>/build-bench),
 #   PEERS (peers folder, read-only; copied to a scratch dir), REPS (2), THREADS ("1 2"),
-#   P3_100K_STEPS (10000), P1_50K (0), IDLE_BUSY (0.25: wait before each run until the
+#   P3_100K_STEPS (10000), P1_50K (0), VISCOUS (1: also P1 10k and P3 10k with the
+#   viscous-dashpot damping variant), IDLE_BUSY (0.25: wait before each run until the
 #   other processes use less than this fraction of the machine...), IDLE_WAIT (... for at
-#   most this many seconds, 120), OUT (result JSON, default bench/results/claydem_<date>.json).
+#   most this many seconds, 120), RETRIES (2: rerun a run that was CONTENDED, i.e. whose
+#   process CPU time / wall time < 0.9 x threads, at most this many times; every run is
+#   kept, report.py takes the median of the uncontended ones), RUN_TIMEOUT (300 s per run),
+#   OUT (result JSON, default bench/results/claydem_<date>.json).
 # Repetitions are interleaved like the peers': every configuration once, then again.
+# This machine may be shared: a run's CPU time / wall time tells whether it had the cores.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/.." && pwd)
@@ -24,6 +29,9 @@ P3_100K_STEPS=${P3_100K_STEPS:-10000}
 P1_50K=${P1_50K:-0}
 IDLE_BUSY=${IDLE_BUSY:-0.25}
 IDLE_WAIT=${IDLE_WAIT:-120}
+RETRIES=${RETRIES:-2}
+RUN_TIMEOUT=${RUN_TIMEOUT:-300}
+VISCOUS=${VISCOUS:-1}
 date_tag=$(date +%Y%m%d_%H%M%S)
 OUT=${OUT:-$here/results/claydem_$date_tag.json}
 exe=$BUILD/bench/claydem_peers_bench
@@ -40,10 +48,15 @@ mkdir -p "$runs"
 echo "run_bench: peers' figures are taken from $PEERS/README.md section 7 (peers NOT installed, NOT run)"
 echo "run_bench: generating P1 state files in $data (python3 gen.py p1 N)"
 (cd "$data" && python3 gen.py p1 10000 >/dev/null)
-configs=("p3 10000 10000" "p3 100000 $P3_100K_STEPS" "p1 10000 20000" "p2 10000 10000")
+# problem N steps damping
+configs=("p3 10000 10000 local" "p3 100000 $P3_100K_STEPS local" "p1 10000 20000 local"
+         "p2 10000 10000 local")
+if [ "$VISCOUS" = 1 ]; then
+  configs+=("p3 10000 10000 viscous" "p1 10000 20000 viscous")
+fi
 if [ "$P1_50K" = 1 ]; then
   (cd "$data" && python3 gen.py p1 50000 >/dev/null)
-  configs+=("p1 50000 20000")
+  configs+=("p1 50000 20000 local")
 fi
 
 # Fraction of the whole machine busy over one second (from /proc/stat).
@@ -67,16 +80,33 @@ wait_idle() {
 }
 
 t_start=$(date +%s)
+# 0 when the run in $1 (JSON) had its cores (cpu/wall >= 0.9 x threads), 1 otherwise.
+contended() {
+  python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); x=r["runs"][0]
+sys.exit(0 if x["cpu_s"] < 0.9 * r["threads"] * x["loop_s"] else 1)' "$1" && return 0 || return 1
+}
 for rep in $(seq 1 "$REPS"); do
   for cfg in "${configs[@]}"; do
-    read -r prob n steps <<<"$cfg"
+    read -r prob n steps damp <<<"$cfg"
     for t in $THREADS; do
-      tag=${prob}_N${n}_t${t}_r${rep}
-      busy=$(wait_idle)
-      echo "== $tag (steps $steps, machine busy before: $busy)"
-      "$exe" --problem "$prob" --n "$n" --steps "$steps" --threads "$t" --reps 1 \
-             --data "$data" --json "$runs/$tag.json"
-      echo "$busy" >"$runs/$tag.busy"
+      for try in $(seq 0 "$RETRIES"); do
+        tag=${prob}_N${n}_${damp}_t${t}_r${rep}_try${try}
+        busy=$(wait_idle)
+        echo "== $tag (steps $steps, machine busy before: $busy)"
+        echo "$busy" >"$runs/$tag.busy"
+        if ! timeout "$RUN_TIMEOUT" "$exe" --problem "$prob" --n "$n" --steps "$steps" \
+               --threads "$t" --reps 1 --damping "$damp" --data "$data" --json "$runs/$tag.json"; then
+          echo "   run failed or timed out after $RUN_TIMEOUT s"
+          rm -f "$runs/$tag.json"
+          echo "$tag timeout" >>"$runs/failed.txt"
+          continue
+        fi
+        if contended "$runs/$tag.json"; then
+          echo "   CONTENDED (cpu/wall < 0.9 x threads: other processes were running)"
+          continue
+        fi
+        break
+      done
     done
   done
 done

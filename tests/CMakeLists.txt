@@ -7,3 +7,13 @@ target_compile_definitions(claydem_tests PRIVATE
   CLAYDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLAYDEM_BINARY="$<TARGET_FILE:claydem>")
 add_dependencies(claydem_tests claydem)
 gtest_discover_tests(claydem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT GOMP_SPINCOUNT=20000)
+
+# End-to-end runs of whole scenarios: Release only (too slow under the sanitizers).
+file(GLOB CLAYDEM_INTEGRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
+add_executable(claydem_integration_tests ${CLAYDEM_INTEGRATION_SOURCES})
+target_link_libraries(claydem_integration_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(claydem_integration_tests PRIVATE
+  CLAYDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLAYDEM_BINARY="$<TARGET_FILE:claydem>")
+add_dependencies(claydem_integration_tests claydem)
+gtest_discover_tests(claydem_integration_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS integration TIMEOUT 900)

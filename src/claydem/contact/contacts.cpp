@@ -38,12 +38,22 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
   const auto& oa = list.*A;
   const auto& ob = list.*B;
   const size_t no = oa.size(), nn = na.size();
-  out.resize(0);
-  out.resize(nn + no);  // upper bound; shrunk at the end
-  size_t o = 0, n = 0, k = 0;
   auto less = [](int32_t a1, int32_t b1, int32_t a2, int32_t b2) {
     return a1 < a2 || (a1 == a2 && b1 < b2);
   };
+  // First pass: the exact size (new pairs + old bonded pairs absent from the new list),
+  // so that the arrays hold no spare capacity.
+  size_t total = nn;
+  for (size_t o = 0, n = 0; o < no;) {
+    if (n < nn && less(na[n], nb[n], oa[o], ob[o])) {
+      ++n;
+    } else {
+      if (!(n < nn && oa[o] == na[n] && ob[o] == nb[n]) && (list.flags[o] & kBonded)) ++total;
+      ++o;
+    }
+  }
+  out.resize(total);
+  size_t o = 0, n = 0, k = 0;
   auto copy_old = [&](size_t from, size_t to) {
     out.fs[to] = list.fs[from];
     out.fn[to] = list.fn[from];
@@ -75,7 +85,6 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
       ++n;
     }
   }
-  out.resize(k);
   std::swap(list, out);
 }
 }  // namespace

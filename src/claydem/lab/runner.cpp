@@ -190,7 +190,14 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
           w.servo_gain_factor = wc.servo_gain;
         } else {
           w.control = core::WallControl::kVelocity;
-          w.velocity = wc.velocity;
+          w.ramp_duration = wc.ramp;
+          if (wc.ramp > 0.0) {  // from the current velocity to the new one
+            w.ramp_from = w.velocity;
+            w.ramp_to = wc.velocity;
+            w.ramp_t0 = sim.time;
+          } else {
+            w.velocity = wc.velocity;
+          }
         }
       }
       const double stable_dt = sim.estimate_timestep(1.0);

@@ -1,0 +1,61 @@
+// The reduced cap-cover bursting test (scenarios/cap_cover_small.toml) end to end:
+// qualitative physics of the paper's Figures 7-9 on 1250 particles.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct SmallRun {
+  int status;
+  nlohmann::json summary;
+  fs::path dir;
+};
+
+SmallRun run_small(int threads) {
+  const fs::path out = fs::temp_directory_path() /
+                       ("claydem_cc_" + std::to_string(::getpid()) + "_" + std::to_string(threads));
+  fs::remove_all(out);
+  const std::string cmd = std::string(CLAYDEM_BINARY) + " run " + CLAYDEM_SOURCE_DIR +
+                          "/scenarios/cap_cover_small.toml --quiet --threads " +
+                          std::to_string(threads) + " --out " + out.string() + " > /dev/null";
+  SmallRun r{std::system(cmd.c_str()), {}, out};
+  std::ifstream in(out / "summary.json");
+  if (in) r.summary = nlohmann::json::parse(in);
+  return r;
+}
+
+TEST(CapCoverSmall, LoadRisesFailuresAreTensileInTheClayNoneInTheSand) {
+  const SmallRun r = run_small(2);
+  ASSERT_EQ(r.status, 0);
+  const auto& s = r.summary;
+  for (const char* f : {"history.csv", "events.csv", "load_displacement.png", "report.txt",
+                        "final.png", "frames/frame_000.png"})
+    EXPECT_TRUE(fs::exists(r.dir / f)) << f;
+  // the layers' weight is on the plate before the lift: (0.3 m x 1.7 + 0.5 m x 2.0) t/m3 g
+  EXPECT_NEAR(s["weight_load_kPa"].get<double>(), 14.8, 3.0);
+  // lifting adds load beyond the weight
+  EXPECT_GT(s["max_load_kPa"].get<double>(), 1.3 * s["weight_load_kPa"].get<double>());
+  EXPECT_GT(s["final_load_kPa"].get<double>(), s["weight_load_kPa"].get<double>());
+  // the sand has no bonds: no failure there; the clay does fail, mostly in tension
+  EXPECT_EQ(s["broken_bonds_in_sand"].get<int>(), 0);
+  const int tensile = s["broken_bonds_tensile"], shear = s["broken_bonds_shear"];
+  EXPECT_GT(tensile, 5);
+  EXPECT_GT(tensile, shear);
+  ASSERT_FALSE(s["first_crack_displacement_m"].is_null());
+  EXPECT_EQ(s["first_crack_mode"], "tensile");
+  // the first crack forms within the plate's reach, after the lift started
+  EXPECT_LT(std::abs(s["first_crack_x_m"].get<double>()), 2.0);
+  EXPECT_GT(s["first_crack_displacement_m"].get<double>(), 0.0);
+  EXPECT_LT(s["first_crack_displacement_m"].get<double>(), 0.08);
+  fs::remove_all(r.dir);
+}
+
+}  // namespace
