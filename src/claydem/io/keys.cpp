@@ -183,8 +183,10 @@ constexpr KeySpec kKeys[] = {
    "Stage during which the plate is lifted (reference state = its start)."},
   {"cap_cover", "crack_min_bonds", T::kInteger, false, 2, 1e6, false, false, 5, "5",
    "Broken bonds linked together that make a crack (isolated failures do not)."},
-  {"cap_cover", "crack_link_diameters", T::kNumber, false, 0, 100, true, false, 1.5, "1.5",
-   "Two failures belong to one crack when closer than this many mean clay diameters."},
+  {"cap_cover", "crack_link_diameters", T::kNumber, false, 0, 100, true, false, 2.0, "2",
+   "Two failures belong to one crack when closer than this many mean clay diameters (2: at "
+   "most one disc between them; only touching pairs are bonded, so a crack also crosses "
+   "unbonded neighbour pairs that leave no failure event)."},
   {"cap_cover", "frame_every_m", T::kNumber, false, 0, 10, false, false, 0.01, "0.01",
    "Plate displacement between two snapshots in frames/ (0: none)."},
 };

@@ -79,7 +79,7 @@ struct CapCoverSpec {
   int32_t clay = -1, sand = -1;  // materials (sand -1: none)
   std::string lift_stage;
   int64_t crack_min_bonds = 5;
-  double crack_link_diameters = 1.5;
+  double crack_link_diameters = 2.0;
   double frame_every = 0.01;  // m of plate displacement between snapshots (0: none)
 };
 

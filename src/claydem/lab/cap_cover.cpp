@@ -158,6 +158,18 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
         top - ymax[root] < dmean)
       through = f[k].disp;
   }
+  {  // every clay failure with its reference position and crack (-1: isolated)
+    std::ostringstream c;
+    c << "index,x_ref_m,y_ref_m,plate_displacement_m,mode,crack\n";
+    c.precision(8);
+    for (size_t k = 0; k < f.size(); ++k) {
+      const int root = uf.find(static_cast<int>(k));
+      c << k << "," << f[k].x << "," << f[k].y << "," << f[k].disp << ","
+        << (f[k].tensile ? "tensile" : "shear") << ","
+        << (count[root] >= spec_.crack_min_bonds ? root : -1) << "\n";
+    }
+    io::write_file_atomic(dir_.path("cracks.csv"), c.str());
+  }
   double depth = 0.0;
   int ncracks = 0;
   for (size_t k = 0; k < f.size(); ++k)

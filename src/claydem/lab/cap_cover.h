@@ -8,7 +8,8 @@
 //  * reference state = the model at the start of the lift stage; failures are located at
 //    the reference positions of their two particles (material coordinates);
 //  * a crack = a set of clay-clay bond failures linked pairwise closer than
-//    crack_link_diameters x the mean clay diameter, with at least crack_min_bonds members;
+//    crack_link_diameters (default 2) x the mean clay diameter, with at least
+//    crack_min_bonds members (cracks.csv lists every failure with its crack);
 //    the first crack is the earliest failure of the first set to reach that size, and
 //    first_crack_displacement_m is the plate displacement at that failure (isolated failures
 //    that never grow into a crack are not the first crack);

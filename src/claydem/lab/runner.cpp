@@ -343,6 +343,7 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
     for (auto it = cc.begin(); it != cc.end(); ++it) summary[it.key()] = it.value();
     summary["files"].push_back("load_displacement.png");
     summary["files"].push_back("report.txt");
+    summary["files"].push_back("cracks.csv");
   }
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
   dir.commit();

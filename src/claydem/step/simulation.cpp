@@ -149,6 +149,7 @@ void Simulation::rebuild() {
   wall_contacts.index(p.size());
   x_build_ = p.x;
   y_build_ = p.y;
+  refresh_mass_cache();  // masses may have been edited (rescale, new discs) before a rebuild
   max_disp2_ = 0.0;
   wall_disp_since_build_ = 0.0;
   dirty_ = false;
@@ -183,59 +184,83 @@ void Simulation::rescale(double f) {
 // ---------------------------------------------------------------- forces
 
 void Simulation::contact_forces() {
-  auto& p = particles;
+  const auto& p = particles;
   auto& c = contacts;
   const int64_t nc = static_cast<int64_t>(c.size());
   const int64_t nb = blocks_of(nc);
   block_a_.resize(std::max<int64_t>(nb, 1));
   const double dt = settings.dt;
-  const size_t nm = materials.size();
-  const contact::PairLaw* laws_ptr = laws.data();
+  const int32_t nm = static_cast<int32_t>(materials.size());
+  const contact::PairLaw* __restrict laws_ptr = laws.data();
+  // Hot loop: raw pointers (no reloads of the vectors' data through possible aliases).
+  const double* __restrict px = p.x.data();
+  const double* __restrict py = p.y.data();
+  const double* __restrict pr = p.r.data();
+  const double* __restrict pvx = p.vx.data();
+  const double* __restrict pvy = p.vy.data();
+  const double* __restrict pom = p.omega.data();
+  const double* __restrict pme = p.mass_eff.data();
+  const int32_t* __restrict pmat = p.material.data();
+  const int32_t* __restrict ci = c.i.data();
+  const int32_t* __restrict cj = c.j.data();
+  double* __restrict cfs = c.fs.data();
+  double* __restrict cfn = c.fn.data();
+  uint8_t* __restrict cfl = c.flags.data();
+  double* __restrict cfx = c.fx.data();
+  double* __restrict cfy = c.fy.data();
+  double* __restrict cti = c.ti.data();
+  double* __restrict ctj = c.tj.data();
+  double* __restrict slip_blocks = block_a_.data();
+  const bool one_law = nm == 1;  // the usual case: no material lookups per contact
   int64_t nevents = 0;
 #pragma omp parallel for schedule(static) reduction(+ : nevents) if (nb > 1)
   for (int64_t b = 0; b < nb; ++b) {
     double slip_work = 0.0;
     const int64_t hi = std::min(nc, (b + 1) * kBlock);
     for (int64_t k = b * kBlock; k < hi; ++k) {
-      const int32_t i = c.i[k], j = c.j[k];
-      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-      const double d2 = dx * dx + dy * dy, rsum = p.r[i] + p.r[j];
-      uint8_t flags = c.flags[k];
+      const int32_t i = ci[k], j = cj[k];
+      const double dx = px[j] - px[i], dy = py[j] - py[i];
+      const double d2 = dx * dx + dy * dy, rsum = pr[i] + pr[j];
+      uint8_t flags = cfl[k];
       if (!(flags & contact::kBonded) && d2 >= rsum * rsum) {  // open, unbonded: no force
-        c.fs[k] = 0.0;
-        c.fn[k] = 0.0;
-        c.flags[k] = static_cast<uint8_t>(flags & ~contact::kTouching);
-        c.fx[k] = c.fy[k] = c.ti[k] = c.tj[k] = 0.0;
+        cfs[k] = 0.0;
+        cfn[k] = 0.0;
+        cfl[k] = static_cast<uint8_t>(flags & ~contact::kTouching);
+        cfx[k] = cfy[k] = cti[k] = ctj[k] = 0.0;
         continue;
       }
       const double dist = std::sqrt(d2);
       const double nx = dx / dist, ny = dy / dist;  // from i to j
       const double tx = -ny, ty = nx;
       const double overlap = rsum - dist;
-      const double li = p.r[i] - 0.5 * overlap, lj = p.r[j] - 0.5 * overlap;
+      const double li = pr[i] - 0.5 * overlap, lj = pr[j] - 0.5 * overlap;
       // velocity of j relative to i at the contact point
-      const double spin = -lj * p.omega[j] - li * p.omega[i];
-      const double rvx = p.vx[j] - p.vx[i] + spin * tx;
-      const double rvy = p.vy[j] - p.vy[i] + spin * ty;
+      const double spin = -lj * pom[j] - li * pom[i];
+      const double rvx = pvx[j] - pvx[i] + spin * tx;
+      const double rvy = pvy[j] - pvy[i] + spin * ty;
       const double closing = -(rvx * nx + rvy * ny);
       const double vs = rvx * tx + rvy * ty;
-      const double mi = p.mass_eff[i], mj = p.mass_eff[j];
-      const contact::PairLaw& L = laws_ptr[p.material[i] * nm + p.material[j]];
-      double fs = c.fs[k];
-      const contact::LawResult res = contact::apply_law(L, overlap, closing, vs, dt,
-                                                        mi * mj / (mi + mj),
-                                                        std::min(p.r[i], p.r[j]), fs, flags);
+      const contact::PairLaw& L = one_law ? laws_ptr[0] : laws_ptr[pmat[i] * nm + pmat[j]];
+      // The effective mass only enters the law's viscous term (beta > 0).
+      double meff = 0.0;
+      if (L.beta > 0.0) {
+        const double mi = pme[i], mj = pme[j];
+        meff = mi * mj / (mi + mj);
+      }
+      double fs = cfs[k];
+      const contact::LawResult res = contact::apply_law(L, overlap, closing, vs, dt, meff,
+                                                        std::min(pr[i], pr[j]), fs, flags);
       slip_work += res.slip_work;
       if (flags & (contact::kEventTensile | contact::kEventShear)) ++nevents;
-      c.fs[k] = fs;
-      c.fn[k] = res.fn_elastic;
-      c.flags[k] = flags;
-      c.fx[k] = -res.fn * nx + fs * tx;
-      c.fy[k] = -res.fn * ny + fs * ty;
-      c.ti[k] = li * fs;
-      c.tj[k] = lj * fs;
+      cfs[k] = fs;
+      cfn[k] = res.fn_elastic;
+      cfl[k] = flags;
+      cfx[k] = -res.fn * nx + fs * tx;
+      cfy[k] = -res.fn * ny + fs * ty;
+      cti[k] = li * fs;
+      ctj[k] = lj * fs;
     }
-    block_a_[b] = slip_work;
+    slip_blocks[b] = slip_work;
   }
   friction_work_ += sum_blocks(block_a_, nb);
   pending_events_ = nevents;
@@ -298,72 +323,120 @@ void Simulation::wall_forces() {
 
 // ---------------------------------------------------------------- integration
 
+void Simulation::refresh_mass_cache() {
+  const auto& p = particles;
+  const size_t n = p.size();
+  mass_.resize(n);
+  half_inertia_.resize(n);
+  // The same expressions as the step used to evaluate per particle (1/inv_mass,
+  // 0.5/inv_inertia): the cache changes no bits. Cluster members (inverse mass 0) are
+  // skipped by the integration, their entries are never read.
+  for (size_t i = 0; i < n; ++i) {
+    mass_[i] = 1.0 / p.inv_mass[i];
+    half_inertia_[i] = 0.5 / p.inv_inertia[i];
+  }
+  mass_cache_n_ = n;
+}
+
 void Simulation::integrate() {
   auto& p = particles;
   const auto& c = contacts;
   const auto& wc = wall_contacts;
   const int64_t n = static_cast<int64_t>(p.size());
   const int64_t nb = blocks_of(n);
+  if (mass_cache_n_ != p.size()) refresh_mass_cache();
   block_a_.resize(std::max<int64_t>(nb, 1));
   block_b_.resize(std::max<int64_t>(nb, 1));
   block_c_.resize(std::max<int64_t>(nb, 1));
   const double dt = settings.dt, alpha = settings.local_damping;
   const double gx = settings.gravity.x, gy = settings.gravity.y;
+  const int32_t* __restrict cstart = c.start.data();
+  const int32_t* __restrict jstart = c.jstart.data();
+  const int32_t* __restrict jlist = c.jlist.data();
+  const double* __restrict cfx = c.fx.data();
+  const double* __restrict cfy = c.fy.data();
+  const double* __restrict cti = c.ti.data();
+  const double* __restrict ctj = c.tj.data();
+  const int32_t* __restrict wstart = wc.start.data();
+  const double* __restrict wfx = wc.fx.data();
+  const double* __restrict wfy = wc.fy.data();
+  const double* __restrict wtq = wc.tq.data();
+  double* __restrict pfx = p.fx.data();
+  double* __restrict pfy = p.fy.data();
+  double* __restrict ptq = p.tq.data();
+  double* __restrict px = p.x.data();
+  double* __restrict py = p.y.data();
+  double* __restrict pth = p.theta.data();
+  double* __restrict pvx = p.vx.data();
+  double* __restrict pvy = p.vy.data();
+  double* __restrict pom = p.omega.data();
+  const double* __restrict pim = p.inv_mass.data();
+  const double* __restrict pii = p.inv_inertia.data();
+  const double* __restrict pm = mass_.data();
+  const double* __restrict phi = half_inertia_.data();
+  const int32_t* __restrict pbody = p.body.data();
+  const uint8_t* __restrict pfix = p.fixity.data();
+  const double* __restrict xb = x_build_.data();
+  const double* __restrict yb = y_build_.data();
+  double* __restrict damp_blocks = block_a_.data();
+  double* __restrict ke_blocks = block_b_.data();
+  double* __restrict disp_blocks = block_c_.data();
 #pragma omp parallel for schedule(static) if (nb > 1)
   for (int64_t b = 0; b < nb; ++b) {
     double damp = 0.0, ke = 0.0, disp2 = 0.0;
     const int64_t hi = std::min(n, (b + 1) * kBlock);
     for (int64_t i = b * kBlock; i < hi; ++i) {
       double fx = 0.0, fy = 0.0, tq = 0.0;
-      for (int32_t k = c.start[i]; k < c.start[i + 1]; ++k) {
-        fx += c.fx[k];
-        fy += c.fy[k];
-        tq += c.ti[k];
+      for (int32_t k = cstart[i], ke_ = cstart[i + 1]; k < ke_; ++k) {
+        fx += cfx[k];
+        fy += cfy[k];
+        tq += cti[k];
       }
-      for (int32_t s = c.jstart[i]; s < c.jstart[i + 1]; ++s) {
-        const int32_t k = c.jlist[s];
-        fx -= c.fx[k];
-        fy -= c.fy[k];
-        tq += c.tj[k];
+      for (int32_t s = jstart[i], se = jstart[i + 1]; s < se; ++s) {
+        const int32_t k = jlist[s];
+        fx -= cfx[k];
+        fy -= cfy[k];
+        tq += ctj[k];
       }
-      for (int32_t k = wc.start[i]; k < wc.start[i + 1]; ++k) {
-        fx += wc.fx[k];
-        fy += wc.fy[k];
-        tq += wc.tq[k];
+      for (int32_t k = wstart[i], we = wstart[i + 1]; k < we; ++k) {
+        fx += wfx[k];
+        fy += wfy[k];
+        tq += wtq[k];
       }
-      p.fx[i] = fx;
-      p.fy[i] = fy;
-      p.tq[i] = tq;
-      if (p.body[i] >= 0) continue;  // cluster member: integrated with its body
-      const double im = p.inv_mass[i], ii = p.inv_inertia[i];
-      const double m = 1.0 / im;
+      pfx[i] = fx;
+      pfy[i] = fy;
+      ptq[i] = tq;
+      if (pbody[i] >= 0) continue;  // cluster member: integrated with its body
+      const double im = pim[i], ii = pii[i];
+      const double m = pm[i];
       double Fx = fx + m * gx, Fy = fy + m * gy, T = tq;
-      const double vx0 = p.vx[i], vy0 = p.vy[i], w0 = p.omega[i];
+      const double vx0 = pvx[i], vy0 = pvy[i], w0 = pom[i];
       const double dFx = -alpha * Fx * sgn(Fx * vx0);
       const double dFy = -alpha * Fy * sgn(Fy * vy0);
       const double dT = -alpha * T * sgn(T * w0);
       Fx += dFx;
       Fy += dFy;
       T += dT;
-      const uint8_t fix = p.fixity[i];
+      const uint8_t fix = pfix[i];
       const double vx1 = (fix & core::kFixVx) ? vx0 : vx0 + Fx * im * dt;
       const double vy1 = (fix & core::kFixVy) ? vy0 : vy0 + Fy * im * dt;
       const double w1 = (fix & core::kFixSpin) ? w0 : w0 + T * ii * dt;
       const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
       damp -= (dFx * vxm + dFy * vym + dT * wm) * dt;
-      ke += 0.5 * m * (vxm * vxm + vym * vym) + 0.5 / ii * wm * wm;
-      p.vx[i] = vx1;
-      p.vy[i] = vy1;
-      p.omega[i] = w1;
-      p.x[i] += vx1 * dt;
-      p.y[i] += vy1 * dt;
-      p.theta[i] += w1 * dt;
-      const double ddx = p.x[i] - x_build_[i], ddy = p.y[i] - y_build_[i];
+      ke += 0.5 * m * (vxm * vxm + vym * vym) + phi[i] * wm * wm;
+      pvx[i] = vx1;
+      pvy[i] = vy1;
+      pom[i] = w1;
+      const double x1 = px[i] + vx1 * dt, y1 = py[i] + vy1 * dt;
+      px[i] = x1;
+      py[i] = y1;
+      pth[i] += w1 * dt;
+      const double ddx = x1 - xb[i], ddy = y1 - yb[i];
       disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
     }
-    block_a_[b] = damp;
-    block_b_[b] = ke;
-    block_c_[b] = disp2;
+    damp_blocks[b] = damp;
+    ke_blocks[b] = ke;
+    disp_blocks[b] = disp2;
   }
   damping_work_ += sum_blocks(block_a_, nb);
   kinetic_ = sum_blocks(block_b_, nb);

@@ -140,6 +140,7 @@ class Simulation {
   void contact_forces();
   void wall_forces();
   void integrate();
+  void refresh_mass_cache();
   void integrate_clusters();
   void move_walls();
   void log_events();
@@ -155,6 +156,10 @@ class Simulation {
   bool dirty_ = true;
   int64_t pending_events_ = 0;
   std::vector<double> block_a_, block_b_, block_c_;  // fixed-block partial sums
+  // 1/inv_mass and 0.5/inv_inertia per particle, refreshed at every rebuild (and when the
+  // particle count changed): the integration divides nothing.
+  std::vector<double> mass_, half_inertia_;
+  size_t mass_cache_n_ = static_cast<size_t>(-1);
   double kinetic_ = 0.0, damping_work_ = 0.0, friction_work_ = 0.0, wall_work_ = 0.0;
 };
 
