@@ -293,7 +293,7 @@ void read_csv(Scenario& sc, Section& s, const std::string& rel, const std::strin
     for (size_t k = 0; k < sc.materials.size(); ++k)
       if (sc.materials[k].name == mat) m = static_cast<int32_t>(k);
     if (m < 0) bad("unknown material '" + mat + "'");
-    DiscSpec d{v[0], v[1], v[2], m};
+    DiscSpec d{v[0], v[1], v[2], m, 0.0, 0.0, 0.0, {}};
     d.origin = name + ":" + std::to_string(ln) + ": row of " + s.path("file") + " (" + s.file() +
                ")";
     sc.discs.push_back(d);
@@ -397,7 +397,7 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
   });
   each_table(top, root, "disc", "disc", [&](Section& s, const toml::table& t, size_t) {
     DiscSpec d{s.number("x_m"), s.number("y_m"), s.number("r_m"),
-               material_index(sc, s, "material", s.string("material"))};
+               material_index(sc, s, "material", s.string("material")), 0.0, 0.0, 0.0, {}};
     d.origin = file + ":" + std::to_string(t.source().begin.line) + ": " + s.where();
     d.vx = s.number("vx_m_per_s");
     d.vy = s.number("vy_m_per_s");
@@ -417,8 +417,7 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     for (const auto& d : generate::hex_block(o, static_cast<int>(nx), static_cast<int>(ny),
                                              s.number("r_m"), s.number("jitter"),
                                              sc.seed * 1000003ull + k)) {
-      sc.discs.push_back({d.centre.x, d.centre.y, d.r, m});
-      sc.discs.back().origin = where;
+      sc.discs.push_back({d.centre.x, d.centre.y, d.r, m, 0.0, 0.0, 0.0, where});
     }
   });
   each_table(top, root, "cluster", "cluster", [&](Section& s, const toml::table&, size_t) {

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -216,19 +217,34 @@ void Simulation::contact_forces() {
 #pragma omp parallel for schedule(static) reduction(+ : nevents) if (nb > 1)
   for (int64_t b = 0; b < nb; ++b) {
     double slip_work = 0.0;
-    const int64_t hi = std::min(nc, (b + 1) * kBlock);
-    for (int64_t k = b * kBlock; k < hi; ++k) {
+    const int64_t lo = b * kBlock, hi = std::min(nc, (b + 1) * kBlock);
+    // Pass 1 (branch-free): clear every contact's outputs, and list the contacts that
+    // carry a force (bonded, or overlapping) in order. Open unbonded contacts are done.
+    int32_t active[kBlock];
+    int32_t na = 0;
+    for (int64_t k = lo; k < hi; ++k) {
+      const int32_t i = ci[k], j = cj[k];
+      const double dx = px[j] - px[i], dy = py[j] - py[i];
+      const double d2 = dx * dx + dy * dy, rsum = pr[i] + pr[j];
+      const uint8_t flags = cfl[k];
+      const bool live = (flags & contact::kBonded) || d2 < rsum * rsum;
+      cfx[k] = cfy[k] = cti[k] = ctj[k] = 0.0;
+      // Masks, not branches (which live contacts are is unpredictable): keep the history
+      // of a live contact, clear an open one (+0.0 and the touching bit off, as before).
+      const uint64_t keep = 0 - static_cast<uint64_t>(live);
+      cfs[k] = std::bit_cast<double>(std::bit_cast<uint64_t>(cfs[k]) & keep);
+      cfn[k] = std::bit_cast<double>(std::bit_cast<uint64_t>(cfn[k]) & keep);
+      cfl[k] = static_cast<uint8_t>(flags & ~(contact::kTouching * !live));
+      active[na] = static_cast<int32_t>(k);
+      na += live;
+    }
+    // Pass 2: the law on the live contacts, in contact order.
+    for (int32_t a = 0; a < na; ++a) {
+      const int64_t k = active[a];
       const int32_t i = ci[k], j = cj[k];
       const double dx = px[j] - px[i], dy = py[j] - py[i];
       const double d2 = dx * dx + dy * dy, rsum = pr[i] + pr[j];
       uint8_t flags = cfl[k];
-      if (!(flags & contact::kBonded) && d2 >= rsum * rsum) {  // open, unbonded: no force
-        cfs[k] = 0.0;
-        cfn[k] = 0.0;
-        cfl[k] = static_cast<uint8_t>(flags & ~contact::kTouching);
-        cfx[k] = cfy[k] = cti[k] = ctj[k] = 0.0;
-        continue;
-      }
       const double dist = std::sqrt(d2);
       const double nx = dx / dist, ny = dy / dist;  // from i to j
       const double tx = -ny, ty = nx;
@@ -506,8 +522,12 @@ void Simulation::move_walls() {
   for (auto& w : walls) {
     if (w.control == core::WallControl::kServo) {
       const double measured = -dot(w.force, w.normal);  // particles pushing on the wall
+      // Gain from the wall's contact stiffnesses; with no contact yet, from the stiffest
+      // law of the wall's material with a material other than its own (the particles').
       double kmax = 0.0;
-      for (const auto& L : laws) kmax = std::max(kmax, L.kn);
+      for (size_t m = 0; m < materials.size(); ++m)
+        if (static_cast<int32_t>(m) != w.material) kmax = std::max(kmax, law(m, w.material).kn);
+      if (kmax == 0.0) kmax = law(w.material, w.material).kn;
       const double ksum = std::max(w.stiffness_sum, kmax);
       const double gain = w.servo_gain_factor / (ksum * dt);
       double vn = gain * (w.servo_target_N - measured);
