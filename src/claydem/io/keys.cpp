@@ -223,8 +223,9 @@ const KeySpec* find_key(std::string_view section, std::string_view key) {
 }
 
 std::string range_text(const KeySpec& k) {
-  return std::string(k.lo_open ? "(" : "[") + num(k.lo) + ", " + num(k.hi) +
-         (k.hi_open ? ")" : "]");
+  std::ostringstream o;  // (a stream: GCC 12 warns falsely on the string concatenation)
+  o << (k.lo_open ? "(" : "[") << num(k.lo) << ", " << num(k.hi) << (k.hi_open ? ")" : "]");
+  return o.str();
 }
 
 std::string key_reference_markdown() {
