@@ -15,6 +15,7 @@ using contact::BondRule;
 struct ShearRun {
   double peak = 0.0, residual = 0.0;
   bool bonded = true;
+  bool yielded = false;
   int shear_events = 0;
 };
 
@@ -42,6 +43,7 @@ ShearRun shear(BondRule rule, double N, double cs, double mu) {
   }
   out.residual = fs;
   out.bonded = flags & contact::kBonded;
+  out.yielded = flags & contact::kYielded;
   return out;
 }
 
@@ -54,6 +56,7 @@ TEST(BondLaw, PfcPeakThenFriction) {
     EXPECT_NEAR(r.peak, std::max(cs, mu * N), kInc) << "Cs " << cs;
     EXPECT_DOUBLE_EQ(r.residual, mu * N);
     EXPECT_FALSE(r.bonded);
+    EXPECT_FALSE(r.yielded);
     EXPECT_EQ(r.shear_events, 1);
   }
 }
@@ -74,6 +77,7 @@ TEST(BondLaw, Law2PlateauBondKept) {
     EXPECT_DOUBLE_EQ(r.peak, std::max(cs, mu * N));
     EXPECT_DOUBLE_EQ(r.residual, std::max(cs, mu * N));
     EXPECT_TRUE(r.bonded);
+    EXPECT_TRUE(r.yielded);  // kept, but marked as sheared plastically
     EXPECT_EQ(r.shear_events, 0);
   }
 }

@@ -54,6 +54,8 @@ enum ContactFlag : uint8_t {
   kTouching = 4,      // carried a force in the last step
   kEventTensile = 8,  // bond broke in tension this step (cleared when the event is logged)
   kEventShear = 16,   // bond broke in shear this step
+  kYielded = 32,      // bond held at its shear limit at least once (law2/law3: the
+                      // plastic shear of a bond that is kept, the paper's shear damage)
 };
 
 struct LawResult {
@@ -97,6 +99,7 @@ inline LawResult apply_law(const PairLaw& L, double overlap, double closing, dou
         const double held = sign_of(fs) * limit;
         slip = L.ks > 0.0 ? limit * std::abs(fs - held) / L.ks : 0.0;
         fs = held;
+        flags |= kYielded;
       }
     }
   }

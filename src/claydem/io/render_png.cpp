@@ -60,6 +60,13 @@ void render_png(const step::Simulation& sim, const std::string& path, const std:
       ++broken[index_of[e.id_j]];
     }
   }
+  // discs holding a bond that yielded in shear (kept, plastic): orange outline
+  std::vector<char> yielded(p.size(), 0);
+  for (size_t k = 0; k < sim.contacts.size(); ++k) {
+    const uint8_t f = sim.contacts.flags[k];
+    if ((f & contact::kBonded) && (f & contact::kYielded))
+      yielded[sim.contacts.i[k]] = yielded[sim.contacts.j[k]] = 1;
+  }
   cairo_set_line_width(cr, std::max(1.0, 0.08 * scale * 0.01));
   for (size_t i = 0; i < p.size(); ++i) {
     const double* c = palette[p.material[i] % 6];
@@ -69,9 +76,11 @@ void render_png(const step::Simulation& sim, const std::string& path, const std:
     cairo_fill_preserve(cr);
     if (broken[i] > 0)
       cairo_set_source_rgb(cr, 0.85, 0.0, 0.0);
+    else if (yielded[i])
+      cairo_set_source_rgb(cr, 1.0, 0.55, 0.0);
     else
       cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    cairo_set_line_width(cr, broken[i] > 0 ? 2.0 : 0.5);
+    cairo_set_line_width(cr, broken[i] > 0 || yielded[i] ? 2.0 : 0.5);
     cairo_stroke(cr);
   }
   for (const auto& e : sim.events) {

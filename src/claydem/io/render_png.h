@@ -1,5 +1,6 @@
 // claydem::io render -- a picture of the model state (Cairo, PNG).
 // Discs filled by material (a fixed palette), discs that lost a bond outlined in red,
+// discs holding a bond that yielded in shear (law2/law3: kept, plastic) outlined in orange,
 // bond-failure points as red dots (tensile) or orange crosses (shear), walls in black.
 #pragma once
 #include <string>

@@ -196,6 +196,7 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
          {"broken_bonds_tensile", tensile},
          {"broken_bonds_shear", shear},
          {"broken_bonds_in_sand", in_sand},
+         {"bonds_yielded_in_shear", sim.bonds_yielded()},
          {"cracks", ncracks},
          {"crack_depth_ratio", depth},
          {"through_crack_displacement_m", through >= 0 ? json(through) : json(nullptr)},
@@ -269,6 +270,9 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   std::snprintf(line, sizeof line, "broken bonds in the clay: %lld tensile, %lld shear; in the sand: %lld\n",
                 static_cast<long long>(tensile), static_cast<long long>(shear),
                 static_cast<long long>(in_sand));
+  t << line;
+  std::snprintf(line, sizeof line, "bonds kept but sliding at their shear limit (shear damage): %lld\n",
+                static_cast<long long>(sim.bonds_yielded()));
   t << line;
   text = t.str();
   io::write_file_atomic(dir_.path("report.txt"), text);

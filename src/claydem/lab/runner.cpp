@@ -325,6 +325,7 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
       {"bonds_intact", sim.bonds_intact()},
       {"broken_bonds_tensile", sim.broken_tensile},
       {"broken_bonds_shear", sim.broken_shear},
+      {"bonds_yielded_in_shear", sim.bonds_yielded()},
       {"energies_J",
        {{"kinetic", e.kinetic},
         {"strain", e.strain},

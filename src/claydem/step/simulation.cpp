@@ -622,6 +622,13 @@ int64_t Simulation::bonds_intact() const {
   return n;
 }
 
+int64_t Simulation::bonds_yielded() const {
+  int64_t n = 0;
+  for (uint8_t f : contacts.flags)
+    n += ((f & contact::kBonded) && (f & contact::kYielded)) ? 1 : 0;
+  return n;
+}
+
 int64_t Simulation::contacts_touching() const {
   int64_t n = 0;
   for (uint8_t f : contacts.flags) n += (f & contact::kTouching) ? 1 : 0;

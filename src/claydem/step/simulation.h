@@ -126,6 +126,8 @@ class Simulation {
   int64_t install_bonds(int32_t ma, int32_t mb, double gap_tolerance);
 
   int64_t bonds_intact() const;
+  // Intact bonds that have been held at their shear limit (law2/law3 plastic shear).
+  int64_t bonds_yielded() const;
   int64_t contacts_touching() const;
   // Mean |unbalanced force| over free bodies / mean |contact force| over touching
   // contacts (PFC2D's ratio); 0 when there is no contact force.
