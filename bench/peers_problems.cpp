@@ -10,17 +10,7 @@ namespace claydem::bench {
 
 namespace {
 
-core::Wall line_wall(const std::string& name, core::Vec2 point, core::Vec2 normal,
-                     int32_t material) {
-  core::Wall w;
-  w.name = name;
-  w.kind = core::WallKind::kLine;
-  w.p0 = point;
-  w.p1 = point;
-  w.normal = normal;
-  w.material = material;
-  return w;
-}
+using core::line_wall;
 
 // Sets every pair law of the model to the peers' linear law (kn, ks given as CONTACT
 // stiffnesses) and the damping choice.

@@ -16,13 +16,7 @@ inline step::Simulation make_sim(double kn, double ks, double mu, double density
 }
 
 inline core::Wall line_wall(core::Vec2 point, core::Vec2 normal, int32_t material = 0) {
-  core::Wall w;
-  w.kind = core::WallKind::kLine;
-  w.p0 = point;
-  w.p1 = point;
-  w.normal = normal;
-  w.material = material;
-  return w;
+  return core::line_wall("wall", point, normal, material);
 }
 
 }  // namespace claydem::test

@@ -12,15 +12,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-core::Wall segment(core::Vec2 a, core::Vec2 b) {
-  core::Wall w;
-  w.kind = core::WallKind::kSegment;
-  w.p0 = a;
-  w.p1 = b;
-  const core::Vec2 e = (1.0 / core::norm(b - a)) * (b - a);
-  w.normal = {-e.y, e.x};
-  return w;
-}
+core::Wall segment(core::Vec2 a, core::Vec2 b) { return core::segment_wall("s", a, b, 0); }
 
 TEST(Walls, SegmentCollectsWeightAndMoment) {
   const double r = 0.01, rho = 2000.0, g = 9.81, a = 0.3;

@@ -48,4 +48,28 @@ struct Wall {
   Vec2 reference() const { return kind == WallKind::kSegment ? 0.5 * (p0 + p1) : p0; }
 };
 
+// A line wall through `point`; particles on the side of `normal` (normalised here).
+inline Wall line_wall(std::string name, Vec2 point, Vec2 normal, int32_t material) {
+  Wall w;
+  w.name = std::move(name);
+  w.kind = WallKind::kLine;
+  w.p0 = w.p1 = point;
+  w.normal = (1.0 / norm(normal)) * normal;
+  w.material = material;
+  return w;
+}
+
+// A segment wall from p0 to p1 (p0 != p1); its normal is the left normal of p0 -> p1.
+inline Wall segment_wall(std::string name, Vec2 p0, Vec2 p1, int32_t material) {
+  Wall w;
+  w.name = std::move(name);
+  w.kind = WallKind::kSegment;
+  w.p0 = p0;
+  w.p1 = p1;
+  const Vec2 e = (1.0 / norm(p1 - p0)) * (p1 - p0);
+  w.normal = {-e.y, e.x};
+  w.material = material;
+  return w;
+}
+
 }  // namespace claydem::core

@@ -118,15 +118,6 @@ double wall_pressure(const step::Simulation& sim, double W, double H) {
   return 0.5 * (sx + sy);
 }
 
-core::Wall line(Vec2 p, Vec2 n) {
-  core::Wall w;
-  w.kind = core::WallKind::kLine;
-  w.p0 = w.p1 = p;
-  w.normal = n;
-  w.material = 1;
-  return w;
-}
-
 }  // namespace
 
 double porosity_in_box(const ErdfResult& r, Vec2 lo, Vec2 hi) {
@@ -179,8 +170,10 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
     }
     sim.add_cluster(d, mat.density, 0);
   }
-  sim.walls = {line(sp.lo, {0, 1}), line({sp.lo.x, sp.hi.y}, {0, -1}), line(sp.lo, {1, 0}),
-               line({sp.hi.x, sp.lo.y}, {-1, 0})};
+  sim.walls = {core::line_wall("bottom", sp.lo, {0, 1}, 1),
+               core::line_wall("top", {sp.lo.x, sp.hi.y}, {0, -1}, 1),
+               core::line_wall("left", sp.lo, {1, 0}, 1),
+               core::line_wall("right", {sp.hi.x, sp.lo.y}, {-1, 0}, 1)};
   sim.settings.gravity = {0.0, 0.0};
   sim.settings.local_damping = 0.7;
   double rmin = 1e300;

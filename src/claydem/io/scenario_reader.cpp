@@ -467,21 +467,15 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
       if (o.name == w.name) s.fail("name", "duplicate wall name");
     const std::string type = s.string("type");
     if (type == "segment") {
-      w.kind = core::WallKind::kSegment;
       const auto p0 = s.vec2("p0_m"), p1 = s.vec2("p1_m");
       if (!p0 || !p1) s.fail("type", "a segment needs p0_m and p1_m");
       if (core::norm(*p1 - *p0) <= 0.0) s.fail("p1_m", "segment of zero length (p1_m = p0_m)");
-      w.p0 = *p0;
-      w.p1 = *p1;
-      const core::Vec2 e = (1.0 / core::norm(w.p1 - w.p0)) * (w.p1 - w.p0);
-      w.normal = {-e.y, e.x};
+      w = core::segment_wall(w.name, *p0, *p1, 0);
     } else if (type == "line") {
-      w.kind = core::WallKind::kLine;
       const auto pt = s.vec2("point_m"), n = s.vec2("normal");
       if (!pt || !n) s.fail("type", "a line needs point_m and normal");
       if (core::norm(*n) <= 0.0) s.fail("normal", "zero normal");
-      w.p0 = w.p1 = *pt;
-      w.normal = (1.0 / core::norm(*n)) * *n;
+      w = core::line_wall(w.name, *pt, *n, 0);
     } else {
       s.fail("type", "allowed values: \"segment\", \"line\"");
     }
