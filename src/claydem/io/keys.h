@@ -11,7 +11,8 @@
 
 namespace claydem::io {
 
-enum class KeyType { kNumber, kInteger, kString, kBool, kVec2, kStringList, kTriples };
+enum class KeyType { kNumber, kInteger, kString, kBool, kVec2, kStringList, kTriples, kNameList,
+                     kNumberList };
 
 struct KeySpec {
   std::string_view section;  // "simulation", "material", "stage.wall", ...

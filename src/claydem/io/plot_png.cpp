@@ -48,6 +48,13 @@ void plot_png(const Plot& plot, const std::string& path, int W, int H) {
   y0 = std::floor(y0 / ys) * ys;
   y1 = std::ceil(y1 * 1.05 / ys) * ys;
   const double L = 90, R = 30, T = 50, B = 70;
+  if (plot.equal_aspect) {  // widen the range of the axis with the larger scale
+    const double sx = (x1 - x0) / (W - L - R), sy = (y1 - y0) / (H - T - B);
+    if (sx > sy)
+      y1 = y0 + sx * (H - T - B);
+    else
+      x1 = x0 + sy * (W - L - R);
+  }
   auto X = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
   auto Y = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
   cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);

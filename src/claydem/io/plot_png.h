@@ -23,6 +23,7 @@ struct Plot {
   std::string title, xlabel, ylabel;
   std::vector<Series> series;
   std::vector<Marker> markers;
+  bool equal_aspect = false;  // the same scale on both axes (circles stay circles)
 };
 
 void plot_png(const Plot& plot, const std::string& path, int width = 1000, int height = 650);

@@ -83,6 +83,27 @@ struct CapCoverSpec {
   double frame_every = 0.01;  // m of plate displacement between snapshots (0: none)
 };
 
+// A virtual laboratory test series ([lab] section, lab/laboratory.h).
+enum class LabTest : uint8_t { kBiaxial, kUnconfined, kTension, kBrazilian };
+
+struct LabSpec {
+  bool enabled = false;
+  std::vector<LabTest> tests;
+  std::vector<double> pressures_Pa;  // biaxial confining pressures
+  int32_t platen = -1;               // material of the walls
+  double strain_rate = 0.0;          // 1/s, 0 = from inertial_number
+  double inertial_number = 1e-4;
+  double max_axial_strain = 0.08, max_tensile_strain = 0.01, max_brazilian_strain = 0.04;
+  double stop_below_peak_fraction = 0.5;
+  double grip_band_diameters = 2.0;
+  double seating_stress_Pa = 1e3;
+  double modulus_fit_fraction = 0.3;
+  double failure_strain = 0.0;       // 0 = peak
+  double local_damping = 0.7;
+  int64_t rows = 1000;
+  int64_t max_prepare_steps = 200000;
+};
+
 struct Scenario {
   std::string file;             // path it was read from ("<built-in>" for the default)
   std::string title;
@@ -100,6 +121,7 @@ struct Scenario {
   std::vector<core::Wall> walls;
   std::vector<StageSpec> stages;
   CapCoverSpec cap_cover;
+  LabSpec lab;
 };
 
 }  // namespace claydem::io

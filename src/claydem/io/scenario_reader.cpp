@@ -138,6 +138,40 @@ class Section {
     for (const auto& e : *a) out.push_back(e.value<std::string>().value());
     return out;
   }
+  // A non-empty array of strings.
+  std::vector<std::string> name_list(std::string_view key) {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    std::vector<std::string> out;
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    bool ok = a && !a->empty();
+    if (ok)
+      for (const auto& e : *a) ok = ok && e.is_string();
+    if (!ok) fail(key, "must be a non-empty array of strings");
+    for (const auto& e : *a) out.push_back(e.value<std::string>().value());
+    return out;
+  }
+  // A non-empty array of numbers, each within the key's range.
+  std::vector<double> number_list(std::string_view key) {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    std::vector<double> out;
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    bool ok = a && !a->empty();
+    if (ok)
+      for (const auto& e : *a) ok = ok && e.is_number();
+    if (!ok) fail(key, "must be a non-empty array of numbers");
+    for (const auto& e : *a) {
+      const double v = e.value<double>().value();
+      if (!(std::isfinite(v) && (s.lo_open ? v > s.lo : v >= s.lo) &&
+            (s.hi_open ? v < s.hi : v <= s.hi)))
+        fail(key, "member " + fmt(v) + " out of range; allowed " + range_text(s));
+      out.push_back(v);
+    }
+    return out;
+  }
   std::vector<std::array<double, 3>> triples(std::string_view key) {
     const KeySpec& s = spec(key);
     const toml::node* n = get(key, s);
@@ -333,12 +367,67 @@ void check_overlaps(const Scenario& sc) {
   }
 }
 
+void read_lab(Scenario& sc, Section& s) {
+  LabSpec& L = sc.lab;
+  L.enabled = true;
+  sc.gravity = {0.0, 0.0};
+  for (const auto& t : s.name_list("tests")) {
+    LabTest k;
+    if (t == "biaxial") k = LabTest::kBiaxial;
+    else if (t == "unconfined") k = LabTest::kUnconfined;
+    else if (t == "tension") k = LabTest::kTension;
+    else if (t == "brazilian") k = LabTest::kBrazilian;
+    else s.fail("tests", "unknown test \"" + t +
+                             "\"; allowed: \"biaxial\", \"unconfined\", \"tension\", \"brazilian\"");
+    if (std::find(L.tests.begin(), L.tests.end(), k) != L.tests.end())
+      s.fail("tests", "test \"" + t + "\" listed twice");
+    L.tests.push_back(k);
+  }
+  L.platen = material_index(sc, s, "platen_material", s.string("platen_material"));
+  for (double p : s.number_list("confining_pressures_kPa")) L.pressures_Pa.push_back(1e3 * p);
+  const bool biaxial =
+      std::find(L.tests.begin(), L.tests.end(), LabTest::kBiaxial) != L.tests.end();
+  if (biaxial && L.pressures_Pa.empty())
+    s.fail("tests", "\"biaxial\" needs confining_pressures_kPa (one test per pressure)");
+  if (!biaxial && !L.pressures_Pa.empty())
+    s.fail("confining_pressures_kPa", "applies to the \"biaxial\" test only");
+  L.strain_rate = s.number("strain_rate_per_s");
+  L.inertial_number = s.number("inertial_number");
+  L.max_axial_strain = s.number("max_axial_strain");
+  L.max_tensile_strain = s.number("max_tensile_strain");
+  L.max_brazilian_strain = s.number("max_brazilian_strain");
+  L.stop_below_peak_fraction = s.number("stop_below_peak_fraction");
+  L.grip_band_diameters = s.number("grip_band_diameters");
+  L.seating_stress_Pa = 1e3 * s.number("seating_stress_kPa");
+  L.modulus_fit_fraction = s.number("modulus_fit_fraction");
+  L.failure_strain = s.number("failure_strain");
+  L.local_damping = s.number("local_damping");
+  L.rows = s.integer("rows");
+  L.max_prepare_steps = s.integer("max_prepare_steps");
+  if (sc.erdf.size() != 1 || !sc.discs.empty() || !sc.clusters.empty())
+    s.fail_at(s.table_line(), "[lab] tests one sample: exactly one [[erdf]] and no other "
+                              "particles (found " + std::to_string(sc.erdf.size()) +
+                              " [[erdf]], " + std::to_string(sc.discs.size() + sc.clusters.size()) +
+                              " other particles)");
+  const bool needs_discs =
+      std::find(L.tests.begin(), L.tests.end(), LabTest::kTension) != L.tests.end() ||
+      std::find(L.tests.begin(), L.tests.end(), LabTest::kBrazilian) != L.tests.end();
+  if (needs_discs && sc.erdf[0].spec.clusters)
+    s.fail("tests", "\"tension\" and \"brazilian\" need a sample of discs (a cohesive "
+                    "material); the [[erdf]] sample is of clusters");
+  const auto& g = sc.erdf[0].spec;
+  if (std::find(L.tests.begin(), L.tests.end(), LabTest::kBrazilian) != L.tests.end() &&
+      std::abs((g.hi.x - g.lo.x) - (g.hi.y - g.lo.y)) > 1e-9 * (g.hi.x - g.lo.x))
+    s.fail("tests", "\"brazilian\" carves a disc from a square sample: the [[erdf]] box is " +
+                        fmt(g.hi.x - g.lo.x) + " x " + fmt(g.hi.y - g.lo.y) + " m");
+}
+
 Scenario parse(const toml::table& root, const std::string& file, const std::string& base_dir) {
   Scenario sc;
   sc.file = file;
   Section top(file, root, "", "",
               {"simulation", "material", "pair", "disc", "particles_csv", "cluster", "hex_block",
-               "erdf", "wall", "stage", "cap_cover"});
+               "erdf", "wall", "stage", "cap_cover", "lab"});
   sc.title = top.string("title");
   if (const toml::node* n = root.get("simulation")) {
     if (!n->is_table()) top.fail("simulation", "must be a table [simulation]");
@@ -347,7 +436,12 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     sc.timestep_safety = s.number("timestep_safety");
     sc.timestep = s.number("timestep_s");
     sc.skin = s.number("skin_m");
-    if (auto g = s.vec2("gravity_m_per_s2")) sc.gravity = *g;
+    if (auto g = s.vec2("gravity_m_per_s2")) {
+      sc.gravity = *g;
+      if (root.get("lab") && (g->x != 0.0 || g->y != 0.0))
+        s.fail("gravity_m_per_s2", "a [lab] test runs without gravity (an element test of the "
+                                   "material): remove the key or give [0, 0]");
+    }
     sc.reorder_every = static_cast<int>(s.integer("reorder_every"));
     s.finish();
   }
@@ -483,7 +577,15 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     w.velocity = s.vec2("velocity_m_per_s").value_or(core::Vec2{});
     sc.walls.push_back(w);
   });
-  if (!root.get("stage")) top.fail_at(1, "missing required section [[stage]]");
+  const bool lab = root.get("lab") != nullptr;
+  if (!root.get("stage") && !lab) top.fail_at(1, "missing required section [[stage]]");
+  if (lab && root.get("stage"))
+    top.fail_at(static_cast<int>(root.get("stage")->source().begin.line),
+                "[[stage]] with [lab]: the laboratory builds its own stages (remove [[stage]])");
+  if (lab && root.get("wall"))
+    top.fail_at(static_cast<int>(root.get("wall")->source().begin.line),
+                "[[wall]] with [lab]: the laboratory places its own platens on the [[erdf]] box "
+                "(remove [[wall]])");
   each_table(
       top, root, "stage", "stage",
       [&](Section& s, const toml::table& t, size_t) {
@@ -558,6 +660,12 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     c.crack_min_bonds = s.integer("crack_min_bonds");
     c.crack_link_diameters = s.number("crack_link_diameters");
     c.frame_every = s.number("frame_every_m");
+    s.finish();
+  }
+  if (const toml::node* n = root.get("lab")) {
+    if (!n->is_table()) top.fail("lab", "must be a table [lab]");
+    Section s(file, *n->as_table(), "lab", "lab");
+    read_lab(sc, s);
     s.finish();
   }
   top.finish();

@@ -16,6 +16,8 @@
 #include "claydem/io/render_png.h"
 #include "claydem/lab/build.h"
 #include "claydem/lab/cap_cover.h"
+#include "claydem/lab/laboratory.h"
+#include "claydem/lab/run_common.h"
 
 namespace claydem::lab {
 
@@ -61,109 +63,11 @@ struct History {
   }
 };
 
-// Stops a run whose state is no longer physical: non-finite values, or an overlap beyond
-// half the smaller radius (springs that soft let particles pass through each other).
-struct Region {
-  double x0, y0, x1, y1;
-};
-
-// The model's region: bounding box of the particles and segment walls at the start,
-// grown by ten times its size. A particle beyond it has been thrown out of the model.
-Region model_region(const step::Simulation& s) {
-  Region r{1e300, 1e300, -1e300, -1e300};
-  const auto& p = s.particles;
-  for (size_t i = 0; i < p.size(); ++i) {
-    r.x0 = std::min(r.x0, p.x[i] - p.r[i]);
-    r.y0 = std::min(r.y0, p.y[i] - p.r[i]);
-    r.x1 = std::max(r.x1, p.x[i] + p.r[i]);
-    r.y1 = std::max(r.y1, p.y[i] + p.r[i]);
-  }
-  const double L = std::max(r.x1 - r.x0, r.y1 - r.y0);
-  return {r.x0 - 10 * L, r.y0 - 10 * L, r.x1 + 10 * L, r.y1 + 10 * L};
-}
-
-void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable_dt,
-                const Region& region) {
-  const step::Energies e = s.energies();
-  std::string what;
-  bool bad = !std::isfinite(e.kinetic) || !std::isfinite(e.strain);
-  for (size_t i = 0; i < s.particles.size() && !bad; ++i)
-    bad = !std::isfinite(s.particles.x[i]) || !std::isfinite(s.particles.y[i]);
-  if (bad) what = "non-finite positions or energies";
-  const auto& p = s.particles;
-  for (size_t i = 0; i < p.size() && what.empty(); ++i)
-    if (p.x[i] < region.x0 || p.x[i] > region.x1 || p.y[i] < region.y0 || p.y[i] > region.y1) {
-      std::ostringstream m;
-      m << "particle " << p.id[i] << " was thrown out of the model, at (" << p.x[i] << ", "
-        << p.y[i] << ") m with speed " << std::hypot(p.vx[i], p.vy[i]) << " m/s";
-      what = m.str();
-    }
-  const auto& c = s.contacts;
-  for (size_t k = 0; k < c.size() && what.empty(); ++k) {
-    if (!(c.flags[k] & contact::kTouching)) continue;
-    const int32_t i = c.i[k], j = c.j[k];
-    const double overlap = p.r[i] + p.r[j] - std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]);
-    const double rmin = std::min(p.r[i], p.r[j]);
-    if (overlap > 0.5 * rmin) {
-      std::ostringstream m;
-      m << "particles " << p.id[i] << " and " << p.id[j] << " overlap by " << 100.0 * overlap / rmin
-        << "% of the smaller radius";
-      what = m.str();
-    }
-  }
-  if (what.empty()) return;
-  std::ostringstream m;
-  m << sc.file << ": the run blew up at step " << s.step_count << " (" << what
-    << "). Likely cause: the timestep " << s.settings.dt
-    << " s is too large for the stiffness (stable estimate " << stable_dt
-    << " s), or a stiffness or density is mistyped (units N/m and kg/m^3).";
-  throw RunError(m.str());
-}
-
-void write_events(const step::Simulation& s, const std::string& path) {
-  std::ofstream o(path);
-  o << "step,time_s,x_m,y_m,id_i,id_j,material_i,material_j,mode,fn_N,fs_N\n";
-  o << std::setprecision(10);
-  for (const auto& e : s.events)
-    o << e.step << "," << e.time << "," << e.x << "," << e.y << "," << e.id_i << "," << e.id_j
-      << "," << s.materials[e.material_i].name << "," << s.materials[e.material_j].name << ","
-      << (e.mode == step::FailureMode::kTensile ? "tensile" : "shear") << "," << e.fn << "," << e.fs
-      << "\n";
-  if (!o) throw std::runtime_error("cannot write " + path);
-}
-
-void write_particles(const step::Simulation& s, const std::string& path) {
-  const auto& p = s.particles;
-  std::vector<int32_t> order(p.size());
-  for (size_t i = 0; i < p.size(); ++i) order[p.id[i]] = static_cast<int32_t>(i);
-  std::vector<int> broken(p.size(), 0);
-  for (const auto& e : s.events) {
-    ++broken[e.id_i];
-    ++broken[e.id_j];
-  }
-  std::ofstream o(path);
-  o << "id,x_m,y_m,r_m,vx_m_per_s,vy_m_per_s,theta_rad,omega_rad_per_s,material,cluster,"
-       "broken_bonds\n";
-  o << std::setprecision(12);
-  for (size_t k = 0; k < p.size(); ++k) {
-    const int32_t i = order[k];
-    o << k << "," << p.x[i] << "," << p.y[i] << "," << p.r[i] << "," << p.vx[i] << "," << p.vy[i]
-      << "," << p.theta[i] << "," << p.omega[i] << "," << s.materials[p.material[i]].name << ","
-      << p.body[i] << "," << broken[k] << "\n";
-  }
-  if (!o) throw std::runtime_error("cannot write " + path);
-}
-
-std::string human(double v) {
-  std::ostringstream s;
-  s << std::setprecision(3) << v;
-  return s.str();
-}
-
 }  // namespace
 
 RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  if (sc.lab.enabled) return run_lab(sc, opt);
   const auto t_start = Clock::now();
   step::Simulation sim = build_simulation(sc, opt.quiet);
   const Region region = model_region(sim);

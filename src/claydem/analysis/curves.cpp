@@ -1,0 +1,70 @@
+#include "claydem/analysis/curves.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace claydem::analysis {
+
+double ls_slope(const std::vector<double>& x, const std::vector<double>& y, size_t first,
+                size_t last) {
+  const double n = static_cast<double>(last - first);
+  if (n < 2) return 0.0;
+  double mx = 0.0, my = 0.0;
+  for (size_t k = first; k < last; ++k) {
+    mx += x[k];
+    my += y[k];
+  }
+  mx /= n;
+  my /= n;
+  double sxy = 0.0, sxx = 0.0;
+  for (size_t k = first; k < last; ++k) {
+    sxy += (x[k] - mx) * (y[k] - my);
+    sxx += (x[k] - mx) * (x[k] - mx);
+  }
+  return sxx > 0.0 ? sxy / sxx : 0.0;
+}
+
+double value_at(const std::vector<double>& x, const std::vector<double>& y, double at) {
+  if (x.empty()) return 0.0;
+  for (size_t k = 1; k < x.size(); ++k) {
+    const double a = x[k - 1], b = x[k];
+    if ((a <= at && at <= b) || (b <= at && at <= a)) {
+      if (b == a) return y[k];
+      return y[k - 1] + (y[k] - y[k - 1]) * (at - a) / (b - a);
+    }
+  }
+  return y.back();
+}
+
+CurveFigures analyse_curve(const std::vector<double>& strain, const std::vector<double>& stress,
+                           const std::vector<double>* lateral, double fit_fraction,
+                           double peak_drop) {
+  const size_t n = strain.size();
+  if (n < 3 || stress.size() != n || (lateral && lateral->size() != n))
+    throw std::invalid_argument("analyse_curve: need at least 3 points of equal-sized series");
+  CurveFigures f;
+  f.start_stress = stress[0];
+  const size_t ip = static_cast<size_t>(std::max_element(stress.begin(), stress.end()) -
+                                        stress.begin());
+  f.peak = stress[ip];
+  f.strain_at_peak = strain[ip];
+  f.end_strain = strain.back();
+  f.end_stress = stress.back();
+  const double rise = f.peak - f.start_stress;
+  double lowest_after = f.peak;
+  for (size_t k = ip; k < n; ++k) lowest_after = std::min(lowest_after, stress[k]);
+  f.has_peak = rise > 0.0 && f.peak - lowest_after > peak_drop * rise;
+  size_t last = 3;
+  for (size_t k = 0; k < n; ++k)
+    if (stress[k] - f.start_stress >= fit_fraction * rise) {
+      last = std::max<size_t>(3, k + 1);
+      break;
+    }
+  last = std::min(last, n);
+  f.fit_points = static_cast<int>(last);
+  f.modulus = ls_slope(strain, stress, 0, last);
+  if (lateral) f.poisson = -ls_slope(strain, *lateral, 0, last);
+  return f;
+}
+
+}  // namespace claydem::analysis

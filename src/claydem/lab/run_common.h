@@ -1,0 +1,32 @@
+// claydem::lab run helpers shared by the scenario runner and the laboratory: blow-up
+// checks, event and particle CSV writers, number formatting.
+#pragma once
+#include <string>
+
+#include "claydem/io/scenario.h"
+#include "claydem/step/simulation.h"
+
+namespace claydem::lab {
+
+// The model's region: bounding box of the particles at the start, grown by ten times its
+// size. A particle beyond it has been thrown out of the model.
+struct Region {
+  double x0, y0, x1, y1;
+};
+Region model_region(const step::Simulation& s);
+
+// Throws RunError (naming the step and the likely cause) when the state is no longer
+// physical: non-finite values, a particle thrown out of `region`, or an overlap beyond
+// half the smaller radius (springs that soft let particles pass through each other).
+void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable_dt,
+                const Region& region);
+
+// events.csv: every bond failure (step, time, point, particles, mode, forces).
+void write_events(const step::Simulation& s, const std::string& path);
+// particles_final.csv: every disc by stable id.
+void write_particles(const step::Simulation& s, const std::string& path);
+
+// Three significant digits.
+std::string human(double v);
+
+}  // namespace claydem::lab
