@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "no progress line");
+  uint64_t seed = 0;
+  CLI::Option* seed_opt =
+      run->add_option("--seed", seed, "replaces the scenario's [simulation] seed (another sample)");
 
   std::string check_path;
   CLI::App* check = app.add_subcommand("check", "validate a scenario file and exit");
@@ -66,9 +69,12 @@ int main(int argc, char** argv) {
                   sc.stages.size());
       return 0;
     }
+    std::optional<uint64_t> seed_override;
+    if (seed_opt->count() > 0) seed_override = seed;
     io::Scenario sc = scenario_path.empty()
-                          ? io::read_scenario_text(app::kDefaultScenario, "<built-in cap_cover.toml>")
-                          : io::read_scenario_file(scenario_path);
+                          ? io::read_scenario_text(app::kDefaultScenario, "<built-in cap_cover.toml>",
+                                                   ".", seed_override)
+                          : io::read_scenario_file(scenario_path, seed_override);
     lab::RunOptions opt;
     opt.threads = threads;
     opt.quiet = quiet;

@@ -127,6 +127,8 @@ struct BadCase {
   std::vector<std::string> expect;  // further substrings ("a|b": either)
   const char* csv = nullptr;        // the CSV file the error is in, if any
   bool has_line = true;  // false only where no line exists (the file does not exist)
+  bool by_check = true;  // false: found only when the model is built (claydem run), not
+                         // by claydem check (which reads and validates, generating nothing)
 };
 
 // clang-format off
@@ -199,6 +201,16 @@ const std::vector<BadCase> kBadCases = {
    "csv_huge_coordinate.csv"},
   {"csv_overlap.toml", "particles_csv[0]", true, {"overlap"}, "csv_overlap.csv"},
   {"csv_missing_file.toml", "particles_csv[0].file", false, {"does_not_exist.csv"}},
+  // laboratory
+  {"lab_negative_pressure.toml", "lab.confining_pressures_kPa", true, {"-20"}},
+  {"lab_unknown_test.toml", "lab.tests", false, {"triaxial", "biaxial"}},
+  {"lab_biaxial_no_pressure.toml", "lab.tests", false, {"confining_pressures_kPa"}},
+  {"lab_with_stage.toml", "[[stage]]", false, {"[lab]"}},
+  {"lab_brazilian_not_square.toml", "lab.tests", false, {"square", "0.05 x 0.1"}},
+  {"lab_unknown_platen.toml", "lab.platen_material", false, {"steel", "clay, platen"}},
+  {"lab_gravity.toml", "simulation.gravity_m_per_s2", false, {"-9.81", "without gravity"}},
+  {"lab_unreachable_porosity.toml", "erdf[0].porosity", false, {"0.05", "reach"}, nullptr,
+   true, false},
   // not TOML at all
   {"plain_text.toml", nullptr, false, {"TOML"}},
   {"binary_garbage.toml", nullptr, false, {"TOML"}},
@@ -257,6 +269,10 @@ TEST_P(CliBadInput, CheckExits2) {
   const BadCase& c = GetParam();
   TempDir tmp;
   const Result r = claydem("check " + quote((kBad / c.file).string()), tmp);
+  if (!c.by_check) {
+    EXPECT_EQ(r.status, 0) << "stderr: " << r.err;
+    return;
+  }
   EXPECT_EQ(r.status, 2) << "stderr: " << r.err;
   EXPECT_NE(r.err.find(c.file), std::string::npos) << "stderr: " << r.err;
 }

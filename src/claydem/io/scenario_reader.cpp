@@ -422,7 +422,8 @@ void read_lab(Scenario& sc, Section& s) {
                         fmt(g.hi.x - g.lo.x) + " x " + fmt(g.hi.y - g.lo.y) + " m");
 }
 
-Scenario parse(const toml::table& root, const std::string& file, const std::string& base_dir) {
+Scenario parse(const toml::table& root, const std::string& file, const std::string& base_dir,
+               std::optional<uint64_t> seed) {
   Scenario sc;
   sc.file = file;
   Section top(file, root, "", "",
@@ -445,6 +446,7 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     sc.reorder_every = static_cast<int>(s.integer("reorder_every"));
     s.finish();
   }
+  if (seed) sc.seed = *seed;
   if (!root.get("material")) top.fail_at(1, "missing required section [[material]]");
   each_table(top, root, "material", "material", [&](Section& s, const toml::table&, size_t) {
     core::Material m;
@@ -679,7 +681,7 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
 }  // namespace
 
 Scenario read_scenario_text(const std::string& text, const std::string& name,
-                            const std::string& base_dir) {
+                            const std::string& base_dir, std::optional<uint64_t> seed) {
   toml::table root;
   try {
     root = toml::parse(text, name);
@@ -687,10 +689,10 @@ Scenario read_scenario_text(const std::string& text, const std::string& name,
     throw InputError(name + ":" + std::to_string(e.source().begin.line) +
                      ": not valid TOML: " + std::string(e.description()));
   }
-  return parse(root, name, base_dir);
+  return parse(root, name, base_dir, seed);
 }
 
-Scenario read_scenario_file(const std::string& path) {
+Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> seed) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scenario file");
   std::stringstream ss;
@@ -699,7 +701,7 @@ Scenario read_scenario_file(const std::string& path) {
   if (text.find('\0') != std::string::npos)
     throw InputError(path + ":1: not a TOML text file (contains NUL bytes)");
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return read_scenario_text(text, path, dir.empty() ? "." : dir);
+  return read_scenario_text(text, path, dir.empty() ? "." : dir, seed);
 }
 
 }  // namespace claydem::io

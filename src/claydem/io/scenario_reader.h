@@ -6,6 +6,8 @@
 // InputError with a message "FILE:LINE: key = value: problem; allowed ..." naming the
 // file, line, key, value and allowed range. Nothing is written by the reader.
 #pragma once
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -19,9 +21,11 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-Scenario read_scenario_file(const std::string& path);
+// `seed`, when given, replaces [simulation].seed (every random draw derives from it).
+Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> seed = {});
 // `name` is used in messages; relative CSV paths are resolved against `base_dir`.
 Scenario read_scenario_text(const std::string& text, const std::string& name,
-                            const std::string& base_dir = ".");
+                            const std::string& base_dir = ".",
+                            std::optional<uint64_t> seed = {});
 
 }  // namespace claydem::io

@@ -497,31 +497,37 @@ json unconfined(Lab& lab, const step::Simulation& base, Table& t) {
 json tension(Lab& lab, const step::Simulation& base, Table& out) {
   const std::string f = lab.folder("tension");
   step::Simulation sim = base;
-  const double y0 = sim.walls[kBottom].p0.y, y1 = sim.walls[kTop].p0.y;
+  // The sample is released first (walls removed, free), so that the grips take it at
+  // rest with no residual stress; then the bands are gripped.
+  sim.walls.clear();
+  sim.rebuild();
+  const std::string r0 = lab.run_stage(sim, f + ": relax", lab.L.max_prepare_steps,
+                                       [](step::Simulation&) {},
+                                       lab.settled([](const step::Simulation&) { return true; }));
+  if (r0 == "max_steps") lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
+  auto& p = sim.particles;
+  double y0 = 1e300, y1 = -1e300;
+  for (size_t i = 0; i < p.size(); ++i) {
+    y0 = std::min(y0, p.y[i] - p.r[i]);
+    y1 = std::max(y1, p.y[i] + p.r[i]);
+  }
   const double band = lab.L.grip_band_diameters * lab.d_mean;
   if (y1 - y0 <= 3.0 * band)
     throw io::InputError(lab.sc.file + ": [lab] grip_band_diameters = " +
                          human(lab.L.grip_band_diameters) +
                          ": the two grips would cover more than 2/3 of the sample height; "
                          "allowed: grips below a third of the height each");
-  auto& p = sim.particles;
   std::vector<int8_t> grip(p.size(), 0);  // by id: 1 top, -1 bottom
   for (size_t i = 0; i < p.size(); ++i) {
     if (p.y[i] > y1 - band) grip[p.id[i]] = 1;
     if (p.y[i] < y0 + band) grip[p.id[i]] = -1;
   }
-  sim.walls.clear();
-  sim.rebuild();
   const uint8_t all = core::kFixVx | core::kFixVy | core::kFixSpin;
   for (size_t i = 0; i < p.size(); ++i)
     if (grip[p.id[i]] != 0) {
       p.fixity[i] = all;
       p.vx[i] = p.vy[i] = p.omega[i] = 0.0;
     }
-  const std::string r0 = lab.run_stage(sim, f + ": relax", lab.L.max_prepare_steps,
-                                       [](step::Simulation&) {},
-                                       lab.settled([](const step::Simulation&) { return true; }));
-  if (r0 == "max_steps") lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
   const double L0 = (y1 - band) - (y0 + band);
   const double width0 = sample_width(sim);
   const double v = 0.5 * lab.rate * L0;

@@ -1,0 +1,100 @@
+// Macro-parameter extraction of the virtual laboratory: stress-strain curve figures
+// (analysis/curves.h) and the Love-Weber interior stress (analysis/average_stress.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "claydem/analysis/average_stress.h"
+#include "claydem/analysis/curves.h"
+#include "claydem/core/walls.h"
+#include "claydem/step/simulation.h"
+
+namespace {
+
+using claydem::analysis::analyse_curve;
+
+// Linear to a peak, then softening: E, peak, strain at peak, has_peak exact.
+TEST(Curves, LinearThenSofteningCurve) {
+  std::vector<double> e, s, lat;
+  const double E = 3e6, peak_strain = 0.02;
+  for (int k = 0; k <= 400; ++k) {
+    const double x = 1e-4 * k;
+    e.push_back(x);
+    s.push_back(x <= peak_strain ? 1e3 + E * x : 1e3 + E * peak_strain - 5e6 * (x - peak_strain));
+    lat.push_back(-0.3 * x);  // the sample widens: nu = 0.3
+  }
+  const auto f = analyse_curve(e, s, &lat, 0.3);
+  EXPECT_NEAR(f.modulus, E, 1e-6 * E);
+  EXPECT_NEAR(f.poisson, 0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(f.peak, 1e3 + E * peak_strain);
+  EXPECT_NEAR(f.strain_at_peak, peak_strain, 1e-12);
+  EXPECT_TRUE(f.has_peak);
+  EXPECT_DOUBLE_EQ(f.start_stress, 1e3);
+  // the fit stops at 30 % of the peak increment: 0.006 strain, 61 points
+  EXPECT_EQ(f.fit_points, 61);
+}
+
+// A hardening curve (a loose sand): no peak; the initial tangent is the slope at the
+// origin of s = A (1 - exp(-x / x0)), within the secant error of the fit range.
+TEST(Curves, HardeningCurveHasNoPeak) {
+  std::vector<double> e, s;
+  const double A = 2e5, x0 = 0.02;
+  for (int k = 0; k <= 1000; ++k) {
+    e.push_back(1e-4 * k);
+    s.push_back(A * (1.0 - std::exp(-e.back() / x0)));
+  }
+  const auto f = analyse_curve(e, s, nullptr, 0.1);
+  EXPECT_FALSE(f.has_peak);
+  EXPECT_NEAR(f.strain_at_peak, 0.1, 1e-12);
+  const double tangent = A / x0;
+  EXPECT_LT(f.modulus, tangent);
+  EXPECT_GT(f.modulus, 0.9 * tangent);
+}
+
+TEST(Curves, BadInputAndInterpolation) {
+  EXPECT_THROW(analyse_curve({0.0, 1.0}, {0.0, 1.0}), std::invalid_argument);
+  EXPECT_THROW(analyse_curve({0.0, 1.0, 2.0}, {0.0, 1.0}), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(claydem::analysis::value_at({0.0, 1.0, 2.0}, {0.0, 10.0, 30.0}, 1.5), 20.0);
+  EXPECT_DOUBLE_EQ(claydem::analysis::value_at({0.0, 1.0, 2.0}, {0.0, 10.0, 30.0}, 5.0), 30.0);
+}
+
+// A square lattice of discs compressed by four walls, every contact overlapping by
+// delta: each contact carries f = k delta, so the stress is f / (2r - delta) in both
+// directions, from the wall forces and from the Love-Weber average of the interior alike.
+TEST(AverageStress, SquareLatticeMatchesContactForcesAndWalls) {
+  namespace core = claydem::core;
+  claydem::step::Simulation sim;
+  sim.materials = {{"clay", 2000.0, 1e7, 1e7, 0.0}, {"wall", 2000.0, 1e7, 1e7, 0.0}};
+  sim.default_laws();
+  const double r = 0.01, delta = 1e-4, a = 2 * r - delta;
+  const int n = 12;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) sim.particles.add_disc(a * i, a * j, r, 2000.0, 0);
+  // walls at -r + delta: the end discs overlap them by delta, with the same series
+  // contact stiffness (5e6), so every wall contact carries f too
+  const double lo = -r + delta, hi = a * (n - 1) + r - delta;
+  sim.walls = {core::line_wall("bottom", {0.0, lo}, {0.0, 1.0}, 1),
+               core::line_wall("top", {0.0, hi}, {0.0, -1.0}, 1),
+               core::line_wall("left", {lo, 0.0}, {1.0, 0.0}, 1),
+               core::line_wall("right", {hi, 0.0}, {-1.0, 0.0}, 1)};
+  sim.settings.gravity = {0.0, 0.0};
+  sim.settings.skin = 0.2 * r;
+  sim.settings.local_damping = 0.0;
+  sim.settings.dt = 1e-12;  // forces of this configuration, motion negligible
+  sim.step();
+  const double f = 5e6 * delta;  // series contact stiffness 1e7 / 2
+  const double expected = f / a;
+  // interior window: two discs from every wall
+  const auto s = claydem::analysis::window_stress(sim, {1.5 * a, 1.5 * a},
+                                                  {(n - 2.5) * a, (n - 2.5) * a});
+  EXPECT_EQ(s.particles, (n - 4) * (n - 4));
+  // the window holds (n-4)^2 discs in a (n-4)^2 a^2 area: exact
+  EXPECT_NEAR(s.xx, expected, 1e-6 * expected);
+  EXPECT_NEAR(s.yy, expected, 1e-6 * expected);
+  EXPECT_NEAR(s.xy, 0.0, 1e-9 * expected);
+  // the walls: n contacts of force f over the height n a
+  const double wall_stress = -sim.walls[0].force.y / (n * a);
+  EXPECT_NEAR(wall_stress, expected, 1e-6 * expected);
+}
+
+}  // namespace
