@@ -121,7 +121,7 @@ struct Lab {
 
   void warn(const std::string& w) {
     warnings.push_back(w);
-    if (!opt.quiet) std::fprintf(stderr, "claydem: warning: %s\n", w.c_str());
+    std::fprintf(stderr, "claydem: warning: %s\n", w.c_str());  // even with --quiet
   }
 
   bool bonded(const step::Simulation& sim) const { return sim.law(mat, mat).bondable(); }
@@ -217,9 +217,17 @@ struct Lab {
 
   // Stops a loading stage past its peak: the stress increment has fallen below
   // stop_below_peak_fraction of the peak increment, at a strain beyond 1.2 x the strain
-  // at the peak and beyond a tenth of the maximum strain (not on the first records).
+  // at the peak and beyond a tenth of the maximum strain (not on the first records), and,
+  // in a bonded sample, once bonds have broken since the start of loading (a drop with
+  // no failure is seating noise, not a peak).
   struct PeakWatch {
     double fraction, min_strain;
+    const step::Simulation* sim = nullptr;  // bonded sample: failures are counted
+    int64_t broken0 = 0;
+    void watch_bonds(const step::Simulation& s) {
+      sim = &s;
+      broken0 = s.broken_tensile + s.broken_shear;
+    }
     double s0 = 0.0, peak = -1e300, strain_peak = 0.0;
     bool first = true;
     bool past(double strain, double stress) {
@@ -232,7 +240,8 @@ struct Lab {
         strain_peak = strain;
       }
       return fraction > 0.0 && strain > min_strain && strain > 1.2 * strain_peak &&
-             peak > s0 && stress - s0 < fraction * (peak - s0);
+             peak > s0 && stress - s0 < fraction * (peak - s0) &&
+             (!sim || sim->broken_tensile + sim->broken_shear > broken0);
     }
   };
 
@@ -353,6 +362,7 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
   const int64_t every = lab.record_every(sim, lab.L.max_axial_strain);
   const double band = lab.d_max;
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_axial_strain};
+  if (lab.bonded(sim)) watch.watch_bonds(sim);
   double servo_err = 0.0, servo_err_pre = 0.0;
   auto record = [&](const step::Simulation& s, int64_t n) -> std::string {
     if (n % every != 0) return "";
@@ -455,6 +465,7 @@ json unconfined(Lab& lab, const step::Simulation& base, Table& t) {
   set_velocity(W[kBottom], {0.0, v});
   const int64_t every = lab.record_every(sim, lab.L.max_axial_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_axial_strain};
+  if (lab.bonded(sim)) watch.watch_bonds(sim);
   auto record = [&](const step::Simulation& s, int64_t n) -> std::string {
     if (n % every != 0) return "";
     const double ea = (H0 - height()) / H0;
@@ -553,6 +564,7 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   Table& t = out;
   const int64_t every = lab.record_every(sim, lab.L.max_tensile_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_tensile_strain};
+  if (lab.bonded(sim)) watch.watch_bonds(sim);
   auto record = [&](const step::Simulation& s, int64_t n) -> std::string {
     if (n % every != 0) return "";
     double yt, yb, ft, fb;
@@ -597,19 +609,51 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
 json brazilian(Lab& lab, const step::Simulation& base) {
   const std::string f = lab.folder("brazilian");
   step::Simulation sim;
-  sim.materials = base.materials;
-  sim.laws = base.laws;
-  sim.settings = base.settings;
   const Vec2 c = 0.5 * (lab.lo + lab.hi);
   const double R = 0.5 * (lab.hi.x - lab.lo.x);
   const auto& bp = base.particles;
   std::vector<int32_t> by_id(bp.size());
   for (size_t i = 0; i < bp.size(); ++i) by_id[bp.id[i]] = static_cast<int32_t>(i);
+  std::vector<int32_t> kept;  // base indices, in id order
   for (int32_t i : by_id)
-    if (std::hypot(bp.x[i] - c.x, bp.y[i] - c.y) + bp.r[i] <= R)
-      sim.particles.add_disc(bp.x[i], bp.y[i], bp.r[i], lab.rho, lab.mat);
-  sim.rebuild();
-  const int64_t bonds = lab.bonded(sim) ? sim.install_bonds(lab.mat, lab.mat, 0.0) : 0;
+    if (std::hypot(bp.x[i] - c.x, bp.y[i] - c.y) + bp.r[i] <= R) kept.push_back(i);
+  auto make = [&](const std::vector<int32_t>& idx) {
+    sim = step::Simulation{};
+    sim.materials = base.materials;
+    sim.laws = base.laws;
+    sim.settings = base.settings;
+    for (int32_t i : idx) sim.particles.add_disc(bp.x[i], bp.y[i], bp.r[i], lab.rho, lab.mat);
+    sim.rebuild();
+    return lab.bonded(sim) ? sim.install_bonds(lab.mat, lab.mat, 0.0) : 0;
+  };
+  int64_t bonds = make(kept);
+  size_t loose = 0;
+  if (lab.bonded(sim)) {
+    // The carved disc is the largest bonded body: particles held by no bond to it (rim
+    // particles cut from their neighbours, rattlers) would fall away from a real
+    // specimen; they are left out.
+    const auto& p = sim.particles;
+    std::vector<int32_t> root(p.size());
+    for (size_t i = 0; i < p.size(); ++i) root[i] = static_cast<int32_t>(i);
+    auto find = [&](int32_t a) {
+      while (root[a] != a) a = root[a] = root[root[a]];
+      return a;
+    };
+    const auto& cc = sim.contacts;
+    for (size_t k = 0; k < cc.size(); ++k)
+      if (cc.flags[k] & contact::kBonded) root[find(cc.i[k])] = find(cc.j[k]);
+    std::vector<int32_t> size(p.size(), 0);
+    for (size_t i = 0; i < p.size(); ++i) ++size[find(static_cast<int32_t>(i))];
+    const int32_t big = static_cast<int32_t>(std::max_element(size.begin(), size.end()) -
+                                             size.begin());
+    std::vector<int32_t> body;  // in id order (the new store is in id order)
+    std::vector<int32_t> new_by_id(p.size());
+    for (size_t i = 0; i < p.size(); ++i) new_by_id[p.id[i]] = static_cast<int32_t>(i);
+    for (size_t k = 0; k < kept.size(); ++k)
+      if (find(new_by_id[k]) == big) body.push_back(kept[k]);
+    loose = kept.size() - body.size();
+    if (loose > 0) bonds = make(body);
+  }
   const std::string r0 = lab.run_stage(sim, f + ": relax", lab.L.max_prepare_steps,
                                        [](step::Simulation&) {},
                                        lab.settled([](const step::Simulation&) { return true; }));
@@ -632,6 +676,7 @@ json brazilian(Lab& lab, const step::Simulation& base) {
            "broken_tensile", "broken_shear"});
   const int64_t every = lab.record_every(sim, lab.L.max_brazilian_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_brazilian_strain};
+  if (lab.bonded(sim)) watch.watch_bonds(sim);
   auto record = [&](const step::Simulation& s, int64_t n) -> std::string {
     if (n % every != 0) return "";
     const double e = (D - (W[kTop].p0.y - W[kBottom].p0.y)) / D;
@@ -659,6 +704,7 @@ json brazilian(Lab& lab, const step::Simulation& base) {
             {"has_peak", fig.has_peak},
             {"diameter_m", D},
             {"particles", p.size()},
+            {"loose_particles_left_out", loose},
             {"bonds_installed", bonds},
             {"inertial_number", lab.inertial(fig.peak)}};
   lab.common_figures(j, sim, reason);

@@ -1,0 +1,191 @@
+// The virtual laboratory end to end on reduced samples (tests/data/lab/): each lab test
+// runs, its controls hold (servo pressure, quasi-static rate, stress measures agree) and
+// its figures stay within the bands stated in tests/data/lab/reference.json around the
+// stored reference (regenerate it with scripts/lab_reference.py after a deliberate
+// change of the physics, and say why in the commit).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const fs::path kLab = fs::path(CLAYDEM_SOURCE_DIR) / "tests" / "data" / "lab";
+
+struct LabRun {
+  int status;
+  json summary;
+  fs::path dir;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+LabRun run(const fs::path& scenario, int threads, const std::string& tag) {
+  const fs::path out =
+      fs::temp_directory_path() / ("claydem_lab_" + std::to_string(::getpid()) + "_" + tag);
+  fs::remove_all(out);
+  const fs::path err = out.string() + ".err";
+  const std::string cmd = std::string(CLAYDEM_BINARY) + " run " + scenario.string() +
+                          " --quiet --threads " + std::to_string(threads) + " --out " +
+                          out.string() + " > /dev/null 2> " + err.string();
+  LabRun r{std::system(cmd.c_str()), {}, out, slurp(err)};
+  fs::remove(err);
+  std::ifstream in(out / "summary.json");
+  if (in) r.summary = json::parse(in);
+  return r;
+}
+
+const json& reference() {
+  static const json ref = json::parse(slurp(kLab / "reference.json"));
+  return ref;
+}
+
+// Every figure of the reference for `name`: within its band of the stored value.
+void expect_reference(const std::string& name, const json& s) {
+  const json& ref = reference().at(name);
+  for (auto it = ref.begin(); it != ref.end(); ++it) {
+    const double value = it.value().at("value"), band = it.value().at("band");
+    ASSERT_TRUE(s.contains(it.key())) << name << ": " << it.key() << " missing";
+    EXPECT_NEAR(s[it.key()].get<double>(), value, band) << name << ": " << it.key();
+  }
+}
+
+const json& test_of(const json& s, const std::string& kind, double pressure = -1) {
+  for (const auto& t : s["tests"])
+    if (t["test"] == kind && (pressure < 0 || t["confining_pressure_kPa"] == pressure)) return t;
+  throw std::runtime_error("no test " + kind);
+}
+
+TEST(LabSmall, ClaySeriesUnconfinedTensionBiaxial) {
+  const LabRun r = run(kLab / "clay_small.toml", 2, "clay");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json& s = r.summary;
+  for (const char* f : {"summary.json", "sample.png", "mohr.png", "biaxial_curves.png",
+                        "biaxial_volumetric.png", "compression_tension.png",
+                        "unconfined/history.csv", "unconfined/stress_strain.png",
+                        "tension/history.csv", "tension/events.csv", "tension/final.png",
+                        "biaxial_P50kPa/history.csv", "biaxial_P200kPa/stress_strain.png"})
+    EXPECT_TRUE(fs::exists(r.dir / f)) << f;
+  // the sample: porosity reached, every touching pair bonded
+  EXPECT_NEAR(s["sample"]["porosity"].get<double>(), 0.17, 0.003);
+  EXPECT_GT(s["sample"]["bonds_installed"].get<int>(), 400);
+  for (double P : {50.0, 200.0}) {
+    const json& b = test_of(s, "biaxial", P);
+    // the servo holds P within 1 % up to the peak
+    EXPECT_LT(b["confining_error_max_to_peak"].get<double>(), 0.01) << P;
+    EXPECT_NEAR(b["sigma3_at_failure_kPa"].get<double>(), P, 0.01 * P);
+    // the interior Love-Weber stress agrees with the platens' within 5 %
+    EXPECT_NEAR(b["love_weber_sigma1_at_failure_kPa"].get<double>(),
+                b["sigma1_at_failure_kPa"].get<double>(),
+                0.05 * b["sigma1_at_failure_kPa"].get<double>());
+    EXPECT_LT(b["inertial_number"].get<double>(), 1e-3);
+  }
+  // confinement strengthens: the deviator at failure grows with P
+  EXPECT_GT(test_of(s, "biaxial", 200)["sigma1_at_failure_kPa"].get<double>() - 200.0,
+            test_of(s, "biaxial", 50)["sigma1_at_failure_kPa"].get<double>() - 50.0);
+  const json& u = test_of(s, "unconfined");
+  const json& t = test_of(s, "tension");
+  EXPECT_TRUE(u["has_peak"].get<bool>());
+  EXPECT_TRUE(t["has_peak"].get<bool>());
+  // one elastic sample, two moduli: in tension only the bonded contacts carry load, in
+  // compression the pairs that close carry it too, so E_tension <= E_compression, but of
+  // the same order
+  const double et = t["young_modulus_MPa"], ec = u["young_modulus_MPa"];
+  EXPECT_LT(et, 1.05 * ec);
+  EXPECT_GT(et, 0.3 * ec);
+  // law 2 keeps a bond that reaches its shear limit: every failure is tensile
+  for (const auto& x : s["tests"]) EXPECT_EQ(x["broken_bonds_shear"].get<int>(), 0);
+  EXPECT_GT(u["broken_bonds_tensile"].get<int>(), 0);
+  // compression is stronger than tension
+  EXPECT_GT(s["peak_stress_kPa"].get<double>(), 2.0 * s["tensile_strength_kPa"].get<double>());
+  expect_reference("clay_small", s);
+  fs::remove_all(r.dir);
+}
+
+TEST(LabSmall, SandBiaxialSeriesFrictionAngle) {
+  const LabRun r = run(kLab / "sand_small.toml", 2, "sand");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json& s = r.summary;
+  EXPECT_EQ(s["sample"]["bonds_installed"].get<int>(), 0);
+  EXPECT_NEAR(s["sample"]["porosity"].get<double>(), 0.2015, 0.003);
+  EXPECT_EQ(s["mohr_coulomb_circles"].get<int>(), 3);
+  for (double P : {50.0, 100.0, 200.0}) {
+    const json& b = test_of(s, "biaxial", P);
+    EXPECT_NEAR(b["sigma3_at_failure_kPa"].get<double>(), P, 0.03 * P) << P;
+    EXPECT_LT(b["inertial_number"].get<double>(), 1e-3);
+    EXPECT_EQ(b["broken_bonds_tensile"].get<int>(), 0);
+  }
+  // a frictional material: phi between the inter-particle friction angle's neighbourhood
+  // and the steep values of dense packings
+  EXPECT_GT(s["friction_angle_deg"].get<double>(), 15.0);
+  EXPECT_LT(s["friction_angle_deg"].get<double>(), 45.0);
+  expect_reference("sand_small", s);
+  fs::remove_all(r.dir);
+}
+
+TEST(LabSmall, BrazilianSameBitsForOneAndTwoThreads) {
+  const LabRun a = run(kLab / "clay_small_brazilian.toml", 1, "bra1");
+  const LabRun b = run(kLab / "clay_small_brazilian.toml", 2, "bra2");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const json& s = a.summary;
+  const json& t = test_of(s, "brazilian");
+  EXPECT_GT(t["tensile_strength_kPa"].get<double>(), 0.0);
+  EXPECT_GT(t["broken_bonds_tensile"].get<int>(), 0);
+  EXPECT_EQ(s["tensile_strength_kPa"], s["brazilian_tensile_strength_kPa"]);
+  // Rt = 2 F / (pi D)
+  EXPECT_NEAR(t["tensile_strength_kPa"].get<double>() * 1e3,
+              2.0 * t["peak_force_N_per_m"].get<double>() /
+                  (3.141592653589793 * t["diameter_m"].get<double>()),
+              1e-9 * t["tensile_strength_kPa"].get<double>() * 1e3);
+  expect_reference("clay_small_brazilian", s);
+  // determinism: the same curve, bit for bit, whatever the thread count
+  EXPECT_EQ(slurp(a.dir / "brazilian" / "history.csv"),
+            slurp(b.dir / "brazilian" / "history.csv"));
+  EXPECT_EQ(slurp(a.dir / "brazilian" / "events.csv"),
+            slurp(b.dir / "brazilian" / "events.csv"));
+  fs::remove_all(a.dir);
+  fs::remove_all(b.dir);
+}
+
+// A strain rate too fast for quasi-static loading runs, but with a warning that names
+// the inertial number.
+TEST(LabSmall, TooFastStrainRateWarnsWithTheInertialNumber) {
+  std::string text = slurp(kLab / "clay_small.toml");
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const size_t k = text.find(a);
+    ASSERT_NE(k, std::string::npos) << a;
+    text.replace(k, a.size(), b);
+  };
+  replace("tests = [\"unconfined\", \"tension\", \"biaxial\"]", "tests = [\"tension\"]");
+  replace("confining_pressures_kPa = [50, 200]\n", "");
+  replace("inertial_number = 5.0e-4", "strain_rate_per_s = 30.0\nmax_tensile_strain = 0.002");
+  const fs::path f =
+      fs::temp_directory_path() / ("claydem_lab_fast_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(f) << text;
+  const LabRun r = run(f, 1, "fast");
+  fs::remove(f);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("inertial number"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("quasi-static"), std::string::npos) << r.err;
+  ASSERT_FALSE(r.summary["warnings"].empty());
+  EXPECT_GT(r.summary["loading"]["inertial_number_at_sigma_ref"].get<double>(), 1e-3);
+  fs::remove_all(r.dir);
+}
+
+}  // namespace
