@@ -39,6 +39,8 @@ void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable
       what = m.str();
     }
   const auto& c = s.contacts;
+  bool overlap_case = false;
+  double overlap_force = 0.0;
   for (size_t k = 0; k < c.size() && what.empty(); ++k) {
     if (!(c.flags[k] & contact::kTouching)) continue;
     const int32_t i = c.i[k], j = c.j[k];
@@ -49,14 +51,27 @@ void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable
       m << "particles " << p.id[i] << " and " << p.id[j] << " overlap by " << 100.0 * overlap / rmin
         << "% of the smaller radius";
       what = m.str();
+      overlap_case = true;
+      overlap_force = c.fn[k];
     }
   }
   if (what.empty()) return;
   std::ostringstream m;
-  m << sc.file << ": the run blew up at step " << s.step_count << " (" << what
-    << "). Likely cause: the timestep " << s.settings.dt
-    << " s is too large for the stiffness (stable estimate " << stable_dt
-    << " s), or a stiffness or density is mistyped (units N/m and kg/m^3).";
+  m << sc.file << ": the run blew up at step " << s.step_count << " (" << what << "). ";
+  if (overlap_case && s.settings.dt <= stable_dt) {
+    // a stable timestep and yet discs pass through each other: the springs are too soft
+    // for the forces applied (overlap = fn / kn)
+    m << "Likely cause: the contact stiffness is too low for the load applied (this contact "
+         "carries "
+      << overlap_force
+      << " N/m; overlap = force / kn): lower the applied stress (confining pressure, "
+         "platen load) or raise kn; or a stiffness or density is mistyped (units N/m and "
+         "kg/m^3).";
+  } else {
+    m << "Likely cause: the timestep " << s.settings.dt
+      << " s is too large for the stiffness (stable estimate " << stable_dt
+      << " s), or a stiffness or density is mistyped (units N/m and kg/m^3).";
+  }
   throw RunError(m.str());
 }
 
