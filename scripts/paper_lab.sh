@@ -32,4 +32,4 @@ for j in "${jobs[@]}"; do
   if [ $running -ge 2 ]; then wait -n; running=$((running - 1)); fi
 done
 wait
-[ -n "${SKIP_VALIDATION:-}" ] || python3 scripts/validation.py "$OUT"
+[ -n "${SKIP_VALIDATION:-}" ] || /usr/bin/python3 scripts/validation.py "$OUT"

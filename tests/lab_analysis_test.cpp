@@ -51,6 +51,26 @@ TEST(Curves, HardeningCurveHasNoPeak) {
   EXPECT_GT(f.modulus, 0.9 * tangent);
 }
 
+// A first branch that ends in a drop (a splitting crack), then more load: the first peak
+// is the end of the first branch, the overall peak the later maximum.
+TEST(Curves, FirstPeakIsTheEndOfTheFirstBranch) {
+  const std::vector<double> e{0, 1, 2, 3, 4, 5, 6, 7, 8};
+  const std::vector<double> s{0, 10, 20, 30, 25, 26, 35, 40, 39};
+  const auto f = analyse_curve(e, s, nullptr, 0.3, 0.05, 0.1);
+  EXPECT_DOUBLE_EQ(f.first_peak, 30.0);
+  EXPECT_DOUBLE_EQ(f.strain_at_first_peak, 3.0);
+  EXPECT_DOUBLE_EQ(f.peak, 40.0);
+  // a dip below 10 % is noise, not a crack
+  const auto g = analyse_curve(e, {0, 10, 20, 30, 28, 32, 35, 40, 39}, nullptr, 0.3, 0.05, 0.1);
+  EXPECT_DOUBLE_EQ(g.first_peak, 40.0);
+  // a drop with no bond broken yet (seating) is not a crack either
+  const std::vector<double> seat{0, 5, 2, 10, 20, 30, 25, 40, 39};
+  const std::vector<double> broken{0, 0, 0, 0, 0, 2, 9, 9, 12};
+  const auto h = analyse_curve(e, seat, nullptr, 0.3, 0.05, 0.1, &broken);
+  EXPECT_DOUBLE_EQ(h.first_peak, 30.0);
+  EXPECT_DOUBLE_EQ(analyse_curve(e, seat, nullptr, 0.3, 0.05, 0.1).first_peak, 5.0);
+}
+
 TEST(Curves, BadInputAndInterpolation) {
   EXPECT_THROW(analyse_curve({0.0, 1.0}, {0.0, 1.0}), std::invalid_argument);
   EXPECT_THROW(analyse_curve({0.0, 1.0, 2.0}, {0.0, 1.0}), std::invalid_argument);

@@ -38,9 +38,11 @@ double value_at(const std::vector<double>& x, const std::vector<double>& y, doub
 
 CurveFigures analyse_curve(const std::vector<double>& strain, const std::vector<double>& stress,
                            const std::vector<double>* lateral, double fit_fraction,
-                           double peak_drop) {
+                           double peak_drop, double first_drop,
+                           const std::vector<double>* failures) {
   const size_t n = strain.size();
-  if (n < 3 || stress.size() != n || (lateral && lateral->size() != n))
+  if (n < 3 || stress.size() != n || (lateral && lateral->size() != n) ||
+      (failures && failures->size() != n))
     throw std::invalid_argument("analyse_curve: need at least 3 points of equal-sized series");
   CurveFigures f;
   f.start_stress = stress[0];
@@ -62,6 +64,21 @@ CurveFigures analyse_curve(const std::vector<double>& strain, const std::vector<
     }
   last = std::min(last, n);
   f.fit_points = static_cast<int>(last);
+  f.first_peak = f.peak;
+  f.strain_at_first_peak = f.strain_at_peak;
+  double best = stress[0];
+  size_t kb = 0;
+  for (size_t k = 1; k < n; ++k) {
+    if (stress[k] > best) {
+      best = stress[k];
+      kb = k;
+    } else if (best > 0.0 && best > f.start_stress && best - stress[k] > first_drop * best &&
+               (!failures || (*failures)[k] > (*failures)[0])) {
+      f.first_peak = best;
+      f.strain_at_first_peak = strain[kb];
+      break;
+    }
+  }
   f.modulus = ls_slope(strain, stress, 0, last);
   if (lateral) f.poisson = -ls_slope(strain, *lateral, 0, last);
   return f;

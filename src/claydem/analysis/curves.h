@@ -12,6 +12,12 @@
 //    points). The paper measures E_app "with regard to the initial tangent modulus"
 //    because the curves are non-linear from the onset: a fit over the first 30% of the
 //    peak is that tangent, robust to the noise of single records.
+//  * first peak: the first record that is the largest so far and after which the stress
+//    falls by more than `first_drop` (10%) of it before exceeding it again -- the end of
+//    the first loading branch, where a first crack splits the sample (the Brazilian
+//    test's "stress at the initiation of crack"); the overall peak when there is none.
+//    With `failures` (cumulative broken bonds per record), a drop counts only where bonds
+//    have broken since the start (a drop without failure is seating, not a crack).
 //  * Poisson's ratio: -(slope of lateral strain against axial strain) over the same
 //    points (2D: the ratio of the in-plane strains at constant lateral stress).
 #pragma once
@@ -29,12 +35,15 @@ struct CurveFigures {
   double poisson = 0.0;         // 0 when no lateral strain is given
   int fit_points = 0;           // points used for the modulus
   double end_strain = 0.0, end_stress = 0.0;
+  double first_peak = 0.0, strain_at_first_peak = 0.0;
 };
 
 // Throws std::invalid_argument for fewer than 3 points or sizes that differ.
 CurveFigures analyse_curve(const std::vector<double>& strain, const std::vector<double>& stress,
                            const std::vector<double>* lateral = nullptr,
-                           double fit_fraction = 0.3, double peak_drop = 0.05);
+                           double fit_fraction = 0.3, double peak_drop = 0.05,
+                           double first_drop = 0.1,
+                           const std::vector<double>* failures = nullptr);
 
 // Linear interpolation of y(x) at x (x increasing or not: the first crossing); the end
 // value beyond the range.

@@ -99,6 +99,7 @@ struct LabSpec {
   double seating_stress_Pa = 1e3;
   double modulus_fit_fraction = 0.3;
   double failure_strain = 0.0;       // 0 = peak
+  double brazilian_crack_drop = 0.1;
   double local_damping = 0.7;
   int64_t rows = 1000;
   int64_t max_prepare_steps = 200000;

@@ -401,6 +401,7 @@ void read_lab(Scenario& sc, Section& s) {
   L.seating_stress_Pa = 1e3 * s.number("seating_stress_kPa");
   L.modulus_fit_fraction = s.number("modulus_fit_fraction");
   L.failure_strain = s.number("failure_strain");
+  L.brazilian_crack_drop = s.number("brazilian_crack_drop");
   L.local_damping = s.number("local_damping");
   L.rows = s.integer("rows");
   L.max_prepare_steps = s.integer("max_prepare_steps");

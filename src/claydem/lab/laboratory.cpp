@@ -695,12 +695,20 @@ json brazilian(Lab& lab, const step::Simulation& base) {
   if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& e = t.col("strain");
   const auto st = scaled(t.col("stress_kPa"), 1e3);
-  const auto fig = analysis::analyse_curve(e, st, nullptr, lab.L.modulus_fit_fraction);
+  std::vector<double> broken(t.rows());
+  for (size_t k = 0; k < t.rows(); ++k)
+    broken[k] = t.col("broken_tensile")[k] + t.col("broken_shear")[k];
+  const auto fig = analysis::analyse_curve(e, st, nullptr, lab.L.modulus_fit_fraction, 0.05,
+                                           lab.L.brazilian_crack_drop, &broken);
+  // Rt: the stress at the initiation of the splitting crack (the paper's definition), the
+  // end of the first loading branch; the platens may load the split halves further.
   json j = {{"test", "brazilian"},
             {"folder", f},
-            {"tensile_strength_kPa", fig.peak / 1e3},
-            {"peak_force_N_per_m", fig.peak * std::numbers::pi * D / 2.0},
-            {"strain_at_peak", fig.strain_at_peak},
+            {"tensile_strength_kPa", fig.first_peak / 1e3},
+            {"peak_force_N_per_m", fig.first_peak * std::numbers::pi * D / 2.0},
+            {"strain_at_peak", fig.strain_at_first_peak},
+            {"max_stress_kPa", fig.peak / 1e3},
+            {"strain_at_max_stress", fig.strain_at_peak},
             {"has_peak", fig.has_peak},
             {"diameter_m", D},
             {"particles", p.size()},
@@ -711,8 +719,8 @@ json brazilian(Lab& lab, const step::Simulation& base) {
   io::Plot plot{"Brazilian splitting test", "platen approach / diameter (%)",
                 "2F / (pi D) (kPa)", {}, {}};
   plot.series.push_back(series("2F / (pi D)", scaled(e, 100), t.col("stress_kPa"), 0));
-  plot.markers.push_back({"Rt = " + human(fig.peak / 1e3) + " kPa", 100 * fig.strain_at_peak,
-                          fig.peak / 1e3, false});
+  plot.markers.push_back({"Rt = " + human(fig.first_peak / 1e3) + " kPa (first crack)",
+                          100 * fig.strain_at_first_peak, fig.first_peak / 1e3, false});
   io::plot_png(plot, lab.dir.path(f + "/stress_strain.png"));
   lab.finish_test(sim, f, t, "Brazilian test");
   return j;
