@@ -64,9 +64,16 @@ int main(int argc, char** argv) {
     }
     if (*check) {
       const io::Scenario sc = io::read_scenario_file(check_path);
-      std::printf("%s: valid (%zu discs, %zu clusters, %zu walls, %zu stages)\n",
-                  check_path.c_str(), sc.discs.size(), sc.clusters.size(), sc.walls.size(),
-                  sc.stages.size());
+      if (sc.lab.enabled)
+        std::printf("%s: valid (laboratory: %zu test kinds on one ERDF sample of %lld %s)\n",
+                    check_path.c_str(), sc.lab.tests.size(),
+                    static_cast<long long>(sc.erdf[0].spec.count),
+                    sc.erdf[0].spec.clusters ? "clusters" : "discs");
+      else
+        std::printf("%s: valid (%zu discs, %zu clusters, %zu ERDF samples, %zu walls, %zu "
+                    "stages)\n",
+                    check_path.c_str(), sc.discs.size(), sc.clusters.size(), sc.erdf.size(),
+                    sc.walls.size(), sc.stages.size());
       return 0;
     }
     std::optional<uint64_t> seed_override;

@@ -68,7 +68,8 @@ TEST(Curves, FirstPeakIsTheEndOfTheFirstBranch) {
   const std::vector<double> broken{0, 0, 0, 0, 0, 2, 9, 9, 12};
   const auto h = analyse_curve(e, seat, nullptr, 0.3, 0.05, 0.1, &broken);
   EXPECT_DOUBLE_EQ(h.first_peak, 30.0);
-  EXPECT_DOUBLE_EQ(analyse_curve(e, seat, nullptr, 0.3, 0.05, 0.1).first_peak, 5.0);
+  // and a drop far below the overall peak (under half of it) is not the first peak
+  EXPECT_DOUBLE_EQ(analyse_curve(e, seat, nullptr, 0.3, 0.05, 0.1).first_peak, 30.0);
 }
 
 TEST(Curves, BadInputAndInterpolation) {

@@ -72,7 +72,8 @@ CurveFigures analyse_curve(const std::vector<double>& strain, const std::vector<
     if (stress[k] > best) {
       best = stress[k];
       kb = k;
-    } else if (best > 0.0 && best > f.start_stress && best - stress[k] > first_drop * best &&
+    } else if (best >= 0.5 * f.peak && best > 0.0 && best > f.start_stress &&
+               best - stress[k] > first_drop * best &&
                (!failures || (*failures)[k] > (*failures)[0])) {
       f.first_peak = best;
       f.strain_at_first_peak = strain[kb];

@@ -12,8 +12,9 @@
 //    points). The paper measures E_app "with regard to the initial tangent modulus"
 //    because the curves are non-linear from the onset: a fit over the first 30% of the
 //    peak is that tangent, robust to the noise of single records.
-//  * first peak: the first record that is the largest so far and after which the stress
-//    falls by more than `first_drop` (10%) of it before exceeding it again -- the end of
+//  * first peak: the first record that is the largest so far, at least half the overall
+//    peak, and after which the stress falls by more than `first_drop` (10%) of it before
+//    exceeding it again -- the end of
 //    the first loading branch, where a first crack splits the sample (the Brazilian
 //    test's "stress at the initiation of crack"); the overall peak when there is none.
 //    With `failures` (cumulative broken bonds per record), a drop counts only where bonds

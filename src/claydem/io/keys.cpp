@@ -231,8 +231,9 @@ constexpr KeySpec kKeys[] = {
    "Biaxial failure state for the Mohr-Coulomb fit: 0 = the peak (or the end of a curve with "
    "no peak); > 0 = the stress at this axial strain."},
   {"lab", "brazilian_crack_drop", T::kNumber, false, 0, 1, true, true, 0.1, "0.1",
-   "Brazilian: Rt is the stress at crack initiation, the first peak after which the load "
-   "drops by more than this fraction (the split halves may then carry more load)."},
+   "Brazilian: Rt is the stress at crack initiation, the first peak (of at least half the "
+   "maximum, with bonds broken) after which the load drops by more than this fraction (the "
+   "split halves may then carry more load)."},
   {"lab", "local_damping", T::kNumber, false, 0, 1, false, true, 0.7, "0.7",
    "Local damping alpha of every lab stage (PFC2D's 0.7 for quasi-static tests)."},
   {"lab", "rows", T::kInteger, false, 10, 1e6, false, false, 1000, "1000",
