@@ -1,6 +1,7 @@
 #include "claydem/lab/build.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <limits>
 
@@ -52,6 +53,7 @@ step::Simulation build_simulation(const io::Scenario& sc, bool quiet) {
         std::fflush(stderr);
       };
     generate::ErdfResult r;
+    const auto t0 = std::chrono::steady_clock::now();
     try {
       r = generate::erdf(spec, mat, s.law(e.material, e.material));
     } catch (const generate::ErdfError& err) {
@@ -70,7 +72,10 @@ step::Simulation build_simulation(const io::Scenario& sc, bool quiet) {
     for (const auto& c : r.clusters) s.add_cluster(c, mat.density, e.material);
     s.generation_reports.push_back({e.where, mat.name, r.porosity, spec.porosity, r.d_min,
                                     r.d_max, r.steps, r.lowest_mu,
-                                    static_cast<int64_t>(r.discs.size() + r.clusters.size())});
+                                    static_cast<int64_t>(r.discs.size() + r.clusters.size()),
+                                    std::chrono::duration<double>(
+                                        std::chrono::steady_clock::now() - t0)
+                                        .count()});
   }
   s.walls = sc.walls;
   s.settings.gravity = sc.gravity;

@@ -953,6 +953,7 @@ RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
                        {"bonds_installed", bonds},
                        {"coordination_number", coordination},
                        {"erdf_steps", gen.steps},
+                       {"erdf_wall_time_s", gen.wall_seconds},
                        {"erdf_lowest_mu", gen.lowest_mu}};
   summary["loading"] = {{"strain_rate_per_s", lab.rate},
                         {"inertial_number_target", L.inertial_number},

@@ -205,7 +205,8 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
                           {"d_min_m", g.d_min},
                           {"d_max_m", g.d_max},
                           {"steps", g.steps},
-                          {"lowest_mu", g.lowest_mu}});
+                          {"lowest_mu", g.lowest_mu},
+                          {"wall_time_s", g.wall_seconds}});
   nlohmann::json walls = nlohmann::json::array();
   for (const auto& w : sim.walls)
     walls.push_back({{"name", w.name},

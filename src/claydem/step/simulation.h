@@ -65,6 +65,7 @@ struct GenerationReport {
   int64_t steps;
   double lowest_mu;
   int64_t count;
+  double wall_seconds = 0.0;  // time the generation took
 };
 
 struct Settings {
