@@ -130,7 +130,7 @@ if t4:
     row("strain at peak (%)", "-", [100 * v for v in fig("strain_at_peak")])
     row("Rt (kPa), direct tension", "10", fig("tensile_strength_kPa"))
     row("Rt (kPa), Brazilian, 2F/(pi D)", "10", bra)
-    row("C (kPa), biaxial 25/50/100 kPa", "80", fig("cohesion_kPa"))
+    row("C (kPa), biaxial 20/40/80 kPa", "80", fig("cohesion_kPa"))
     row("phi (deg)", "3", fig("friction_angle_deg"))
     row("Rc / Rt (direct)", f"{170 / 10:.3g}",
         [a / b for a, b in zip(fig("peak_stress_kPa"), fig("tensile_strength_kPa"))])
