@@ -37,6 +37,6 @@ for f in "$OUT"/scenarios/*.toml; do
   ( "$CLAYDEM" run "$f" --threads 1 --quiet --out "$OUT/$name" > "$OUT/$name.log" 2>&1 \
       || echo "FAILED $name (see $OUT/$name.log)" ) &
   running=$((running + 1))
-  if [ $running -ge 2 ]; then wait -n; running=$((running - 1)); fi
+  if [ $running -ge 2 ]; then wait -n || true; running=$((running - 1)); fi
 done
 wait

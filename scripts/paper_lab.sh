@@ -29,7 +29,7 @@ running=0
 for j in "${jobs[@]}"; do
   run_one $j &
   running=$((running + 1))
-  if [ $running -ge 2 ]; then wait -n; running=$((running - 1)); fi
+  if [ $running -ge 2 ]; then wait -n || true; running=$((running - 1)); fi
 done
-wait
+wait || true
 [ -n "${SKIP_VALIDATION:-}" ] || /usr/bin/python3 scripts/validation.py "$OUT"

@@ -212,7 +212,7 @@ constexpr KeySpec kKeys[] = {
    "a_n/4, else the ERDF stress). Above 1e-3 the test is not quasi-static: a warning."},
   {"lab", "max_axial_strain", T::kNumber, false, 0, 0.5, true, false, 0.08, "0.08",
    "Biaxial and unconfined: the test ends at this axial strain."},
-  {"lab", "max_tensile_strain", T::kNumber, false, 0, 0.5, true, false, 0.01, "0.01",
+  {"lab", "max_tensile_strain", T::kNumber, false, 0, 0.5, true, false, 0.03, "0.03",
    "Direct tension: the test ends at this strain of the free length between the grips."},
   {"lab", "max_brazilian_strain", T::kNumber, false, 0, 0.5, true, false, 0.04, "0.04",
    "Brazilian: the test ends at this platen approach / diameter."},

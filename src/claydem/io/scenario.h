@@ -93,7 +93,7 @@ struct LabSpec {
   int32_t platen = -1;               // material of the walls
   double strain_rate = 0.0;          // 1/s, 0 = from inertial_number
   double inertial_number = 1e-4;
-  double max_axial_strain = 0.08, max_tensile_strain = 0.01, max_brazilian_strain = 0.04;
+  double max_axial_strain = 0.08, max_tensile_strain = 0.03, max_brazilian_strain = 0.04;
   double stop_below_peak_fraction = 0.5;
   double grip_band_diameters = 2.0;
   double seating_stress_Pa = 1e3;

@@ -50,6 +50,16 @@ void set_velocity(core::Wall& w, Vec2 v) {
   w.velocity = v;
 }
 
+// From rest to v linearly over `ramp` seconds from time t0 (a loading platen's start).
+void set_velocity_ramped(core::Wall& w, Vec2 v, double t0, double ramp) {
+  w.control = core::WallControl::kVelocity;
+  w.velocity = {0.0, 0.0};
+  w.ramp_from = {0.0, 0.0};
+  w.ramp_to = v;
+  w.ramp_t0 = t0;
+  w.ramp_duration = ramp;
+}
+
 // A test's recorded curve: named columns of numbers, one row per record.
 struct Table {
   std::vector<std::string> names;
@@ -109,6 +119,7 @@ struct Lab {
   double rho = 0.0;
   double d_mean = 0.0, d_max = 0.0;  // equivalent body diameters (disc, or cluster area)
   double rate = 0.0;                 // strain rate, 1/s
+  double wave_speed = 0.0;           // sqrt(contact kn / rho), m/s
   Vec2 lo, hi;                       // sample box
   Region region{};
   json stages = json::array();
@@ -210,6 +221,11 @@ struct Lab {
     std::filesystem::create_directories(dir.path(name));
     return name;
   }
+
+  // Loading starts from rest over two transit times of an elastic wave through the
+  // sample (length L): a platen started at full speed at once sends a stress wave
+  // rho c v through the sample, comparable to the strength of a weak clay.
+  double ramp_time(double L) const { return 2.0 * L / wave_speed; }
 
   double inertial(double sigma) const {
     return sigma > 0.0 ? rate * d_mean * std::sqrt(rho / sigma) : 0.0;
@@ -347,8 +363,8 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
              std::to_string(lab.L.max_prepare_steps) + " steps (max_prepare_steps)");
   const double H0 = height(), W0 = width();
   const double v = 0.5 * lab.rate * H0;
-  set_velocity(W[kTop], {0.0, -v});
-  set_velocity(W[kBottom], {0.0, v});
+  set_velocity_ramped(W[kTop], {0.0, -v}, sim.time, lab.ramp_time(H0));
+  set_velocity_ramped(W[kBottom], {0.0, v}, sim.time, lab.ramp_time(H0));
   // lateral speed cap: ten times the axial platen speed (dilation and cracking after the
   // peak need fast lateral walls; the servo gain itself is the stable one)
   set_servo(W[kLeft], P * H0, 10.0 * v);
@@ -461,8 +477,8 @@ json unconfined(Lab& lab, const step::Simulation& base, Table& t) {
   const double H0 = height(), width0 = sample_width(sim);
   const SideBands bands(sim, lab.d_max);
   const double v = 0.5 * lab.rate * H0;
-  set_velocity(W[kTop], {0.0, -v});
-  set_velocity(W[kBottom], {0.0, v});
+  set_velocity_ramped(W[kTop], {0.0, -v}, sim.time, lab.ramp_time(H0));
+  set_velocity_ramped(W[kBottom], {0.0, v}, sim.time, lab.ramp_time(H0));
   const int64_t every = lab.record_every(sim, lab.L.max_axial_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_axial_strain};
   if (lab.bonded(sim)) watch.watch_bonds(sim);
@@ -558,8 +574,13 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   double top0, bot0, ftmp;
   grip_state(sim, 1, top0, ftmp);
   grip_state(sim, -1, bot0, ftmp);
-  for (size_t i = 0; i < p.size(); ++i)
-    if (grip[p.id[i]] != 0) p.vy[i] = grip[p.id[i]] * v;
+  const double t_start = sim.time, ramp = lab.ramp_time(y1 - y0);
+  auto grips = [&](step::Simulation& s) {  // the grips' speed, ramped from rest
+    const double vn = v * std::min(1.0, (s.time - t_start) / ramp);
+    auto& q = s.particles;
+    for (size_t i = 0; i < q.size(); ++i)
+      if (grip[q.id[i]] != 0) q.vy[i] = grip[q.id[i]] * vn;
+  };
   const SideBands bands(sim, lab.d_max);
   Table& t = out;
   const int64_t every = lab.record_every(sim, lab.L.max_tensile_strain);
@@ -580,8 +601,7 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
     return "";
   };
   const std::string reason = lab.run_stage(
-      sim, f + ": pull", lab.max_loading_steps(sim, lab.L.max_tensile_strain),
-      [](step::Simulation&) {}, record);
+      sim, f + ": pull", lab.max_loading_steps(sim, lab.L.max_tensile_strain), grips, record);
   if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& e = t.col("strain");
   const auto st = scaled(t.col("stress_kPa"), 1e3);
@@ -670,8 +690,8 @@ json brazilian(Lab& lab, const step::Simulation& base) {
   auto& W = sim.walls;
   const double D = ymax - ymin;
   const double v = 0.5 * lab.rate * D;
-  set_velocity(W[kTop], {0.0, -v});
-  set_velocity(W[kBottom], {0.0, v});
+  set_velocity_ramped(W[kTop], {0.0, -v}, sim.time, lab.ramp_time(D));
+  set_velocity_ramped(W[kBottom], {0.0, v}, sim.time, lab.ramp_time(D));
   Table t({"step", "time_s", "strain", "force_N_per_m", "stress_kPa", "bonds_intact",
            "broken_tensile", "broken_shear"});
   const int64_t every = lab.record_every(sim, lab.L.max_brazilian_strain);
@@ -803,6 +823,7 @@ RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
     lab.d_mean = sum / static_cast<double>(n);
   }
   lab.region = model_region(base);
+  lab.wave_speed = std::sqrt(base.law(lab.mat, lab.mat).kn / lab.rho);
   // loading rate
   const contact::PairLaw& law = base.law(lab.mat, lab.mat);
   double sigma_ref = 0.0;
@@ -887,6 +908,11 @@ RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
   } catch (const RunError& e) {
     throw RunError(std::string(e.what()) + " Partial results kept in " + dir.path(""));
   }
+  for (const auto& t : tests)
+    if (t["test"] != "biaxial" && !t["has_peak"].get<bool>())
+      lab.warn(t["folder"].get<std::string>() +
+               ": no peak before the maximum strain: the strength reported is the stress at "
+               "the end, a lower bound (raise the test's max_*_strain)");
   for (const auto& t : tests)
     if (t.value("inertial_number", 0.0) > kQuasiStaticInertialNumber)
       lab.warn(t["folder"].get<std::string>() + ": measured inertial number " +
