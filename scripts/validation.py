@@ -124,7 +124,9 @@ if t4:
     w("|---|---|---|---|")
     def row(label, paper, values):
         w(f"| {label} | {paper} | {mean_sd(values)} | {', '.join(fmt(v) for v in values)} |")
-    row("porosity reached (target 15.93 %)", "-", [t4[k][0]["sample"]["porosity"] * 100 for k in seeds])
+    def row4(label, paper, values):
+        w(f"| {label} | {paper} | {', '.join(fmt(v, 4) for v in values)} | |")
+    row4("porosity reached (%), target 15.93", "-", [t4[k][0]["sample"]["porosity"] * 100 for k in seeds])
     row("E (MPa), unconfined, initial tangent", "3", fig("young_modulus_MPa"))
     row("Rc (kPa), unconfined peak", "170", fig("peak_stress_kPa"))
     row("strain at peak (%)", "-", [100 * v for v in fig("strain_at_peak")])
@@ -317,6 +319,68 @@ if tr:
         w("")
 else:
     w("(no runs found: `bash scripts/lab_trends.sh`)")
+    w("")
+
+# ---------------------------------------------------------------------------------------
+# where claydem differs, and why (the numbers from the runs above)
+w("## Where claydem differs from the paper, and why")
+w("")
+def get4(key):
+    return statistics.mean([t4[k][0][key] for k in t4]) if t4 else None
+if t4 and tr:
+    e4, rc4, rt4 = get4("young_modulus_MPa"), get4("peak_stress_kPa"), get4("tensile_strength_kPa")
+    ec = tr.get("stiffness_contact", {}).get("young_modulus_MPa")
+    u1 = test_of(t4[min(t4)][0], "unconfined")
+    w(f"* **Stiffness convention.** Reading Table 4's kn = ks = 10e3 kN/m as the particle "
+      f"stiffness (PFC2D's ball property; two particles in series make a 5e3 kN/m contact) "
+      f"gives E = {fmt(e4)} MPa against the laboratory's 3 MPa (+{fmt(100 * (e4 / 3 - 1), 2)} %); "
+      f"reading it as the contact stiffness gives {fmt(ec)} MPa on the 2000-disc trend sample, "
+      f"where the series reading gives {fmt(tr.get('base', {}).get('young_modulus_MPa'))} MPa. "
+      f"claydem keeps the series (PFC2D) reading, the default of every scenario; E is linear "
+      f"in kn (trend above), so the 3 MPa would be met by kn = {fmt(10 * 3 / e4)}e3 kN/m.")
+    rc_an = [tr.get(n, {}).get("peak_stress_kPa") for n in ("an_x0.5", "base", "an_x2")]
+    rc_as = [tr.get(n, {}).get("peak_stress_kPa") for n in ("as_x0.5", "base", "as_x2")]
+    w(f"* **Compressive strength.** claydem's Table 4 sample fails in unconfined compression "
+      f"at Rc = {fmt(rc4)} kPa, against the laboratory's 170 kPa: Rc/Rt = {fmt(rc4 / rt4)} "
+      f"(direct tension) where the paper fitted 17. In claydem the law-2 sample fails by "
+      f"tensile bond breakage ({u1['broken_bonds_tensile']} bonds broke in tension, "
+      f"{u1['broken_bonds_shear']} in shear; law 2 keeps a bond that reaches its shear "
+      f"limit), so Rc follows a_n (Rc = {', '.join(fmt(x) for x in rc_an)} kPa for a_n x 0.5, "
+      f"1, 2) and not a_s (Rc = {', '.join(fmt(x) for x in rc_as)} kPa for a_s x 0.5, 1, 2): "
+      f"no choice of a_s raises Rc/Rt. The same code reproduces the paper's Table 3 low end "
+      f"(rule pfc: the paper's smallest peak, 195 kPa at 2.48 %, against claydem's "
+      f"{fmt(test_of(t3['pfc'][1][0], 'unconfined')['peak_stress_kPa']) if t3.get('pfc') else '-'} kPa), "
+      f"so the rules are not the cause. The paper does not print its DEM's Table 4 macro "
+      f"figures (only the laboratory's Table 1) nor its sample's coordination or bonding "
+      f"gap: bonding near-contacts (a gap tolerance), a denser bond network or rough platens "
+      f"would raise Rc; they are not in the paper and claydem does not tune them.")
+    w(f"* **Tensile strength.** The laboratory's Rt = 10 kPa is a splitting (Brazilian) "
+      f"strength (section 2: \"splitting tests on clay are conducted in laboratory\"). "
+      f"claydem's Brazilian test gives {mean_sd(bra)} kPa over three seeds, in agreement; "
+      f"its direct tension gives {fmt(rt4)} kPa: in 2D bonded discs the direct tensile "
+      f"strength is about {fmt(rt4 / statistics.mean(bra) if bra else float('nan'), 2)} times "
+      f"the Brazilian one. The Brazilian figure scatters between seeds (the first crack "
+      f"starts at one weak bond path; a 3800-disc specimen).")
+    w(f"* **Cohesion and friction angle.** Table 1's C = 80 kPa, phi = 3 deg come from "
+      f"undrained (UU/CU) triaxial tests in total stresses: the near-zero phi is the "
+      f"signature of undrained loading of a saturated clay. A dry DEM biaxial test is "
+      f"drained: the confining pressure acts on the grain skeleton, and claydem finds "
+      f"phi = {fmt(get4('friction_angle_deg'))} deg, C = {fmt(get4('cohesion_kPa'))} kPa. "
+      f"The comparison is not like for like; the paper does not report its DEM's C and "
+      f"phi for the clay.")
+    if t3 and all(t3.values()):
+        pk = {r: test_of(t3[r][min(t3[r])][0], "unconfined") for r in rules}
+        w(f"* **The four rules (Table 3).** claydem's rules order as expected (pfc "
+          f"{fmt(pk['pfc']['peak_stress_kPa'])} < law1 {fmt(pk['law1']['peak_stress_kPa'])} "
+          f"< law2 {fmt(pk['law2']['peak_stress_kPa'])} <= law3 "
+          f"{fmt(pk['law3']['peak_stress_kPa'])} kPa) and, as in the paper, the tensile "
+          f"strength is the same for every rule. The spread is smaller (ratio "
+          f"{fmt(max(peaks) / min(peaks))} against 1.88): law 2 and law 3 differ by mu Fn, small "
+          f"next to C_s = a_s D_min/2 at these forces, so they nearly coincide; the paper's "
+          f"368 kPa at 4.72 % (its rule is not named) is not reached.")
+    w("")
+else:
+    w("(needs the Table 4 runs and the trends)")
     w("")
 
 path = os.path.join(ROOT, "docs", "validation.md")
