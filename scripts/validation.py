@@ -232,13 +232,22 @@ if t2:
     lowest = min(t["confining_pressure_kPa"] for t in s["tests"])
     w(f"| E (MPa), initial tangent at P = {fmt(lowest)} kPa | 13 | {fmt(test_of(s, 'biaxial', lowest)['young_modulus_MPa'])} |")
     for t in s["tests"]:
-        w(f"| P = {fmt(t['confining_pressure_kPa'])} kPa: a peak? (Figure 4: none) | no | "
-          f"{fmt(t['has_peak'])} (sigma1 - sigma3 = {fmt(t['peak_stress_kPa'])} kPa at "
-          f"{fmt(100 * t['strain_at_peak'])} %; servo error up to the peak "
-          f"{fmt(100 * t['confining_error_max_to_peak'], 2)} %) |")
+        res = t.get("residual_stress_kPa")
+        ratio = t["peak_stress_kPa"] / res if res else None
+        w(f"| P = {fmt(t['confining_pressure_kPa'])} kPa: peak / residual deviator (Figure 4: "
+          f"no peak) | ~1 | {fmt(ratio)} (largest {fmt(t['peak_stress_kPa'])} kPa at "
+          f"{fmt(100 * t['strain_at_peak'])} %, mean of the last 20 % "
+          f"{fmt(res)} kPa; servo error on P: rms {fmt(100 * t.get('confining_error_rms', 0), 2)} %, "
+          f"largest {fmt(100 * t['confining_error_max'], 2)} %) |")
     w("")
-    w("The Mohr-Coulomb fit uses, for each pressure, the peak if the curve softens, else "
-      "the stress at the end of the test (10 % axial strain).")
+    ratios = [t["peak_stress_kPa"] / t["residual_stress_kPa"] for t in s["tests"]
+              if t.get("residual_stress_kPa")]
+    w(f"The largest deviator is at most {fmt(max(ratios) if ratios else float('nan'))} times "
+      "the residual one (the mean over the last 20 % of the test): the curves rise to a "
+      "plateau with stick-slip fluctuations (a 5000-cluster sample) rather than to the "
+      "marked peak of a dense sand or a bonded clay. The Mohr-Coulomb fit uses, for each pressure, the "
+      "largest deviator when the curve falls by more than 5 % after it (as the fluctuations "
+      "do here), else the stress at the end of the test (10 % axial strain).")
     w("")
     w(copy(os.path.join(d, "biaxial_curves.png"), "sand_biaxial_curves.png"))
     w("")

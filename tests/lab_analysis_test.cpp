@@ -30,6 +30,8 @@ TEST(Curves, LinearThenSofteningCurve) {
   EXPECT_NEAR(f.strain_at_peak, peak_strain, 1e-12);
   EXPECT_TRUE(f.has_peak);
   EXPECT_DOUBLE_EQ(f.start_stress, 1e3);
+  // residual: the mean over strains 0.032..0.04: 1e3 + 6e4 - 5e6 (0.036 - 0.02)
+  EXPECT_NEAR(f.residual, 1e3 + 6e4 - 5e6 * 0.016, 1e-6);
   // the fit stops at 30 % of the peak increment: 0.006 strain, 61 points
   EXPECT_EQ(f.fit_points, 61);
 }

@@ -64,6 +64,17 @@ CurveFigures analyse_curve(const std::vector<double>& strain, const std::vector<
     }
   last = std::min(last, n);
   f.fit_points = static_cast<int>(last);
+  {
+    const double from = strain[0] + 0.8 * (strain.back() - strain[0]);
+    double sum = 0.0;
+    int m = 0;
+    for (size_t k = 0; k < n; ++k)
+      if (strain[k] >= from) {
+        sum += stress[k];
+        ++m;
+      }
+    f.residual = m ? sum / m : stress.back();
+  }
   f.first_peak = f.peak;
   f.strain_at_first_peak = f.strain_at_peak;
   double best = stress[0];

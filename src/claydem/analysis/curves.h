@@ -37,6 +37,9 @@ struct CurveFigures {
   int fit_points = 0;           // points used for the modulus
   double end_strain = 0.0, end_stress = 0.0;
   double first_peak = 0.0, strain_at_first_peak = 0.0;
+  // mean stress over the last 20% of the strain range: peak / residual near 1 is a
+  // plateau (a loose sand), well above 1 a brittle softening
+  double residual = 0.0;
 };
 
 // Throws std::invalid_argument for fewer than 3 points or sizes that differ.

@@ -379,7 +379,8 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
   const double band = lab.d_max;
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_axial_strain};
   if (lab.bonded(sim)) watch.watch_bonds(sim);
-  double servo_err = 0.0, servo_err_pre = 0.0;
+  double servo_err = 0.0, servo_err_pre = 0.0, servo_sq = 0.0;
+  int servo_n = 0;
   auto record = [&](const step::Simulation& s, int64_t n) -> std::string {
     if (n % every != 0) return "";
     const double H = height(), Wd = width();
@@ -395,6 +396,8 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
            static_cast<double>(s.broken_shear)});
     if (P > 0.0 && t.rows() > 5) {
       servo_err = std::max(servo_err, std::abs(s3 - P) / P);
+      servo_sq += (s3 - P) * (s3 - P) / (P * P);
+      ++servo_n;
       if (s1 - s3 >= watch.peak) servo_err_pre = std::max(servo_err_pre, std::abs(s3 - P) / P);
     }
     if (ea >= lab.L.max_axial_strain) return "max_axial_strain";
@@ -431,12 +434,14 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
             {"peak_stress_is", "deviator sigma1 - sigma3"},
             {"strain_at_peak", fig.strain_at_peak},
             {"has_peak", fig.has_peak},
+            {"residual_stress_kPa", fig.residual / 1e3},
             {"failure_state", failure},
             {"sigma1_at_failure_kPa", s1f / 1e3},
             {"sigma3_at_failure_kPa", s3f / 1e3},
             {"love_weber_sigma1_at_failure_kPa", lw_s1 / 1e3},
             {"confining_error_max", servo_err},
             {"confining_error_max_to_peak", servo_err_pre},
+            {"confining_error_rms", servo_n ? std::sqrt(servo_sq / servo_n) : 0.0},
             {"inertial_number", lab.inertial(P > 0.0 ? P : fig.peak)},
             {"initial_width_m", W0},
             {"initial_height_m", H0}};

@@ -1,0 +1,210 @@
+#include "claydem/calibrate/calibrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <nlopt.hpp>
+#include <stdexcept>
+
+namespace claydem::calibrate {
+
+double objective(const std::vector<Target>& targets, const Figures& f) {
+  double j = 0.0;
+  for (const auto& t : targets) {
+    const auto it = f.find(t.name);
+    if (it == f.end() || !std::isfinite(it->second)) return HUGE_VAL;
+    const double e = (it->second - t.value) / t.value;
+    j += t.weight * e * e;
+  }
+  return j;
+}
+
+namespace {
+
+struct Run {
+  const std::vector<FreeParameter>& free;
+  const std::vector<Target>& targets;
+  const Model& model;
+  const Options& opt;
+  Result& res;
+
+  bool budget_left() const {
+    return static_cast<int>(res.evaluations.size()) < opt.max_evaluations;
+  }
+  bool all_met(const Figures& f) const {
+    for (const auto& t : targets) {
+      const auto it = f.find(t.name);
+      if (it == f.end() || std::abs((it->second - t.value) / t.value) > t.tolerance)
+        return false;
+    }
+    return true;
+  }
+  const Evaluation& eval(const std::vector<double>& x, const std::string& phase) {
+    Evaluation e;
+    e.index = static_cast<int>(res.evaluations.size());
+    e.phase = phase;
+    e.params = x;
+    bool cached = false;
+    for (const auto& c : opt.cache)
+      if (c.params == x) {
+        e.figures = c.figures;
+        cached = true;
+        break;
+      }
+    if (!cached) e.figures = model(x);
+    for (const auto& t : targets)
+      if (!e.figures.count(t.name))
+        throw std::invalid_argument("calibrate: the model returns no figure '" + t.name + "'");
+    e.objective = objective(targets, e.figures);
+    res.evaluations.push_back(e);
+    if (res.best < 0 || e.objective < res.evaluations[res.best].objective) res.best = e.index;
+    if (opt.on_evaluation) opt.on_evaluation(res.evaluations.back());
+    return res.evaluations.back();
+  }
+};
+
+std::vector<double> clip(const std::vector<FreeParameter>& free, std::vector<double> x) {
+  for (size_t k = 0; k < x.size(); ++k) x[k] = std::clamp(x[k], free[k].lo, free[k].hi);
+  return x;
+}
+
+}  // namespace
+
+Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Target>& targets,
+                 const Model& model, const Options& opt) {
+  if (free.empty()) throw std::invalid_argument("calibrate: no free parameter");
+  if (targets.empty()) throw std::invalid_argument("calibrate: no target");
+  for (const auto& p : free)
+    if (!(p.lo > 0.0 && p.hi > p.lo))
+      throw std::invalid_argument("calibrate: parameter '" + p.name +
+                                  "' needs bounds 0 < lo < hi");
+  std::vector<int> prop(targets.size(), -1);
+  for (size_t t = 0; t < targets.size(); ++t) {
+    if (targets[t].value == 0.0)
+      throw std::invalid_argument("calibrate: target '" + targets[t].name +
+                                  "' is 0; the misfit is relative");
+    if (targets[t].proportional_to.empty()) continue;
+    for (size_t k = 0; k < free.size(); ++k)
+      if (free[k].name == targets[t].proportional_to) prop[t] = static_cast<int>(k);
+    if (prop[t] < 0)
+      throw std::invalid_argument("calibrate: target '" + targets[t].name +
+                                  "' is proportional to '" + targets[t].proportional_to +
+                                  "', which is not free");
+  }
+  Result res;
+  Run run{free, targets, model, opt, res};
+  std::vector<double> x(free.size());
+  for (size_t k = 0; k < free.size(); ++k)
+    x[k] = free[k].start > 0.0 ? free[k].start : std::sqrt(free[k].lo * free[k].hi);
+  x = clip(free, x);
+  // 1. structure: scale each proportional parameter onto its target
+  Figures f = run.eval(x, "start").figures;
+  res.stop_reason = "max_evaluations";
+  for (int round = 0; round < opt.structure_rounds && run.budget_left(); ++round) {
+    if (run.all_met(f)) break;
+    std::vector<double> y = x;
+    for (size_t t = 0; t < targets.size(); ++t) {
+      if (prop[t] < 0) continue;
+      const double got = f.at(targets[t].name);
+      if (got > 0.0 && targets[t].value > 0.0) y[prop[t]] *= targets[t].value / got;
+    }
+    y = clip(free, y);
+    bool moved = false;
+    for (size_t k = 0; k < y.size(); ++k) moved = moved || std::abs(y[k] / x[k] - 1.0) > 1e-3;
+    if (!moved) break;
+    x = y;
+    f = run.eval(x, "structure").figures;
+  }
+  // 2. search from the best point, in log space
+  if (!run.all_met(res.evaluations[res.best].figures) && run.budget_left()) {
+    const size_t n = free.size();
+    nlopt::opt o(n >= 2 ? nlopt::LN_BOBYQA : nlopt::LN_COBYLA, static_cast<unsigned>(n));
+    std::vector<double> lo(n), hi(n), y(n), step(n);
+    const std::vector<double>& xb = res.evaluations[res.best].params;
+    for (size_t k = 0; k < n; ++k) {
+      lo[k] = std::log(free[k].lo);
+      hi[k] = std::log(free[k].hi);
+      y[k] = std::log(xb[k]);
+      step[k] = std::min(0.2, 0.25 * (hi[k] - lo[k]));
+    }
+    o.set_lower_bounds(lo);
+    o.set_upper_bounds(hi);
+    o.set_initial_step(step);
+    o.set_xtol_rel(opt.xtol_rel);
+    o.set_maxeval(opt.max_evaluations - static_cast<int>(res.evaluations.size()));
+    std::exception_ptr failure;
+    bool met = false;
+    struct Ctx {
+      Run* run;
+      std::exception_ptr* failure;
+      bool* met;
+    } ctx{&run, &failure, &met};
+    o.set_min_objective(
+        [](const std::vector<double>& yy, std::vector<double>&, void* data) -> double {
+          auto* c = static_cast<Ctx*>(data);
+          if (!c->run->budget_left()) throw nlopt::forced_stop();
+          std::vector<double> xx(yy.size());
+          for (size_t k = 0; k < yy.size(); ++k) xx[k] = std::exp(yy[k]);
+          xx = clip(c->run->free, xx);
+          try {
+            const Evaluation& e = c->run->eval(xx, "search");
+            if (c->run->all_met(e.figures)) {
+              *c->met = true;
+              throw nlopt::forced_stop();
+            }
+            return e.objective;
+          } catch (const nlopt::forced_stop&) {
+            throw;
+          } catch (...) {
+            *c->failure = std::current_exception();
+            throw nlopt::forced_stop();
+          }
+        },
+        &ctx);
+    double jy = 0.0;
+    try {
+      const nlopt::result r = o.optimize(y, jy);
+      res.stop_reason = r == nlopt::XTOL_REACHED   ? "converged (parameter tolerance)"
+                        : r == nlopt::MAXEVAL_REACHED ? "max_evaluations"
+                                                      : "converged";
+    } catch (const nlopt::forced_stop&) {
+      if (failure) std::rethrow_exception(failure);
+      res.stop_reason = met ? "all targets met" : "max_evaluations";
+    } catch (const nlopt::roundoff_limited&) {
+      res.stop_reason = "converged (round-off limited)";
+    }
+  } else if (run.all_met(res.evaluations[res.best].figures)) {
+    res.stop_reason = "all targets met";
+  }
+  // outcome per target
+  const Evaluation& b = res.evaluations[res.best];
+  res.all_met = true;
+  for (size_t t = 0; t < targets.size(); ++t) {
+    TargetOutcome o;
+    o.name = targets[t].name;
+    o.target = targets[t].value;
+    o.achieved = b.figures.at(o.name);
+    o.relative_error = (o.achieved - o.target) / o.target;
+    o.tolerance = targets[t].tolerance;
+    o.met = std::abs(o.relative_error) <= o.tolerance;
+    if (!o.met) {
+      res.all_met = false;
+      std::string at_bound;
+      for (size_t k = 0; k < free.size(); ++k) {
+        const bool lo_b = b.params[k] <= free[k].lo * (1.0 + 1e-6);
+        const bool hi_b = b.params[k] >= free[k].hi * (1.0 - 1e-6);
+        if (lo_b || hi_b)
+          at_bound += (at_bound.empty() ? "" : ", ") + free[k].name + " at its " +
+                      (lo_b ? "lower" : "upper") + " bound";
+      }
+      o.why = !at_bound.empty()
+                  ? "out of reach within the bounds (" + at_bound + ")"
+                  : "conflicts with the other targets: the best compromise is interior, "
+                    "this model cannot meet them together";
+    }
+    res.targets.push_back(o);
+  }
+  return res;
+}
+
+}  // namespace claydem::calibrate
