@@ -18,6 +18,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)  # calibration optimiser
 
 # -ffp-contract=off: no fused multiply-add contraction, so that the same source gives the
 # same bits whatever the vectorisation or chunking chosen for a thread count.
@@ -32,7 +33,7 @@ add_library(claydem_lib STATIC ${CLAYDEM_SOURCES})
 set_target_properties(claydem_lib PROPERTIES OUTPUT_NAME claydem)
 target_include_directories(claydem_lib PUBLIC src)
 target_link_libraries(claydem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
-                      nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+                      nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::NLOPT)
 
 # The built-in default scenario is embedded in the program.
 set(CLAYDEM_DEFAULT_SCENARIO ${CMAKE_SOURCE_DIR}/scenarios/cap_cover.toml)

@@ -4,7 +4,7 @@
 set -euo pipefail
 PKGS=(g++ cmake ninja-build pkg-config
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
-      libgtest-dev libgmock-dev libbenchmark-dev python3
+      libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev python3
       python3-matplotlib python3-numpy)
 missing=()
 for p in "${PKGS[@]}"; do

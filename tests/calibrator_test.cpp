@@ -1,0 +1,114 @@
+// The calibrator (calibrate/calibrator.h) on synthetic models with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "claydem/calibrate/calibrator.h"
+
+namespace {
+
+using namespace claydem::calibrate;
+
+// A model with the structure the paper describes: E linear in kn, Rt linear in a_n,
+// Rc depending on a_n, a_s and mu. The calibrator must find the parameters that made
+// the targets, from bounds an order of magnitude wide.
+Figures clay_like(const std::vector<double>& x) {
+  const double kn = x[0], an = x[1], as = x[2];
+  return {{"E", 0.38e-6 * kn},                 // MPa, kn in N/m
+          {"Rt", 0.18e-3 * an},                // kPa
+          {"Rc", 0.5e-3 * an + 0.12e-3 * as}};  // kPa
+}
+
+TEST(Calibrator, RecoversKnownParametersOfASyntheticModel) {
+  const std::vector<double> truth{7.9e6, 5.5e4, 9.0e5};
+  const Figures t = clay_like(truth);
+  const std::vector<FreeParameter> free{{"kn", 1e6, 1e8, 1e7}, {"an", 1e4, 1e6, 1e5},
+                                        {"as", 1e5, 1e7, 4e5}};
+  const std::vector<Target> targets{{"E", t.at("E"), 1.0, 0.01, "kn"},
+                                    {"Rt", t.at("Rt"), 1.0, 0.01, "an"},
+                                    {"Rc", t.at("Rc"), 1.0, 0.01, ""}};
+  Options opt;
+  opt.max_evaluations = 80;
+  int calls = 0;
+  const Result r = calibrate(free, targets, [&](const std::vector<double>& x) {
+    ++calls;
+    return clay_like(x);
+  }, opt);
+  ASSERT_TRUE(r.all_met) << r.stop_reason;
+  const auto& b = r.evaluations[r.best];
+  for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(b.params[k], truth[k], 0.03 * truth[k]) << k;
+  // the structure phase puts E and Rt on target at the second evaluation
+  ASSERT_GE(r.evaluations.size(), 2u);
+  EXPECT_NEAR(r.evaluations[1].figures.at("E"), t.at("E"), 1e-9 * t.at("E"));
+  EXPECT_NEAR(r.evaluations[1].figures.at("Rt"), t.at("Rt"), 1e-9 * t.at("Rt"));
+  EXPECT_EQ(calls, static_cast<int>(r.evaluations.size()));
+  EXPECT_LE(calls, 80);
+}
+
+// Targets the model cannot meet together: Rc / Rt is fixed at 4 by the model, the
+// targets ask for 17. The calibrator ends with the best compromise and says which
+// target is out of reach and why.
+TEST(Calibrator, IncompatibleTargetsAreReportedNotSilentlyMissed) {
+  auto model = [](const std::vector<double>& x) {
+    return Figures{{"E", 0.38e-6 * x[0]}, {"Rt", 0.18e-3 * x[1]}, {"Rc", 0.72e-3 * x[1]}};
+  };
+  const std::vector<FreeParameter> free{{"kn", 1e6, 1e8, 1e7}, {"an", 1e4, 1e6, 1e5}};
+  const std::vector<Target> targets{{"E", 3.0, 1.0, 0.05, "kn"},
+                                    {"Rt", 10.0, 1.0, 0.05, "an"},
+                                    {"Rc", 170.0, 1.0, 0.05, ""}};
+  Options opt;
+  opt.max_evaluations = 40;
+  const Result r = calibrate(free, targets, model, opt);
+  EXPECT_FALSE(r.all_met);
+  ASSERT_EQ(r.targets.size(), 3u);
+  EXPECT_TRUE(r.targets[0].met);  // E: kn alone
+  // Rt and Rc pull a_n apart: at least one is unmet, and the reason names the conflict
+  bool conflict = false;
+  for (const auto& t : r.targets)
+    if (!t.met) conflict = conflict || t.why.find("cannot meet them together") != std::string::npos;
+  EXPECT_TRUE(conflict);
+  // the compromise lies between the two single-target optima (a_n = 5.6e4 for Rt,
+  // 2.4e5 for Rc)
+  const double an = r.evaluations[r.best].params[1];
+  EXPECT_GT(an, 5.0e4);
+  EXPECT_LT(an, 2.6e5);
+}
+
+TEST(Calibrator, TargetBeyondTheBoundsSaysWhichBound) {
+  auto model = [](const std::vector<double>& x) { return Figures{{"E", 0.38e-6 * x[0]}}; };
+  const Result r = calibrate({{"kn", 1e6, 1e7, 5e6}}, {{"E", 30.0, 1.0, 0.05, "kn"}}, model, {});
+  ASSERT_FALSE(r.all_met);
+  EXPECT_NEAR(r.evaluations[r.best].params[0], 1e7, 1e-6 * 1e7);
+  EXPECT_NE(r.targets[0].why.find("kn at its upper bound"), std::string::npos) << r.targets[0].why;
+}
+
+TEST(Calibrator, ResumeReusesRecordedEvaluations) {
+  const std::vector<FreeParameter> free{{"kn", 1e6, 1e8, 1e7}, {"an", 1e4, 1e6, 1e5}};
+  const std::vector<Target> targets{{"E", 3.0, 1.0, 0.01, "kn"}, {"Rt", 10.0, 1.0, 0.01, "an"}};
+  int calls = 0;
+  auto model = [&](const std::vector<double>& x) {
+    ++calls;
+    return Figures{{"E", 0.38e-6 * x[0] + 1e-8 * x[1]}, {"Rt", 0.18e-3 * x[1]}};
+  };
+  const Result first = calibrate(free, targets, model, {});
+  const int n = calls;
+  Options again;
+  again.cache = first.evaluations;
+  calls = 0;
+  const Result second = calibrate(free, targets, model, again);
+  EXPECT_EQ(calls, 0);  // every evaluation came from the log
+  ASSERT_EQ(second.evaluations.size(), first.evaluations.size());
+  EXPECT_EQ(second.evaluations[second.best].params, first.evaluations[first.best].params);
+  EXPECT_GT(n, 0);
+}
+
+TEST(Calibrator, BadInput) {
+  auto model = [](const std::vector<double>&) { return Figures{{"E", 1.0}}; };
+  EXPECT_THROW(calibrate({{"kn", 0.0, 1.0, 0.5}}, {{"E", 1.0, 1.0, 0.05, ""}}, model, {}), std::invalid_argument);
+  EXPECT_THROW(calibrate({{"kn", 1.0, 2.0, 1.5}}, {{"E", 0.0, 1.0, 0.05, ""}}, model, {}), std::invalid_argument);
+  EXPECT_THROW(calibrate({{"kn", 1.0, 2.0, 1.5}}, {{"E", 1.0, 1.0, 0.05, "an"}}, model, {}),
+               std::invalid_argument);
+  EXPECT_THROW(calibrate({{"kn", 1.0, 2.0, 1.5}}, {{"Rt", 1.0, 1.0, 0.05, ""}}, model, {}), std::invalid_argument);
+}
+
+}  // namespace
