@@ -9,8 +9,7 @@
 
 namespace claydem::lab {
 
-step::Simulation build_simulation(const io::Scenario& sc, bool quiet) {
-  step::Simulation s;
+void install_laws(const io::Scenario& sc, step::Simulation& s) {
   s.materials = sc.materials;
   s.default_laws();
   for (const auto& p : sc.pairs) {
@@ -27,6 +26,11 @@ step::Simulation build_simulation(const io::Scenario& sc, bool quiet) {
       L.beta = p.damping_ratio;
     }
   }
+}
+
+step::Simulation build_simulation(const io::Scenario& sc, bool quiet) {
+  step::Simulation s;
+  install_laws(sc, s);
   for (const auto& d : sc.discs) {
     const size_t k = s.particles.add_disc(d.x, d.y, d.r, sc.materials[d.material].density,
                                           d.material);

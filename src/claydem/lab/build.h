@@ -11,6 +11,9 @@ namespace claydem::lab {
 // Runs the scenario's ERDF generations (progress on stderr unless quiet); an unreachable
 // porosity is bad input (io::InputError naming the [[erdf]] entry).
 step::Simulation build_simulation(const io::Scenario& sc, bool quiet = true);
+// Sets the simulation's materials and pair laws from the scenario's (default laws, then
+// the [[pair]] overrides); particles keep their masses (densities are not re-read).
+void install_laws(const io::Scenario& sc, step::Simulation& s);
 // The timestep the scenario asks for: forced value, or safety x estimate.
 double scenario_timestep(const io::Scenario& sc, const step::Simulation& sim);
 

@@ -114,7 +114,8 @@ struct Lab {
   const io::Scenario& sc;
   const io::LabSpec& L;
   const RunOptions& opt;
-  io::OutputDir& dir;
+  io::OutputDir* dir = nullptr;  // outputs go to dir / prefix
+  std::string prefix;
   int32_t mat = 0;
   double rho = 0.0;
   double d_mean = 0.0, d_max = 0.0;  // equivalent body diameters (disc, or cluster area)
@@ -127,8 +128,9 @@ struct Lab {
   int64_t total_steps = 0;
   Clock::time_point last_progress = Clock::now();
 
-  Lab(const io::Scenario& s, const RunOptions& o, io::OutputDir& d)
-      : sc(s), L(s.lab), opt(o), dir(d) {}
+  Lab(const io::Scenario& s, const RunOptions& o) : sc(s), L(s.lab), opt(o) {}
+
+  std::string path(const std::string& name) const { return dir->path(prefix + name); }
 
   void warn(const std::string& w) {
     warnings.push_back(w);
@@ -218,7 +220,7 @@ struct Lab {
   }
 
   std::string folder(const std::string& name) {
-    std::filesystem::create_directories(dir.path(name));
+    std::filesystem::create_directories(path(name));
     return name;
   }
 
@@ -271,9 +273,9 @@ struct Lab {
 
   void finish_test(const step::Simulation& sim, const std::string& f, const Table& t,
                    const std::string& title) {
-    t.write(dir.path(f + "/history.csv"));
-    write_events(sim, dir.path(f + "/events.csv"));
-    io::render_png(sim, dir.path(f + "/final.png"),
+    t.write(path(f + "/history.csv"));
+    write_events(sim, path(f + "/events.csv"));
+    io::render_png(sim, path(f + "/final.png"),
                    title + "  (" + std::to_string(sim.broken_tensile + sim.broken_shear) +
                        " broken bonds)");
   }
@@ -454,7 +456,7 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
   plot.series.push_back(series("sigma_yy (Love-Weber, interior)", scaled(ea, 100),
                                t.col("love_weber_syy_kPa"), 2));
   plot.series.push_back(series("sigma3 (walls)", scaled(ea, 100), t.col("sigma3_kPa"), 3));
-  io::plot_png(plot, lab.dir.path(f + "/stress_strain.png"));
+  io::plot_png(plot, lab.path(f + "/stress_strain.png"));
   lab.finish_test(sim, f, t, "biaxial, P = " + human(P / 1e3) + " kPa");
   all.push_back({P, s1f, s3f, t});
   return j;
@@ -521,7 +523,7 @@ json unconfined(Lab& lab, const step::Simulation& base, Table& t) {
   plot.series.push_back(series("axial stress", scaled(ea, 100), t.col("stress_kPa"), 0));
   plot.markers.push_back({"Rc = " + human(fig.peak / 1e3) + " kPa", 100 * fig.strain_at_peak,
                           fig.peak / 1e3, false});
-  io::plot_png(plot, lab.dir.path(f + "/stress_strain.png"));
+  io::plot_png(plot, lab.path(f + "/stress_strain.png"));
   lab.finish_test(sim, f, t, "unconfined compression");
   return j;
 }
@@ -626,7 +628,7 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   plot.series.push_back(series("tensile stress", scaled(e, 100), t.col("stress_kPa"), 0));
   plot.markers.push_back({"Rt = " + human(fig.peak / 1e3) + " kPa", 100 * fig.strain_at_peak,
                           fig.peak / 1e3, false});
-  io::plot_png(plot, lab.dir.path(f + "/stress_strain.png"));
+  io::plot_png(plot, lab.path(f + "/stress_strain.png"));
   lab.finish_test(sim, f, t, "direct tension");
   return j;
 }
@@ -746,7 +748,7 @@ json brazilian(Lab& lab, const step::Simulation& base) {
   plot.series.push_back(series("2F / (pi D)", scaled(e, 100), t.col("stress_kPa"), 0));
   plot.markers.push_back({"Rt = " + human(fig.first_peak / 1e3) + " kPa (first crack)",
                           100 * fig.strain_at_first_peak, fig.first_peak / 1e3, false});
-  io::plot_png(plot, lab.dir.path(f + "/stress_strain.png"));
+  io::plot_png(plot, lab.path(f + "/stress_strain.png"));
   lab.finish_test(sim, f, t, "Brazilian test");
   return j;
 }
@@ -766,8 +768,8 @@ void biaxial_plots(Lab& lab, const std::vector<BiaxialResult>& all,
                               scaled(b.table.col("volumetric_strain"), 100), k));
     ++k;
   }
-  io::plot_png(q, lab.dir.path("biaxial_curves.png"));
-  io::plot_png(v, lab.dir.path("biaxial_volumetric.png"));
+  io::plot_png(q, lab.path("biaxial_curves.png"));
+  io::plot_png(v, lab.path("biaxial_volumetric.png"));
   io::Plot m{"Mohr circles at failure and Mohr-Coulomb envelope (Figure 5)",
              "normal stress (kPa)", "shear stress (kPa)", {}, {}};
   m.equal_aspect = true;
@@ -791,17 +793,31 @@ void biaxial_plots(Lab& lab, const std::vector<BiaxialResult>& all,
                               {0.0, smax}, {fit->cohesion_Pa / 1e3, fit->cohesion_Pa / 1e3 + t * smax},
                               4));
   }
-  io::plot_png(m, lab.dir.path("mohr.png"));
+  io::plot_png(m, lab.path("mohr.png"));
 }
 
 }  // namespace
 
-RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
-  const auto t_start = Clock::now();
+struct Laboratory::Impl {
+  io::Scenario sc;
+  RunOptions opt;
+  Lab ctx;
+  step::Simulation base;
+  int64_t bonds = 0;
+  double coordination = 0.0;
+  double sigma_ref = 0.0, i_est = 0.0;
+  std::string sigma_ref_is;
+  Impl(const io::Scenario& s, const RunOptions& o) : sc(s), opt(o), ctx(sc, opt) {}
+};
+
+Laboratory::Laboratory(const io::Scenario& scenario, const RunOptions& options)
+    : impl_(std::make_unique<Impl>(scenario, options)) {
+  const io::Scenario& sc = impl_->sc;
+  const RunOptions& opt = impl_->opt;
   const io::LabSpec& L = sc.lab;
-  step::Simulation base = build_simulation(sc, opt.quiet);
-  io::OutputDir dir(opt.out_dir);
-  Lab lab(sc, opt, dir);
+  Lab& lab = impl_->ctx;
+  step::Simulation& base = impl_->base;
+  base = build_simulation(sc, opt.quiet);
   const auto& g = sc.erdf[0].spec;
   lab.mat = sc.erdf[0].material;
   lab.rho = sc.materials[lab.mat].density;
@@ -831,8 +847,8 @@ RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
   lab.wave_speed = std::sqrt(base.law(lab.mat, lab.mat).kn / lab.rho);
   // loading rate
   const contact::PairLaw& law = base.law(lab.mat, lab.mat);
-  double sigma_ref = 0.0;
-  std::string sigma_ref_is;
+  double& sigma_ref = impl_->sigma_ref;
+  std::string& sigma_ref_is = impl_->sigma_ref_is;
   for (double P : L.pressures_Pa)
     if (P > 0.0 && (sigma_ref == 0.0 || P < sigma_ref)) {
       sigma_ref = P;
@@ -848,11 +864,11 @@ RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
   }
   lab.rate = L.strain_rate > 0.0 ? L.strain_rate
                                  : L.inertial_number / (lab.d_mean * std::sqrt(lab.rho / sigma_ref));
-  const double i_est = lab.inertial(sigma_ref);
-  if (i_est > kQuasiStaticInertialNumber) {
+  impl_->i_est = lab.inertial(sigma_ref);
+  if (impl_->i_est > kQuasiStaticInertialNumber) {
     std::ostringstream m;
     m << sc.file << ": [lab] strain rate " << lab.rate << " /s gives the inertial number I = "
-      << i_est << " at sigma_ref = " << sigma_ref / 1e3 << " kPa (" << sigma_ref_is
+      << impl_->i_est << " at sigma_ref = " << sigma_ref / 1e3 << " kPa (" << sigma_ref_is
       << "), above the quasi-static bound " << kQuasiStaticInertialNumber
       << ": the results depend on the loading rate (lower strain_rate_per_s)";
     lab.warn(m.str());
@@ -877,17 +893,35 @@ RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
     if (r == "max_steps") lab.warn("stabilise: the sample did not settle (max_prepare_steps)");
     for (int k = 0; k < 4; ++k) set_velocity(W[k], {0.0, 0.0});
   }
-  const int64_t bonds = lab.bonded(base) ? base.install_bonds(lab.mat, lab.mat, 0.0) : 0;
+  impl_->bonds = lab.bonded(base) ? base.install_bonds(lab.mat, lab.mat, 0.0) : 0;
+  size_t bodies = base.clusters.size();
+  for (int32_t b : base.particles.body) bodies += b < 0;
+  impl_->coordination = 2.0 * static_cast<double>(base.contacts_touching()) /
+                        static_cast<double>(bodies);
+}
+
+Laboratory::~Laboratory() = default;
+
+const step::Simulation& Laboratory::sample() const { return impl_->base; }
+
+json Laboratory::run_tests(const io::Scenario& laws, io::OutputDir& dir,
+                           const std::string& prefix) const {
+  const io::Scenario& sc = impl_->sc;
+  const io::LabSpec& L = sc.lab;
+  Lab lab = impl_->ctx;  // a copy: stages and warnings of the preparation, then this run's
+  lab.dir = &dir;
+  lab.prefix = prefix;
+  lab.total_steps = 0;
+  step::Simulation base = impl_->base;
+  install_laws(laws, base);
+  lab.wave_speed = std::sqrt(base.law(lab.mat, lab.mat).kn / lab.rho);
+  if (!prefix.empty()) std::filesystem::create_directories(dir.path(prefix));
+  const auto& g = sc.erdf[0].spec;
   const auto& gen = base.generation_reports.at(0);
-  const double coordination =
-      2.0 * static_cast<double>(base.contacts_touching()) /
-      static_cast<double>(base.clusters.size() + [&] {
-        size_t n = 0;
-        for (int32_t b : base.particles.body) n += b < 0;
-        return n;
-      }());
-  io::render_png(base, dir.path("sample.png"),
-                 (sc.title.empty() ? sc.file : sc.title) + ": prepared sample");
+  const int64_t bonds = impl_->bonds;
+  const double coordination = impl_->coordination;
+  const double sigma_ref = impl_->sigma_ref, i_est = impl_->i_est;
+  const std::string& sigma_ref_is = impl_->sigma_ref_is;
   json tests = json::array();
   std::vector<BiaxialResult> biax;
   Table tension_curve({"step", "time_s", "strain", "lateral_strain", "stress_kPa", "bonds_intact",
@@ -970,9 +1004,8 @@ RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
                               ucs_curve.col("stress_kPa"), 0));
     p.series.push_back(series("direct tension", scaled(tension_curve.col("strain"), -100),
                               scaled(tension_curve.col("stress_kPa"), -1), 1));
-    io::plot_png(p, dir.path("compression_tension.png"));
+    io::plot_png(p, lab.path("compression_tension.png"));
   }
-  const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
   summary["sample"] = {{"material", sc.materials[lab.mat].name},
                        {"count", gen.count},
                        {"porosity", gen.porosity},
@@ -997,18 +1030,32 @@ RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
   summary["tests"] = tests;
   summary["stages"] = lab.stages;
   summary["warnings"] = lab.warnings;
+  summary["steps"] = lab.total_steps;
+  return summary;
+}
+
+RunReport run_lab(const io::Scenario& sc, const RunOptions& opt) {
+  const auto t_start = Clock::now();
+  const Laboratory lab(sc, opt);
+  io::OutputDir dir(opt.out_dir);
+  io::render_png(lab.sample(), dir.path("sample.png"),
+                 (sc.title.empty() ? sc.file : sc.title) + ": prepared sample");
+  json summary = lab.run_tests(sc, dir, "");
+  const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
   summary["wall_time_s"] = wall;
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
   dir.commit();
   if (!opt.quiet) {
     std::printf("\n%s: %s\n", sc.file.c_str(), sc.title.c_str());
-    for (auto it = macro.begin(); it != macro.end(); ++it)
-      std::printf("  %-34s %s\n", it.key().c_str(), it.value().dump().c_str());
+    for (const char* k : {"young_modulus_MPa", "poisson_ratio", "peak_stress_kPa",
+                          "strain_at_peak", "tensile_strength_kPa",
+                          "brazilian_tensile_strength_kPa", "friction_angle_deg", "cohesion_kPa"})
+      if (summary.contains(k)) std::printf("  %-34s %s\n", k, summary[k].dump().c_str());
     std::printf("  results in %s (%s s)\n", dir.target().string().c_str(), human(wall).c_str());
   }
   RunReport rep;
   rep.wall_seconds = wall;
-  rep.steps = lab.total_steps;
+  rep.steps = summary["steps"].get<int64_t>();
   rep.summary_path = (dir.target() / "summary.json").string();
   return rep;
 }

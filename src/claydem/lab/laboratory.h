@@ -36,6 +36,11 @@
 // I = rate d_mean sqrt(rho / sigma_ref); the measured I of each test is reported and a
 // test above 1e-3 (not quasi-static) gets a warning.
 #pragma once
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "claydem/io/output_dir.h"
 #include "claydem/io/scenario.h"
 #include "claydem/lab/runner.h"
 
@@ -46,5 +51,30 @@ namespace claydem::lab {
 inline constexpr double kQuasiStaticInertialNumber = 1e-3;
 
 RunReport run_lab(const io::Scenario& sc, const RunOptions& opt);
+
+// The laboratory as a library: the sample generated and prepared once (construction:
+// ERDF, platens, stabilisation, bonds), then any number of test series on copies of it,
+// each with its own micro parameter values (calibration reuses one sample, so the noise
+// is the model's, not the packing's).
+class Laboratory {
+ public:
+  Laboratory(const io::Scenario& sc, const RunOptions& opt);
+  ~Laboratory();
+  Laboratory(const Laboratory&) = delete;
+  Laboratory& operator=(const Laboratory&) = delete;
+
+  // The prepared sample (platens on, bonds installed).
+  const step::Simulation& sample() const;
+  // Runs the scenario's tests on a copy of the sample with the contact laws of `laws`
+  // (the same scenario with other material / pair values: stiffness, friction,
+  // adherences; same particles), writing each test's folder under dir/prefix. Returns the
+  // summary (sample, loading, tests, macro keys at the top level, stages, warnings).
+  nlohmann::json run_tests(const io::Scenario& laws, io::OutputDir& dir,
+                           const std::string& prefix) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace claydem::lab
