@@ -12,6 +12,7 @@
 
 #include "claydem/io/keys.h"
 #include "claydem/io/scenario_reader.h"
+#include "claydem/calibrate/run_calibration.h"
 #include "claydem/lab/runner.h"
 
 namespace claydem::app {
@@ -52,6 +53,20 @@ int main(int argc, char** argv) {
 
   CLI::App* keys = app.add_subcommand("keys", "print the scenario reference (Markdown)");
 
+  std::string cal_path, cal_out, cal_resume;
+  int cal_threads = 0;
+  bool cal_quiet = false;
+  CLI::App* cal = app.add_subcommand(
+      "calibrate", "find micro parameters that reproduce macro targets (docs/calibration.md)");
+  cal->add_option("targets", cal_path, "calibration targets file (TOML)")->required();
+  cal->add_option("--out", cal_out, "results folder (default results/<targets file name>)");
+  cal->add_option("--threads", cal_threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cal->add_option("--resume", cal_resume,
+                  "evaluations.csv of an interrupted run of the same file: its evaluations are "
+                  "reused");
+  cal->add_flag("--quiet", cal_quiet, "no progress lines");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -60,6 +75,18 @@ int main(int argc, char** argv) {
   try {
     if (*keys) {
       std::cout << io::key_reference_markdown();
+      return 0;
+    }
+    if (*cal) {
+      const io::CalibrationSpec spec = io::read_calibration_file(cal_path);
+      calibrate::CalibrationOptions co;
+      co.out_dir = !cal_out.empty()
+                       ? cal_out
+                       : "results/" + std::filesystem::path(cal_path).stem().string();
+      co.threads = cal_threads;
+      co.quiet = cal_quiet;
+      co.resume = cal_resume;
+      calibrate::run_calibration(spec, co);
       return 0;
     }
     if (*check) {

@@ -29,6 +29,11 @@ constexpr SectionSpec kSections[] = {
   {"stage.wall", true, false, "Wall control from the start of the stage on."},
   {"cap_cover", false, false, "Analysis of the cap-cover bursting test: plate load, first crack, "
    "crack depth, snapshots (docs/cap_cover.md)."},
+  {"calibration", false, true, "Calibration targets file (claydem calibrate FILE, "
+   "docs/calibration.md), not a scenario: the lab scenario whose micro parameters are "
+   "calibrated, and the search settings."},
+  {"target", true, true, "Calibration targets file: a macro figure to reach."},
+  {"free", true, true, "Calibration targets file: a free micro parameter and its bounds."},
   {"lab", false, false, "A virtual laboratory test of the [[erdf]] sample (exactly one [[erdf]]; "
    "no [[wall]], no [[stage]], no gravity): the lab places platens on the sample box, builds the "
    "stages and extracts the macro parameters (docs/laboratory.md)."},
@@ -193,6 +198,28 @@ constexpr KeySpec kKeys[] = {
    "unbonded neighbour pairs that leave no failure event)."},
   {"cap_cover", "frame_every_m", T::kNumber, false, 0, 10, false, false, 0.01, "0.01",
    "Plate displacement between two snapshots in frames/ (0: none)."},
+  // calibration targets file
+  {"calibration", "scenario", T::kString, true, 0, 0, false, false, 0, "",
+   "The [lab] scenario (path relative to this file): sample recipe and tests."},
+  {"calibration", "material", T::kString, true, 0, 0, false, false, 0, "",
+   "Material whose kn, ks (and mu) are calibrated."},
+  {"calibration", "pair", T::kStringList, false, 0, 0, false, false, 0, "[material, material]",
+   "Pair whose a_n, a_s (and mu) are calibrated."},
+  {"calibration", "max_evaluations", T::kInteger, false, 1, 10000, false, false, 30, "30",
+   "Most lab series run by the search (each: the scenario's tests on the one sample)."},
+  {"calibration", "check_seeds", T::kIntegerList, false, 1, 9.0e15, false, false, 0, "[2, 3, 4]",
+   "Fresh samples (seeds) on which the calibrated parameters are checked at the end."},
+  {"target", "quantity", T::kString, true, 0, 0, false, false, 0, "",
+   "A lab summary figure: young_modulus_MPa, poisson_ratio, peak_stress_kPa, "
+   "tensile_strength_kPa, brazilian_tensile_strength_kPa, cohesion_kPa, friction_angle_deg."},
+  {"target", "value", T::kNumber, true, -1e12, 1e12, false, false, 0, "", "Target value (not 0)."},
+  {"target", "weight", T::kNumber, false, 0, 1e6, true, false, 1.0, "1", "Weight in the misfit."},
+  {"target", "tolerance", T::kNumber, false, 0, 10, true, false, 0.05, "0.05",
+   "Relative tolerance: the target is met within it."},
+  {"free", "parameter", T::kString, true, 0, 0, false, false, 0, "",
+   "kn (ks follows at the scenario's ks/kn unless ks is free too), ks, an, as or mu."},
+  {"free", "lo", T::kNumber, true, 0, 1e15, true, false, 0, "", "Lower bound (> 0)."},
+  {"free", "hi", T::kNumber, true, 0, 1e15, true, false, 0, "", "Upper bound (> lo)."},
   // lab
   {"lab", "tests", T::kNameList, true, 0, 0, false, false, 0, "",
    "Tests to run, each on its own copy of the prepared sample: any of \"biaxial\", "
@@ -261,6 +288,7 @@ std::string_view type_name(KeyType t) {
     case T::kTriples: return "[[x, y, r], ...]";
     case T::kNameList: return "[name, ...]";
     case T::kNumberList: return "[number, ...]";
+    case T::kIntegerList: return "[integer, ...]";
   }
   return "?";
 }
@@ -296,7 +324,8 @@ std::string key_reference_markdown() {
     for (const auto& k : kKeys) {
       if (k.section != s.name) continue;
       const bool numeric =
-          k.type == T::kNumber || k.type == T::kInteger || k.type == T::kNumberList;
+          k.type == T::kNumber || k.type == T::kInteger || k.type == T::kNumberList ||
+          k.type == T::kIntegerList;
       o << "| `" << k.key << "` | " << type_name(k.type) << " | " << (k.required ? "yes" : "no")
         << " | " << (numeric ? range_text(k) : "") << " | " << k.def_text << " | " << k.doc
         << " |\n";

@@ -12,7 +12,7 @@
 namespace claydem::io {
 
 enum class KeyType { kNumber, kInteger, kString, kBool, kVec2, kStringList, kTriples, kNameList,
-                     kNumberList };
+                     kNumberList, kIntegerList };
 
 struct KeySpec {
   std::string_view section;  // "simulation", "material", "stage.wall", ...

@@ -105,7 +105,14 @@ void plot_png(const Plot& plot, const std::string& path, int W, int H) {
     cairo_set_source_rgb(cr, s.r, s.g, s.b);
     cairo_set_line_width(cr, 2.0);
     bool first = true;
-    for (size_t k = 0; k < s.x.size(); ++k) {
+    if (s.points) {
+      for (size_t k = 0; k < s.x.size(); ++k) {
+        if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+        cairo_arc(cr, X(s.x[k]), Y(s.y[k]), 4, 0, 2 * std::numbers::pi);
+        cairo_fill(cr);
+      }
+    }
+    for (size_t k = 0; k < s.x.size() && !s.points; ++k) {
       if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
       if (first)
         cairo_move_to(cr, X(s.x[k]), Y(s.y[k]));

@@ -10,6 +10,7 @@ struct Series {
   std::string label;
   std::vector<double> x, y;
   double r = 0.1, g = 0.3, b = 0.8;
+  bool points = false;  // markers at the data points instead of a line
 };
 
 struct Marker {  // a labelled point, or a vertical line when `vertical`

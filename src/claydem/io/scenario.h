@@ -125,4 +125,24 @@ struct Scenario {
   LabSpec lab;
 };
 
+// A calibration targets file (claydem calibrate; calibrate/run_calibration.h).
+struct CalibrationTargetSpec {
+  std::string quantity;  // a lab summary key
+  double value = 0.0, weight = 1.0, tolerance = 0.05;
+};
+struct CalibrationFreeSpec {
+  std::string parameter;  // kn, ks, an, as, mu
+  double lo = 0.0, hi = 0.0;
+};
+struct CalibrationSpec {
+  std::string file;
+  Scenario scenario;         // the [lab] scenario
+  int32_t material = -1;     // kn, ks, mu of this material
+  int32_t pair = -1;         // index into scenario.pairs (a_n, a_s, mu), -1: none
+  int64_t max_evaluations = 30;
+  std::vector<uint64_t> check_seeds{2, 3, 4};
+  std::vector<CalibrationTargetSpec> targets;
+  std::vector<CalibrationFreeSpec> free;
+};
+
 }  // namespace claydem::io

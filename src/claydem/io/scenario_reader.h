@@ -28,4 +28,7 @@ Scenario read_scenario_text(const std::string& text, const std::string& name,
                             const std::string& base_dir = ".",
                             std::optional<uint64_t> seed = {});
 
+// A calibration targets file; its scenario is read too (relative to the file).
+CalibrationSpec read_calibration_file(const std::string& path);
+
 }  // namespace claydem::io

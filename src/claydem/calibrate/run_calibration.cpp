@@ -1,0 +1,349 @@
+#include "claydem/calibrate/run_calibration.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "claydem/calibrate/calibrator.h"
+#include "claydem/io/output_dir.h"
+#include "claydem/io/plot_png.h"
+#include "claydem/io/scenario_reader.h"
+#include "claydem/lab/laboratory.h"
+#include "claydem/lab/run_common.h"
+
+namespace claydem::calibrate {
+
+namespace {
+
+using nlohmann::json;
+
+// The scenario with the candidate parameter values.
+io::Scenario apply(const io::CalibrationSpec& spec, const io::Scenario& base,
+                   const std::vector<double>& x) {
+  io::Scenario s = base;
+  core::Material& m = s.materials[spec.material];
+  const core::Material& m0 = spec.scenario.materials[spec.material];
+  bool ks_free = false;
+  for (const auto& f : spec.free) ks_free = ks_free || f.parameter == "ks";
+  for (size_t k = 0; k < spec.free.size(); ++k) {
+    const std::string& p = spec.free[k].parameter;
+    const double v = x[k];
+    if (p == "kn") {
+      m.kn = v;
+      if (!ks_free) m.ks = m0.kn > 0.0 ? v * m0.ks / m0.kn : v;
+    } else if (p == "ks") {
+      m.ks = v;
+    } else if (p == "mu") {
+      m.mu = v;
+      if (spec.pair >= 0) s.pairs[spec.pair].mu = v;
+    } else if (p == "an") {
+      s.pairs[spec.pair].an = v;
+    } else if (p == "as") {
+      s.pairs[spec.pair].as = v;
+    }
+  }
+  return s;
+}
+
+double start_value(const io::CalibrationSpec& spec, const std::string& p) {
+  const core::Material& m = spec.scenario.materials[spec.material];
+  const io::PairSpec* pr = spec.pair >= 0 ? &spec.scenario.pairs[spec.pair] : nullptr;
+  if (p == "kn") return m.kn;
+  if (p == "ks") return m.ks;
+  if (p == "mu") return pr && pr->mu ? *pr->mu : m.mu;
+  if (p == "an") return pr ? pr->an : 0.0;
+  if (p == "as") return pr ? pr->as : 0.0;
+  return 0.0;
+}
+
+Figures figures_of(const json& s, const std::vector<Target>& targets) {
+  Figures f;
+  for (const auto& t : targets)
+    f[t.name] = s.contains(t.name) && s[t.name].is_number() ? s[t.name].get<double>() : NAN;
+  return f;
+}
+
+std::string csv_header(const std::vector<FreeParameter>& free, const std::vector<Target>& t) {
+  std::string h = "evaluation,phase";
+  for (const auto& p : free) h += "," + p.name;
+  for (const auto& x : t) h += "," + x.name;
+  return h + ",objective";
+}
+
+std::vector<Evaluation> read_log(const std::string& path, const std::vector<FreeParameter>& free,
+                                 const std::vector<Target>& targets) {
+  std::ifstream in(path);
+  if (!in) throw io::InputError(path + ": cannot open the evaluation log to resume from");
+  std::string line;
+  std::getline(in, line);
+  if (line != csv_header(free, targets))
+    throw io::InputError(path + ":1: not the evaluation log of this calibration (header '" +
+                         line + "', expected '" + csv_header(free, targets) + "')");
+  std::vector<Evaluation> out;
+  int ln = 1;
+  while (std::getline(in, line)) {
+    ++ln;
+    std::stringstream ss(line);
+    std::vector<std::string> cells;
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    if (cells.size() != 3 + free.size() + targets.size())
+      throw io::InputError(path + ":" + std::to_string(ln) + ": expected " +
+                           std::to_string(3 + free.size() + targets.size()) + " fields");
+    Evaluation e;
+    e.index = std::stoi(cells[0]);
+    e.phase = cells[1];
+    for (size_t k = 0; k < free.size(); ++k) e.params.push_back(std::stod(cells[2 + k]));
+    for (size_t k = 0; k < targets.size(); ++k)
+      e.figures[targets[k].name] = std::stod(cells[2 + free.size() + k]);
+    out.push_back(e);
+  }
+  return out;
+}
+
+std::string g17(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+
+}  // namespace
+
+lab::RunReport run_calibration(const io::CalibrationSpec& spec, const CalibrationOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  std::vector<FreeParameter> free;
+  for (const auto& f : spec.free) free.push_back({f.parameter, f.lo, f.hi, start_value(spec, f.parameter)});
+  bool ks_free = false;
+  for (const auto& f : free) ks_free = ks_free || f.name == "ks";
+  auto is_free = [&](const std::string& n) {
+    for (const auto& f : free)
+      if (f.name == n) return true;
+    return false;
+  };
+  std::vector<Target> targets;
+  for (const auto& t : spec.targets) {
+    Target x{t.quantity, t.value, t.weight, t.tolerance, ""};
+    if (t.quantity == "young_modulus_MPa" && is_free("kn") && !ks_free) x.proportional_to = "kn";
+    if ((t.quantity == "tensile_strength_kPa" || t.quantity == "brazilian_tensile_strength_kPa") &&
+        is_free("an"))
+      x.proportional_to = "an";
+    targets.push_back(x);
+  }
+  Options copt;
+  copt.max_evaluations = static_cast<int>(spec.max_evaluations);
+  if (!opt.resume.empty()) copt.cache = read_log(opt.resume, free, targets);
+
+  lab::RunOptions ro;
+  ro.out_dir = opt.out_dir;
+  ro.threads = opt.threads;
+  ro.quiet = true;  // one progress line per evaluation instead of per stage
+  if (!opt.quiet) std::fprintf(stderr, "claydem calibrate: preparing the sample of %s\n",
+                               spec.scenario.file.c_str());
+  const lab::Laboratory laboratory(spec.scenario, ro);
+  io::OutputDir dir(opt.out_dir);
+  std::ofstream log(dir.path("evaluations.csv"));
+  log << csv_header(free, targets) << "\n" << std::setprecision(17);
+  json last_summary;
+  copt.on_evaluation = [&](const Evaluation& e) {
+    log << e.index << "," << e.phase;
+    for (double v : e.params) log << "," << v;
+    for (const auto& t : targets) log << "," << e.figures.at(t.name);
+    log << "," << e.objective << "\n";
+    log.flush();
+    if (!opt.quiet) {
+      std::fprintf(stderr, "[calibrate] evaluation %d (%s): J = %.4g |", e.index, e.phase.c_str(),
+                   e.objective);
+      for (size_t k = 0; k < free.size(); ++k)
+        std::fprintf(stderr, " %s %.4g", free[k].name.c_str(), e.params[k]);
+      std::fprintf(stderr, " |");
+      for (const auto& t : targets)
+        std::fprintf(stderr, " %s %.4g (target %.4g)", t.name.c_str(), e.figures.at(t.name),
+                     t.value);
+      std::fprintf(stderr, "\n");
+    }
+  };
+  int count = 0;
+  const Model model = [&](const std::vector<double>& x) {
+    char name[32];
+    std::snprintf(name, sizeof name, "evaluations/eval_%03d/", count++);
+    last_summary = laboratory.run_tests(apply(spec, spec.scenario, x), dir, name);
+    return figures_of(last_summary, targets);
+  };
+  Result res;
+  try {
+    res = calibrate(free, targets, model, copt);
+  } catch (const lab::RunError& e) {
+    log.close();
+    throw lab::RunError(std::string(e.what()) + " The evaluations so far are in " +
+                        dir.path("evaluations.csv") + " (resume with --resume).");
+  }
+  log.close();
+  if (!log) throw std::runtime_error("cannot write " + dir.path("evaluations.csv"));
+  const Evaluation& best = res.evaluations[res.best];
+
+  // check on fresh samples, in parallel
+  const size_t ns = spec.check_seeds.size();
+  std::vector<json> checks(ns);
+  std::vector<std::exception_ptr> errors(ns);
+  if (!opt.quiet) {
+    std::fprintf(stderr, "[calibrate] checking on %zu fresh samples (seeds", ns);
+    for (uint64_t s : spec.check_seeds)
+      std::fprintf(stderr, " %llu", static_cast<unsigned long long>(s));
+    std::fprintf(stderr, ")\n");
+  }
+  const int outer = std::max(1, std::min<int>(static_cast<int>(ns), omp_get_max_threads()));
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);  // each check runs its engine on one thread
+#pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
+  for (size_t k = 0; k < ns; ++k) {
+    try {
+      const io::Scenario sk = io::read_scenario_file(spec.scenario.file, spec.check_seeds[k]);
+      const io::Scenario lawsk = apply(spec, sk, best.params);
+      const lab::Laboratory lk(lawsk, ro);
+      checks[k] = lk.run_tests(lawsk, dir, "check_seed_" + std::to_string(spec.check_seeds[k]) + "/");
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  }
+  omp_set_max_active_levels(levels);
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  // calibrated.toml
+  const io::Scenario cal = apply(spec, spec.scenario, best.params);
+  {
+    const core::Material& m = cal.materials[spec.material];
+    std::ostringstream t;
+    t << "# Calibrated by claydem calibrate " << spec.file << " (evaluation " << best.index
+      << ", misfit " << best.objective << ")\n"
+      << "[[material]]\nname = \"" << m.name << "\"\ndensity_kg_per_m3 = " << g17(m.density)
+      << "\nkn_N_per_m = " << g17(m.kn) << "\nks_N_per_m = " << g17(m.ks) << "\nmu = " << g17(m.mu)
+      << "\n";
+    if (spec.pair >= 0) {
+      const io::PairSpec& p = cal.pairs[spec.pair];
+      const char* rules[] = {"none", "pfc", "law1", "law2", "law3"};
+      t << "\n[[pair]]\nmaterials = [\"" << cal.materials[p.a].name << "\", \""
+        << cal.materials[p.b].name << "\"]\nbond_rule = \"" << rules[static_cast<int>(p.rule)]
+        << "\"\nan_N_per_m = " << g17(p.an) << "\nas_N_per_m = " << g17(p.as) << "\n";
+      if (p.mu) t << "mu = " << g17(*p.mu) << "\n";
+    }
+    io::write_file_atomic(dir.path("calibrated.toml"), t.str());
+  }
+  // summary, report
+  json jt = json::array();
+  std::ostringstream rep;
+  rep << "claydem calibrate " << spec.file << "\n  scenario " << spec.scenario.file << ", "
+      << res.evaluations.size() << " evaluations (" << res.stop_reason << ")\n\n"
+      << "  free parameters (best, evaluation " << best.index << "):\n";
+  json jp = json::object();
+  for (size_t k = 0; k < free.size(); ++k) {
+    jp[free[k].name] = {{"value", best.params[k]}, {"lo", free[k].lo}, {"hi", free[k].hi},
+                        {"start", free[k].start}};
+    rep << "    " << std::setw(4) << free[k].name << " = " << best.params[k] << "  (bounds "
+        << free[k].lo << " - " << free[k].hi << ", start " << free[k].start << ")\n";
+  }
+  rep << "\n  targets: target / achieved on the calibration sample / fresh samples mean +- sd\n";
+  for (size_t k = 0; k < targets.size(); ++k) {
+    const TargetOutcome& o = res.targets[k];
+    std::vector<double> v;
+    for (const auto& c : checks)
+      if (c.contains(o.name) && c[o.name].is_number()) v.push_back(c[o.name].get<double>());
+    double mean = 0.0, sd = 0.0;
+    for (double x : v) mean += x / v.size();
+    for (double x : v) sd += (x - mean) * (x - mean) / std::max<size_t>(1, v.size() - 1);
+    sd = std::sqrt(sd);
+    const bool fresh_met = !v.empty() && std::abs(mean - o.target) <= o.tolerance * std::abs(o.target);
+    jt.push_back({{"quantity", o.name},
+                  {"target", o.target},
+                  {"achieved", o.achieved},
+                  {"relative_error", o.relative_error},
+                  {"tolerance", o.tolerance},
+                  {"met", o.met},
+                  {"why_not", o.why},
+                  {"fresh_samples", v},
+                  {"fresh_mean", mean},
+                  {"fresh_sd", sd},
+                  {"fresh_mean_met", fresh_met}});
+    rep << "    " << std::left << std::setw(32) << o.name << std::right << o.target << " / "
+        << o.achieved << " (" << std::showpos << std::setprecision(3) << 100 * o.relative_error
+        << std::noshowpos << " %) / " << mean << " +- " << sd << std::setprecision(6)
+        << (o.met ? "  met" : "  NOT MET: " + o.why) << "\n";
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep << "\n  calibrated blocks: calibrated.toml; every evaluation: evaluations.csv; " << wall
+      << " s\n";
+  json summary = {{"claydem_version", "0.1.0"},
+                  {"calibration", spec.file},
+                  {"scenario", spec.scenario.file},
+                  {"evaluations", res.evaluations.size()},
+                  {"resumed_from", opt.resume},
+                  {"stop_reason", res.stop_reason},
+                  {"all_targets_met", res.all_met},
+                  {"best_evaluation", best.index},
+                  {"objective", best.objective},
+                  {"parameters", jp},
+                  {"targets", jt},
+                  {"check_seeds", spec.check_seeds},
+                  {"wall_time_s", wall},
+                  {"threads", omp_get_max_threads()}};
+  io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
+  io::write_file_atomic(dir.path("report.txt"), rep.str());
+  // plots
+  {
+    io::Plot p{"Calibration: misfit against evaluation", "evaluation", "log10 misfit J", {}, {}};
+    io::Series s{"J", {}, {}};
+    io::Series b{"best so far", {}, {}};
+    b.r = 0.85;
+    b.g = 0.35;
+    b.b = 0.1;
+    double so_far = HUGE_VAL;
+    for (const auto& e : res.evaluations) {
+      s.x.push_back(e.index);
+      s.y.push_back(std::log10(std::max(e.objective, 1e-12)));
+      so_far = std::min(so_far, e.objective);
+      b.x.push_back(e.index);
+      b.y.push_back(std::log10(std::max(so_far, 1e-12)));
+    }
+    s.points = true;
+    p.series = {s, b};
+    io::plot_png(p, dir.path("convergence.png"));
+    for (const auto& t : targets) {
+      io::Plot q{"Sensitivity: " + t.name + " against each free parameter", "parameter / best value",
+                 t.name, {}, {}};
+      const double palette[][3] = {{0.1, 0.3, 0.8}, {0.85, 0.35, 0.1}, {0.1, 0.6, 0.2},
+                                   {0.6, 0.1, 0.6}, {0.2, 0.2, 0.2}};
+      for (size_t k = 0; k < free.size(); ++k) {
+        io::Series sk{free[k].name, {}, {}};
+        for (const auto& e : res.evaluations) {
+          sk.x.push_back(e.params[k] / best.params[k]);
+          sk.y.push_back(e.figures.at(t.name));
+        }
+        sk.points = true;
+        sk.r = palette[k % 5][0];
+        sk.g = palette[k % 5][1];
+        sk.b = palette[k % 5][2];
+        q.series.push_back(sk);
+      }
+      q.markers.push_back({"target " + lab::human(t.value), 1.0, t.value, false});
+      io::plot_png(q, dir.path("sensitivity_" + t.name + ".png"));
+    }
+  }
+  dir.commit();
+  if (!opt.quiet) std::printf("%s", rep.str().c_str());
+  lab::RunReport r;
+  r.wall_seconds = wall;
+  r.steps = static_cast<int64_t>(res.evaluations.size());
+  r.summary_path = (dir.target() / "summary.json").string();
+  return r;
+}
+
+}  // namespace claydem::calibrate

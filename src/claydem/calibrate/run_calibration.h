@@ -1,0 +1,32 @@
+// claydem::calibrate::run_calibration -- `claydem calibrate TARGETS.toml`: the calibrator
+// (calibrator.h) wired to the virtual laboratory (lab/laboratory.h).
+//
+// One sample is generated and prepared from the targets file's [lab] scenario; every
+// evaluation runs the scenario's tests on a copy of it with the candidate micro
+// parameters (so the noise is the model's, not the packing's). Structure first: E is
+// proportional to kn at fixed ks/kn, the tensile strength to a_n (the paper's section
+// 3.2, measured in docs/validation.md); then NLopt's BOBYQA on the remaining misfit.
+// At the end the calibrated parameters are checked on fresh samples (check_seeds, run in
+// parallel on the available threads), mean and spread reported per target.
+// Outputs (DIR): evaluations.csv (every evaluation, written as it is made: an interrupted
+// calibration resumes from it with --resume), calibrated.toml (material and pair blocks
+// ready for a scenario), summary.json, report.txt, convergence.png, sensitivity_<target>.png,
+// evaluations/eval_NNN/ and check_seed_S/ (the lab tests' own folders).
+#pragma once
+#include <string>
+
+#include "claydem/io/scenario.h"
+#include "claydem/lab/runner.h"
+
+namespace claydem::calibrate {
+
+struct CalibrationOptions {
+  std::string out_dir = "results/calibration";
+  int threads = 0;
+  bool quiet = false;
+  std::string resume;  // evaluations.csv of an earlier run of the same file
+};
+
+lab::RunReport run_calibration(const io::CalibrationSpec& spec, const CalibrationOptions& opt);
+
+}  // namespace claydem::calibrate
