@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -108,10 +109,11 @@ std::vector<Evaluation> read_log(const std::string& path, const std::vector<Free
   return out;
 }
 
+// The shortest text that reads back as the same double.
 std::string g17(double v) {
-  std::ostringstream s;
-  s << std::setprecision(17) << v;
-  return s.str();
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace

@@ -1,0 +1,114 @@
+// claydem calibrate end to end on the reduced clay (tests/data/calibration/): the
+// calibrated parameters reproduce E and Rt within tolerance on the calibration sample,
+// the outputs are complete, a resumed calibration repeats no lab run and ends with the
+// same parameters, and targets the model cannot meet together are reported as such.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const fs::path kCal = fs::path(CLAYDEM_SOURCE_DIR) / "tests" / "data" / "calibration";
+
+struct CalRun {
+  int status;
+  json summary;
+  fs::path dir;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CalRun calibrate(const fs::path& targets, const std::string& tag, const std::string& extra = "") {
+  const fs::path out =
+      fs::temp_directory_path() / ("claydem_cal_" + std::to_string(::getpid()) + "_" + tag);
+  fs::remove_all(out);
+  const fs::path err = out.string() + ".err";
+  const std::string cmd = std::string(CLAYDEM_BINARY) + " calibrate " + targets.string() +
+                          " --threads 2 --out " + out.string() + " " + extra +
+                          " > /dev/null 2> " + err.string();
+  CalRun r{std::system(cmd.c_str()), {}, out, slurp(err)};
+  fs::remove(err);
+  std::ifstream in(out / "summary.json");
+  if (in) r.summary = json::parse(in);
+  return r;
+}
+
+TEST(Calibration, ReducedClayEAndRtFromKnAndAn) {
+  const CalRun r = calibrate(kCal / "clay_small_targets.toml", "ert");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json& s = r.summary;
+  EXPECT_TRUE(s["all_targets_met"].get<bool>());
+  for (const auto& t : s["targets"]) {
+    EXPECT_TRUE(t["met"].get<bool>()) << t["quantity"];
+    EXPECT_LE(std::abs(t["relative_error"].get<double>()), t["tolerance"].get<double>());
+    EXPECT_EQ(t["fresh_samples"].size(), 1u);
+  }
+  // the structure phase does most of the work: a handful of evaluations
+  EXPECT_LE(s["evaluations"].get<int>(), 6);
+  for (const char* f : {"calibrated.toml", "evaluations.csv", "report.txt", "convergence.png",
+                        "sensitivity_young_modulus_MPa.png", "check_seed_2/unconfined/history.csv",
+                        "evaluations/eval_000/tension/history.csv"})
+    EXPECT_TRUE(fs::exists(r.dir / f)) << f;
+  // calibrated.toml is a ready block: the calibrated kn and a_n
+  const std::string toml = slurp(r.dir / "calibrated.toml");
+  EXPECT_NE(toml.find("[[material]]"), std::string::npos);
+  EXPECT_NE(toml.find("bond_rule = \"law2\""), std::string::npos);
+  const double kn = s["parameters"]["kn"]["value"];
+  EXPECT_GT(kn, 3e6);
+  EXPECT_LT(kn, 3e7);
+
+  // resume from the log: no new lab run is needed, the same parameters come out
+  const CalRun again = calibrate(kCal / "clay_small_targets.toml", "resume",
+                                 "--resume " + (r.dir / "evaluations.csv").string());
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(again.summary["parameters"], s["parameters"]);
+  EXPECT_FALSE(fs::exists(again.dir / "evaluations" / "eval_000"));
+  fs::remove_all(r.dir);
+  fs::remove_all(again.dir);
+}
+
+// Rc / Rt far above what the failure rule produces (the paper's 17; claydem's law 2
+// gives about 4): the calibration ends with the best compromise and says which target
+// is out of reach and why, exit status 0.
+TEST(Calibration, IncompatibleTargetsEndWithAClearReport) {
+  std::string text = slurp(kCal / "clay_small_targets.toml");
+  text += "\n[[target]]\nquantity = \"peak_stress_kPa\"\nvalue = 170.0\n";
+  const size_t k = text.find("max_evaluations = 12");
+  ASSERT_NE(k, std::string::npos);
+  text.replace(k, 20, "max_evaluations = 8");
+  const std::string rel = "scenario = \"clay_small_lab.toml\"";
+  ASSERT_NE(text.find(rel), std::string::npos);
+  text.replace(text.find(rel), rel.size(),
+               "scenario = \"" + (kCal / "clay_small_lab.toml").string() + "\"");
+  const fs::path f =
+      fs::temp_directory_path() / ("claydem_incompatible_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(f) << text;
+  const CalRun r = calibrate(f, "incompatible");
+  fs::remove(f);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(r.summary["all_targets_met"].get<bool>());
+  bool named = false;
+  for (const auto& t : r.summary["targets"])
+    if (!t["met"].get<bool>()) named = named || !t["why_not"].get<std::string>().empty();
+  EXPECT_TRUE(named);
+  const std::string rep = slurp(r.dir / "report.txt");
+  EXPECT_NE(rep.find("NOT MET"), std::string::npos) << rep;
+  fs::remove_all(r.dir);
+}
+
+}  // namespace
