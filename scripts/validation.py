@@ -106,6 +106,27 @@ w("The paper gives neither the sample size, nor the particle sizes, nor the dens
 w("")
 
 # ---------------------------------------------------------------------------------------
+# sample generation
+w("## Sample generation (ERDF)")
+w("")
+w("Every run's sample: the porosity reached against the target (the paper's 15.9 %, "
+  "15.93 % and 20.15 %; clusters by their union area, measured away from the walls) and "
+  "the wall time of the generation (2-core machine, two runs at a time).")
+w("")
+w("| run | particles | target porosity (%) | reached (%) | ERDF wall time (s) |")
+w("|---|---|---|---|---|")
+if os.path.isdir(PAPER):
+    for d in sorted(os.listdir(PAPER)):
+        s0 = load(os.path.join(PAPER, d))
+        if not s0 or "sample" not in s0:
+            continue
+        smp = s0["sample"]
+        w(f"| {d} | {smp['count']} {'clusters' if 'sand' in d else 'discs'} | "
+          f"{fmt(100 * smp['target_porosity'], 4)} | {fmt(100 * smp['porosity'], 4)} | "
+          f"{fmt(smp.get('erdf_wall_time_s'), 2)} |")
+w("")
+
+# ---------------------------------------------------------------------------------------
 # Table 4 clay (3 seeds) and the Brazilian test
 t4 = runs("clay_table4")
 t4b = runs("clay_table4_brazilian")
