@@ -193,39 +193,98 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
 
   // check on fresh samples, in parallel
   const size_t ns = spec.check_seeds.size();
-  std::vector<json> checks(ns);
-  std::vector<std::exception_ptr> errors(ns);
-  if (!opt.quiet) {
-    std::fprintf(stderr, "[calibrate] checking on %zu fresh samples (seeds", ns);
-    for (uint64_t s : spec.check_seeds)
-      std::fprintf(stderr, " %llu", static_cast<unsigned long long>(s));
-    std::fprintf(stderr, ")\n");
-  }
-  const int outer = std::max(1, std::min<int>(static_cast<int>(ns), omp_get_max_threads()));
-  const int levels = omp_get_max_active_levels();
-  omp_set_max_active_levels(1);  // each check runs its engine on one thread
+  auto check = [&](const std::vector<double>& x, const std::string& tag) {
+    std::vector<json> out(ns);
+    std::vector<std::exception_ptr> errors(ns);
+    if (!opt.quiet) {
+      std::fprintf(stderr, "[calibrate] checking on %zu fresh samples (seeds", ns);
+      for (uint64_t s : spec.check_seeds)
+        std::fprintf(stderr, " %llu", static_cast<unsigned long long>(s));
+      std::fprintf(stderr, ")\n");
+    }
+    const int outer = std::max(1, std::min<int>(static_cast<int>(ns), omp_get_max_threads()));
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(1);  // each check runs its engine on one thread
 #pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
-  for (size_t k = 0; k < ns; ++k) {
-    try {
-      const io::Scenario sk = io::read_scenario_file(spec.scenario.file, spec.check_seeds[k]);
-      const io::Scenario lawsk = apply(spec, sk, best.params);
-      const lab::Laboratory lk(lawsk, ro);
-      checks[k] = lk.run_tests(lawsk, dir, "check_seed_" + std::to_string(spec.check_seeds[k]) + "/");
-    } catch (...) {
-      errors[k] = std::current_exception();
+    for (size_t k = 0; k < ns; ++k) {
+      try {
+        const io::Scenario sk = io::read_scenario_file(spec.scenario.file, spec.check_seeds[k]);
+        const io::Scenario lawsk = apply(spec, sk, x);
+        const lab::Laboratory lk(lawsk, ro);
+        out[k] = lk.run_tests(lawsk, dir,
+                              tag + "_seed_" + std::to_string(spec.check_seeds[k]) + "/");
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+    omp_set_max_active_levels(levels);
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    return out;
+  };
+  auto fresh_mean = [&](const std::vector<json>& cs, const std::string& name) {
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& c : cs)
+      if (c.contains(name) && c[name].is_number()) {
+        sum += c[name].get<double>();
+        ++n;
+      }
+    return n ? sum / n : NAN;
+  };
+  auto fresh_objective = [&](const std::vector<json>& cs) {
+    Figures f;
+    for (const auto& t : targets) f[t.name] = fresh_mean(cs, t.name);
+    return objective(targets, f);
+  };
+  std::vector<double> final_params = best.params;
+  std::vector<json> checks = ns ? check(best.params, "check") : std::vector<json>{};
+  // Refinement on the fresh samples' mean: one sample is not the material. A target that
+  // is proportional to a free parameter and misses its tolerance on the fresh mean gets
+  // that parameter scaled by target / fresh mean, checked again on the same seeds, and
+  // adopted if the misfit of the means falls.
+  json refinement = nullptr;
+  if (ns > 0) {
+    std::vector<double> y = best.params;
+    bool scaled = false;
+    for (const auto& t : targets) {
+      if (t.proportional_to.empty()) continue;
+      const double m = fresh_mean(checks, t.name);
+      if (!(m > 0.0) || std::abs(m - t.value) <= t.tolerance * std::abs(t.value)) continue;
+      for (size_t k = 0; k < free.size(); ++k)
+        if (free[k].name == t.proportional_to)
+          y[k] = std::clamp(y[k] * t.value / m, free[k].lo, free[k].hi);
+      scaled = true;
+    }
+    if (scaled) {
+      if (!opt.quiet)
+        std::fprintf(stderr, "[calibrate] refining the proportional parameters on the fresh "
+                             "samples' mean\n");
+      std::vector<json> again = check(y, "refined");
+      const double j0 = fresh_objective(checks), j1 = fresh_objective(again);
+      json py = json::object();
+      for (size_t k = 0; k < free.size(); ++k) py[free[k].name] = y[k];
+      refinement = {{"parameters", py},
+                    {"fresh_misfit_before", j0},
+                    {"fresh_misfit_after", j1},
+                    {"adopted", j1 < j0}};
+      if (j1 < j0) {
+        final_params = y;
+        checks = again;
+      }
     }
   }
-  omp_set_max_active_levels(levels);
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
 
   // calibrated.toml
-  const io::Scenario cal = apply(spec, spec.scenario, best.params);
+  const bool refined = refinement.is_object() && refinement["adopted"].get<bool>();
+  const io::Scenario cal = apply(spec, spec.scenario, final_params);
   {
     const core::Material& m = cal.materials[spec.material];
     std::ostringstream t;
     t << "# Calibrated by claydem calibrate " << spec.file << " (evaluation " << best.index
-      << ", misfit " << best.objective << ")\n"
+      << ", misfit " << best.objective
+      << (refined ? "; proportional parameters refined on the fresh samples' mean" : "")
+      << ")\n"
       << "[[material]]\nname = \"" << m.name << "\"\ndensity_kg_per_m3 = " << g17(m.density)
       << "\nkn_N_per_m = " << g17(m.kn) << "\nks_N_per_m = " << g17(m.ks) << "\nmu = " << g17(m.mu)
       << "\n";
@@ -244,15 +303,19 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
   std::ostringstream rep;
   rep << "claydem calibrate " << spec.file << "\n  scenario " << spec.scenario.file << ", "
       << res.evaluations.size() << " evaluations (" << res.stop_reason << ")\n\n"
-      << "  free parameters (best, evaluation " << best.index << "):\n";
+      << "  free parameters (best, evaluation " << best.index
+      << (refined ? "; refined on the fresh samples' mean" : "") << "):\n";
   json jp = json::object();
   for (size_t k = 0; k < free.size(); ++k) {
-    jp[free[k].name] = {{"value", best.params[k]}, {"lo", free[k].lo}, {"hi", free[k].hi},
-                        {"start", free[k].start}};
-    rep << "    " << std::setw(4) << free[k].name << " = " << best.params[k] << "  (bounds "
-        << free[k].lo << " - " << free[k].hi << ", start " << free[k].start << ")\n";
+    jp[free[k].name] = {{"value", final_params[k]}, {"calibration_sample_best", best.params[k]},
+                        {"lo", free[k].lo}, {"hi", free[k].hi}, {"start", free[k].start}};
+    rep << "    " << std::setw(4) << free[k].name << " = " << final_params[k] << "  (bounds "
+        << free[k].lo << " - " << free[k].hi << ", start " << free[k].start
+        << (refined ? ", best on the calibration sample " + lab::human(best.params[k]) : "")
+        << ")\n";
   }
   rep << "\n  targets: target / achieved on the calibration sample / fresh samples mean +- sd\n";
+  bool all_fresh = ns > 0;
   for (size_t k = 0; k < targets.size(); ++k) {
     const TargetOutcome& o = res.targets[k];
     std::vector<double> v;
@@ -277,7 +340,11 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
     rep << "    " << std::left << std::setw(32) << o.name << std::right << o.target << " / "
         << o.achieved << " (" << std::showpos << std::setprecision(3) << 100 * o.relative_error
         << std::noshowpos << " %) / " << mean << " +- " << sd << std::setprecision(6)
-        << (o.met ? "  met" : "  NOT MET: " + o.why) << "\n";
+        << (o.met ? "  met" : "  NOT MET: " + o.why)
+        << (v.empty() ? "" : fresh_met ? "; fresh mean within tolerance"
+                                       : "; fresh mean OUTSIDE tolerance")
+        << "\n";
+    all_fresh = all_fresh && fresh_met;
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -290,11 +357,13 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
                   {"resumed_from", opt.resume},
                   {"stop_reason", res.stop_reason},
                   {"all_targets_met", res.all_met},
+                  {"all_targets_met_on_fresh_mean", all_fresh},
                   {"best_evaluation", best.index},
                   {"objective", best.objective},
                   {"parameters", jp},
                   {"targets", jt},
                   {"check_seeds", spec.check_seeds},
+                  {"refinement", refinement},
                   {"wall_time_s", wall},
                   {"threads", omp_get_max_threads()}};
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
