@@ -146,7 +146,8 @@ if t4:
     def row(label, paper, values):
         w(f"| {label} | {paper} | {mean_sd(values)} | {', '.join(fmt(v) for v in values)} |")
     def row4(label, paper, values):
-        w(f"| {label} | {paper} | {', '.join(fmt(v, 4) for v in values)} | |")
+        w(f"| {label} | {paper} | {fmt(statistics.mean(values), 4)} | "
+          f"{', '.join(fmt(v, 4) for v in values)} |")
     row4("porosity reached (%), target 15.93", "-", [t4[k][0]["sample"]["porosity"] * 100 for k in seeds])
     row("E (MPa), unconfined, initial tangent", "3", fig("young_modulus_MPa"))
     row("Rc (kPa), unconfined peak", "170", fig("peak_stress_kPa"))
