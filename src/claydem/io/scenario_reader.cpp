@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <type_traits>
 #include <toml++/toml.h>
 
 #include "claydem/contact/neighbours.h"
@@ -138,58 +139,39 @@ class Section {
     for (const auto& e : *a) out.push_back(e.value<std::string>().value());
     return out;
   }
-  // A non-empty array of strings.
+  // A non-empty array of T (std::string, int64_t or double); numbers each within the
+  // key's range.
+  template <class T>
+  std::vector<T> list(std::string_view key, const char* what) {
+    const KeySpec& s = spec(key);
+    const toml::node* n = get(key, s);
+    std::vector<T> out;
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    auto fits = [](const toml::node& e) {
+      if constexpr (std::is_same_v<T, std::string>) return e.is_string();
+      else if constexpr (std::is_same_v<T, int64_t>) return e.is_integer();
+      else return e.is_number();
+    };
+    bool ok = a && !a->empty();
+    if (ok)
+      for (const auto& e : *a) ok = ok && fits(e);
+    if (!ok) fail(key, std::string("must be a non-empty array of ") + what);
+    for (const auto& e : *a) {
+      const T v = e.value<T>().value();
+      if constexpr (!std::is_same_v<T, std::string>) {
+        const double d = static_cast<double>(v);
+        if (!in_range(s, d)) fail(key, "member " + fmt(d) + " out of range; allowed " + range_text(s));
+      }
+      out.push_back(v);
+    }
+    return out;
+  }
   std::vector<std::string> name_list(std::string_view key) {
-    const KeySpec& s = spec(key);
-    const toml::node* n = get(key, s);
-    std::vector<std::string> out;
-    if (!n) return out;
-    const toml::array* a = n->as_array();
-    bool ok = a && !a->empty();
-    if (ok)
-      for (const auto& e : *a) ok = ok && e.is_string();
-    if (!ok) fail(key, "must be a non-empty array of strings");
-    for (const auto& e : *a) out.push_back(e.value<std::string>().value());
-    return out;
+    return list<std::string>(key, "strings");
   }
-  // A non-empty array of integers, each within the key's range.
-  std::vector<int64_t> integer_list(std::string_view key) {
-    const KeySpec& s = spec(key);
-    const toml::node* n = get(key, s);
-    std::vector<int64_t> out;
-    if (!n) return out;
-    const toml::array* a = n->as_array();
-    bool ok = a && !a->empty();
-    if (ok)
-      for (const auto& e : *a) ok = ok && e.is_integer();
-    if (!ok) fail(key, "must be a non-empty array of integers");
-    for (const auto& e : *a) {
-      const int64_t v = e.value<int64_t>().value();
-      check_range(key, s, static_cast<double>(v));
-      out.push_back(v);
-    }
-    return out;
-  }
-  // A non-empty array of numbers, each within the key's range.
-  std::vector<double> number_list(std::string_view key) {
-    const KeySpec& s = spec(key);
-    const toml::node* n = get(key, s);
-    std::vector<double> out;
-    if (!n) return out;
-    const toml::array* a = n->as_array();
-    bool ok = a && !a->empty();
-    if (ok)
-      for (const auto& e : *a) ok = ok && e.is_number();
-    if (!ok) fail(key, "must be a non-empty array of numbers");
-    for (const auto& e : *a) {
-      const double v = e.value<double>().value();
-      if (!(std::isfinite(v) && (s.lo_open ? v > s.lo : v >= s.lo) &&
-            (s.hi_open ? v < s.hi : v <= s.hi)))
-        fail(key, "member " + fmt(v) + " out of range; allowed " + range_text(s));
-      out.push_back(v);
-    }
-    return out;
-  }
+  std::vector<int64_t> integer_list(std::string_view key) { return list<int64_t>(key, "integers"); }
+  std::vector<double> number_list(std::string_view key) { return list<double>(key, "numbers"); }
   std::vector<std::array<double, 3>> triples(std::string_view key) {
     const KeySpec& s = spec(key);
     const toml::node* n = get(key, s);
@@ -243,10 +225,12 @@ class Section {
                                 ")");
     return n;
   }
+  static bool in_range(const KeySpec& s, double v) {
+    return std::isfinite(v) && (s.lo_open ? v > s.lo : v >= s.lo) &&
+           (s.hi_open ? v < s.hi : v <= s.hi);
+  }
   void check_range(std::string_view key, const KeySpec& s, double v) const {
-    const bool ok = std::isfinite(v) && (s.lo_open ? v > s.lo : v >= s.lo) &&
-                    (s.hi_open ? v < s.hi : v <= s.hi);
-    if (!ok) fail(key, "out of range; allowed " + range_text(s));
+    if (!in_range(s, v)) fail(key, "out of range; allowed " + range_text(s));
   }
 
   const std::string& file_;
