@@ -166,18 +166,8 @@ struct Lab {
         reason = "max_steps";
         break;
       }
-      if (!opt.quiet && (n & 255) == 0) {
-        const auto now = Clock::now();
-        if (now - last_progress > std::chrono::seconds(1)) {
-          last_progress = now;
-          const double el = std::chrono::duration<double>(now - w0).count();
-          std::fprintf(stderr, "\r[%s] step %lld  t = %s s  %s particle-steps/s  broken bonds %lld   ",
-                       name.c_str(), static_cast<long long>(n), human(sim.time - t0).c_str(),
-                       human(static_cast<double>(n) * sim.particles.size() / el).c_str(),
-                       static_cast<long long>(sim.broken_tensile + sim.broken_shear));
-          std::fflush(stderr);
-        }
-      }
+      if (!opt.quiet && (n & 255) == 0)
+        progress_line(last_progress, w0, name, n, sim.time - t0, sim);
     }
     check_sane(sim, sc, stable_dt, region);
     const int64_t n = sim.step_count - step0;

@@ -1,6 +1,7 @@
 #include "claydem/lab/run_common.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -113,6 +114,20 @@ std::string human(double v) {
   std::ostringstream s;
   s << std::setprecision(3) << v;
   return s.str();
+}
+
+void progress_line(std::chrono::steady_clock::time_point& last,
+                   std::chrono::steady_clock::time_point stage_start, const std::string& stage,
+                   int64_t n, double t, const step::Simulation& sim) {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last <= std::chrono::seconds(1)) return;
+  last = now;
+  const double el = std::chrono::duration<double>(now - stage_start).count();
+  std::fprintf(stderr, "\r[%s] step %lld  t = %s s  %s particle-steps/s  broken bonds %lld   ",
+               stage.c_str(), static_cast<long long>(n), human(t).c_str(),
+               human(static_cast<double>(n) * sim.particles.size() / el).c_str(),
+               static_cast<long long>(sim.broken_tensile + sim.broken_shear));
+  std::fflush(stderr);
 }
 
 }  // namespace claydem::lab

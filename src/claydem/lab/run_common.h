@@ -1,6 +1,8 @@
 // claydem::lab run helpers shared by the scenario runner and the laboratory: blow-up
 // checks, event and particle CSV writers, number formatting.
 #pragma once
+#include <chrono>
+#include <cstdint>
 #include <string>
 
 #include "claydem/io/scenario.h"
@@ -25,6 +27,13 @@ void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable
 void write_events(const step::Simulation& s, const std::string& path);
 // particles_final.csv: every disc by stable id.
 void write_particles(const step::Simulation& s, const std::string& path);
+
+// The progress line of a running stage on stderr (overwritten in place), printed when a
+// second has passed since `last` (updated): stage, step n, time t, particle-steps/s since
+// `stage_start`, broken bonds.
+void progress_line(std::chrono::steady_clock::time_point& last,
+                   std::chrono::steady_clock::time_point stage_start, const std::string& stage,
+                   int64_t n, double t, const step::Simulation& sim);
 
 // Three significant digits.
 std::string human(double v);

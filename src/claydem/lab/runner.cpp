@@ -146,19 +146,8 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
           reason = "max_time";
           break;
         }
-        if (!opt.quiet && (n & 255) == 0) {
-          const auto now = Clock::now();
-          if (now - last_progress > std::chrono::seconds(1)) {
-            last_progress = now;
-            const double el = std::chrono::duration<double>(now - stage_wall0).count();
-            std::fprintf(stderr,
-                         "\r[%s] step %lld  t = %s s  %s particle-steps/s  broken bonds %lld   ",
-                         st.name.c_str(), static_cast<long long>(n), human(sim.time).c_str(),
-                         human(static_cast<double>(n) * sim.particles.size() / el).c_str(),
-                         static_cast<long long>(sim.broken_tensile + sim.broken_shear));
-            std::fflush(stderr);
-          }
-        }
+        if (!opt.quiet && (n & 255) == 0)
+          progress_line(last_progress, stage_wall0, st.name, n, sim.time, sim);
       }
       check_sane(sim, sc, stable_dt, region);
       if ((sim.step_count - step0) % st.history_every != 0) hist.row(sim, st.name);
