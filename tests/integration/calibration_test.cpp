@@ -3,6 +3,8 @@
 // the outputs are complete, a resumed calibration repeats no lab run and ends with the
 // same parameters, and targets the model cannot meet together are reported as such.
 #include <gtest/gtest.h>
+
+#include "command_run.h"
 #include <unistd.h>
 
 #include <cstdio>
@@ -19,33 +21,12 @@ namespace {
 
 const fs::path kCal = fs::path(CLAYDEM_SOURCE_DIR) / "tests" / "data" / "calibration";
 
-struct CalRun {
-  int status;
-  json summary;
-  fs::path dir;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using claydem_test::slurp;
+using CalRun = claydem_test::CommandRun;
 
 CalRun calibrate(const fs::path& targets, const std::string& tag, const std::string& extra = "") {
-  const fs::path out =
-      fs::temp_directory_path() / ("claydem_cal_" + std::to_string(::getpid()) + "_" + tag);
-  fs::remove_all(out);
-  const fs::path err = out.string() + ".err";
-  const std::string cmd = std::string(CLAYDEM_BINARY) + " calibrate " + targets.string() +
-                          " --threads 2 --out " + out.string() + " " + extra +
-                          " > /dev/null 2> " + err.string();
-  CalRun r{std::system(cmd.c_str()), {}, out, slurp(err)};
-  fs::remove(err);
-  std::ifstream in(out / "summary.json");
-  if (in) r.summary = json::parse(in);
-  return r;
+  return claydem_test::run_claydem(
+      "calibrate " + targets.string() + " --threads 2 " + extra, "cal_" + tag);
 }
 
 TEST(Calibration, ReducedClayEAndRtFromKnAndAn) {

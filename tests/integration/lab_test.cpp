@@ -4,6 +4,8 @@
 // stored reference (regenerate it with scripts/lab_reference.py after a deliberate
 // change of the physics, and say why in the commit).
 #include <gtest/gtest.h>
+
+#include "command_run.h"
 #include <unistd.h>
 
 #include <cstdio>
@@ -20,33 +22,12 @@ namespace {
 
 const fs::path kLab = fs::path(CLAYDEM_SOURCE_DIR) / "tests" / "data" / "lab";
 
-struct LabRun {
-  int status;
-  json summary;
-  fs::path dir;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using claydem_test::slurp;
+using LabRun = claydem_test::CommandRun;
 
 LabRun run(const fs::path& scenario, int threads, const std::string& tag) {
-  const fs::path out =
-      fs::temp_directory_path() / ("claydem_lab_" + std::to_string(::getpid()) + "_" + tag);
-  fs::remove_all(out);
-  const fs::path err = out.string() + ".err";
-  const std::string cmd = std::string(CLAYDEM_BINARY) + " run " + scenario.string() +
-                          " --quiet --threads " + std::to_string(threads) + " --out " +
-                          out.string() + " > /dev/null 2> " + err.string();
-  LabRun r{std::system(cmd.c_str()), {}, out, slurp(err)};
-  fs::remove(err);
-  std::ifstream in(out / "summary.json");
-  if (in) r.summary = json::parse(in);
-  return r;
+  return claydem_test::run_claydem(
+      "run " + scenario.string() + " --quiet --threads " + std::to_string(threads), "lab_" + tag);
 }
 
 const json& reference() {

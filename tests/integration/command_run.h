@@ -1,0 +1,45 @@
+// Helpers of the end-to-end tests: run the claydem command into a fresh temporary results
+// folder and read back its exit status, stderr and summary.json.
+#pragma once
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace claydem_test {
+
+struct CommandRun {
+  int status;
+  nlohmann::json summary;  // empty when no summary.json was written
+  std::filesystem::path dir;
+  std::string err;
+};
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// `claydem <args> --out <temp>/claydem_<tag>_<pid>`, stdout discarded.
+inline CommandRun run_claydem(const std::string& args, const std::string& tag) {
+  namespace fs = std::filesystem;
+  const fs::path out =
+      fs::temp_directory_path() / ("claydem_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const fs::path err = out.string() + ".err";
+  const std::string cmd = std::string(CLAYDEM_BINARY) + " " + args + " --out " + out.string() +
+                          " > /dev/null 2> " + err.string();
+  CommandRun r{std::system(cmd.c_str()), {}, out, slurp(err)};
+  fs::remove(err);
+  std::ifstream in(out / "summary.json");
+  if (in) r.summary = nlohmann::json::parse(in);
+  return r;
+}
+
+}  // namespace claydem_test
