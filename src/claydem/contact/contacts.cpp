@@ -52,7 +52,7 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
       ++o;
     }
   }
-  out.resize(total);
+  out.resize_history(total);
   size_t o = 0, n = 0, k = 0;
   auto copy_old = [&](size_t from, size_t to) {
     out.fs[to] = list.fs[from];
@@ -85,7 +85,8 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
       ++n;
     }
   }
-  std::swap(list, out);
+  list.swap_history(out);
+  list.resize_outputs(total);
 }
 }  // namespace
 

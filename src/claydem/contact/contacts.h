@@ -27,15 +27,32 @@ struct ContactList {
 
   size_t size() const { return i.size(); }
   void resize(size_t n) {
+    resize_history(n);
+    resize_outputs(n);
+  }
+  // The pairs and their history (carried across rebuilds) ...
+  void resize_history(size_t n) {
     i.resize(n);
     j.resize(n);
     fs.resize(n);
     fn.resize(n);
     flags.resize(n);
-    fx.resize(n);
-    fy.resize(n);
-    ti.resize(n);
-    tj.resize(n);
+  }
+  void swap_history(ContactList& o) {
+    i.swap(o.i);
+    j.swap(o.j);
+    fs.swap(o.fs);
+    fn.swap(o.fn);
+    flags.swap(o.flags);
+  }
+  // ... and the outputs of the force pass (recomputed every step), zero until the next
+  // pass: a scratch list used to merge or reorder holds no outputs, so the contact
+  // arrays are not held twice.
+  void resize_outputs(size_t n) {
+    fx.assign(n, 0.0);
+    fy.assign(n, 0.0);
+    ti.assign(n, 0.0);
+    tj.assign(n, 0.0);
   }
   // Rebuilds start/jstart/jlist for n_particles (i, j must be sorted).
   void index(size_t n_particles);
@@ -53,21 +70,35 @@ struct WallContactList {
 
   size_t size() const { return p.size(); }
   void resize(size_t n) {
+    resize_history(n);
+    resize_outputs(n);
+  }
+  void resize_history(size_t n) {
     p.resize(n);
     w.resize(n);
     fs.resize(n);
     fn.resize(n);
     flags.resize(n);
-    fx.resize(n);
-    fy.resize(n);
-    tq.resize(n);
+  }
+  void swap_history(WallContactList& o) {
+    p.swap(o.p);
+    w.swap(o.w);
+    fs.swap(o.fs);
+    fn.swap(o.fn);
+    flags.swap(o.flags);
+  }
+  void resize_outputs(size_t n) {
+    fx.assign(n, 0.0);
+    fy.assign(n, 0.0);
+    tq.assign(n, 0.0);
   }
   void index(size_t n_particles);
 };
 
 // Replaces `list`'s pairs by the sorted new pairs (ni, nj), carrying the history of the
 // pairs present in both, and keeping old bonded pairs that are absent from the new list.
-// `scratch` is reused storage.
+// `scratch` is reused storage for the pairs and history only. The force outputs are
+// resized, not carried (the next force pass writes every one of them).
 void merge_pairs(ContactList& list, const std::vector<int32_t>& ni,
                  const std::vector<int32_t>& nj, ContactList& scratch);
 void merge_pairs(WallContactList& list, const std::vector<int32_t>& np,

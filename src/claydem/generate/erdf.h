@@ -15,7 +15,11 @@
 //    friction is lowered by `friction_decrease` (5%) every cycle so the grains rearrange;
 //  * at the target the radii are frozen, the friction restored, and the sample stabilised
 //    until the unbalanced-force ratio falls below `stable_ratio` (at most
-//    stabilise_steps: the layered model settles again under gravity anyway).
+//    stabilise_steps: the layered model settles again under gravity anyway). Without
+//    gravity the ratio often stays above 1e-3: the wall pressure relaxes (from ~3 kPa to
+//    ~20 Pa in 20,000 steps, 500 discs), the contact forces that the ratio divides by
+//    vanish, and rattlers fly free (local damping acts only on a force). The ratio
+//    reached is reported (ErdfResult::unbalanced_ratio, summary.json).
 // If the friction has fallen below mu_min and the packing still cannot grow, the target
 // is too dense for the size distribution: ErdfError says so, with the porosity reached.
 // Absolute sizes follow from the box, the count and the porosity: D is an output.

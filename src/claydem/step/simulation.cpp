@@ -15,9 +15,13 @@ using contact::ContactFlag;
 using core::Vec2;
 
 namespace {
-constexpr int64_t kBlock = 2048;  // fixed block size of every deterministic reduction
+constexpr int64_t kPartBlock = 256;  // particles per block of the integration
+constexpr int64_t kContactBlock = 1024;  // contacts per block of the contact pass
+constexpr int64_t kClusterBlock = 256;  // rigid clusters per block of their integration
+// Below this many particles (contacts) a pass runs on one thread: the fork and join of
+// the threads would cost more than the work. The fixed blocks are the same either way.
+constexpr int64_t kParallelMin = 2048;
 
-int64_t blocks_of(int64_t n) { return (n + kBlock - 1) / kBlock; }
 
 double sum_blocks(const std::vector<double>& b, int64_t nb) {
   double s = 0.0;
@@ -101,7 +105,7 @@ void Simulation::reorder() {
   std::iota(order.begin(), order.end(), size_t{0});
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
   auto& s = contacts_scratch_;
-  s.resize(nc);
+  s.resize_history(nc);
   for (size_t k = 0; k < nc; ++k) {
     const size_t o = order[k];
     s.i[k] = c.i[o];
@@ -110,7 +114,8 @@ void Simulation::reorder() {
     s.fn[k] = c.fn[o];
     s.flags[k] = c.flags[o];
   }
-  std::swap(c, s);
+  c.swap_history(s);
+  c.resize_outputs(nc);
   auto& w = wall_contacts;
   const size_t nw = w.size();
   key.resize(nw);
@@ -122,7 +127,7 @@ void Simulation::reorder() {
   std::iota(order.begin(), order.end(), size_t{0});
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
   auto& ws = wall_contacts_scratch_;
-  ws.resize(nw);
+  ws.resize_history(nw);
   for (size_t k = 0; k < nw; ++k) {
     const size_t o = order[k];
     ws.p[k] = w.p[o];
@@ -131,7 +136,8 @@ void Simulation::reorder() {
     ws.fn[k] = w.fn[o];
     ws.flags[k] = w.flags[o];
   }
-  std::swap(w, ws);
+  w.swap_history(ws);
+  w.resize_outputs(nw);
 }
 
 void Simulation::rebuild() {
@@ -190,7 +196,7 @@ void Simulation::contact_forces() {
   const auto& p = particles;
   auto& c = contacts;
   const int64_t nc = static_cast<int64_t>(c.size());
-  const int64_t nb = blocks_of(nc);
+  const int64_t nb = (nc + kContactBlock - 1) / kContactBlock;
   block_a_.resize(std::max<int64_t>(nb, 1));
   block_v_.resize(std::max<int64_t>(nb, 1));
   block_r_.resize(std::max<int64_t>(nb, 1));
@@ -220,13 +226,13 @@ void Simulation::contact_forces() {
   double* __restrict released_blocks = block_r_.data();
   const bool one_law = nm == 1;  // the usual case: no material lookups per contact
   int64_t nevents = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nevents) if (nb > 1)
+#pragma omp parallel for schedule(static) reduction(+ : nevents) if (nc > kParallelMin)
   for (int64_t b = 0; b < nb; ++b) {
     double slip_work = 0.0, visc_work = 0.0, released = 0.0;
-    const int64_t lo = b * kBlock, hi = std::min(nc, (b + 1) * kBlock);
+    const int64_t lo = b * kContactBlock, hi = std::min(nc, (b + 1) * kContactBlock);
     // Pass 1 (branch-free): clear every contact's outputs, and list the contacts that
     // carry a force (bonded, or overlapping) in order. Open unbonded contacts are done.
-    int32_t active[kBlock];
+    int32_t active[kContactBlock];
     int32_t na = 0;
     for (int64_t k = lo; k < hi; ++k) {
       const int32_t i = ci[k], j = cj[k];
@@ -373,7 +379,8 @@ void Simulation::integrate() {
   const auto& c = contacts;
   const auto& wc = wall_contacts;
   const int64_t n = static_cast<int64_t>(p.size());
-  const int64_t nb = blocks_of(n);
+  // Blocks of kPartBlock particles: enough of them to share between threads evenly.
+  const int64_t nb = (n + kPartBlock - 1) / kPartBlock;
   if (mass_cache_n_ != p.size()) refresh_mass_cache();
   block_a_.resize(std::max<int64_t>(nb, 1));
   block_b_.resize(std::max<int64_t>(nb, 1));
@@ -411,11 +418,11 @@ void Simulation::integrate() {
   double* __restrict damp_blocks = block_a_.data();
   double* __restrict ke_blocks = block_b_.data();
   double* __restrict disp_blocks = block_c_.data();
-#pragma omp parallel for schedule(static) if (nb > 1)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (int64_t b = 0; b < nb; ++b) {
     double damp = 0.0, ke = 0.0, disp2 = 0.0;
-    const int64_t hi = std::min(n, (b + 1) * kBlock);
-    for (int64_t i = b * kBlock; i < hi; ++i) {
+    const int64_t hi = std::min(n, (b + 1) * kPartBlock);
+    for (int64_t i = b * kPartBlock; i < hi; ++i) {
       double fx = 0.0, fy = 0.0, tq = 0.0;
       for (int32_t k = cstart[i], ke_ = cstart[i + 1]; k < ke_; ++k) {
         fx += cfx[k];
@@ -480,54 +487,70 @@ void Simulation::integrate_clusters() {
   auto& cl = clusters;
   const double dt = settings.dt, alpha = settings.local_damping;
   const double gx = settings.gravity.x, gy = settings.gravity.y;
-  double damp = 0.0, ke = 0.0, disp2 = max_disp2_;
-  // Serial: clusters are few compared with contacts, and this keeps the order fixed.
-  for (size_t b = 0; b < cl.size(); ++b) {
-    double Fx = cl.mass[b] * gx, Fy = cl.mass[b] * gy, T = 0.0;
-    for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
-      const int32_t k = cl.member_particle[m];
-      Fx += p.fx[k];
-      Fy += p.fy[k];
-      T += (p.x[k] - cl.x[b]) * p.fy[k] - (p.y[k] - cl.y[b]) * p.fx[k] + p.tq[k];
+  const int64_t nbody = static_cast<int64_t>(cl.size());
+  const int64_t nb = (nbody + kClusterBlock - 1) / kClusterBlock;
+  // Clusters are independent (disjoint members): parallel over fixed blocks of clusters,
+  // the energy sums per block then in block order (the same bits for any thread count).
+  block_a_.resize(std::max<int64_t>(nb, 1));
+  block_b_.resize(std::max<int64_t>(nb, 1));
+  block_c_.resize(std::max<int64_t>(nb, 1));
+  double* damp_blocks = block_a_.data();
+  double* ke_blocks = block_b_.data();
+  double* disp_blocks = block_c_.data();
+#pragma omp parallel for schedule(static) if (nbody > kParallelMin / 2)
+  for (int64_t blk = 0; blk < nb; ++blk) {
+    double damp = 0.0, ke = 0.0, disp2 = 0.0;
+    const int64_t hi = std::min(nbody, (blk + 1) * kClusterBlock);
+    for (int64_t b = blk * kClusterBlock; b < hi; ++b) {
+      double Fx = cl.mass[b] * gx, Fy = cl.mass[b] * gy, T = 0.0;
+      for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+        const int32_t k = cl.member_particle[m];
+        Fx += p.fx[k];
+        Fy += p.fy[k];
+        T += (p.x[k] - cl.x[b]) * p.fy[k] - (p.y[k] - cl.y[b]) * p.fx[k] + p.tq[k];
+      }
+      cl.fx[b] = Fx - cl.mass[b] * gx;
+      cl.fy[b] = Fy - cl.mass[b] * gy;
+      cl.tq[b] = T;
+      const double vx0 = cl.vx[b], vy0 = cl.vy[b], w0 = cl.omega[b];
+      const double dFx = -alpha * Fx * sgn(Fx * vx0), dFy = -alpha * Fy * sgn(Fy * vy0);
+      const double dT = -alpha * T * sgn(T * w0);
+      Fx += dFx;
+      Fy += dFy;
+      T += dT;
+      const double vx1 = vx0 + Fx / cl.mass[b] * dt, vy1 = vy0 + Fy / cl.mass[b] * dt;
+      const double w1 = w0 + T / cl.inertia[b] * dt;
+      const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
+      damp -= (dFx * vxm + dFy * vym + dT * wm) * dt;
+      ke += 0.5 * cl.mass[b] * (vxm * vxm + vym * vym) + 0.5 * cl.inertia[b] * wm * wm;
+      cl.vx[b] = vx1;
+      cl.vy[b] = vy1;
+      cl.omega[b] = w1;
+      cl.x[b] += vx1 * dt;
+      cl.y[b] += vy1 * dt;
+      cl.theta[b] += w1 * dt;
+      const double cs = std::cos(cl.theta[b]), sn = std::sin(cl.theta[b]);
+      for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+        const int32_t k = cl.member_particle[m];
+        const double ox = cs * cl.member_dx[m] - sn * cl.member_dy[m];
+        const double oy = sn * cl.member_dx[m] + cs * cl.member_dy[m];
+        p.x[k] = cl.x[b] + ox;
+        p.y[k] = cl.y[b] + oy;
+        p.vx[k] = vx1 - w1 * oy;
+        p.vy[k] = vy1 + w1 * ox;
+        p.omega[k] = w1;
+        p.theta[k] = cl.theta[b];
+        const double ddx = p.x[k] - x_build_[k], ddy = p.y[k] - y_build_[k];
+        disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
+      }
     }
-    cl.fx[b] = Fx - cl.mass[b] * gx;
-    cl.fy[b] = Fy - cl.mass[b] * gy;
-    cl.tq[b] = T;
-    const double vx0 = cl.vx[b], vy0 = cl.vy[b], w0 = cl.omega[b];
-    const double dFx = -alpha * Fx * sgn(Fx * vx0), dFy = -alpha * Fy * sgn(Fy * vy0);
-    const double dT = -alpha * T * sgn(T * w0);
-    Fx += dFx;
-    Fy += dFy;
-    T += dT;
-    const double vx1 = vx0 + Fx / cl.mass[b] * dt, vy1 = vy0 + Fy / cl.mass[b] * dt;
-    const double w1 = w0 + T / cl.inertia[b] * dt;
-    const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
-    damp -= (dFx * vxm + dFy * vym + dT * wm) * dt;
-    ke += 0.5 * cl.mass[b] * (vxm * vxm + vym * vym) + 0.5 * cl.inertia[b] * wm * wm;
-    cl.vx[b] = vx1;
-    cl.vy[b] = vy1;
-    cl.omega[b] = w1;
-    cl.x[b] += vx1 * dt;
-    cl.y[b] += vy1 * dt;
-    cl.theta[b] += w1 * dt;
-    const double cs = std::cos(cl.theta[b]), sn = std::sin(cl.theta[b]);
-    for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
-      const int32_t k = cl.member_particle[m];
-      const double ox = cs * cl.member_dx[m] - sn * cl.member_dy[m];
-      const double oy = sn * cl.member_dx[m] + cs * cl.member_dy[m];
-      p.x[k] = cl.x[b] + ox;
-      p.y[k] = cl.y[b] + oy;
-      p.vx[k] = vx1 - w1 * oy;
-      p.vy[k] = vy1 + w1 * ox;
-      p.omega[k] = w1;
-      p.theta[k] = cl.theta[b];
-      const double ddx = p.x[k] - x_build_[k], ddy = p.y[k] - y_build_[k];
-      disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
-    }
+    damp_blocks[blk] = damp;
+    ke_blocks[blk] = ke;
+    disp_blocks[blk] = disp2;
   }
-  damping_work_ += damp;
-  kinetic_ += ke;
-  max_disp2_ = disp2;
+  damping_work_ += sum_blocks(block_a_, nb);
+  kinetic_ += sum_blocks(block_b_, nb);
+  for (int64_t blk = 0; blk < nb; ++blk) max_disp2_ = std::max(max_disp2_, block_c_[blk]);
 }
 
 void Simulation::move_walls() {
