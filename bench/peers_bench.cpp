@@ -153,6 +153,9 @@ int main(int argc, char** argv) {
     r["wall_contact_list_size"] = s.wall_contacts.size();
     r["kinetic_J"] = bench::kinetic_energy(s);
     r["public_state_bytes"] = bench::public_state_bytes(s);
+    char hash[24];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(s.state_hash()));
+    r["state_hash"] = hash;  // the same for every thread count (bitwise determinism)
     if (problem == "p2") {
       r["bonds_installed"] = pb.bonds_installed;
       r["bonds_intact"] = s.bonds_intact();
@@ -161,12 +164,12 @@ int main(int argc, char** argv) {
     r["n"] = N;
     std::printf(
         "%s N=%lld steps=%lld threads=%d rep %d/%d: loop %.3f s  %.4g s/step  %.4g particle-steps/s"
-        "  z0=%.4f z=%.4f rebuilds=%lld KE=%.3g J cpu/wall=%.2f nivcsw=%ld load=%.2f%s\n",
+        "  z0=%.4f z=%.4f rebuilds=%lld KE=%.3g J hash=%s cpu/wall=%.2f nivcsw=%ld load=%.2f%s\n",
         problem.c_str(), static_cast<long long>(N), static_cast<long long>(steps), threads,
         rep + 1, reps, loop, loop / steps, static_cast<double>(N) * steps / loop,
         r["z0"].get<double>(), r["z"].get<double>(),
         static_cast<long long>(r["rebuilds"].get<int64_t>()), r["kinetic_J"].get<double>(),
-        (u1.cpu_s - u0.cpu_s) / loop, u1.nivcsw - u0.nivcsw, load0, problem == "p2" ? (" bonds=" + std::to_string(s.bonds_intact()) + "/" +
+        hash, (u1.cpu_s - u0.cpu_s) / loop, u1.nivcsw - u0.nivcsw, load0, problem == "p2" ? (" bonds=" + std::to_string(s.bonds_intact()) + "/" +
                            std::to_string(pb.bonds_installed))
                               .c_str()
                         : "");
