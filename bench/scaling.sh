@@ -8,8 +8,8 @@
 #
 # Environment: BUILD (build dir with bench/claydem_peers_bench, default <repo>/build),
 #   PEERS (peers folder, copied), REPS (3), THREADS ("1 2"), OUT (JSON, default
-#   bench/results/scaling_<date>.json). Steps per N: 10k 3000, 50k 1000, 100k 500, 400k 150
-#   (each run 1.5-6 s: the rate, not the end state, is measured; the 100k bed does not
+#   bench/results/scaling_<date>.json). Steps per N: 10k 3000, 50k 1000, 100k 500, 400k 300
+#   (each run 1.5-12 s: the rate, not the end state, is measured; the 100k bed does not
 #   rebuild its neighbour list in these steps). The best (shortest) run of each
 #   configuration is reported: on a shared machine the others were slowed by other work.
 set -euo pipefail
@@ -29,7 +29,7 @@ python3 "$here/tile_xyr.py" "$scratch/p3_N100000.xyr" "$scratch/half.xyr" --keep
 python3 "$here/tile_xyr.py" "$scratch/p3_N100000.xyr" "$scratch/p3_N400000.xyr" --copies 4
 n50=$(head -1 "$scratch/half.xyr" | awk '{print $4}')
 mv "$scratch/half.xyr" "$scratch/p3_N$n50.xyr"
-configs=("10000 3000" "$n50 1000" "100000 500" "400000 150")
+configs=("10000 3000" "$n50 1000" "100000 500" "400000 300")
 for rep in $(seq 1 "$REPS"); do
   for cfg in "${configs[@]}"; do
     read -r n steps <<<"$cfg"

@@ -1,8 +1,10 @@
 // Rigid clusters: exact union mass properties and rigid motion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "claydem/core/clusters.h"
 #include "test_util.h"
@@ -108,6 +110,63 @@ TEST(ClusterMotion, FallingSpinningClusterKeepsItsShape) {
   EXPECT_LT(worst, 1e-12);
   EXPECT_LT(s.clusters.y[b], 0.9 + D);  // it did reach the floor
   EXPECT_GT(s.clusters.y[b], 0.9);
+}
+
+// The engine sorts its clusters by their members' place in the (cell-ordered) particle
+// arrays at a reordering rebuild: every cluster keeps its members, shape and motion, the
+// body indices follow, and a bed of clusters made in random order continues the same
+// whether or not it was sorted (clusters are integrated independently).
+TEST(ClusterOrder, SortedByMembersWithBodiesAndMotionKept) {
+  const auto make = [](int reorder_every) {
+    auto s = test::make_sim(1e7, 1e7, 0.5);
+    s.settings.gravity = {0.0, -9.81};
+    s.settings.reorder_every = reorder_every;
+    const double D = 0.02;
+    // 60 clusters on a grid, made in a scrambled order (k * 37 mod 60)
+    for (int k = 0; k < 60; ++k) {
+      const int c = (k * 37) % 60;
+      const double x = 0.05 * (c % 10), y = 0.03 + 0.05 * (c / 10);
+      s.add_cluster({{{x, y}, D / 2}, {{x + 0.8 * D, y}, 0.45 * D}}, 2000.0, 0);
+      s.clusters.vx.back() = 0.01 * (k % 7);
+      s.clusters.omega.back() = 0.5 * (k % 5);
+    }
+    s.walls.push_back(test::line_wall({0, 0}, {0, 1}));
+    s.settings.skin = 0.002;
+    s.settings.dt = s.estimate_timestep(0.2);
+    return s;
+  };
+  auto sorted = make(1);      // reorders (particles by cell, then clusters) at every rebuild
+  auto unsorted = make(0);    // never reorders
+  for (int k = 0; k < 3000; ++k) {
+    sorted.step();
+    unsorted.step();
+  }
+  const auto& cl = sorted.clusters;
+  const auto& p = sorted.particles;
+  ASSERT_EQ(cl.size(), 60u);
+  for (size_t b = 0; b < cl.size(); ++b) {
+    if (b > 0) {
+      EXPECT_LT(cl.member_particle[cl.first[b - 1]], cl.member_particle[cl.first[b]]);
+    }
+    const double cs = std::cos(cl.theta[b]), sn = std::sin(cl.theta[b]);
+    for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+      const int32_t i = cl.member_particle[m];
+      EXPECT_EQ(p.body[i], static_cast<int32_t>(b));
+      EXPECT_DOUBLE_EQ(p.x[i], cl.x[b] + cs * cl.member_dx[m] - sn * cl.member_dy[m]);
+      EXPECT_DOUBLE_EQ(p.y[i], cl.y[b] + sn * cl.member_dx[m] + cs * cl.member_dy[m]);
+    }
+  }
+  EXPECT_GT(sorted.rebuilds, 1);
+  // the same motion as the never-sorted bed, disc by disc (matched by id)
+  const auto& q = unsorted.particles;
+  std::vector<int32_t> at(q.size());
+  for (size_t i = 0; i < q.size(); ++i) at[q.id[i]] = static_cast<int32_t>(i);
+  double worst = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const int32_t j = at[p.id[i]];
+    worst = std::max({worst, std::abs(p.x[i] - q.x[j]), std::abs(p.y[i] - q.y[j])});
+  }
+  EXPECT_LT(worst, 1e-9);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <chrono>
 #include <sstream>
@@ -197,6 +198,19 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
       if (d < r) a -= core::disc_segment(r, d).area;
     return std::max(0.0, a);
   };
+  // The clusters in the order they were made (the engine sorts its clusters by cell): the
+  // first member of each has the particle id of its creation order. Sums over clusters
+  // go in this order, so that they do not depend on the engine's storage order.
+  const auto creation_order = [&]() {
+    const auto& p = sim.particles;
+    const auto& cl = sim.clusters;
+    std::vector<int32_t> made(cl.size());
+    std::iota(made.begin(), made.end(), 0);
+    std::sort(made.begin(), made.end(), [&](int32_t a, int32_t b) {
+      return p.id[cl.member_particle[cl.first[a]]] < p.id[cl.member_particle[cl.first[b]]];
+    });
+    return made;
+  };
   const auto interior_porosity = [&]() {
     double solid = 0.0;
     const auto& p = sim.particles;
@@ -204,7 +218,7 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
       for (size_t i = 0; i < p.size(); ++i) solid += clipped(p.x[i], p.y[i], p.r[i]);
     } else {
       const auto& cl = sim.clusters;
-      for (size_t b = 0; b < cl.size(); ++b) {
+      for (const int32_t b : creation_order()) {
         double in = 0.0, all = 0.0;
         for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
           const int32_t i = cl.member_particle[m];
@@ -282,7 +296,7 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
     }
   } else {
     const auto& cl = sim.clusters;
-    for (size_t b = 0; b < cl.size(); ++b) {
+    for (const int32_t b : creation_order()) {
       std::vector<DiscShape> d;
       for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
         const int32_t i = cl.member_particle[m];

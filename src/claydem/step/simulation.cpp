@@ -89,6 +89,7 @@ void Simulation::reorder() {
   for (size_t k = 0; k < n; ++k) inv[perm[k]] = static_cast<int32_t>(k);
   p.permute(perm);
   for (auto& m : clusters.member_particle) m = inv[m];
+  reorder_clusters();
   // Remap the contact history; the shear scalar is invariant under swapping i and j
   // (both the tangent and the force on "i" change sign).
   auto& c = contacts;
@@ -138,6 +139,50 @@ void Simulation::reorder() {
   }
   w.swap_history(ws);
   w.resize_outputs(nw);
+}
+
+// Clusters sorted by their first member's place in the (cell-ordered) particle arrays, so
+// that integrating clusters in order walks the member particles nearly in memory order
+// instead of at random. Each cluster is integrated on its own: the order changes no
+// particle's bits, only the order of the cluster energy sums. Cluster indices (body)
+// change; Clusters::size() and every cluster's members and state do not.
+void Simulation::reorder_clusters() {
+  auto& cl = clusters;
+  const size_t nb = cl.size();
+  if (nb < 2) return;
+  std::vector<int32_t> order(nb);
+  std::iota(order.begin(), order.end(), 0);
+  const auto key = [&](int32_t b) { return cl.member_particle[cl.first[b]]; };
+  if (std::is_sorted(order.begin(), order.end(),
+                     [&](int32_t a, int32_t b) { return key(a) < key(b); }))
+    return;
+  std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return key(a) < key(b); });
+  core::Clusters out;
+  const auto take = [&](std::vector<double> core::Clusters::*f) {
+    auto& dst = out.*f;
+    const auto& src = cl.*f;
+    dst.resize(nb);
+    for (size_t k = 0; k < nb; ++k) dst[k] = src[order[k]];
+  };
+  for (auto f : {&core::Clusters::x, &core::Clusters::y, &core::Clusters::theta,
+                 &core::Clusters::vx, &core::Clusters::vy, &core::Clusters::omega,
+                 &core::Clusters::fx, &core::Clusters::fy, &core::Clusters::tq,
+                 &core::Clusters::mass, &core::Clusters::inertia})
+    take(f);
+  out.first.resize(nb);
+  out.count.resize(nb);
+  for (size_t k = 0; k < nb; ++k) {
+    const int32_t b = order[k];
+    out.first[k] = static_cast<int32_t>(out.member_particle.size());
+    out.count[k] = cl.count[b];
+    for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+      out.member_particle.push_back(cl.member_particle[m]);
+      out.member_dx.push_back(cl.member_dx[m]);
+      out.member_dy.push_back(cl.member_dy[m]);
+      particles.body[cl.member_particle[m]] = static_cast<int32_t>(k);
+    }
+  }
+  cl = std::move(out);
 }
 
 void Simulation::rebuild() {
@@ -489,8 +534,11 @@ void Simulation::integrate_clusters() {
   const double gx = settings.gravity.x, gy = settings.gravity.y;
   const int64_t nbody = static_cast<int64_t>(cl.size());
   const int64_t nb = (nbody + kClusterBlock - 1) / kClusterBlock;
-  // Clusters are independent (disjoint members): parallel over fixed blocks of clusters,
-  // the energy sums per block then in block order (the same bits for any thread count).
+  // Parallel over fixed blocks of clusters, the energy sums per block then in block order
+  // (the same bits for any thread count). Clusters are sorted by their members' place in
+  // the particle arrays (reorder_clusters): unsorted, the members of neighbouring clusters
+  // lay far apart and two threads wrote the same cache lines of x, y, vx, ... (false
+  // sharing; the full cap cover spent 20 % of its time here).
   block_a_.resize(std::max<int64_t>(nb, 1));
   block_b_.resize(std::max<int64_t>(nb, 1));
   block_c_.resize(std::max<int64_t>(nb, 1));

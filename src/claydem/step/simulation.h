@@ -162,6 +162,7 @@ class Simulation {
   void move_walls();
   void log_events();
   void reorder();
+  void reorder_clusters();
 
   contact::NeighbourFinder finder_;
   contact::ContactList contacts_scratch_;
