@@ -39,9 +39,10 @@ bench::Problem warmed_p3() {
   return pb;
 }
 
-constexpr int64_t kBlock = 2048;  // as the engine's reductions
+constexpr int64_t kBlock = 1024;  // as the engine's contact pass
 
-// Mirror of Simulation::contact_forces() (see the header comment).
+// Mirror of the engine's first, single-pass Simulation::contact_forces() (the engine now
+// lists the live contacts of a block in a branch-free first pass, then applies the law).
 double contact_force_pass(step::Simulation& s) {
   auto& p = s.particles;
   auto& c = s.contacts;

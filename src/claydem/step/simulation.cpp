@@ -22,7 +22,6 @@ constexpr int64_t kClusterBlock = 256;  // rigid clusters per block of their int
 // the threads would cost more than the work. The fixed blocks are the same either way.
 constexpr int64_t kParallelMin = 2048;
 
-
 double sum_blocks(const std::vector<double>& b, int64_t nb) {
   double s = 0.0;
   for (int64_t k = 0; k < nb; ++k) s += b[k];
