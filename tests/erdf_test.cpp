@@ -27,7 +27,9 @@ TEST(Erdf, DiscsReachTargetPorosity) {
   EXPECT_NEAR(r.porosity, 0.18, 0.003);
   EXPECT_NEAR(r.d_max / r.d_min, 3.0, 0.15);
   // Quiet, but not always below stable_ratio 1e-3 (erdf.h: without gravity the wall
-  // pressure relaxes and the ratio's denominator with it; 6 seeds gave 1e-3 to 3.6e-2).
+  // pressure relaxes and the ratio's denominator with it). Seeds 1-6 of this box reach
+  // 9.4e-4 to 0.2 within the 20,000 stabilisation steps, seed 3 9.6e-4; the bound catches
+  // a sample still in motion (an unfinished growth or a blow-up gives ~1).
   EXPECT_LT(r.unbalanced_ratio, 0.1);
   // all inside the box
   for (const auto& d : r.discs) {
