@@ -22,7 +22,7 @@ tables give clean/all. The peers' PUBLISHED figures (README section 7, their mac
 matched to each configuration and shown in a separate table. Prints markdown (ready for
 docs/performance.md) and writes every run of every code to FILE.
 """
-import argparse, datetime, glob, json, os, platform, re, statistics, subprocess, sys
+import argparse, datetime, glob, json, os, platform, re, statistics, subprocess
 
 CODES = ("LAMMPS", "LIGGGHTS", "YADE")
 CODE_NAME = {"lammps": "LAMMPS", "liggghts": "LIGGGHTS", "yade": "YADE"}
