@@ -167,6 +167,19 @@ TEST(LabSmall, EveryTestSameBitsForThreadCountsAndRepeats) {
     }
   }
   EXPECT_EQ(compared, 8);  // unconfined, tension, biaxial 50 and 200 kPa
+  // With 2 threads the four tests run side by side (one thread each); the summary keeps
+  // the scenario's order of tests and of their stages whatever order they ran in.
+  EXPECT_EQ(a.summary["tests_side_by_side"], 1);
+  EXPECT_EQ(b.summary["tests_side_by_side"], 2);
+  ASSERT_EQ(a.summary["tests"].size(), b.summary["tests"].size());
+  for (size_t k = 0; k < a.summary["tests"].size(); ++k)
+    EXPECT_EQ(a.summary["tests"][k]["folder"], b.summary["tests"][k]["folder"]) << k;
+  ASSERT_EQ(a.summary["stages"].size(), b.summary["stages"].size());
+  for (size_t k = 0; k < a.summary["stages"].size(); ++k) {
+    EXPECT_EQ(a.summary["stages"][k]["name"], b.summary["stages"][k]["name"]) << k;
+    EXPECT_EQ(a.summary["stages"][k]["steps"], b.summary["stages"][k]["steps"]) << k;
+  }
+  EXPECT_EQ(a.summary["steps"], b.summary["steps"]);
   for (const char* k : {"young_modulus_MPa", "tensile_strength_kPa", "peak_stress_kPa",
                         "cohesion_kPa", "friction_angle_deg"})
     EXPECT_EQ(a.summary[k], b.summary[k]) << k;

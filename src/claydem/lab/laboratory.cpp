@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -831,30 +832,102 @@ json Laboratory::run_tests(const io::Scenario& laws, io::OutputDir& dir,
   const double coordination = impl_->coordination;
   const double sigma_ref = impl_->sigma_ref, i_est = impl_->i_est;
   const std::string& sigma_ref_is = impl_->sigma_ref_is;
+  // The series: one job per test (a biaxial test per confining pressure), in the order
+  // the scenario names them. Each job runs on its own copy of the sample with its own
+  // Lab record (stages, warnings, steps), merged in job order afterwards.
+  struct Job {
+    io::LabTest kind;
+    double pressure = 0.0;
+  };
+  std::vector<Job> jobs;
+  for (io::LabTest kind : L.tests) {
+    if (kind == io::LabTest::kBiaxial)
+      for (double P : L.pressures_Pa) jobs.push_back({kind, P});
+    else
+      jobs.push_back({kind, 0.0});
+  }
+  const size_t nj = jobs.size();
+  std::vector<json> results(nj);
+  Lab fresh = lab;  // the preparation's stages and warnings stay in `lab` alone
+  fresh.stages = json::array();
+  fresh.warnings = json::array();
+  std::vector<Lab> labs(nj, fresh);
+  std::vector<std::vector<BiaxialResult>> biax_of(nj);
+  std::vector<std::exception_ptr> errors(nj);
+  auto run_job = [&](size_t k) {
+    Lab& lk = labs[k];
+    try {
+      switch (jobs[k].kind) {
+        case io::LabTest::kBiaxial:
+          results[k] = biaxial(lk, base, jobs[k].pressure, biax_of[k]);
+          break;
+        case io::LabTest::kUnconfined: {
+          Table curve({"step", "time_s", "axial_strain", "lateral_strain", "stress_kPa",
+                       "bonds_intact", "broken_tensile", "broken_shear"});
+          results[k] = unconfined(lk, base, curve);
+          break;
+        }
+        case io::LabTest::kTension: {
+          Table curve({"step", "time_s", "strain", "lateral_strain", "stress_kPa",
+                       "bonds_intact", "broken_tensile", "broken_shear"});
+          results[k] = tension(lk, base, curve);
+          break;
+        }
+        case io::LabTest::kBrazilian: results[k] = brazilian(lk, base); break;
+      }
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  };
+  // The tests are independent: with several threads they run side by side, one thread
+  // each (the engine's results do not depend on its thread count, so neither do the
+  // tests'). Inside an outer parallel region (the calibration's fresh-seed checks) and
+  // with one thread they run one after the other, each on all the threads there are.
+  const int outer = omp_in_parallel() ? 1 : std::min<int>(static_cast<int>(nj), omp_get_max_threads());
+  if (outer > 1) {
+    // Longest first, so that the last test to start is a short one: biaxial tests (the
+    // higher the pressure the later the peak), then unconfined, Brazilian, tension.
+    auto rank = [&](const Job& j) {
+      switch (j.kind) {
+        case io::LabTest::kBiaxial: return 0;
+        case io::LabTest::kUnconfined: return 1;
+        case io::LabTest::kBrazilian: return 2;
+        case io::LabTest::kTension: return 3;
+      }
+      return 4;
+    };
+    std::vector<size_t> order(nj);
+    for (size_t k = 0; k < nj; ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      const int ra = rank(jobs[a]), rb = rank(jobs[b]);
+      return ra != rb ? ra < rb : jobs[a].pressure > jobs[b].pressure;
+    });
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(1);
+#pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
+    for (size_t m = 0; m < nj; ++m) run_job(order[m]);
+    omp_set_max_active_levels(levels);
+  } else {
+    for (size_t k = 0; k < nj; ++k) {
+      run_job(k);
+      if (errors[k]) break;
+    }
+  }
   json tests = json::array();
   std::vector<BiaxialResult> biax;
-  Table tension_curve({"step", "time_s", "strain", "lateral_strain", "stress_kPa", "bonds_intact",
-                       "broken_tensile", "broken_shear"});
-  Table ucs_curve({"step", "time_s", "axial_strain", "lateral_strain", "stress_kPa",
-                   "bonds_intact", "broken_tensile", "broken_shear"});
-  json summary = {{"claydem_version", "0.1.0"},
-                  {"scenario", sc.file},
-                  {"title", sc.title},
-                  {"seed", sc.seed},
-                  {"threads", omp_get_max_threads()}};
-  try {
-    for (io::LabTest kind : L.tests) {
-      switch (kind) {
-        case io::LabTest::kBiaxial:
-          for (double P : L.pressures_Pa) tests.push_back(biaxial(lab, base, P, biax));
-          break;
-        case io::LabTest::kUnconfined: tests.push_back(unconfined(lab, base, ucs_curve)); break;
-        case io::LabTest::kTension: tests.push_back(tension(lab, base, tension_curve)); break;
-        case io::LabTest::kBrazilian: tests.push_back(brazilian(lab, base)); break;
+  for (size_t k = 0; k < nj; ++k) {
+    if (errors[k]) {
+      try {
+        std::rethrow_exception(errors[k]);
+      } catch (const RunError& e) {
+        throw RunError(std::string(e.what()) + " Partial results kept in " + dir.path(""));
       }
     }
-  } catch (const RunError& e) {
-    throw RunError(std::string(e.what()) + " Partial results kept in " + dir.path(""));
+    tests.push_back(results[k]);
+    for (auto& b : biax_of[k]) biax.push_back(std::move(b));
+    for (auto& st : labs[k].stages) lab.stages.push_back(st);
+    for (auto& w : labs[k].warnings) lab.warnings.push_back(w);
+    lab.total_steps += labs[k].total_steps;
   }
   for (const auto& t : tests)
     if (t["test"] != "biaxial" && !t["has_peak"].get<bool>())
@@ -904,6 +977,12 @@ json Laboratory::run_tests(const io::Scenario& laws, io::OutputDir& dir,
       lab.warn(std::string("no Mohr-Coulomb fit: ") + e.what());
     }
   }
+  json summary = {{"claydem_version", "0.1.0"},
+                  {"scenario", sc.file},
+                  {"title", sc.title},
+                  {"seed", sc.seed},
+                  {"threads", omp_get_max_threads()},
+                  {"tests_side_by_side", outer}};
   summary["sample"] = {{"material", sc.materials[lab.mat].name},
                        {"count", gen.count},
                        {"porosity", gen.porosity},
