@@ -30,6 +30,28 @@ double sum_blocks(const std::vector<double>& b, int64_t nb) {
 
 // sign(F v) as -1, 0, +1
 inline double sgn(double v) { return (v > 0.0) - (v < 0.0); }
+
+// The blocks [b0, b1) that thread t of nt runs: contiguous shares of about equal cost,
+// from the prefix sums of the blocks' costs (prefix[0] = 0, prefix[nb] = total). Every
+// thread computes the same boundaries, so the shares tile [0, nb) exactly.
+inline void share_of_blocks(const double* prefix, int64_t nb, int t, int nt, int64_t& b0,
+                            int64_t& b1) {
+  auto first_at = [&](int s) -> int64_t {
+    if (s <= 0) return 0;
+    if (s >= nt) return nb;
+    const double target = prefix[nb] * static_cast<double>(s) / static_cast<double>(nt);
+    return std::min<int64_t>(nb, std::lower_bound(prefix, prefix + nb + 1, target) - prefix);
+  };
+  b0 = first_at(t);
+  b1 = first_at(t + 1);
+}
+
+// Relative costs of the work items (estimates: a live contact's law against the
+// branch-free first pass over a contact; a free body's integration against one gathered
+// contact entry). On the full cap cover's lift, 3-12 and 4-30 gave the same wall time
+// within the machine's noise.
+constexpr double kLiveContactCost = 6.0;
+constexpr double kFreeBodyCost = 8.0;
 }  // namespace
 
 void Simulation::default_laws() {
@@ -203,6 +225,7 @@ void Simulation::rebuild() {
   x_build_ = p.x;
   y_build_ = p.y;
   refresh_mass_cache();  // masses may have been edited (rescale, new discs) before a rebuild
+  refresh_part_cost();
   max_disp2_ = 0.0;
   wall_disp_since_build_ = 0.0;
   dirty_ = false;
@@ -269,9 +292,24 @@ void Simulation::contact_forces() {
   double* __restrict visc_blocks = block_v_.data();
   double* __restrict released_blocks = block_r_.data();
   const bool one_law = nm == 1;  // the usual case: no material lookups per contact
+  // Shares of equal cost: every contact costs its first pass, a live one its law too
+  // (counted on the last step; only the split between the threads depends on it).
+  contact_block_live_.resize(std::max<int64_t>(nb, 1), 0);
+  contact_cost_prefix_.resize(nb + 1);
+  contact_cost_prefix_[0] = 0.0;
+  for (int64_t b = 0; b < nb; ++b)
+    contact_cost_prefix_[b + 1] =
+        contact_cost_prefix_[b] +
+        static_cast<double>(std::min(nc, (b + 1) * kContactBlock) - b * kContactBlock) +
+        kLiveContactCost * static_cast<double>(contact_block_live_[b]);
+  const double* __restrict cost_prefix = contact_cost_prefix_.data();
+  int32_t* __restrict live_blocks = contact_block_live_.data();
   int64_t nevents = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nevents) if (nc > kParallelMin)
-  for (int64_t b = 0; b < nb; ++b) {
+#pragma omp parallel reduction(+ : nevents) if (nc > kParallelMin)
+  {
+  int64_t b_first, b_last;
+  share_of_blocks(cost_prefix, nb, omp_get_thread_num(), omp_get_num_threads(), b_first, b_last);
+  for (int64_t b = b_first; b < b_last; ++b) {
     double slip_work = 0.0, visc_work = 0.0, released = 0.0;
     const int64_t lo = b * kContactBlock, hi = std::min(nc, (b + 1) * kContactBlock);
     // Pass 1 (branch-free): clear every contact's outputs, and list the contacts that
@@ -337,6 +375,8 @@ void Simulation::contact_forces() {
     slip_blocks[b] = slip_work;
     visc_blocks[b] = visc_work;
     released_blocks[b] = released;
+    live_blocks[b] = na;
+  }
   }
   friction_work_ += sum_blocks(block_a_, nb);
   damping_work_ += sum_blocks(block_v_, nb);
@@ -418,6 +458,31 @@ void Simulation::refresh_mass_cache() {
   mass_cache_n_ = n;
 }
 
+// Cost of each block of the integration: its contact, reverse and wall entries (force
+// gathering) and its free bodies (integration; cluster members are integrated with
+// their cluster). The entries change at rebuilds only.
+void Simulation::refresh_part_cost() {
+  const auto& p = particles;
+  const auto& c = contacts;
+  const auto& wc = wall_contacts;
+  const int64_t n = static_cast<int64_t>(p.size());
+  const int64_t nb = (n + kPartBlock - 1) / kPartBlock;
+  part_cost_prefix_.resize(nb + 1);
+  part_cost_prefix_[0] = 0.0;
+  const bool indexed = c.start.size() == static_cast<size_t>(n + 1) &&
+                       c.jstart.size() == static_cast<size_t>(n + 1) &&
+                       wc.start.size() == static_cast<size_t>(n + 1);
+  for (int64_t b = 0; b < nb; ++b) {
+    const int64_t lo = b * kPartBlock, hi = std::min(n, (b + 1) * kPartBlock);
+    double cost = 0.0;
+    if (indexed)
+      cost += static_cast<double>((c.start[hi] - c.start[lo]) + (c.jstart[hi] - c.jstart[lo]) +
+                                  (wc.start[hi] - wc.start[lo]));
+    for (int64_t i = lo; i < hi; ++i) cost += p.body[i] < 0 ? kFreeBodyCost : 1.0;
+    part_cost_prefix_[b + 1] = part_cost_prefix_[b] + cost;
+  }
+}
+
 void Simulation::integrate() {
   auto& p = particles;
   const auto& c = contacts;
@@ -462,8 +527,13 @@ void Simulation::integrate() {
   double* __restrict damp_blocks = block_a_.data();
   double* __restrict ke_blocks = block_b_.data();
   double* __restrict disp_blocks = block_c_.data();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int64_t b = 0; b < nb; ++b) {
+  if (part_cost_prefix_.size() != static_cast<size_t>(nb + 1)) refresh_part_cost();
+  const double* __restrict cost_prefix = part_cost_prefix_.data();
+#pragma omp parallel if (n > kParallelMin)
+  {
+  int64_t b_first, b_last;
+  share_of_blocks(cost_prefix, nb, omp_get_thread_num(), omp_get_num_threads(), b_first, b_last);
+  for (int64_t b = b_first; b < b_last; ++b) {
     double damp = 0.0, ke = 0.0, disp2 = 0.0;
     const int64_t hi = std::min(n, (b + 1) * kPartBlock);
     for (int64_t i = b * kPartBlock; i < hi; ++i) {
@@ -518,6 +588,7 @@ void Simulation::integrate() {
     damp_blocks[b] = damp;
     ke_blocks[b] = ke;
     disp_blocks[b] = disp2;
+  }
   }
   damping_work_ += sum_blocks(block_a_, nb);
   kinetic_ = sum_blocks(block_b_, nb);

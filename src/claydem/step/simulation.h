@@ -174,6 +174,13 @@ class Simulation {
   bool dirty_ = true;
   int64_t pending_events_ = 0;
   std::vector<double> block_a_, block_b_, block_c_, block_v_, block_r_;  // fixed-block partial sums
+  // Load balance (changes no bits: which thread runs a fixed block does not enter any
+  // result): the running cost of the blocks of the contact pass (live contacts of the
+  // last step per block) and of the integration (contact entries, free bodies; refreshed
+  // at every rebuild), as prefix sums the threads split into equal shares.
+  std::vector<int32_t> contact_block_live_;
+  std::vector<double> contact_cost_prefix_, part_cost_prefix_;
+  void refresh_part_cost();
   // 1/inv_mass and 0.5/inv_inertia per particle, refreshed at every rebuild (and when the
   // particle count changed): the integration divides nothing.
   std::vector<double> mass_, half_inertia_;
