@@ -199,5 +199,42 @@ TEST(Determinism, BondedPackingSameHashForOneAndTwoThreads) {
   EXPECT_EQ(std::get<1>(one), std::get<1>(two));
 }
 
+// A simulation copied after a 2-thread neighbour build (over 4096 particles, so the
+// build ran on both threads) and then stepped inside another parallel region (its
+// passes on a 1-thread team, as the lab's tests side by side run) gives the same bits as
+// stepped alone. Before the fix, the copy's finder kept the second thread's pairs of the
+// earlier build and concatenated them to every later one.
+TEST(Determinism, CopyStepsTheSameInsideAnOuterParallelRegion) {
+  omp_set_num_threads(2);
+  auto s = test::make_sim(1e7, 1e7, 0.3);
+  s.settings.gravity = {0.0, -9.81};
+  s.settings.local_damping = 0.3;
+  const double r = 0.002;
+  for (const auto& d : generate::hex_block({0.0, 0.0}, 80, 64, r, 0.1, 5))
+    s.particles.add_disc(d.centre.x, d.centre.y, d.r, 2000.0, 0);
+  ASSERT_GT(s.particles.size(), 4096u);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 0.5);
+  for (size_t k = 0; k < s.particles.size(); ++k) s.particles.vx[k] = g(rng);
+  s.walls.push_back(test::line_wall({0, 0}, {0, 1}));
+  s.settings.skin = 0.2 * r;
+  s.settings.dt = s.estimate_timestep(0.2);
+  s.run(200);  // built on 2 threads
+  step::Simulation alone = s;
+  alone.run(600);
+  std::vector<step::Simulation> copies(2, s);
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);
+#pragma omp parallel for num_threads(2)
+  for (int k = 0; k < 2; ++k) copies[k].run(600);
+  omp_set_max_active_levels(levels);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_GT(alone.rebuilds, s.rebuilds);  // neighbour lists were rebuilt meanwhile
+  for (const auto& c : copies) {
+    EXPECT_EQ(c.state_hash(), alone.state_hash());
+    EXPECT_EQ(c.rebuilds, alone.rebuilds);
+  }
+}
+
 }  // namespace
 }  // namespace claydem

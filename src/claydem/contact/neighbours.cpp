@@ -57,9 +57,18 @@ void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<i
   }
   bin(p, skin);
   const int32_t nx = nx_, ny = ny_;
+  // One buffer per thread of the team (omp_get_num_threads() in the region: 1 when the
+  // pass runs serially, or nested inside another parallel region, e.g. lab tests side by
+  // side). Every buffer is cleared here: a copy of this finder made after a 2-thread
+  // build, then built by a 1-thread team, must not concatenate the other thread's stale
+  // pairs (a bug found when the tests of a 5000-cluster series first ran side by side).
   const int nt = omp_get_max_threads();
   ti_.resize(nt);
   tj_.resize(nt);
+  for (int t = 0; t < nt; ++t) {
+    ti_[t].clear();
+    tj_[t].clear();
+  }
 #pragma omp parallel if (n > 4096)
   {
     const int t = omp_get_thread_num(), T = omp_get_num_threads();
