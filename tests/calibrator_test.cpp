@@ -102,6 +102,60 @@ TEST(Calibrator, ResumeReusesRecordedEvaluations) {
   EXPECT_GT(n, 0);
 }
 
+// A model that cannot evaluate part of the box (a DEM run that blows up with contacts too
+// soft for the load: here kn below 4e6, and the start lies there). The failed candidates
+// are recorded, the search steers away from them and still meets the targets.
+TEST(Calibrator, FailedEvaluationsAreRecordedAndSearchedAwayFrom) {
+  const std::vector<FreeParameter> free{{"kn", 1e6, 1e8, 2e6}, {"an", 1e4, 1e6, 1e5}};
+  const std::vector<Target> targets{{"E", 3.0, 1.0, 0.01, "kn"}, {"Rt", 10.0, 1.0, 0.01, "an"}};
+  int calls = 0;
+  auto model = [&](const std::vector<double>& x) {
+    ++calls;
+    if (x[0] < 4e6) throw Infeasible("blew up: kn " + std::to_string(x[0]) + " too soft");
+    return Figures{{"E", 0.38e-6 * x[0] + 1e-8 * x[1]}, {"Rt", 0.18e-3 * x[1]}};
+  };
+  Options opt;
+  opt.max_evaluations = 60;
+  const Result r = calibrate(free, targets, model, opt);
+  ASSERT_TRUE(r.all_met) << r.stop_reason;
+  EXPECT_GE(r.failed, 1);
+  int failed = 0;
+  for (const auto& e : r.evaluations)
+    if (!e.failure.empty()) {
+      ++failed;
+      EXPECT_NE(e.failure.find("too soft"), std::string::npos) << e.failure;
+      EXPECT_TRUE(std::isnan(e.figures.at("E")));
+      EXPECT_FALSE(std::isfinite(e.objective));
+    }
+  EXPECT_EQ(failed, r.failed);
+  EXPECT_TRUE(r.evaluations[0].failure.size() > 0);  // the start itself failed
+  EXPECT_EQ(r.evaluations[1].phase, "restart");      // from the centre of the box
+  EXPECT_TRUE(r.evaluations[r.best].failure.empty());
+  EXPECT_NEAR(r.evaluations[r.best].params[0], 3.0 / 0.38e-6, 0.03 * 3.0 / 0.38e-6);
+  // a resumed calibration replays the failures from the log without running them
+  Options again = opt;
+  again.cache = r.evaluations;
+  calls = 0;
+  const Result second = calibrate(free, targets, model, again);
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(second.failed, r.failed);
+  EXPECT_EQ(second.evaluations[second.best].params, r.evaluations[r.best].params);
+}
+
+// When no candidate can be evaluated, the calibration ends with the first reason.
+TEST(Calibrator, EveryEvaluationFailingIsAnError) {
+  auto model = [](const std::vector<double>&) -> Figures { throw Infeasible("blew up"); };
+  Options opt;
+  opt.max_evaluations = 8;
+  try {
+    calibrate({{"kn", 1e6, 1e8, 1e7}}, {{"E", 3.0, 1.0, 0.05, "kn"}}, model, opt);
+    FAIL() << "no error";
+  } catch (const Infeasible& e) {
+    EXPECT_NE(std::string(e.what()).find("every one of the"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("blew up"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Calibrator, BadInput) {
   auto model = [](const std::vector<double>&) { return Figures{{"E", 1.0}}; };
   EXPECT_THROW(calibrate({{"kn", 0.0, 1.0, 0.5}}, {{"E", 1.0, 1.0, 0.05, ""}}, model, {}), std::invalid_argument);

@@ -31,11 +31,19 @@ struct Run {
   bool budget_left() const {
     return static_cast<int>(res.evaluations.size()) < opt.max_evaluations;
   }
+  // What the search is told of a failed evaluation: worse than every misfit seen, but
+  // finite (BOBYQA's quadratic model cannot take an infinity).
+  double penalty() const {
+    double worst = 1.0;
+    for (const auto& e : res.evaluations)
+      if (std::isfinite(e.objective)) worst = std::max(worst, e.objective);
+    return 4.0 * worst;
+  }
   bool all_met(const Figures& f) const {
     for (const auto& t : targets) {
       const auto it = f.find(t.name);
-      if (it == f.end() || std::abs((it->second - t.value) / t.value) > t.tolerance)
-        return false;
+      if (it == f.end() || !(std::abs((it->second - t.value) / t.value) <= t.tolerance))
+        return false;  // (a NaN figure, from a failed evaluation, is not met)
     }
     return true;
   }
@@ -51,11 +59,20 @@ struct Run {
         cached = true;
         break;
       }
-    if (!cached) e.figures = model(x);
+    if (!cached) {
+      try {
+        e.figures = model(x);
+      } catch (const Infeasible& why) {
+        e.failure = why.what();
+        for (const auto& t : targets) e.figures[t.name] = std::nan("");
+      }
+    }
     for (const auto& t : targets)
       if (!e.figures.count(t.name))
         throw std::invalid_argument("calibrate: the model returns no figure '" + t.name + "'");
     e.objective = objective(targets, e.figures);
+    if (cached && !std::isfinite(e.objective)) e.failure = "failed in the run resumed from";
+    if (!e.failure.empty()) ++res.failed;
     res.evaluations.push_back(e);
     if (res.best < 0 || e.objective < res.evaluations[res.best].objective) res.best = e.index;
     if (opt.on_evaluation) opt.on_evaluation(res.evaluations.back());
@@ -99,6 +116,16 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
   x = clip(free, x);
   // 1. structure: scale each proportional parameter onto its target
   Figures f = run.eval(x, "start").figures;
+  // A start the model cannot evaluate (too soft for the load, ...): the search is local
+  // and learns nothing from a plateau of failures, so restart from the centre of the
+  // box (in log space), then from three quarters and one quarter of each range.
+  for (double frac : {0.5, 0.75, 0.25}) {
+    if (res.evaluations.back().failure.empty() || !run.budget_left()) break;
+    for (size_t k = 0; k < free.size(); ++k)
+      x[k] = std::exp(std::log(free[k].lo) + frac * (std::log(free[k].hi) - std::log(free[k].lo)));
+    x = clip(free, x);
+    f = run.eval(x, "restart").figures;
+  }
   res.stop_reason = "max_evaluations";
   for (int round = 0; round < opt.structure_rounds && run.budget_left(); ++round) {
     if (run.all_met(f)) break;
@@ -152,7 +179,7 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
               *c->met = true;
               throw nlopt::forced_stop();
             }
-            return e.objective;
+            return std::isfinite(e.objective) ? e.objective : c->run->penalty();
           } catch (const nlopt::forced_stop&) {
             throw;
           } catch (...) {
@@ -178,6 +205,9 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
   }
   // outcome per target
   const Evaluation& b = res.evaluations[res.best];
+  if (!b.failure.empty())
+    throw Infeasible("calibrate: every one of the " + std::to_string(res.evaluations.size()) +
+                     " evaluations failed; the first: " + res.evaluations[0].failure);
   res.all_met = true;
   for (size_t t = 0; t < targets.size(); ++t) {
     TargetOutcome o;

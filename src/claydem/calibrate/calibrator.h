@@ -20,6 +20,7 @@
 #pragma once
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -43,12 +44,23 @@ struct Target {
 using Figures = std::map<std::string, double>;
 using Model = std::function<Figures(const std::vector<double>& params)>;
 
+// Thrown by a model for a candidate it cannot evaluate (a DEM run that blew up: contacts
+// too soft for the load at a corner of wide bounds). The calibrator records a failed
+// evaluation (its figures NaN, its misfit infinite), steers the search away from it (a
+// finite penalty above every misfit seen), and carries on; only when every evaluation
+// failed does the calibration end with an error.
+class Infeasible : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct Evaluation {
   int index = 0;
-  std::string phase;  // "start", "structure", "search"
+  std::string phase;  // "start", "restart" (after a failed start), "structure", "search"
   std::vector<double> params;
   Figures figures;
   double objective = 0.0;
+  std::string failure;  // why the model could not evaluate it; "" when it could
 };
 
 struct TargetOutcome {
@@ -64,6 +76,7 @@ struct Result {
   std::vector<TargetOutcome> targets;
   bool all_met = false;
   std::string stop_reason;
+  int failed = 0;  // evaluations the model could not make (Infeasible)
 };
 
 struct Options {

@@ -242,18 +242,33 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
         std::fprintf(stderr, " %s %.4g (target %.4g)", t.name.c_str(), e.figures.at(t.name),
                      t.value);
       std::fprintf(stderr, "\n");
+      if (!e.failure.empty())
+        std::fprintf(stderr, "[calibrate] evaluation %d FAILED, counted as infeasible and "
+                     "searched away from: %s\n", e.index, e.failure.c_str());
     }
   };
   int count = 0;
   const Model model = [&](const std::vector<double>& x) {
     char name[32];
     std::snprintf(name, sizeof name, "evaluations/eval_%03d/", count++);
-    last_summary = laboratory.run_tests(apply(spec, spec.scenario, x), dir, name);
+    try {
+      last_summary = laboratory.run_tests(apply(spec, spec.scenario, x), dir, name);
+    } catch (const lab::RunError& e) {
+      // a candidate this sample cannot be tested with (it blew up): not the end of the
+      // calibration, a point to steer away from
+      throw Infeasible(e.what());
+    }
     return figures_of(last_summary, targets);
   };
   Result res;
   try {
     res = calibrate(free, targets, model, copt);
+  } catch (const Infeasible& e) {
+    log.close();
+    throw lab::RunError(spec.file + ": " + e.what() +
+                        " Narrow the bounds of the free parameters (e.g. raise kn's lower "
+                        "bound) or lower the tests' loads. The evaluations are in " +
+                        dir.path("evaluations.csv") + ".");
   } catch (const lab::RunError& e) {
     log.close();
     throw lab::RunError(std::string(e.what()) + " The evaluations so far are in " +
@@ -366,7 +381,11 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
   json jt = json::array();
   std::ostringstream rep;
   rep << "claydem calibrate " << spec.file << "\n  scenario " << spec.scenario.file << ", "
-      << res.evaluations.size() << " evaluations (" << res.stop_reason << ")\n\n"
+      << res.evaluations.size() << " evaluations (" << res.stop_reason << ")"
+      << (res.failed > 0 ? ", " + std::to_string(res.failed) +
+                               " of them failed (the lab run blew up; evaluations.csv: nan)"
+                         : "")
+      << "\n\n"
       << "  free parameters (best, evaluation " << best.index
       << (refined ? "; refined on the fresh samples' mean" : "") << "):\n";
   json jp = json::object();
@@ -418,6 +437,7 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
                   {"calibration", spec.file},
                   {"scenario", spec.scenario.file},
                   {"evaluations", res.evaluations.size()},
+                  {"evaluations_failed", res.failed},
                   {"resumed_from", opt.resume},
                   {"stop_reason", res.stop_reason},
                   {"all_targets_met", res.all_met},
@@ -443,9 +463,10 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
     b.b = 0.1;
     double so_far = HUGE_VAL;
     for (const auto& e : res.evaluations) {
+      so_far = std::min(so_far, e.objective);
+      if (!std::isfinite(e.objective)) continue;  // a failed evaluation: no point
       s.x.push_back(e.index);
       s.y.push_back(std::log10(std::max(e.objective, 1e-12)));
-      so_far = std::min(so_far, e.objective);
       b.x.push_back(e.index);
       b.y.push_back(std::log10(std::max(so_far, 1e-12)));
     }
@@ -460,6 +481,7 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
       for (size_t k = 0; k < free.size(); ++k) {
         io::Series sk{free[k].name, {}, {}};
         for (const auto& e : res.evaluations) {
+          if (!std::isfinite(e.figures.at(t.name))) continue;  // a failed evaluation
           sk.x.push_back(e.params[k] / best.params[k]);
           sk.y.push_back(e.figures.at(t.name));
         }
