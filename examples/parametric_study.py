@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """A parametric study of the cap-cover test: runs the scenario for each value of one
-parameter -- the plate speed (m/s) or the clay layer thickness (m) -- and plots the
-plate displacement at the first crack (and the load at the end) against it.
+parameter -- the plate speed (m/s), the clay layer thickness (m), or the clay's bond
+strengths (clay_bond_factor: a_n and a_s of the clay-clay pair times the value; the
+clay's Rt and, with law 2, its Rc follow a_n) -- and plots the plate displacement at the
+first crack (and the load at the end) against it.
 Writes OUT/study.csv, OUT/first_crack.png and one results folder per value.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/parametric_study.py \\
@@ -9,7 +11,8 @@ Writes OUT/study.csv, OUT/first_crack.png and one results folder per value.
 
 The clay thickness is changed by moving the top of the clay's ERDF box and scaling its
 particle count in proportion (same disc sizes, same porosity); the plate speed by the lift
-stage's plate velocity (its duration is scaled so that the plate still rises as far).
+stage's plate velocity (its duration is scaled so that the plate still rises as far); the
+bond factor multiplies an_N_per_m and as_N_per_m of the [[pair]] of the clay with itself.
 """
 import argparse
 import csv
@@ -82,6 +85,11 @@ def variant(doc, parameter, value):
         y0, y1 = layer["box_lo_m"][1], layer["box_hi_m"][1]
         layer["count"] = max(50, round(layer["count"] * value / (y1 - y0)))
         layer["box_hi_m"] = [layer["box_hi_m"][0], y0 + value]
+    elif parameter == "clay_bond_factor":
+        clay = doc["cap_cover"]["clay_material"]
+        pair = next(p for p in doc["pair"] if p["materials"] == [clay, clay])
+        for k in ("an_N_per_m", "as_N_per_m"):
+            pair[k] = pair[k] * value
     else:
         raise ValueError(parameter)
     return doc
@@ -90,7 +98,8 @@ def variant(doc, parameter, value):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default=os.path.join(HERE, "..", "scenarios", "cap_cover_small.toml"))
-    ap.add_argument("--parameter", choices=["plate_speed", "clay_thickness"], default="clay_thickness")
+    ap.add_argument("--parameter", choices=["plate_speed", "clay_thickness", "clay_bond_factor"],
+                    default="clay_thickness")
     ap.add_argument("--values", type=float, nargs="+", required=True)
     ap.add_argument("--out", default="results/parametric_study")
     ap.add_argument("--threads", type=int, default=0)
@@ -111,12 +120,15 @@ def main(argv=None):
             print(f"{args.parameter} = {v:g}: not run: {e}", file=sys.stderr)
             rows.append({"value": v, "first_crack_m": None, "final_load_kPa": None,
                          "max_load_kPa": None, "weight_load_kPa": None,
-                         "crack_depth_ratio": None, "folder": f"failed: {e}"})
+                         "crack_depth_ratio": None, "broken_bonds_tensile": None,
+                         "broken_bonds_shear": None, "folder": f"failed: {e}"})
             continue
         rows.append({"value": v, "first_crack_m": s["first_crack_displacement_m"],
                      "final_load_kPa": s["final_load_kPa"], "max_load_kPa": s["max_load_kPa"],
                      "weight_load_kPa": s["weight_load_kPa"],
-                     "crack_depth_ratio": s["crack_depth_ratio"], "folder": name})
+                     "crack_depth_ratio": s["crack_depth_ratio"],
+                     "broken_bonds_tensile": s["broken_bonds_tensile"],
+                     "broken_bonds_shear": s["broken_bonds_shear"], "folder": name})
         print(f"{args.parameter} = {v:g}: first crack {rows[-1]['first_crack_m']}, "
               f"final load {rows[-1]['final_load_kPa']:.1f} kPa, weight "
               f"{rows[-1]['weight_load_kPa']:.1f} kPa")
@@ -124,7 +136,7 @@ def main(argv=None):
         wr = csv.DictWriter(f, fieldnames=list(rows[0]))
         wr.writeheader()
         wr.writerows(rows)
-    unit = "m/s" if args.parameter == "plate_speed" else "m"
+    unit = {"plate_speed": "m/s", "clay_thickness": "m", "clay_bond_factor": "x a_n, a_s"}[args.parameter]
     fig, ax = plt.subplots(figsize=(6, 4))
     xs = [r["value"] for r in rows if r["first_crack_m"] is not None]
     ax.plot(xs, [100 * r["first_crack_m"] for r in rows if r["first_crack_m"] is not None], "o-",

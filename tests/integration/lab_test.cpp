@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "command_run.h"
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -184,6 +185,35 @@ TEST(LabSmall, EveryTestSameBitsForThreadCountsAndRepeats) {
                         "cohesion_kPa", "friction_angle_deg"})
     EXPECT_EQ(a.summary[k], b.summary[k]) << k;
   for (const LabRun* r : {&a, &b, &c}) fs::remove_all(r->dir);
+}
+
+// One test of a series blows up (5 MPa of confinement on the soft reduced clay) while
+// the others run beside it: the series stops (the tests beside it are cancelled, the
+// ones not started never start) and reports that test's failure, exit status 2.
+TEST(LabSmall, ATestThatBlowsUpStopsItsSeriesAndIsTheOneReported) {
+  std::string text = slurp(kLab / "clay_small.toml");
+  const std::string from = "confining_pressures_kPa = [50, 200]";
+  const size_t k = text.find(from);
+  ASSERT_NE(k, std::string::npos);
+  text.replace(k, from.size(), "confining_pressures_kPa = [50, 5000]");
+  const fs::path f =
+      fs::temp_directory_path() / ("claydem_lab_blowup_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(f) << text;
+  const auto r = claydem_test::run_claydem("run " + f.string() + " --threads 2", "lab_blowup");
+  fs::remove(f);
+  ASSERT_TRUE(WIFEXITED(r.status));
+  EXPECT_EQ(WEXITSTATUS(r.status), 2) << r.err;
+  // the 5000 kPa test is named (its folder: biaxial_P5e+03kPa), not the 50 kPa one
+  EXPECT_NE(r.err.find("(in stage biaxial_P5e+03kPa: consolidate)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the run blew up"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.summary.empty());
+  // the 50 kPa test beside it did not run to its end, the tension test never started
+  EXPECT_EQ(r.err.find("[biaxial_P50kPa: shear] done"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("[tension: pull] done"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(r.dir)) << "no results folder for a failed run";
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+    if (e.path().filename().string().rfind(r.dir.filename().string() + ".partial", 0) == 0)
+      fs::remove_all(e.path());
 }
 
 // A strain rate too fast for quasi-static loading runs, but with a warning that names

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -96,6 +97,9 @@ std::vector<double> scaled(const std::vector<double>& v, double f) {
   return out;
 }
 
+// Thrown by a test stopped because another test of its series failed.
+struct Cancelled {};
+
 // State shared by the tests of one run.
 struct Lab {
   const io::Scenario& sc;
@@ -114,6 +118,9 @@ struct Lab {
   json warnings = json::array();
   int64_t total_steps = 0;
   Clock::time_point last_progress = Clock::now();
+  // Set when another test of a series running side by side has failed: this one stops
+  // at its next check (no point finishing a series whose result is an error).
+  const std::atomic<bool>* cancel = nullptr;
 
   Lab(const io::Scenario& s, const RunOptions& o) : sc(s), L(s.lab), opt(o) {}
 
@@ -125,6 +132,15 @@ struct Lab {
   }
 
   bool bonded(const step::Simulation& sim) const { return sim.law(mat, mat).bondable(); }
+
+  // check_sane, its message naming the stage (and so the test) that failed
+  void sane(const step::Simulation& sim, double stable_dt, const std::string& stage) const {
+    try {
+      check_sane(sim, sc, stable_dt, region);
+    } catch (const RunError& e) {
+      throw RunError(std::string(e.what()) + " (in stage " + stage + ")");
+    }
+  }
 
   // Runs steps until stop(sim, n) returns a reason (or max_steps); before(sim) runs
   // before each step (controllers). Logs the stage in `stages`.
@@ -146,17 +162,19 @@ struct Lab {
         throw RunError(sc.file + ": the run blew up in stage " + name + ": " + e.what());
       }
       const int64_t n = sim.step_count - step0;
-      if (n % 100 == 0) check_sane(sim, sc, stable_dt, region);
+      if (n % 100 == 0) sane(sim, stable_dt, name);
       reason = stop(sim, n);
       if (!reason.empty()) break;
       if (n >= max_steps) {
         reason = "max_steps";
         break;
       }
-      if (!opt.quiet && (n & 255) == 0)
-        progress_line(last_progress, w0, name, n, sim.time - t0, sim);
+      if ((n & 255) == 0) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled{};
+        if (!opt.quiet) progress_line(last_progress, w0, name, n, sim.time - t0, sim);
+      }
     }
-    check_sane(sim, sc, stable_dt, region);
+    sane(sim, stable_dt, name);
     const int64_t n = sim.step_count - step0;
     const double el = std::chrono::duration<double>(Clock::now() - w0).count();
     if (!opt.quiet)
@@ -854,8 +872,11 @@ json Laboratory::run_tests(const io::Scenario& laws, io::OutputDir& dir,
   std::vector<Lab> labs(nj, fresh);
   std::vector<std::vector<BiaxialResult>> biax_of(nj);
   std::vector<std::exception_ptr> errors(nj);
+  std::atomic<bool> failed{false};
+  for (auto& lk : labs) lk.cancel = &failed;
   auto run_job = [&](size_t k) {
     Lab& lk = labs[k];
+    if (failed.load()) return;  // not started: another test has failed
     try {
       switch (jobs[k].kind) {
         case io::LabTest::kBiaxial:
@@ -875,8 +896,11 @@ json Laboratory::run_tests(const io::Scenario& laws, io::OutputDir& dir,
         }
         case io::LabTest::kBrazilian: results[k] = brazilian(lk, base); break;
       }
+    } catch (const Cancelled&) {
+      // stopped for another test's failure, which is the one reported
     } catch (...) {
       errors[k] = std::current_exception();
+      failed.store(true);
     }
   };
   // The tests are independent: with several threads they run side by side, one thread
@@ -915,14 +939,15 @@ json Laboratory::run_tests(const io::Scenario& laws, io::OutputDir& dir,
   }
   json tests = json::array();
   std::vector<BiaxialResult> biax;
-  for (size_t k = 0; k < nj; ++k) {
-    if (errors[k]) {
-      try {
-        std::rethrow_exception(errors[k]);
-      } catch (const RunError& e) {
-        throw RunError(std::string(e.what()) + " Partial results kept in " + dir.path(""));
-      }
+  for (size_t k = 0; k < nj; ++k) {  // the first failure in the scenario's order
+    if (!errors[k]) continue;
+    try {
+      std::rethrow_exception(errors[k]);
+    } catch (const RunError& e) {
+      throw RunError(std::string(e.what()) + " Partial results kept in " + dir.path(""));
     }
+  }
+  for (size_t k = 0; k < nj; ++k) {
     tests.push_back(results[k]);
     for (auto& b : biax_of[k]) biax.push_back(std::move(b));
     for (auto& st : labs[k].stages) lab.stages.push_back(st);
