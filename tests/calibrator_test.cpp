@@ -67,6 +67,17 @@ TEST(Calibrator, IncompatibleTargetsAreReportedNotSilentlyMissed) {
   for (const auto& t : r.targets)
     if (!t.met) conflict = conflict || t.why.find("cannot meet them together") != std::string::npos;
   EXPECT_TRUE(conflict);
+  // the search reran no point already evaluated (its start comes back through log and
+  // exp a few ulps off; a chaotic DEM sample would give other figures at a full
+  // evaluation's cost)
+  ASSERT_GT(r.evaluations.size(), 3u);
+  for (size_t a = 0; a < r.evaluations.size(); ++a)
+    for (size_t b = a + 1; b < r.evaluations.size(); ++b) {
+      bool same = true;
+      for (size_t k = 0; k < 2; ++k)
+        same = same && std::abs(r.evaluations[a].params[k] / r.evaluations[b].params[k] - 1.0) < 1e-12;
+      EXPECT_FALSE(same) << "evaluations " << a << " and " << b << " repeat a point";
+    }
   // the compromise lies between the two single-target optima (a_n = 5.6e4 for Rt,
   // 2.4e5 for Rc)
   const double an = r.evaluations[r.best].params[1];

@@ -173,6 +173,16 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
           std::vector<double> xx(yy.size());
           for (size_t k = 0; k < yy.size(); ++k) xx[k] = std::exp(yy[k]);
           xx = clip(c->run->free, xx);
+          // BOBYQA starts at the best point, which comes back through log and exp a few
+          // ulps off: a DEM sample is chaotic enough that those ulps change its figures
+          // (the full sand: E 12.7 against 13.4 MPa), and the model run would cost a whole
+          // evaluation. A point within 1e-12 of one evaluated gets that evaluation's misfit.
+          for (const auto& e : c->run->res.evaluations) {
+            bool same = true;
+            for (size_t k = 0; k < xx.size() && same; ++k)
+              same = std::abs(xx[k] / e.params[k] - 1.0) < 1e-12;
+            if (same) return std::isfinite(e.objective) ? e.objective : c->run->penalty();
+          }
           try {
             const Evaluation& e = c->run->eval(xx, "search");
             if (c->run->all_met(e.figures)) {
