@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """A parametric study of the cap-cover test: runs the scenario for each value of one
-parameter -- the plate speed (m/s), the clay layer thickness (m), or the clay's bond
+parameter -- the plate speed (m/s), the clay or the sand layer thickness (m; the clay
+stays on the sand), or the clay's bond
 strengths (clay_bond_factor: a_n and a_s of the clay-clay pair times the value; the
 clay's Rt and, with law 2, its Rc follow a_n) -- and plots the plate displacement at the
 first crack (and the load at the end) against it.
@@ -85,6 +86,17 @@ def variant(doc, parameter, value):
         y0, y1 = layer["box_lo_m"][1], layer["box_hi_m"][1]
         layer["count"] = max(50, round(layer["count"] * value / (y1 - y0)))
         layer["box_hi_m"] = [layer["box_hi_m"][0], y0 + value]
+    elif parameter == "sand_thickness":
+        sand = doc["cap_cover"]["sand_material"]
+        clay = doc["cap_cover"]["clay_material"]
+        layer = next(e for e in doc["erdf"] if e["material"] == sand)
+        y0, y1 = layer["box_lo_m"][1], layer["box_hi_m"][1]
+        layer["count"] = max(50, round(layer["count"] * value / (y1 - y0)))
+        layer["box_hi_m"] = [layer["box_hi_m"][0], y0 + value]
+        shift = y0 + value - y1  # the clay's box moves up (or down) with the sand's top
+        top = next(e for e in doc["erdf"] if e["material"] == clay)
+        top["box_lo_m"] = [top["box_lo_m"][0], top["box_lo_m"][1] + shift]
+        top["box_hi_m"] = [top["box_hi_m"][0], top["box_hi_m"][1] + shift]
     elif parameter == "clay_bond_factor":
         clay = doc["cap_cover"]["clay_material"]
         pair = next(p for p in doc["pair"] if p["materials"] == [clay, clay])
@@ -98,7 +110,8 @@ def variant(doc, parameter, value):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default=os.path.join(HERE, "..", "scenarios", "cap_cover_small.toml"))
-    ap.add_argument("--parameter", choices=["plate_speed", "clay_thickness", "clay_bond_factor"],
+    ap.add_argument("--parameter",
+                    choices=["plate_speed", "clay_thickness", "sand_thickness", "clay_bond_factor"],
                     default="clay_thickness")
     ap.add_argument("--values", type=float, nargs="+", required=True)
     ap.add_argument("--out", default="results/parametric_study")
@@ -121,14 +134,16 @@ def main(argv=None):
             rows.append({"value": v, "first_crack_m": None, "final_load_kPa": None,
                          "max_load_kPa": None, "weight_load_kPa": None,
                          "crack_depth_ratio": None, "broken_bonds_tensile": None,
-                         "broken_bonds_shear": None, "folder": f"failed: {e}"})
+                         "broken_bonds_shear": None, "first_crack_x_m": None,
+                         "folder": f"failed: {e}"})
             continue
         rows.append({"value": v, "first_crack_m": s["first_crack_displacement_m"],
                      "final_load_kPa": s["final_load_kPa"], "max_load_kPa": s["max_load_kPa"],
                      "weight_load_kPa": s["weight_load_kPa"],
                      "crack_depth_ratio": s["crack_depth_ratio"],
                      "broken_bonds_tensile": s["broken_bonds_tensile"],
-                     "broken_bonds_shear": s["broken_bonds_shear"], "folder": name})
+                     "broken_bonds_shear": s["broken_bonds_shear"],
+                     "first_crack_x_m": s["first_crack_x_m"], "folder": name})
         print(f"{args.parameter} = {v:g}: first crack {rows[-1]['first_crack_m']}, "
               f"final load {rows[-1]['final_load_kPa']:.1f} kPa, weight "
               f"{rows[-1]['weight_load_kPa']:.1f} kPa")
@@ -136,7 +151,8 @@ def main(argv=None):
         wr = csv.DictWriter(f, fieldnames=list(rows[0]))
         wr.writeheader()
         wr.writerows(rows)
-    unit = {"plate_speed": "m/s", "clay_thickness": "m", "clay_bond_factor": "x a_n, a_s"}[args.parameter]
+    unit = {"plate_speed": "m/s", "clay_thickness": "m", "sand_thickness": "m",
+            "clay_bond_factor": "x a_n, a_s"}[args.parameter]
     fig, ax = plt.subplots(figsize=(6, 4))
     xs = [r["value"] for r in rows if r["first_crack_m"] is not None]
     ax.plot(xs, [100 * r["first_crack_m"] for r in rows if r["first_crack_m"] is not None], "o-",
