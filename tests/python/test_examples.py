@@ -48,6 +48,29 @@ def test_plate_speed_variant_keeps_the_lift():
     assert abs((lift["max_time_s"] - ramp) * 0.1 - (b["max_time_s"] - ramp) * v0) < 1e-12
 
 
+def test_sand_thickness_and_bond_factor_variants():
+    import parametric_study
+    import tomllib
+
+    src = os.environ.get("CLAYDEM_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+    with open(os.path.join(src, "scenarios", "cap_cover_small.toml"), "rb") as f:
+        base = tomllib.load(f)
+    erdf = {e["material"]: e for e in base["erdf"]}
+    v = {e["material"]: e for e in parametric_study.variant(base, "sand_thickness", 0.6)["erdf"]}
+    # the sand's box reaches 0.6 m with twice the clusters, the clay sits on it as thick as before
+    assert v["sand"]["box_hi_m"][1] == erdf["sand"]["box_lo_m"][1] + 0.6
+    assert v["sand"]["count"] == round(erdf["sand"]["count"] * 0.6 / 0.3)
+    assert v["clay"]["box_lo_m"][1] == v["sand"]["box_hi_m"][1]
+    assert abs((v["clay"]["box_hi_m"][1] - v["clay"]["box_lo_m"][1]) -
+               (erdf["clay"]["box_hi_m"][1] - erdf["clay"]["box_lo_m"][1])) < 1e-12
+    assert v["clay"]["count"] == erdf["clay"]["count"]
+    w = parametric_study.variant(base, "clay_bond_factor", 2.0)
+    pair = next(p for p in w["pair"] if p["materials"] == ["clay", "clay"])
+    old = next(p for p in base["pair"] if p["materials"] == ["clay", "clay"])
+    assert pair["an_N_per_m"] == 2.0 * old["an_N_per_m"]
+    assert pair["as_N_per_m"] == 2.0 * old["as_N_per_m"]
+
+
 def test_python_code_in_docs_runs(src, tmp_path):
     with open(os.path.join(src, "docs", "python.md")) as f:
         blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
