@@ -167,6 +167,35 @@ TEST(Calibrator, EveryEvaluationFailingIsAnError) {
   }
 }
 
+// A sand-like model: E grows with kn (and a little with mu), the friction angle with mu
+// but not in proportion (tan phi = 0.25 + 0.75 mu: some friction without contact
+// friction). The structure phase scales mu by the ratio of the tangents, then follows
+// the secant of the last two rounds, and reaches both targets in its three rounds from
+// a start far from the answer (the search is not needed).
+TEST(Calibrator, FrictionAngleStructureScalesMuByTheTangents) {
+  const double deg = std::acos(-1.0) / 180.0;
+  auto model = [&](const std::vector<double>& x) {
+    return Figures{{"E", 0.2e-6 * x[0] * (1.0 + 0.3 * x[1])},
+                   {"phi", std::atan(0.25 + 0.75 * x[1]) / deg}};
+  };
+  Target e{"E", 13.0, 1.0, 0.02, "kn"};
+  Target phi{"phi", 31.0, 1.0, 0.02, "mu"};
+  phi.tangent = true;
+  EXPECT_NEAR(structure_factor(phi, 21.0), std::tan(31.0 * deg) / std::tan(21.0 * deg), 1e-12);
+  EXPECT_EQ(structure_factor(phi, 95.0), 0.0);
+  EXPECT_EQ(structure_factor(e, -1.0), 0.0);
+  Options opt;
+  opt.max_evaluations = 30;
+  const Result r = calibrate({{"kn", 1e7, 2e8, 2e7}, {"mu", 0.15, 1.5, 0.25}}, {e, phi}, model, opt);
+  ASSERT_TRUE(r.all_met) << r.stop_reason;
+  // the start is 7 deg short; the structure rounds alone bring phi within 0.3 deg
+  ASSERT_GE(r.evaluations.size(), 4u);
+  EXPECT_LT(r.evaluations[0].figures.at("phi"), 24.0);
+  EXPECT_EQ(r.evaluations[3].phase, "structure");
+  EXPECT_NEAR(r.evaluations[3].figures.at("phi"), 31.0, 0.3);
+  EXPECT_LE(r.evaluations.size(), 4u);
+}
+
 TEST(Calibrator, BadInput) {
   auto model = [](const std::vector<double>&) { return Figures{{"E", 1.0}}; };
   EXPECT_THROW(calibrate({{"kn", 0.0, 1.0, 0.5}}, {{"E", 1.0, 1.0, 0.05, ""}}, model, {}), std::invalid_argument);

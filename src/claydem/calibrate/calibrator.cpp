@@ -19,6 +19,14 @@ double objective(const std::vector<Target>& targets, const Figures& f) {
   return j;
 }
 
+double structure_factor(const Target& t, double got) {
+  if (!(got > 0.0) || !(t.value > 0.0)) return 0.0;
+  if (!t.tangent) return t.value / got;
+  if (!(got < 90.0) || !(t.value < 90.0)) return 0.0;
+  const double deg = std::acos(-1.0) / 180.0;
+  return std::tan(t.value * deg) / std::tan(got * deg);
+}
+
 namespace {
 
 struct Run {
@@ -127,13 +135,33 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
     f = run.eval(x, "restart").figures;
   }
   res.stop_reason = "max_evaluations";
+  // From the second round on, the last two rounds give a secant: the figure (or its
+  // tangent) against the parameter, solved for the target. Where the relation is not a
+  // proportion (the sand's E against kn, its phi against mu), it converges where plain
+  // scaling under-corrects; a secant that is not rising, or a step beyond x3 / /3, falls
+  // back to the scaling.
+  const double deg = std::acos(-1.0) / 180.0;
+  auto transformed = [&](size_t t, double v) {
+    return targets[t].tangent ? std::tan(v * deg) : v;
+  };
+  std::vector<double> prev_p(targets.size(), std::nan("")), prev_g(targets.size(), std::nan(""));
   for (int round = 0; round < opt.structure_rounds && run.budget_left(); ++round) {
     if (run.all_met(f)) break;
     std::vector<double> y = x;
     for (size_t t = 0; t < targets.size(); ++t) {
       if (prop[t] < 0) continue;
       const double got = f.at(targets[t].name);
-      if (got > 0.0 && targets[t].value > 0.0) y[prop[t]] *= targets[t].value / got;
+      double factor = structure_factor(targets[t], got);
+      if (!(factor > 0.0)) continue;
+      const double p = x[prop[t]], g = transformed(t, got);
+      if (std::isfinite(prev_g[t]) && p != prev_p[t]) {
+        const double slope = (g - prev_g[t]) / (p - prev_p[t]);
+        const double pn = p + (transformed(t, targets[t].value) - g) / slope;
+        if (std::isfinite(slope) && slope > 0.0 && pn > p / 3.0 && pn < 3.0 * p) factor = pn / p;
+      }
+      prev_p[t] = p;
+      prev_g[t] = g;
+      y[prop[t]] *= factor;
     }
     y = clip(free, y);
     bool moved = false;

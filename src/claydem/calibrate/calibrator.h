@@ -39,7 +39,17 @@ struct Target {
   double tolerance = 0.05;  // relative
   // the free parameter this figure is proportional to (structure phase), or "" for none
   std::string proportional_to;
+  // the figure is an angle in degrees whose tangent (not the angle) is taken as
+  // proportional to that parameter: the friction angle to the contact friction mu. A
+  // first-order model only (phi does not vanish with mu); the rounds of the structure
+  // phase, then the search, correct it.
+  bool tangent = false;
 };
+
+// The factor the structure phase (and the refinement on fresh samples) applies to the
+// parameter a target is proportional to, from the figure got: target / got, or the ratio
+// of the tangents; 0 when the figure cannot be used (not positive, or not below 90 deg).
+double structure_factor(const Target& t, double got);
 
 using Figures = std::map<std::string, double>;
 using Model = std::function<Figures(const std::vector<double>& params)>;

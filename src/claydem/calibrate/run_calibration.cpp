@@ -209,6 +209,10 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
     if ((t.quantity == "tensile_strength_kPa" || t.quantity == "brazilian_tensile_strength_kPa") &&
         is_free("an"))
       x.proportional_to = "an";
+    if (t.quantity == "friction_angle_deg" && is_free("mu")) {
+      x.proportional_to = "mu";  // tan(phi) taken as proportional to mu, to first order
+      x.tangent = true;
+    }
     targets.push_back(x);
   }
   Options copt;
@@ -330,9 +334,11 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
       if (t.proportional_to.empty()) continue;
       const double m = fresh_mean(checks, t.name);
       if (!(m > 0.0) || std::abs(m - t.value) <= t.tolerance * std::abs(t.value)) continue;
+      const double factor = structure_factor(t, m);
+      if (!(factor > 0.0)) continue;
       for (size_t k = 0; k < free.size(); ++k)
         if (free[k].name == t.proportional_to)
-          y[k] = std::clamp(y[k] * t.value / m, free[k].lo, free[k].hi);
+          y[k] = std::clamp(y[k] * factor, free[k].lo, free[k].hi);
       scaled = true;
     }
     if (scaled) {
