@@ -154,7 +154,10 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
       double factor = structure_factor(targets[t], got);
       if (!(factor > 0.0)) continue;
       const double p = x[prop[t]], g = transformed(t, got);
-      if (std::isfinite(prev_g[t]) && p != prev_p[t]) {
+      // (only over a step of 10 % or more: across a smaller one the sample's noise
+      // dominates the difference -- on the full sand, mu 0.445 -> 0.473 moved phi by
+      // 0.1 deg, and that secant asked for mu 0.83 and phi 38 deg)
+      if (std::isfinite(prev_g[t]) && std::abs(p / prev_p[t] - 1.0) >= 0.1) {
         const double slope = (g - prev_g[t]) / (p - prev_p[t]);
         const double pn = p + (transformed(t, targets[t].value) - g) / slope;
         if (std::isfinite(slope) && slope > 0.0 && pn > p / 3.0 && pn < 3.0 * p) factor = pn / p;
