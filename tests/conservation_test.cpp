@@ -169,24 +169,31 @@ TEST(Energy, BrokenBondsReleaseTheirSpringEnergy) {
   EXPECT_GT(worst_without, 5.0 * worst);
 }
 
+// A hex block of nx x ny discs of radius r on a floor, under gravity with local damping
+// 0.3, shaken sideways (random vx from `seed`): neighbour lists are rebuilt as it moves.
+step::Simulation shaken_block(int nx, int ny, double r, int block_seed, int seed) {
+  auto s = test::make_sim(1e7, 1e7, 0.3);
+  s.settings.gravity = {0.0, -9.81};
+  s.settings.local_damping = 0.3;
+  for (const auto& d : generate::hex_block({0.0, 0.0}, nx, ny, r, 0.1, block_seed))
+    s.particles.add_disc(d.centre.x, d.centre.y, d.r, 2000.0, 0);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 0.5);
+  for (size_t k = 0; k < s.particles.size(); ++k) s.particles.vx[k] = g(rng);
+  s.walls.push_back(test::line_wall({0, 0}, {0, 1}));
+  s.settings.skin = 0.2 * r;
+  s.settings.dt = s.estimate_timestep(0.2);
+  return s;
+}
+
 TEST(Determinism, BondedPackingSameHashForOneAndTwoThreads) {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
-    auto s = test::make_sim(1e7, 1e7, 0.3);
+    const double r = 0.005;
+    auto s = shaken_block(50, 40, r, 4, 9);
     s.laws[0].rule = contact::BondRule::kPfc;
     s.laws[0].an = 2e4;
     s.laws[0].as = 2e4;
-    s.settings.gravity = {0.0, -9.81};
-    s.settings.local_damping = 0.3;
-    const double r = 0.005;
-    for (const auto& d : generate::hex_block({0.0, 0.0}, 50, 40, r, 0.1, 4))
-      s.particles.add_disc(d.centre.x, d.centre.y, d.r, 2000.0, 0);
-    std::mt19937_64 rng(9);
-    std::normal_distribution<double> g(0.0, 0.5);
-    for (size_t k = 0; k < s.particles.size(); ++k) s.particles.vx[k] = g(rng);
-    s.walls.push_back(test::line_wall({0, 0}, {0, 1}));
-    s.settings.skin = 0.2 * r;
-    s.settings.dt = s.estimate_timestep(0.2);
     s.install_bonds(0, 0, 0.2 * r);
     s.run(1000);
     return std::make_tuple(s.state_hash(), s.broken_tensile + s.broken_shear, s.rebuilds);
@@ -206,19 +213,8 @@ TEST(Determinism, BondedPackingSameHashForOneAndTwoThreads) {
 // earlier build and concatenated them to every later one.
 TEST(Determinism, CopyStepsTheSameInsideAnOuterParallelRegion) {
   omp_set_num_threads(2);
-  auto s = test::make_sim(1e7, 1e7, 0.3);
-  s.settings.gravity = {0.0, -9.81};
-  s.settings.local_damping = 0.3;
-  const double r = 0.002;
-  for (const auto& d : generate::hex_block({0.0, 0.0}, 80, 64, r, 0.1, 5))
-    s.particles.add_disc(d.centre.x, d.centre.y, d.r, 2000.0, 0);
+  auto s = shaken_block(80, 64, 0.002, 5, 5);
   ASSERT_GT(s.particles.size(), 4096u);
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> g(0.0, 0.5);
-  for (size_t k = 0; k < s.particles.size(); ++k) s.particles.vx[k] = g(rng);
-  s.walls.push_back(test::line_wall({0, 0}, {0, 1}));
-  s.settings.skin = 0.2 * r;
-  s.settings.dt = s.estimate_timestep(0.2);
   s.run(200);  // built on 2 threads
   step::Simulation alone = s;
   alone.run(600);
