@@ -31,21 +31,6 @@ double sum_blocks(const std::vector<double>& b, int64_t nb) {
 // sign(F v) as -1, 0, +1
 inline double sgn(double v) { return (v > 0.0) - (v < 0.0); }
 
-// The blocks [b0, b1) that thread t of nt runs: contiguous shares of about equal cost,
-// from the prefix sums of the blocks' costs (prefix[0] = 0, prefix[nb] = total). Every
-// thread computes the same boundaries, so the shares tile [0, nb) exactly.
-inline void share_of_blocks(const double* prefix, int64_t nb, int t, int nt, int64_t& b0,
-                            int64_t& b1) {
-  auto first_at = [&](int s) -> int64_t {
-    if (s <= 0) return 0;
-    if (s >= nt) return nb;
-    const double target = prefix[nb] * static_cast<double>(s) / static_cast<double>(nt);
-    return std::min<int64_t>(nb, std::lower_bound(prefix, prefix + nb + 1, target) - prefix);
-  };
-  b0 = first_at(t);
-  b1 = first_at(t + 1);
-}
-
 // Relative costs of the work items (estimates: a live contact's law against the
 // branch-free first pass over a contact; a free body's integration against one gathered
 // contact entry). On the full cap cover's lift, 3-12 and 4-30 gave the same wall time
@@ -302,13 +287,17 @@ void Simulation::contact_forces() {
         contact_cost_prefix_[b] +
         static_cast<double>(std::min(nc, (b + 1) * kContactBlock) - b * kContactBlock) +
         kLiveContactCost * static_cast<double>(contact_block_live_[b]);
-  const double* __restrict cost_prefix = contact_cost_prefix_.data();
+  contact_balance_.prepare(contact_cost_prefix_.data(), nb);
+  const int64_t nwc = static_cast<int64_t>(wall_contacts.size());
+  wall_live_.resize(nwc);
+  for (auto* v : {&wall_moment_, &wall_kn_, &wall_slip_, &wall_visc_}) v->resize(nwc);
   int32_t* __restrict live_blocks = contact_block_live_.data();
   int64_t nevents = 0;
 #pragma omp parallel reduction(+ : nevents) if (nc > kParallelMin)
   {
+  const int t = omp_get_thread_num(), nt = omp_get_num_threads();
   int64_t b_first, b_last;
-  share_of_blocks(cost_prefix, nb, omp_get_thread_num(), omp_get_num_threads(), b_first, b_last);
+  contact_balance_.share(t, nt, b_first, b_last);
   for (int64_t b = b_first; b < b_last; ++b) {
     double slip_work = 0.0, visc_work = 0.0, released = 0.0;
     const int64_t lo = b * kContactBlock, hi = std::min(nc, (b + 1) * kContactBlock);
@@ -377,36 +366,35 @@ void Simulation::contact_forces() {
     released_blocks[b] = released;
     live_blocks[b] = na;
   }
+  // The wall contacts too, an equal share each (they touch none of the arrays above).
+  wall_contact_range(nwc * t / nt, nwc * (t + 1) / nt);
+  contact_balance_.finish(t, nt);
   }
+  contact_balance_.update();
   friction_work_ += sum_blocks(block_a_, nb);
   damping_work_ += sum_blocks(block_v_, nb);
   bond_released_ += sum_blocks(block_r_, nb);
   pending_events_ = nevents;
 }
 
-void Simulation::wall_forces() {
-  auto& p = particles;
+// The wall contacts [k0, k1): gap, law, force on the particle, and what the wall sums
+// need (moment term, stiffness, works), per contact. Runs inside the contact pass's
+// parallel region, each thread on its share; the sums over contacts are wall_forces'.
+void Simulation::wall_contact_range(int64_t k0, int64_t k1) {
+  const auto& p = particles;
   auto& c = wall_contacts;
-  const int64_t nc = static_cast<int64_t>(c.size());
   const double dt = settings.dt;
   const size_t nm = materials.size();
-  for (auto& w : walls) {
-    w.force = {};
-    w.moment = 0.0;
-    w.stiffness_sum = 0.0;
-    w.contacts = 0;
-  }
-  double slip_work = 0.0, visc_work = 0.0;
-  // Few contacts: a serial loop in contact order (deterministic wall sums).
-  for (int64_t k = 0; k < nc; ++k) {
+  for (int64_t k = k0; k < k1; ++k) {
     const int32_t i = c.p[k];
-    core::Wall& w = walls[c.w[k]];
+    const core::Wall& w = walls[c.w[k]];
     const contact::WallGap g = contact::wall_gap(w, {p.x[i], p.y[i]});
     const double overlap = p.r[i] - g.dist;
     uint8_t flags = c.flags[k];
     if (!(flags & contact::kBonded) && overlap <= 0.0) {
       c.fs[k] = c.fn[k] = c.fx[k] = c.fy[k] = c.tq[k] = 0.0;
       c.flags[k] = static_cast<uint8_t>(flags & ~contact::kTouching);
+      wall_live_[k] = 0;
       continue;
     }
     const double nx = g.n.x, ny = g.n.y, tx = -ny, ty = nx;
@@ -420,8 +408,6 @@ void Simulation::wall_forces() {
     double fs = c.fs[k];
     const contact::LawResult res =
         contact::apply_law(L, overlap, closing, vs, dt, p.mass_eff[i], p.r[i], fs, flags);
-    slip_work += res.slip_work;
-    visc_work += res.visc_work;
     c.fs[k] = fs;
     c.fn[k] = res.fn_elastic;
     c.flags[k] = flags & static_cast<uint8_t>(~(contact::kEventTensile | contact::kEventShear));
@@ -430,11 +416,35 @@ void Simulation::wall_forces() {
     c.fx[k] = fx;
     c.fy[k] = fy;
     c.tq[k] = l * fs;
-    w.force.x -= fx;
-    w.force.y -= fy;
     const Vec2 arm = g.point - w.reference();
-    w.moment -= arm.x * fy - arm.y * fx;
-    w.stiffness_sum += L.kn;
+    wall_live_[k] = 1;
+    wall_moment_[k] = arm.x * fy - arm.y * fx;
+    wall_kn_[k] = L.kn;
+    wall_slip_[k] = res.slip_work;
+    wall_visc_[k] = res.visc_work;
+  }
+}
+
+void Simulation::wall_forces() {
+  const auto& c = wall_contacts;
+  const int64_t nc = static_cast<int64_t>(c.size());
+  for (auto& w : walls) {
+    w.force = {};
+    w.moment = 0.0;
+    w.stiffness_sum = 0.0;
+    w.contacts = 0;
+  }
+  double slip_work = 0.0, visc_work = 0.0;
+  // The sums in contact order, on one thread (the same bits for any thread count).
+  for (int64_t k = 0; k < nc; ++k) {
+    if (!wall_live_[k]) continue;
+    core::Wall& w = walls[c.w[k]];
+    slip_work += wall_slip_[k];
+    visc_work += wall_visc_[k];
+    w.force.x -= c.fx[k];
+    w.force.y -= c.fy[k];
+    w.moment -= wall_moment_[k];
+    w.stiffness_sum += wall_kn_[k];
     ++w.contacts;
   }
   friction_work_ += slip_work;
@@ -528,11 +538,12 @@ void Simulation::integrate() {
   double* __restrict ke_blocks = block_b_.data();
   double* __restrict disp_blocks = block_c_.data();
   if (part_cost_prefix_.size() != static_cast<size_t>(nb + 1)) refresh_part_cost();
-  const double* __restrict cost_prefix = part_cost_prefix_.data();
+  part_balance_.prepare(part_cost_prefix_.data(), nb);
 #pragma omp parallel if (n > kParallelMin)
   {
+  const int t = omp_get_thread_num(), nt = omp_get_num_threads();
   int64_t b_first, b_last;
-  share_of_blocks(cost_prefix, nb, omp_get_thread_num(), omp_get_num_threads(), b_first, b_last);
+  part_balance_.share(t, nt, b_first, b_last);
   for (int64_t b = b_first; b < b_last; ++b) {
     double damp = 0.0, ke = 0.0, disp2 = 0.0;
     const int64_t hi = std::min(n, (b + 1) * kPartBlock);
@@ -589,7 +600,9 @@ void Simulation::integrate() {
     ke_blocks[b] = ke;
     disp_blocks[b] = disp2;
   }
+  part_balance_.finish(t, nt);
   }
+  part_balance_.update();
   damping_work_ += sum_blocks(block_a_, nb);
   kinetic_ = sum_blocks(block_b_, nb);
   max_disp2_ = 0.0;
@@ -612,53 +625,96 @@ void Simulation::integrate_clusters() {
   block_a_.resize(std::max<int64_t>(nb, 1));
   block_b_.resize(std::max<int64_t>(nb, 1));
   block_c_.resize(std::max<int64_t>(nb, 1));
-  double* damp_blocks = block_a_.data();
-  double* ke_blocks = block_b_.data();
-  double* disp_blocks = block_c_.data();
-#pragma omp parallel for schedule(static) if (nbody > kParallelMin / 2)
-  for (int64_t blk = 0; blk < nb; ++blk) {
+  double* __restrict damp_blocks = block_a_.data();
+  double* __restrict ke_blocks = block_b_.data();
+  double* __restrict disp_blocks = block_c_.data();
+  if (cluster_cost_prefix_.size() != static_cast<size_t>(nb + 1)) {
+    cluster_cost_prefix_.resize(nb + 1);
+    for (int64_t blk = 0; blk <= nb; ++blk)
+      cluster_cost_prefix_[blk] = static_cast<double>(std::min(nbody, blk * kClusterBlock));
+  }
+  cluster_balance_.prepare(cluster_cost_prefix_.data(), nb);
+  // Raw pointers: the stores to the members' arrays cannot alias the bodies' (no reloads).
+  const double* __restrict cmass = cl.mass.data();
+  const double* __restrict cinertia = cl.inertia.data();
+  const int32_t* __restrict cfirst = cl.first.data();
+  const int32_t* __restrict ccount = cl.count.data();
+  const int32_t* __restrict cmember = cl.member_particle.data();
+  const double* __restrict cmdx = cl.member_dx.data();
+  const double* __restrict cmdy = cl.member_dy.data();
+  double* __restrict cx = cl.x.data();
+  double* __restrict cy = cl.y.data();
+  double* __restrict cth = cl.theta.data();
+  double* __restrict cvx = cl.vx.data();
+  double* __restrict cvy = cl.vy.data();
+  double* __restrict com = cl.omega.data();
+  double* __restrict cfx = cl.fx.data();
+  double* __restrict cfy = cl.fy.data();
+  double* __restrict ctq = cl.tq.data();
+  const double* __restrict pfx = p.fx.data();
+  const double* __restrict pfy = p.fy.data();
+  const double* __restrict ptq = p.tq.data();
+  double* __restrict px = p.x.data();
+  double* __restrict py = p.y.data();
+  double* __restrict pth = p.theta.data();
+  double* __restrict pvx = p.vx.data();
+  double* __restrict pvy = p.vy.data();
+  double* __restrict pom = p.omega.data();
+  const double* __restrict xb = x_build_.data();
+  const double* __restrict yb = y_build_.data();
+#pragma omp parallel if (nbody > kParallelMin / 2)
+  {
+  const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+  int64_t b_first, b_last;
+  cluster_balance_.share(t, nt, b_first, b_last);
+  for (int64_t blk = b_first; blk < b_last; ++blk) {
     double damp = 0.0, ke = 0.0, disp2 = 0.0;
     const int64_t hi = std::min(nbody, (blk + 1) * kClusterBlock);
     for (int64_t b = blk * kClusterBlock; b < hi; ++b) {
-      double Fx = cl.mass[b] * gx, Fy = cl.mass[b] * gy, T = 0.0;
-      for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
-        const int32_t k = cl.member_particle[m];
-        Fx += p.fx[k];
-        Fy += p.fy[k];
-        T += (p.x[k] - cl.x[b]) * p.fy[k] - (p.y[k] - cl.y[b]) * p.fx[k] + p.tq[k];
+      const double mass = cmass[b], inertia = cinertia[b];
+      const double x0 = cx[b], y0 = cy[b];
+      const int32_t m0 = cfirst[b], m1 = cfirst[b] + ccount[b];
+      double Fx = mass * gx, Fy = mass * gy, T = 0.0;
+      for (int32_t m = m0; m < m1; ++m) {
+        const int32_t k = cmember[m];
+        Fx += pfx[k];
+        Fy += pfy[k];
+        T += (px[k] - x0) * pfy[k] - (py[k] - y0) * pfx[k] + ptq[k];
       }
-      cl.fx[b] = Fx - cl.mass[b] * gx;
-      cl.fy[b] = Fy - cl.mass[b] * gy;
-      cl.tq[b] = T;
-      const double vx0 = cl.vx[b], vy0 = cl.vy[b], w0 = cl.omega[b];
+      cfx[b] = Fx - mass * gx;
+      cfy[b] = Fy - mass * gy;
+      ctq[b] = T;
+      const double vx0 = cvx[b], vy0 = cvy[b], w0 = com[b];
       const double dFx = -alpha * Fx * sgn(Fx * vx0), dFy = -alpha * Fy * sgn(Fy * vy0);
       const double dT = -alpha * T * sgn(T * w0);
       Fx += dFx;
       Fy += dFy;
       T += dT;
-      const double vx1 = vx0 + Fx / cl.mass[b] * dt, vy1 = vy0 + Fy / cl.mass[b] * dt;
-      const double w1 = w0 + T / cl.inertia[b] * dt;
+      const double vx1 = vx0 + Fx / mass * dt, vy1 = vy0 + Fy / mass * dt;
+      const double w1 = w0 + T / inertia * dt;
       const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
       damp -= (dFx * vxm + dFy * vym + dT * wm) * dt;
-      ke += 0.5 * cl.mass[b] * (vxm * vxm + vym * vym) + 0.5 * cl.inertia[b] * wm * wm;
-      cl.vx[b] = vx1;
-      cl.vy[b] = vy1;
-      cl.omega[b] = w1;
-      cl.x[b] += vx1 * dt;
-      cl.y[b] += vy1 * dt;
-      cl.theta[b] += w1 * dt;
-      const double cs = std::cos(cl.theta[b]), sn = std::sin(cl.theta[b]);
-      for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
-        const int32_t k = cl.member_particle[m];
-        const double ox = cs * cl.member_dx[m] - sn * cl.member_dy[m];
-        const double oy = sn * cl.member_dx[m] + cs * cl.member_dy[m];
-        p.x[k] = cl.x[b] + ox;
-        p.y[k] = cl.y[b] + oy;
-        p.vx[k] = vx1 - w1 * oy;
-        p.vy[k] = vy1 + w1 * ox;
-        p.omega[k] = w1;
-        p.theta[k] = cl.theta[b];
-        const double ddx = p.x[k] - x_build_[k], ddy = p.y[k] - y_build_[k];
+      ke += 0.5 * mass * (vxm * vxm + vym * vym) + 0.5 * inertia * wm * wm;
+      cvx[b] = vx1;
+      cvy[b] = vy1;
+      com[b] = w1;
+      const double x1 = x0 + vx1 * dt, y1 = y0 + vy1 * dt, th1 = cth[b] + w1 * dt;
+      cx[b] = x1;
+      cy[b] = y1;
+      cth[b] = th1;
+      const double cs = std::cos(th1), sn = std::sin(th1);
+      for (int32_t m = m0; m < m1; ++m) {
+        const int32_t k = cmember[m];
+        const double ox = cs * cmdx[m] - sn * cmdy[m];
+        const double oy = sn * cmdx[m] + cs * cmdy[m];
+        const double xk = x1 + ox, yk = y1 + oy;
+        px[k] = xk;
+        py[k] = yk;
+        pvx[k] = vx1 - w1 * oy;
+        pvy[k] = vy1 + w1 * ox;
+        pom[k] = w1;
+        pth[k] = th1;
+        const double ddx = xk - xb[k], ddy = yk - yb[k];
         disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
       }
     }
@@ -666,6 +722,9 @@ void Simulation::integrate_clusters() {
     ke_blocks[blk] = ke;
     disp_blocks[blk] = disp2;
   }
+  cluster_balance_.finish(t, nt);
+  }
+  cluster_balance_.update();
   damping_work_ += sum_blocks(block_a_, nb);
   kinetic_ += sum_blocks(block_b_, nb);
   for (int64_t blk = 0; blk < nb; ++blk) max_disp2_ = std::max(max_disp2_, block_c_[blk]);

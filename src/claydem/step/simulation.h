@@ -29,6 +29,7 @@
 #include "claydem/core/material.h"
 #include "claydem/core/particles.h"
 #include "claydem/core/walls.h"
+#include "claydem/step/balance.h"
 
 namespace claydem::step {
 
@@ -156,6 +157,7 @@ class Simulation {
   void validate_indices() const;  // load_state: throws core::TruncatedError
   void contact_forces();
   void wall_forces();
+  void wall_contact_range(int64_t k0, int64_t k1);
   void integrate();
   void refresh_mass_cache();
   void integrate_clusters();
@@ -179,8 +181,14 @@ class Simulation {
   // last step per block) and of the integration (contact entries, free bodies; refreshed
   // at every rebuild), as prefix sums the threads split into equal shares.
   std::vector<int32_t> contact_block_live_;
-  std::vector<double> contact_cost_prefix_, part_cost_prefix_;
+  std::vector<double> contact_cost_prefix_, part_cost_prefix_, cluster_cost_prefix_;
   void refresh_part_cost();
+  // The shares follow the clock too (balance.h): the model's costs times the measured time
+  // per unit of cost of each block.
+  Balancer contact_balance_, part_balance_, cluster_balance_;
+  // Per wall contact, from the parallel part of the wall pass to its ordered sums.
+  std::vector<uint8_t> wall_live_;
+  std::vector<double> wall_moment_, wall_kn_, wall_slip_, wall_visc_;
   // 1/inv_mass and 0.5/inv_inertia per particle, refreshed at every rebuild (and when the
   // particle count changed): the integration divides nothing.
   std::vector<double> mass_, half_inertia_;
