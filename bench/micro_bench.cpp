@@ -65,7 +65,7 @@ double contact_force_pass(step::Simulation& s) {
         c.fs[k] = 0.0;
         c.fn[k] = 0.0;
         c.flags[k] = static_cast<uint8_t>(flags & ~contact::kTouching);
-        c.fx[k] = c.fy[k] = c.ti[k] = c.tj[k] = 0.0;
+        c.force[k] = {};
         continue;
       }
       const double dist = std::sqrt(d2);
@@ -87,10 +87,10 @@ double contact_force_pass(step::Simulation& s) {
       c.fs[k] = fs;
       c.fn[k] = res.fn_elastic;
       c.flags[k] = flags;
-      c.fx[k] = -res.fn * nx + fs * tx;
-      c.fy[k] = -res.fn * ny + fs * ty;
-      c.ti[k] = li * fs;
-      c.tj[k] = lj * fs;
+      c.force[k].fx = -res.fn * nx + fs * tx;
+      c.force[k].fy = -res.fn * ny + fs * ty;
+      c.force[k].ti = li * fs;
+      c.force[k].tj = lj * fs;
     }
     slip_total += slip_work;
   }

@@ -287,8 +287,13 @@ PYBIND11_MODULE(claydem, m) {
             d["id_j"] = copy(jj);
             d["fn"] = copy(c.fn);
             d["fs"] = copy(c.fs);
-            d["fx"] = copy(c.fx);
-            d["fy"] = copy(c.fy);
+            std::vector<double> fx(c.size()), fy(c.size());
+            for (size_t k = 0; k < c.size(); ++k) {
+              fx[k] = c.force[k].fx;
+              fy[k] = c.force[k].fy;
+            }
+            d["fx"] = copy(fx);
+            d["fy"] = copy(fy);
             d["bonded"] = copy(bonded).attr("astype")("bool");
             d["touching"] = copy(touching).attr("astype")("bool");
             return d;

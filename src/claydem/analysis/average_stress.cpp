@@ -44,8 +44,9 @@ Stress2 window_stress(const step::Simulation& sim, core::Vec2 lo, core::Vec2 hi)
     const double overlap = p.r[i] + p.r[j] - d;
     const core::Vec2 xc = xi + (p.r[i] - 0.5 * overlap) * n;
     const core::Vec2 ci = centroid(i), cj = centroid(j);
-    if (inside(ci)) add(xc - ci, c.fx[k], c.fy[k]);
-    if (inside(cj)) add(xc - cj, -c.fx[k], -c.fy[k]);
+    const double fx = c.force[k].fx, fy = c.force[k].fy;
+    if (inside(ci)) add(xc - ci, fx, fy);
+    if (inside(cj)) add(xc - cj, -fx, -fy);
   }
   const auto& wc = sim.wall_contacts;
   for (size_t k = 0; k < wc.size(); ++k) {

@@ -8,8 +8,9 @@
 // are the contacts where j is the second member, in increasing i: together they give
 // each particle a fixed order in which to sum its contact forces (no atomics, the same
 // bits for any thread count).
-// Per-contact outputs of the force pass: force on i (fx, fy; j gets the opposite) and
-// the torques on i and j.
+// Per-contact outputs of the force pass (PairForce): force on i (fx, fy; j gets the
+// opposite) and the torques on i and j, side by side in one 32-byte record, so that the
+// integration's gather of a contact's outputs touches one cache line, not four.
 // WallContactList is the same for (particle, wall) pairs, sorted by particle then wall.
 #pragma once
 #include <cstddef>
@@ -18,11 +19,16 @@
 
 namespace claydem::contact {
 
+struct PairForce {
+  double fx = 0.0, fy = 0.0;  // force on i (j gets the opposite)
+  double ti = 0.0, tj = 0.0;  // torques on i and on j
+};
+
 struct ContactList {
   std::vector<int32_t> i, j;
   std::vector<double> fs, fn;  // history: shear force; last normal force (N/m)
   std::vector<uint8_t> flags;  // ContactFlag bits
-  std::vector<double> fx, fy, ti, tj;
+  std::vector<PairForce> force;
   std::vector<int32_t> start, jstart, jlist;
 
   size_t size() const { return i.size(); }
@@ -48,12 +54,7 @@ struct ContactList {
   // ... and the outputs of the force pass (recomputed every step), zero until the next
   // pass: a scratch list used to merge or reorder holds no outputs, so the contact
   // arrays are not held twice.
-  void resize_outputs(size_t n) {
-    fx.assign(n, 0.0);
-    fy.assign(n, 0.0);
-    ti.assign(n, 0.0);
-    tj.assign(n, 0.0);
-  }
+  void resize_outputs(size_t n) { force.assign(n, PairForce{}); }
   // Rebuilds start/jstart/jlist for n_particles (i, j must be sorted).
   void index(size_t n_particles);
 

@@ -88,14 +88,15 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
     const double nx = dx / d, ny = dy / d, overlap = p.r[i] + p.r[j] - d;
     const double li = p.r[i] - 0.5 * overlap, lj = p.r[j] - 0.5 * overlap;
     // force on i (fx, fy) at branch li n; on j (-fx, -fy) at branch -lj n
-    sxx[i] += c.fx[k] * li * nx;
-    sxy[i] += c.fx[k] * li * ny;
-    syx[i] += c.fy[k] * li * nx;
-    syy[i] += c.fy[k] * li * ny;
-    sxx[j] += c.fx[k] * lj * nx;
-    sxy[j] += c.fx[k] * lj * ny;
-    syx[j] += c.fy[k] * lj * nx;
-    syy[j] += c.fy[k] * lj * ny;
+    const double fx = c.force[k].fx, fy = c.force[k].fy;
+    sxx[i] += fx * li * nx;
+    sxy[i] += fx * li * ny;
+    syx[i] += fy * li * nx;
+    syy[i] += fy * li * ny;
+    sxx[j] += fx * lj * nx;
+    sxy[j] += fx * lj * ny;
+    syx[j] += fy * lj * nx;
+    syy[j] += fy * lj * ny;
   }
   const auto& wc = sim.wall_contacts;
   for (size_t k = 0; k < wc.size(); ++k) {
@@ -155,7 +156,7 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
       lines.insert(lines.end(), {c.i[k], c.j[k]});
       fn.push_back(c.fn[k]);
       fs_.push_back(c.fs[k]);
-      force.insert(force.end(), {c.fx[k], c.fy[k], 0.0});
+      force.insert(force.end(), {c.force[k].fx, c.force[k].fy, 0.0});
       state.push_back((c.flags[k] & contact::kBonded) ? 1 : 0);
     }
     // every failed bond, whether its discs still touch or not (the cracks)

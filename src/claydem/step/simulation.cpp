@@ -269,10 +269,7 @@ void Simulation::contact_forces() {
   double* __restrict cfs = c.fs.data();
   double* __restrict cfn = c.fn.data();
   uint8_t* __restrict cfl = c.flags.data();
-  double* __restrict cfx = c.fx.data();
-  double* __restrict cfy = c.fy.data();
-  double* __restrict cti = c.ti.data();
-  double* __restrict ctj = c.tj.data();
+  contact::PairForce* __restrict cforce = c.force.data();
   double* __restrict slip_blocks = block_a_.data();
   double* __restrict visc_blocks = block_v_.data();
   double* __restrict released_blocks = block_r_.data();
@@ -311,7 +308,7 @@ void Simulation::contact_forces() {
       const double d2 = dx * dx + dy * dy, rsum = pr[i] + pr[j];
       const uint8_t flags = cfl[k];
       const bool live = (flags & contact::kBonded) || d2 < rsum * rsum;
-      cfx[k] = cfy[k] = cti[k] = ctj[k] = 0.0;
+      cforce[k] = contact::PairForce{};
       // Masks, not branches (which live contacts are is unpredictable): keep the history
       // of a live contact, clear an open one (+0.0 and the touching bit off, as before).
       const uint64_t keep = 0 - static_cast<uint64_t>(live);
@@ -356,10 +353,7 @@ void Simulation::contact_forces() {
       cfs[k] = fs;
       cfn[k] = res.fn_elastic;
       cfl[k] = flags;
-      cfx[k] = -res.fn * nx + fs * tx;
-      cfy[k] = -res.fn * ny + fs * ty;
-      cti[k] = li * fs;
-      ctj[k] = lj * fs;
+      cforce[k] = {-res.fn * nx + fs * tx, -res.fn * ny + fs * ty, li * fs, lj * fs};
     }
     slip_blocks[b] = slip_work;
     visc_blocks[b] = visc_work;
@@ -509,10 +503,7 @@ void Simulation::integrate() {
   const int32_t* __restrict cstart = c.start.data();
   const int32_t* __restrict jstart = c.jstart.data();
   const int32_t* __restrict jlist = c.jlist.data();
-  const double* __restrict cfx = c.fx.data();
-  const double* __restrict cfy = c.fy.data();
-  const double* __restrict cti = c.ti.data();
-  const double* __restrict ctj = c.tj.data();
+  const contact::PairForce* __restrict cforce = c.force.data();
   const int32_t* __restrict wstart = wc.start.data();
   const double* __restrict wfx = wc.fx.data();
   const double* __restrict wfy = wc.fy.data();
@@ -550,15 +541,15 @@ void Simulation::integrate() {
     for (int64_t i = b * kPartBlock; i < hi; ++i) {
       double fx = 0.0, fy = 0.0, tq = 0.0;
       for (int32_t k = cstart[i], ke_ = cstart[i + 1]; k < ke_; ++k) {
-        fx += cfx[k];
-        fy += cfy[k];
-        tq += cti[k];
+        fx += cforce[k].fx;
+        fy += cforce[k].fy;
+        tq += cforce[k].ti;
       }
       for (int32_t s = jstart[i], se = jstart[i + 1]; s < se; ++s) {
-        const int32_t k = jlist[s];
-        fx -= cfx[k];
-        fy -= cfy[k];
-        tq += ctj[k];
+        const contact::PairForce& f = cforce[jlist[s]];
+        fx -= f.fx;
+        fy -= f.fy;
+        tq += f.tj;
       }
       for (int32_t k = wstart[i], we = wstart[i + 1]; k < we; ++k) {
         fx += wfx[k];
@@ -874,7 +865,7 @@ double Simulation::unbalanced_ratio() const {
   const auto& c = contacts;
   for (size_t k = 0; k < c.size(); ++k)
     if (c.flags[k] & contact::kTouching) {
-      csum += std::hypot(c.fx[k], c.fy[k]);
+      csum += std::hypot(c.force[k].fx, c.force[k].fy);
       ++ncont;
     }
   const auto& w = wall_contacts;

@@ -143,7 +143,17 @@ void Simulation::save_state(core::ByteWriter& w) const {
   const auto& k = contacts;
   w.vec(k.i);
   w.vec(k.j);
-  for (const auto* v : {&k.fs, &k.fn, &k.fx, &k.fy, &k.ti, &k.tj}) w.vec(*v);
+  w.vec(k.fs);
+  w.vec(k.fn);
+  {  // the force outputs as four arrays (the checkpoint format of session 1)
+    std::vector<double> col(k.force.size());
+    for (double contact::PairForce::*m :
+         {&contact::PairForce::fx, &contact::PairForce::fy, &contact::PairForce::ti,
+          &contact::PairForce::tj}) {
+      for (size_t e = 0; e < col.size(); ++e) col[e] = k.force[e].*m;
+      w.vec(col);
+    }
+  }
   w.vec(k.flags);
   const auto& q = wall_contacts;
   w.vec(q.p);
@@ -269,9 +279,16 @@ void Simulation::load_state(core::ByteReader& r) {
   auto& k = contacts;
   r.vec(k.i);
   r.vec(k.j);
-  for (auto* v : {&k.fs, &k.fn, &k.fx, &k.fy, &k.ti, &k.tj}) r.vec(*v);
+  r.vec(k.fs);
+  r.vec(k.fn);
+  std::vector<double> fcol[4];
+  for (auto& col : fcol) r.vec(col);
   r.vec(k.flags);
-  for (const auto* v : {&k.fs, &k.fn, &k.fx, &k.fy, &k.ti, &k.tj}) check_size(*v, k.i.size(), "contacts");
+  for (const auto* v : {&k.fs, &k.fn, &fcol[0], &fcol[1], &fcol[2], &fcol[3]})
+    check_size(*v, k.i.size(), "contacts");
+  k.force.resize(k.i.size());
+  for (size_t e = 0; e < k.i.size(); ++e)
+    k.force[e] = {fcol[0][e], fcol[1][e], fcol[2][e], fcol[3][e]};
   check_size(k.j, k.i.size(), "contacts");
   check_size(k.flags, k.i.size(), "contacts");
   for (size_t e = 0; e < k.i.size(); ++e)
