@@ -538,6 +538,8 @@ void Simulation::integrate() {
   for (int64_t b = b_first; b < b_last; ++b) {
     double damp = 0.0, ke = 0.0, disp2 = 0.0;
     const int64_t hi = std::min(n, (b + 1) * kPartBlock);
+    // Two loops per block, each with fewer arrays live than one fused loop would hold in
+    // registers: the gather of the block's forces, then (from L1) the integration.
     for (int64_t i = b * kPartBlock; i < hi; ++i) {
       double fx = 0.0, fy = 0.0, tq = 0.0;
       for (int32_t k = cstart[i], ke_ = cstart[i + 1]; k < ke_; ++k) {
@@ -559,10 +561,12 @@ void Simulation::integrate() {
       pfx[i] = fx;
       pfy[i] = fy;
       ptq[i] = tq;
+    }
+    for (int64_t i = b * kPartBlock; i < hi; ++i) {
       if (pbody[i] >= 0) continue;  // cluster member: integrated with its body
       const double im = pim[i], ii = pii[i];
       const double m = pm[i];
-      double Fx = fx + m * gx, Fy = fy + m * gy, T = tq;
+      double Fx = pfx[i] + m * gx, Fy = pfy[i] + m * gy, T = ptq[i];
       const double vx0 = pvx[i], vy0 = pvy[i], w0 = pom[i];
       const double dFx = -alpha * Fx * sgn(Fx * vx0);
       const double dFy = -alpha * Fy * sgn(Fy * vy0);
