@@ -28,8 +28,68 @@ double sum_blocks(const std::vector<double>& b, int64_t nb) {
   return s;
 }
 
-// sign(F v) as -1, 0, +1
-inline double sgn(double v) { return (v > 0.0) - (v < 0.0); }
+// sign(F v) as -1, 0, +1 (0 for NaN), from selects of doubles (vectorisable)
+inline double sgn(double v) { return (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.0); }
+
+// a where mask is all ones, b where it is zero: a select by bit masks, which the compiler
+// vectorises (a ?: on doubles it keeps as a branch under the default trapping math).
+inline double pick(uint64_t mask, double a, double b) {
+  return std::bit_cast<double>((std::bit_cast<uint64_t>(a) & mask) |
+                               (std::bit_cast<uint64_t>(b) & ~mask));
+}
+
+// The leapfrog of the particles [lo, hi) (one block), branch-free so that the compiler
+// vectorises it: every particle is computed, a cluster member keeps its state (its body's
+// pass sets it), a fixed velocity component its value. Per particle, the damping work,
+// kinetic energy and squared displacement since the last build go to dmp, kin, dsq
+// (indexed from lo), for the caller to sum in particle order. A function of its own, not
+// inlined, its arrays restrict parameters: inside the OpenMP region's outlined body, or
+// with the pointers in a struct, GCC 12 leaves the loop scalar. Built twice, for AVX2 and
+// for generic x86-64, the processor choosing at run time: the same IEEE operations in the
+// same order either way (no fused multiply-add: -ffp-contract=off), so the same bits.
+[[gnu::noinline, gnu::target_clones("avx2", "default")]] void leapfrog_block(
+    int64_t lo, int64_t hi, double gx, double gy, double alpha, double dt,
+    const int32_t* __restrict pbody, const uint8_t* __restrict pfix,
+    const double* __restrict pim, const double* __restrict pii, const double* __restrict pm,
+    const double* __restrict phi, const double* __restrict pfx, const double* __restrict pfy,
+    const double* __restrict ptq, const double* __restrict xb, const double* __restrict yb,
+    double* __restrict pvx, double* __restrict pvy, double* __restrict pom,
+    double* __restrict px, double* __restrict py, double* __restrict pth,
+    double* __restrict dmp, double* __restrict kin, double* __restrict dsq) {
+  static_assert(core::kFixVx == 1 && core::kFixVy == 2 && core::kFixSpin == 4);
+  for (int64_t i = lo; i < hi; ++i) {
+    const uint64_t free_body = 0 - static_cast<uint64_t>(pbody[i] < 0);
+    const double im = pim[i], ii = pii[i];
+    const double m = pm[i];
+    double Fx = pfx[i] + m * gx, Fy = pfy[i] + m * gy, T = ptq[i];
+    const double vx0 = pvx[i], vy0 = pvy[i], w0 = pom[i];
+    const double dFx = -alpha * Fx * sgn(Fx * vx0);
+    const double dFy = -alpha * Fy * sgn(Fy * vy0);
+    const double dT = -alpha * T * sgn(T * w0);
+    Fx += dFx;
+    Fy += dFy;
+    T += dT;
+    // the fixity bits as masks by shifts (a test of the bits into bool does not vectorise)
+    const uint64_t fix = pfix[i];
+    const double vx1f = vx0 + Fx * im * dt, vy1f = vy0 + Fy * im * dt, w1f = w0 + T * ii * dt;
+    const double vx1 = pick(0 - (fix & 1), vx0, vx1f);
+    const double vy1 = pick(0 - ((fix >> 1) & 1), vy0, vy1f);
+    const double w1 = pick(0 - ((fix >> 2) & 1), w0, w1f);
+    const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
+    dmp[i - lo] = (dFx * vxm + dFy * vym + dT * wm) * dt;
+    kin[i - lo] = 0.5 * m * (vxm * vxm + vym * vym) + phi[i] * wm * wm;
+    const double x0 = px[i], y0 = py[i], th0 = pth[i];
+    const double x1 = x0 + vx1 * dt, y1 = y0 + vy1 * dt, th1 = th0 + w1 * dt;
+    pvx[i] = pick(free_body, vx1, vx0);
+    pvy[i] = pick(free_body, vy1, vy0);
+    pom[i] = pick(free_body, w1, w0);
+    px[i] = pick(free_body, x1, x0);
+    py[i] = pick(free_body, y1, y0);
+    pth[i] = pick(free_body, th1, th0);
+    const double ddx = x1 - xb[i], ddy = y1 - yb[i];
+    dsq[i - lo] = ddx * ddx + ddy * ddy;
+  }
+}
 
 // Relative costs of the work items (estimates: a live contact's law against the
 // branch-free first pass over a contact; a free body's integration against one gathered
@@ -562,34 +622,18 @@ void Simulation::integrate() {
       pfy[i] = fy;
       ptq[i] = tq;
     }
-    for (int64_t i = b * kPartBlock; i < hi; ++i) {
+    // The leapfrog (leapfrog_block), then its energy terms summed in particle order,
+    // skipping cluster members: the same sums, in the same order, as one loop that
+    // skipped them.
+    double dmp[kPartBlock], kin[kPartBlock], dsq[kPartBlock];
+    const int64_t lo = b * kPartBlock;
+    leapfrog_block(lo, hi, gx, gy, alpha, dt, pbody, pfix, pim, pii, pm, phi, pfx, pfy, ptq, xb,
+                   yb, pvx, pvy, pom, px, py, pth, dmp, kin, dsq);
+    for (int64_t i = lo; i < hi; ++i) {
       if (pbody[i] >= 0) continue;  // cluster member: integrated with its body
-      const double im = pim[i], ii = pii[i];
-      const double m = pm[i];
-      double Fx = pfx[i] + m * gx, Fy = pfy[i] + m * gy, T = ptq[i];
-      const double vx0 = pvx[i], vy0 = pvy[i], w0 = pom[i];
-      const double dFx = -alpha * Fx * sgn(Fx * vx0);
-      const double dFy = -alpha * Fy * sgn(Fy * vy0);
-      const double dT = -alpha * T * sgn(T * w0);
-      Fx += dFx;
-      Fy += dFy;
-      T += dT;
-      const uint8_t fix = pfix[i];
-      const double vx1 = (fix & core::kFixVx) ? vx0 : vx0 + Fx * im * dt;
-      const double vy1 = (fix & core::kFixVy) ? vy0 : vy0 + Fy * im * dt;
-      const double w1 = (fix & core::kFixSpin) ? w0 : w0 + T * ii * dt;
-      const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
-      damp -= (dFx * vxm + dFy * vym + dT * wm) * dt;
-      ke += 0.5 * m * (vxm * vxm + vym * vym) + phi[i] * wm * wm;
-      pvx[i] = vx1;
-      pvy[i] = vy1;
-      pom[i] = w1;
-      const double x1 = px[i] + vx1 * dt, y1 = py[i] + vy1 * dt;
-      px[i] = x1;
-      py[i] = y1;
-      pth[i] += w1 * dt;
-      const double ddx = x1 - xb[i], ddy = y1 - yb[i];
-      disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
+      damp -= dmp[i - lo];
+      ke += kin[i - lo];
+      disp2 = std::max(disp2, dsq[i - lo]);
     }
     damp_blocks[b] = damp;
     ke_blocks[b] = ke;
