@@ -563,8 +563,11 @@ void Simulation::integrate() {
   const int32_t* __restrict cstart = c.start.data();
   const int32_t* __restrict jstart = c.jstart.data();
   const int32_t* __restrict jlist = c.jlist.data();
+  const int32_t* __restrict ci = c.i.data();
+  const int32_t* __restrict cj = c.j.data();
   const contact::PairForce* __restrict cforce = c.force.data();
   const int32_t* __restrict wstart = wc.start.data();
+  const int32_t* __restrict wp = wc.p.data();
   const double* __restrict wfx = wc.fx.data();
   const double* __restrict wfy = wc.fy.data();
   const double* __restrict wtq = wc.tq.data();
@@ -598,35 +601,40 @@ void Simulation::integrate() {
   for (int64_t b = b_first; b < b_last; ++b) {
     double damp = 0.0, ke = 0.0, disp2 = 0.0;
     const int64_t hi = std::min(n, (b + 1) * kPartBlock);
-    // Two loops per block, each with fewer arrays live than one fused loop would hold in
-    // registers: the gather of the block's forces, then (from L1) the integration.
-    for (int64_t i = b * kPartBlock; i < hi; ++i) {
-      double fx = 0.0, fy = 0.0, tq = 0.0;
-      for (int32_t k = cstart[i], ke_ = cstart[i + 1]; k < ke_; ++k) {
-        fx += cforce[k].fx;
-        fy += cforce[k].fy;
-        tq += cforce[k].ti;
-      }
-      for (int32_t s = jstart[i], se = jstart[i + 1]; s < se; ++s) {
-        const contact::PairForce& f = cforce[jlist[s]];
-        fx -= f.fx;
-        fy -= f.fy;
-        tq += f.tj;
-      }
-      for (int32_t k = wstart[i], we = wstart[i + 1]; k < we; ++k) {
-        fx += wfx[k];
-        fy += wfy[k];
-        tq += wtq[k];
-      }
-      pfx[i] = fx;
-      pfy[i] = fy;
-      ptq[i] = tq;
+    // The block's forces first (then, from L1, the leapfrog): each particle's sum over its
+    // contacts as i, then as j, then its wall contacts, in that order (the same sums in the
+    // same order for any thread count). The three lists of the block's particles are
+    // contiguous, so each is one flat loop that adds into the particle's entry: no loop
+    // per particle, whose trip counts of 0-5 mispredicted a branch or more per particle.
+    const int64_t lo = b * kPartBlock;
+    for (int64_t i = lo; i < hi; ++i) {
+      pfx[i] = 0.0;
+      pfy[i] = 0.0;
+      ptq[i] = 0.0;
+    }
+    for (int32_t k = cstart[lo], ke_ = cstart[hi]; k < ke_; ++k) {
+      const int32_t i = ci[k];
+      pfx[i] += cforce[k].fx;
+      pfy[i] += cforce[k].fy;
+      ptq[i] += cforce[k].ti;
+    }
+    for (int32_t s = jstart[lo], se = jstart[hi]; s < se; ++s) {
+      const int32_t k = jlist[s], j = cj[k];
+      const contact::PairForce& f = cforce[k];
+      pfx[j] -= f.fx;
+      pfy[j] -= f.fy;
+      ptq[j] += f.tj;
+    }
+    for (int32_t k = wstart[lo], we = wstart[hi]; k < we; ++k) {
+      const int32_t i = wp[k];
+      pfx[i] += wfx[k];
+      pfy[i] += wfy[k];
+      ptq[i] += wtq[k];
     }
     // The leapfrog (leapfrog_block), then its energy terms summed in particle order,
     // skipping cluster members: the same sums, in the same order, as one loop that
     // skipped them.
     double dmp[kPartBlock], kin[kPartBlock], dsq[kPartBlock];
-    const int64_t lo = b * kPartBlock;
     leapfrog_block(lo, hi, gx, gy, alpha, dt, pbody, pfix, pim, pii, pm, phi, pfx, pfy, ptq, xb,
                    yb, pvx, pvy, pom, px, py, pth, dmp, kin, dsq);
     for (int64_t i = lo; i < hi; ++i) {
