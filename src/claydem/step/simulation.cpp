@@ -16,7 +16,7 @@ using core::Vec2;
 
 namespace {
 constexpr int64_t kPartBlock = 256;  // particles per block of the integration
-constexpr int64_t kContactBlock = 1024;  // contacts per block of the contact pass
+constexpr int64_t kContactBlock = contact::kPairBlockMax;  // contacts per block of the contact pass
 constexpr int64_t kClusterBlock = 256;  // rigid clusters per block of their integration
 // Below this many particles (contacts) a pass runs on one thread: the fork and join of
 // the threads would cost more than the work. The fixed blocks are the same either way.
@@ -312,28 +312,17 @@ void Simulation::contact_forces() {
   block_a_.resize(std::max<int64_t>(nb, 1));
   block_v_.resize(std::max<int64_t>(nb, 1));
   block_r_.resize(std::max<int64_t>(nb, 1));
-  const double dt = settings.dt;
-  const int32_t nm = static_cast<int32_t>(materials.size());
-  const contact::PairLaw* __restrict laws_ptr = laws.data();
-  // Hot loop: raw pointers (no reloads of the vectors' data through possible aliases).
-  const double* __restrict px = p.x.data();
-  const double* __restrict py = p.y.data();
-  const double* __restrict pr = p.r.data();
-  const double* __restrict pvx = p.vx.data();
-  const double* __restrict pvy = p.vy.data();
-  const double* __restrict pom = p.omega.data();
-  const double* __restrict pme = p.mass_eff.data();
-  const int32_t* __restrict pmat = p.material.data();
-  const int32_t* __restrict ci = c.i.data();
-  const int32_t* __restrict cj = c.j.data();
-  double* __restrict cfs = c.fs.data();
-  double* __restrict cfn = c.fn.data();
-  uint8_t* __restrict cfl = c.flags.data();
-  contact::PairForce* __restrict cforce = c.force.data();
+  law_columns_.assign(laws);  // (materials.size()^2 entries; laws may have been edited)
+  const contact::PairArgs args{p.x.data(),        p.y.data(),      p.r.data(),
+                               p.vx.data(),       p.vy.data(),     p.omega.data(),
+                               p.mass_eff.data(), p.material.data(), c.i.data(),
+                               c.j.data(),        c.fs.data(),     c.fn.data(),
+                               c.flags.data(),    c.force.data(),  laws.data(),
+                               &law_columns_,     static_cast<int32_t>(materials.size()),
+                               settings.dt};
   double* __restrict slip_blocks = block_a_.data();
   double* __restrict visc_blocks = block_v_.data();
   double* __restrict released_blocks = block_r_.data();
-  const bool one_law = nm == 1;  // the usual case: no material lookups per contact
   // Shares of equal cost: every contact costs its first pass, a live one its law too
   // (counted on the last step; only the split between the threads depends on it).
   contact_block_live_.resize(std::max<int64_t>(nb, 1), 0);
@@ -356,69 +345,15 @@ void Simulation::contact_forces() {
   int64_t b_first, b_last;
   contact_balance_.share(t, nt, b_first, b_last);
   for (int64_t b = b_first; b < b_last; ++b) {
-    double slip_work = 0.0, visc_work = 0.0, released = 0.0;
-    const int64_t lo = b * kContactBlock, hi = std::min(nc, (b + 1) * kContactBlock);
-    // Pass 1 (branch-free): clear every contact's outputs, and list the contacts that
-    // carry a force (bonded, or overlapping) in order. Open unbonded contacts are done.
-    int32_t active[kContactBlock];
-    int32_t na = 0;
-    for (int64_t k = lo; k < hi; ++k) {
-      const int32_t i = ci[k], j = cj[k];
-      const double dx = px[j] - px[i], dy = py[j] - py[i];
-      const double d2 = dx * dx + dy * dy, rsum = pr[i] + pr[j];
-      const uint8_t flags = cfl[k];
-      const bool live = (flags & contact::kBonded) || d2 < rsum * rsum;
-      cforce[k] = contact::PairForce{};
-      // Masks, not branches (which live contacts are is unpredictable): keep the history
-      // of a live contact, clear an open one (+0.0 and the touching bit off, as before).
-      const uint64_t keep = 0 - static_cast<uint64_t>(live);
-      cfs[k] = std::bit_cast<double>(std::bit_cast<uint64_t>(cfs[k]) & keep);
-      cfn[k] = std::bit_cast<double>(std::bit_cast<uint64_t>(cfn[k]) & keep);
-      cfl[k] = static_cast<uint8_t>(flags & ~(contact::kTouching * !live));
-      active[na] = static_cast<int32_t>(k);
-      na += live;
-    }
-    // Pass 2: the law on the live contacts, in contact order.
-    for (int32_t a = 0; a < na; ++a) {
-      const int64_t k = active[a];
-      const int32_t i = ci[k], j = cj[k];
-      const double dx = px[j] - px[i], dy = py[j] - py[i];
-      const double d2 = dx * dx + dy * dy, rsum = pr[i] + pr[j];
-      uint8_t flags = cfl[k];
-      const double dist = std::sqrt(d2);
-      const double nx = dx / dist, ny = dy / dist;  // from i to j
-      const double tx = -ny, ty = nx;
-      const double overlap = rsum - dist;
-      const double li = pr[i] - 0.5 * overlap, lj = pr[j] - 0.5 * overlap;
-      // velocity of j relative to i at the contact point
-      const double spin = -lj * pom[j] - li * pom[i];
-      const double rvx = pvx[j] - pvx[i] + spin * tx;
-      const double rvy = pvy[j] - pvy[i] + spin * ty;
-      const double closing = -(rvx * nx + rvy * ny);
-      const double vs = rvx * tx + rvy * ty;
-      const contact::PairLaw& L = one_law ? laws_ptr[0] : laws_ptr[pmat[i] * nm + pmat[j]];
-      // The effective mass only enters the law's viscous term (beta > 0).
-      double meff = 0.0;
-      if (L.beta > 0.0) {
-        const double mi = pme[i], mj = pme[j];
-        meff = mi * mj / (mi + mj);
-      }
-      double fs = cfs[k];
-      const contact::LawResult res = contact::apply_law(L, overlap, closing, vs, dt, meff,
-                                                        std::min(pr[i], pr[j]), fs, flags);
-      slip_work += res.slip_work;
-      visc_work += res.visc_work;
-      released += res.released;
-      if (flags & (contact::kEventTensile | contact::kEventShear)) ++nevents;
-      cfs[k] = fs;
-      cfn[k] = res.fn_elastic;
-      cfl[k] = flags;
-      cforce[k] = {-res.fn * nx + fs * tx, -res.fn * ny + fs * ty, li * fs, lj * fs};
-    }
-    slip_blocks[b] = slip_work;
-    visc_blocks[b] = visc_work;
-    released_blocks[b] = released;
-    live_blocks[b] = na;
+    // The block's pairs (contact/pair_kernel.h: the vector kernel where the processor has
+    // AVX2, the same bits either way); its sums in pair order.
+    contact::PairSums sums;
+    contact::pair_block(args, b * kContactBlock, std::min(nc, (b + 1) * kContactBlock), sums);
+    slip_blocks[b] = sums.slip;
+    visc_blocks[b] = sums.visc;
+    released_blocks[b] = sums.released;
+    live_blocks[b] = sums.live;
+    nevents += sums.events;
   }
   // The wall contacts too, an equal share each (they touch none of the arrays above).
   wall_contact_range(nwc * t / nt, nwc * (t + 1) / nt);

@@ -23,6 +23,7 @@
 
 #include "claydem/contact/contacts.h"
 #include "claydem/contact/laws.h"
+#include "claydem/contact/pair_kernel.h"
 #include "claydem/contact/neighbours.h"
 #include "claydem/core/bytes.h"
 #include "claydem/core/clusters.h"
@@ -181,6 +182,7 @@ class Simulation {
   // last step per block) and of the integration (contact entries, free bodies; refreshed
   // at every rebuild), as prefix sums the threads split into equal shares.
   std::vector<int32_t> contact_block_live_;
+  contact::LawColumns law_columns_;  // laws as columns, for the vector pair kernel
   std::vector<double> contact_cost_prefix_, part_cost_prefix_, cluster_cost_prefix_;
   void refresh_part_cost();
   // The shares follow the clock too (balance.h): the model's costs times the measured time

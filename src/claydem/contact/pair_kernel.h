@@ -1,0 +1,68 @@
+// claydem::contact pair kernel -- the force pass over one block of particle-particle
+// candidate pairs: gap, kinematics, the pair law (laws.h), the history update and the
+// per-contact force records.
+//
+// Two implementations give the same bits:
+//  * pair_block_scalar: a branch-free first pass lists the live pairs (bonded, or
+//    overlapping), then apply_law() on each live pair in order;
+//  * pair_block_avx2 (x86-64 processors with AVX2, chosen at run time): four pairs at a
+//    time in 256-bit registers, every branch of apply_law() a lane mask, the same IEEE
+//    operations in the same order per lane (no fused multiply-add: the function's target
+//    is AVX2 alone, and the project builds with -ffp-contract=off). The block's sums (slip,
+//    viscous and released energy) are added in pair order, an open pair's +0.0 included:
+//    a sum that starts at +0.0 never becomes -0.0, so adding +0.0 leaves it unchanged.
+// The choice of kernel enters no result; tests/pair_kernel_test.cpp runs both on the same
+// states (every bond rule, several materials, viscous damping) and compares every bit.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "claydem/contact/contacts.h"
+#include "claydem/contact/laws.h"
+
+namespace claydem::contact {
+
+// The pair laws as columns (for the vector kernel's per-lane lookups), from the
+// materials.size()^2 table. Rebuilt by the caller whenever it may have changed.
+struct LawColumns {
+  std::vector<double> kn, ks, mu, an, as, beta;
+  std::vector<uint64_t> max_form;  // all ones: pfc/law2 (max(Cs, mu fn)); 0: law1/law3 (sum)
+  std::vector<uint64_t> breaks;    // all ones: pfc/law1 (the bond is lost in shear)
+  void assign(const std::vector<PairLaw>& laws);
+};
+
+struct PairArgs {
+  // particles
+  const double *x, *y, *r, *vx, *vy, *omega, *mass_eff;
+  const int32_t* material;
+  // the candidate pairs, their history (updated) and force records (written)
+  const int32_t *ci, *cj;
+  double *fs, *fn;
+  uint8_t* flags;
+  PairForce* force;
+  // laws: the table (nm x nm) and its columns
+  const PairLaw* laws;
+  const LawColumns* columns;
+  int32_t nm;
+  double dt;
+};
+
+// Running sums of one block, added to in pair order.
+struct PairSums {
+  double slip = 0.0, visc = 0.0, released = 0.0;
+  int32_t live = 0;     // pairs that were live (bonded or overlapping) at the start
+  int64_t events = 0;   // bonds broken this step
+};
+
+// Pairs [lo, hi), hi - lo <= kPairBlockMax.
+constexpr int64_t kPairBlockMax = 1024;
+void pair_block_scalar(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s);
+// The vector kernel where the processor has AVX2, else the scalar one.
+void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s);
+
+// Whether pair_block uses the vector kernel (the processor has AVX2 and it is not turned
+// off). set_vector_pair_kernel(false) makes pair_block scalar (tests, comparisons).
+bool vector_pair_kernel();
+void set_vector_pair_kernel(bool on);
+
+}  // namespace claydem::contact
