@@ -100,8 +100,13 @@ class Balancer {
     if (s <= 0) return 0;
     if (s >= nt) return nb_;
     const double target = prefix_[nb_] * static_cast<double>(s) / static_cast<double>(nt);
-    return std::min<int64_t>(
+    // the block boundary nearest to the target, not the first one past it: with a few
+    // dozen blocks, always rounding up gave the first thread up to a block more than its
+    // share on every step (the cap cover's 8 cluster blocks split 5 : 3)
+    int64_t b = std::min<int64_t>(
         nb_, std::lower_bound(prefix_.begin(), prefix_.end(), target) - prefix_.begin());
+    if (b > 0 && target - prefix_[b - 1] < prefix_[b] - target) --b;
+    return b;
   }
   const double* model_ = nullptr;
   int64_t nb_ = -1;
