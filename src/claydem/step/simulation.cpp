@@ -17,7 +17,7 @@ using core::Vec2;
 namespace {
 constexpr int64_t kPartBlock = 256;  // particles per block of the integration
 constexpr int64_t kContactBlock = contact::kPairBlockMax;  // contacts per block of the contact pass
-constexpr int64_t kClusterBlock = 256;  // rigid clusters per block of their integration
+constexpr int64_t kClusterBlock = 256;  // rigid clusters per block of their energy sums
 // Below this many particles (contacts) a pass runs on one thread: the fork and join of
 // the threads would cost more than the work. The fixed blocks are the same either way.
 constexpr int64_t kParallelMin = 2048;
@@ -91,12 +91,82 @@ inline double pick(uint64_t mask, double a, double b) {
   }
 }
 
+// A rigid cluster's step: its members' forces summed about its centroid, the damped
+// leapfrog of the body, the members placed on it; its damping work, kinetic energy and
+// largest squared member displacement since the build go to damp, ke, disp2 [b] (summed
+// afterwards in cluster order). Each cluster on its own: whichever thread runs it, and
+// when, enters no result.
+struct ClusterStep {
+  const double *mass, *inertia;
+  const int32_t *first, *count, *member;
+  const double *mdx, *mdy;
+  double *x, *y, *th, *vx, *vy, *om, *fx, *fy, *tq;
+  const double *pfx, *pfy, *ptq;
+  double *px, *py, *pth, *pvx, *pvy, *pom;
+  const double *xb, *yb;
+  double *damp, *ke, *disp2;
+  double gx, gy, alpha, dt;
+};
+
+inline void step_cluster(const ClusterStep& s, int64_t b) {
+  const double gx = s.gx, gy = s.gy, alpha = s.alpha, dt = s.dt;
+  const double mass = s.mass[b], inertia = s.inertia[b];
+  const double x0 = s.x[b], y0 = s.y[b];
+  const int32_t m0 = s.first[b], m1 = s.first[b] + s.count[b];
+  double Fx = mass * gx, Fy = mass * gy, T = 0.0;
+  for (int32_t m = m0; m < m1; ++m) {
+    const int32_t k = s.member[m];
+    Fx += s.pfx[k];
+    Fy += s.pfy[k];
+    T += (s.px[k] - x0) * s.pfy[k] - (s.py[k] - y0) * s.pfx[k] + s.ptq[k];
+  }
+  s.fx[b] = Fx - mass * gx;
+  s.fy[b] = Fy - mass * gy;
+  s.tq[b] = T;
+  const double vx0 = s.vx[b], vy0 = s.vy[b], w0 = s.om[b];
+  const double dFx = -alpha * Fx * sgn(Fx * vx0), dFy = -alpha * Fy * sgn(Fy * vy0);
+  const double dT = -alpha * T * sgn(T * w0);
+  Fx += dFx;
+  Fy += dFy;
+  T += dT;
+  const double vx1 = vx0 + Fx / mass * dt, vy1 = vy0 + Fy / mass * dt;
+  const double w1 = w0 + T / inertia * dt;
+  const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
+  s.damp[b] = (dFx * vxm + dFy * vym + dT * wm) * dt;
+  s.ke[b] = 0.5 * mass * (vxm * vxm + vym * vym) + 0.5 * inertia * wm * wm;
+  s.vx[b] = vx1;
+  s.vy[b] = vy1;
+  s.om[b] = w1;
+  const double x1 = x0 + vx1 * dt, y1 = y0 + vy1 * dt, th1 = s.th[b] + w1 * dt;
+  s.x[b] = x1;
+  s.y[b] = y1;
+  s.th[b] = th1;
+  const double cs = std::cos(th1), sn = std::sin(th1);
+  double disp2 = 0.0;
+  for (int32_t m = m0; m < m1; ++m) {
+    const int32_t k = s.member[m];
+    const double ox = cs * s.mdx[m] - sn * s.mdy[m];
+    const double oy = sn * s.mdx[m] + cs * s.mdy[m];
+    const double xk = x1 + ox, yk = y1 + oy;
+    s.px[k] = xk;
+    s.py[k] = yk;
+    s.pvx[k] = vx1 - w1 * oy;
+    s.pvy[k] = vy1 + w1 * ox;
+    s.pom[k] = w1;
+    s.pth[k] = th1;
+    const double ddx = xk - s.xb[k], ddy = yk - s.yb[k];
+    disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
+  }
+  s.disp2[b] = disp2;  // (a max over squares: any grouping gives the same value)
+}
+
 // Relative costs of the work items (estimates: a live contact's law against the
 // branch-free first pass over a contact; a free body's integration against one gathered
 // contact entry). On the full cap cover's lift, 3-12 and 4-30 gave the same wall time
 // within the machine's noise.
 constexpr double kLiveContactCost = 6.0;
 constexpr double kFreeBodyCost = 8.0;
+constexpr double kClusterCost = 16.0;  // a rigid cluster's step (sin, cos, divisions)
 }  // namespace
 
 void Simulation::default_laws() {
@@ -270,6 +340,7 @@ void Simulation::rebuild() {
   x_build_ = p.x;
   y_build_ = p.y;
   refresh_mass_cache();  // masses may have been edited (rescale, new discs) before a rebuild
+  refresh_cluster_spans();
   refresh_part_cost();
   max_disp2_ = 0.0;
   wall_disp_since_build_ = 0.0;
@@ -478,8 +549,14 @@ void Simulation::refresh_part_cost() {
       cost += static_cast<double>((c.start[hi] - c.start[lo]) + (c.jstart[hi] - c.jstart[lo]) +
                                   (wc.start[hi] - wc.start[lo]));
     for (int64_t i = lo; i < hi; ++i) cost += p.body[i] < 0 ? kFreeBodyCost : 1.0;
-    part_cost_prefix_[b + 1] = part_cost_prefix_[b] + cost;
+    part_cost_prefix_[b + 1] = cost;
   }
+  // a cluster in the block of its lowest member (where the thread running that block
+  // integrates it, if it holds all its members)
+  if (cluster_lo_.size() == clusters.size())
+    for (int32_t lo : cluster_lo_)
+      if (lo >= 0 && lo < n) part_cost_prefix_[lo / kPartBlock + 1] += kClusterCost;
+  for (int64_t b = 0; b < nb; ++b) part_cost_prefix_[b + 1] += part_cost_prefix_[b];
 }
 
 void Simulation::integrate() {
@@ -490,6 +567,12 @@ void Simulation::integrate() {
   // Blocks of kPartBlock particles: enough of them to share between threads evenly.
   const int64_t nb = (n + kPartBlock - 1) / kPartBlock;
   if (mass_cache_n_ != p.size()) refresh_mass_cache();
+  auto& cl = clusters;
+  const int64_t nbody = static_cast<int64_t>(cl.size());
+  if (cluster_lo_.size() != cl.size()) {
+    refresh_cluster_spans();
+    part_cost_prefix_.clear();  // (its cluster costs were from other spans)
+  }
   block_a_.resize(std::max<int64_t>(nb, 1));
   block_b_.resize(std::max<int64_t>(nb, 1));
   block_c_.resize(std::max<int64_t>(nb, 1));
@@ -528,9 +611,17 @@ void Simulation::integrate() {
   double* __restrict disp_blocks = block_c_.data();
   if (part_cost_prefix_.size() != static_cast<size_t>(nb + 1)) refresh_part_cost();
   part_balance_.prepare(part_cost_prefix_.data(), nb);
+  const ClusterStep cs{cl.mass.data(), cl.inertia.data(), cl.first.data(), cl.count.data(),
+                       cl.member_particle.data(), cl.member_dx.data(), cl.member_dy.data(),
+                       cl.x.data(), cl.y.data(), cl.theta.data(), cl.vx.data(), cl.vy.data(),
+                       cl.omega.data(), cl.fx.data(), cl.fy.data(), cl.tq.data(), pfx, pfy, ptq,
+                       px, py, pth, pvx, pvy, pom, xb, yb, cluster_damp_.data(),
+                       cluster_ke_.data(), cluster_disp2_.data(), gx, gy, alpha, dt};
+  int threads_used = 1;
 #pragma omp parallel if (n > kParallelMin)
   {
   const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+  if (t == 0) threads_used = nt;
   int64_t b_first, b_last;
   part_balance_.share(t, nt, b_first, b_last);
   for (int64_t b = b_first; b < b_last; ++b) {
@@ -582,6 +673,24 @@ void Simulation::integrate() {
     ke_blocks[b] = ke;
     disp_blocks[b] = disp2;
   }
+  // Then the rigid clusters whose lowest member is in this thread's particles, in that
+  // order (memory order of the members); one with a member beyond them waits for the end
+  // of the region (the other thread's leapfrog still writes that member back).
+  if (nbody > 0) {
+    const int64_t p0 = b_first * kPartBlock, p1 = std::min(n, b_last * kPartBlock);
+    const int32_t* lo_sorted = cluster_lo_sorted_.data();
+    const int64_t q0 = std::lower_bound(lo_sorted, lo_sorted + nbody, p0) - lo_sorted;
+    const int64_t q1 = std::lower_bound(lo_sorted, lo_sorted + nbody, p1) - lo_sorted;
+    auto& later = straddle_[t];
+    later.clear();
+    for (int64_t q = q0; q < q1; ++q) {
+      const int32_t b = cluster_by_lo_[q];
+      if (cluster_hi_[b] < p1)
+        step_cluster(cs, b);
+      else
+        later.push_back(b);
+    }
+  }
   part_balance_.finish(t, nt);
   }
   part_balance_.update();
@@ -589,127 +698,60 @@ void Simulation::integrate() {
   kinetic_ = sum_blocks(block_b_, nb);
   max_disp2_ = 0.0;
   for (int64_t b = 0; b < nb; ++b) max_disp2_ = std::max(max_disp2_, block_c_[b]);
-  if (clusters.size() > 0) integrate_clusters();
+  if (nbody == 0) return;
+  for (int t = 0; t < threads_used; ++t)
+    for (int32_t b : straddle_[t]) step_cluster(cs, b);
+  // The clusters' energy terms: per block of kClusterBlock clusters in cluster order, then
+  // the blocks in order (the sums of the cluster pass of sessions 4-6: the same bits).
+  double damp_sum = 0.0, ke_sum = 0.0;
+  for (int64_t blk = 0; blk * kClusterBlock < nbody; ++blk) {
+    double damp = 0.0, ke = 0.0, disp2 = 0.0;
+    for (int64_t b = blk * kClusterBlock, hi = std::min(nbody, (blk + 1) * kClusterBlock);
+         b < hi; ++b) {
+      damp -= cluster_damp_[b];
+      ke += cluster_ke_[b];
+      disp2 = std::max(disp2, cluster_disp2_[b]);
+    }
+    damp_sum += damp;
+    ke_sum += ke;
+    max_disp2_ = std::max(max_disp2_, disp2);
+  }
+  damping_work_ += damp_sum;
+  kinetic_ += ke_sum;
 }
 
-void Simulation::integrate_clusters() {
-  auto& p = particles;
-  auto& cl = clusters;
-  const double dt = settings.dt, alpha = settings.local_damping;
-  const double gx = settings.gravity.x, gy = settings.gravity.y;
+
+// Each cluster's lowest and highest member index, and the clusters in order of the lowest:
+// the integration gives a cluster to the thread whose particle share holds all its members
+// (after that thread's particles: their forces are then gathered, in its cache). The
+// members change their indices only when the store is reordered or clusters are added,
+// both before a rebuild.
+void Simulation::refresh_cluster_spans() {
+  const auto& cl = clusters;
   const int64_t nbody = static_cast<int64_t>(cl.size());
-  const int64_t nb = (nbody + kClusterBlock - 1) / kClusterBlock;
-  // Parallel over fixed blocks of clusters, the energy sums per block then in block order
-  // (the same bits for any thread count). Clusters are sorted by their members' place in
-  // the particle arrays (reorder_clusters): unsorted, the members of neighbouring clusters
-  // lay far apart and two threads wrote the same cache lines of x, y, vx, ... (false
-  // sharing; the full cap cover spent 20 % of its time here).
-  block_a_.resize(std::max<int64_t>(nb, 1));
-  block_b_.resize(std::max<int64_t>(nb, 1));
-  block_c_.resize(std::max<int64_t>(nb, 1));
-  double* __restrict damp_blocks = block_a_.data();
-  double* __restrict ke_blocks = block_b_.data();
-  double* __restrict disp_blocks = block_c_.data();
-  if (cluster_cost_prefix_.size() != static_cast<size_t>(nb + 1)) {
-    cluster_cost_prefix_.resize(nb + 1);
-    for (int64_t blk = 0; blk <= nb; ++blk)
-      cluster_cost_prefix_[blk] = static_cast<double>(std::min(nbody, blk * kClusterBlock));
-  }
-  cluster_balance_.prepare(cluster_cost_prefix_.data(), nb);
-  // Raw pointers: the stores to the members' arrays cannot alias the bodies' (no reloads).
-  const double* __restrict cmass = cl.mass.data();
-  const double* __restrict cinertia = cl.inertia.data();
-  const int32_t* __restrict cfirst = cl.first.data();
-  const int32_t* __restrict ccount = cl.count.data();
-  const int32_t* __restrict cmember = cl.member_particle.data();
-  const double* __restrict cmdx = cl.member_dx.data();
-  const double* __restrict cmdy = cl.member_dy.data();
-  double* __restrict cx = cl.x.data();
-  double* __restrict cy = cl.y.data();
-  double* __restrict cth = cl.theta.data();
-  double* __restrict cvx = cl.vx.data();
-  double* __restrict cvy = cl.vy.data();
-  double* __restrict com = cl.omega.data();
-  double* __restrict cfx = cl.fx.data();
-  double* __restrict cfy = cl.fy.data();
-  double* __restrict ctq = cl.tq.data();
-  const double* __restrict pfx = p.fx.data();
-  const double* __restrict pfy = p.fy.data();
-  const double* __restrict ptq = p.tq.data();
-  double* __restrict px = p.x.data();
-  double* __restrict py = p.y.data();
-  double* __restrict pth = p.theta.data();
-  double* __restrict pvx = p.vx.data();
-  double* __restrict pvy = p.vy.data();
-  double* __restrict pom = p.omega.data();
-  const double* __restrict xb = x_build_.data();
-  const double* __restrict yb = y_build_.data();
-#pragma omp parallel if (nbody > kParallelMin / 2)
-  {
-  const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-  int64_t b_first, b_last;
-  cluster_balance_.share(t, nt, b_first, b_last);
-  for (int64_t blk = b_first; blk < b_last; ++blk) {
-    double damp = 0.0, ke = 0.0, disp2 = 0.0;
-    const int64_t hi = std::min(nbody, (blk + 1) * kClusterBlock);
-    for (int64_t b = blk * kClusterBlock; b < hi; ++b) {
-      const double mass = cmass[b], inertia = cinertia[b];
-      const double x0 = cx[b], y0 = cy[b];
-      const int32_t m0 = cfirst[b], m1 = cfirst[b] + ccount[b];
-      double Fx = mass * gx, Fy = mass * gy, T = 0.0;
-      for (int32_t m = m0; m < m1; ++m) {
-        const int32_t k = cmember[m];
-        Fx += pfx[k];
-        Fy += pfy[k];
-        T += (px[k] - x0) * pfy[k] - (py[k] - y0) * pfx[k] + ptq[k];
-      }
-      cfx[b] = Fx - mass * gx;
-      cfy[b] = Fy - mass * gy;
-      ctq[b] = T;
-      const double vx0 = cvx[b], vy0 = cvy[b], w0 = com[b];
-      const double dFx = -alpha * Fx * sgn(Fx * vx0), dFy = -alpha * Fy * sgn(Fy * vy0);
-      const double dT = -alpha * T * sgn(T * w0);
-      Fx += dFx;
-      Fy += dFy;
-      T += dT;
-      const double vx1 = vx0 + Fx / mass * dt, vy1 = vy0 + Fy / mass * dt;
-      const double w1 = w0 + T / inertia * dt;
-      const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
-      damp -= (dFx * vxm + dFy * vym + dT * wm) * dt;
-      ke += 0.5 * mass * (vxm * vxm + vym * vym) + 0.5 * inertia * wm * wm;
-      cvx[b] = vx1;
-      cvy[b] = vy1;
-      com[b] = w1;
-      const double x1 = x0 + vx1 * dt, y1 = y0 + vy1 * dt, th1 = cth[b] + w1 * dt;
-      cx[b] = x1;
-      cy[b] = y1;
-      cth[b] = th1;
-      const double cs = std::cos(th1), sn = std::sin(th1);
-      for (int32_t m = m0; m < m1; ++m) {
-        const int32_t k = cmember[m];
-        const double ox = cs * cmdx[m] - sn * cmdy[m];
-        const double oy = sn * cmdx[m] + cs * cmdy[m];
-        const double xk = x1 + ox, yk = y1 + oy;
-        px[k] = xk;
-        py[k] = yk;
-        pvx[k] = vx1 - w1 * oy;
-        pvy[k] = vy1 + w1 * ox;
-        pom[k] = w1;
-        pth[k] = th1;
-        const double ddx = xk - xb[k], ddy = yk - yb[k];
-        disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
-      }
+  cluster_lo_.resize(nbody);
+  cluster_hi_.resize(nbody);
+  for (int64_t b = 0; b < nbody; ++b) {
+    int32_t lo = INT32_MAX, hi = -1;
+    for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+      lo = std::min(lo, cl.member_particle[m]);
+      hi = std::max(hi, cl.member_particle[m]);
     }
-    damp_blocks[blk] = damp;
-    ke_blocks[blk] = ke;
-    disp_blocks[blk] = disp2;
+    cluster_lo_[b] = lo;
+    cluster_hi_[b] = hi;
   }
-  cluster_balance_.finish(t, nt);
-  }
-  cluster_balance_.update();
-  damping_work_ += sum_blocks(block_a_, nb);
-  kinetic_ += sum_blocks(block_b_, nb);
-  for (int64_t blk = 0; blk < nb; ++blk) max_disp2_ = std::max(max_disp2_, block_c_[blk]);
+  cluster_by_lo_.resize(nbody);
+  std::iota(cluster_by_lo_.begin(), cluster_by_lo_.end(), 0);
+  std::stable_sort(cluster_by_lo_.begin(), cluster_by_lo_.end(),
+                   [&](int32_t a, int32_t b) { return cluster_lo_[a] < cluster_lo_[b]; });
+  cluster_lo_sorted_.resize(nbody);
+  for (int64_t q = 0; q < nbody; ++q) cluster_lo_sorted_[q] = cluster_lo_[cluster_by_lo_[q]];
+  const size_t nt = static_cast<size_t>(omp_get_max_threads());
+  straddle_.resize(std::max(straddle_.size(), nt));
+  for (auto& v : straddle_) v.reserve(nbody);
+  cluster_damp_.resize(nbody);
+  cluster_ke_.resize(nbody);
+  cluster_disp2_.resize(nbody);
 }
 
 void Simulation::move_walls() {

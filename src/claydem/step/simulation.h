@@ -161,7 +161,7 @@ class Simulation {
   void wall_contact_range(int64_t k0, int64_t k1);
   void integrate();
   void refresh_mass_cache();
-  void integrate_clusters();
+  void refresh_cluster_spans();
   void move_walls();
   void log_events();
   void reorder();
@@ -182,12 +182,18 @@ class Simulation {
   // last step per block) and of the integration (contact entries, free bodies; refreshed
   // at every rebuild), as prefix sums the threads split into equal shares.
   std::vector<int32_t> contact_block_live_;
-  contact::LawColumns law_columns_;  // laws as columns, for the vector pair kernel
-  std::vector<double> contact_cost_prefix_, part_cost_prefix_, cluster_cost_prefix_;
+  contact::LawColumns law_columns_;
+  // Rigid clusters: each one's lowest and highest member, the clusters in order of the
+  // lowest, those left to after the integration's region (per thread), and each one's
+  // energy terms of this step.
+  std::vector<int32_t> cluster_lo_, cluster_hi_, cluster_by_lo_, cluster_lo_sorted_;
+  std::vector<std::vector<int32_t>> straddle_;
+  std::vector<double> cluster_damp_, cluster_ke_, cluster_disp2_;  // laws as columns, for the vector pair kernel
+  std::vector<double> contact_cost_prefix_, part_cost_prefix_;
   void refresh_part_cost();
   // The shares follow the clock too (balance.h): the model's costs times the measured time
   // per unit of cost of each block.
-  Balancer contact_balance_, part_balance_, cluster_balance_;
+  Balancer contact_balance_, part_balance_;
   // Per wall contact, from the parallel part of the wall pass to its ordered sums.
   std::vector<uint8_t> wall_live_;
   std::vector<double> wall_moment_, wall_kn_, wall_slip_, wall_visc_;
