@@ -206,6 +206,45 @@ TEST(Determinism, BondedPackingSameHashForOneAndTwoThreads) {
   EXPECT_EQ(std::get<1>(one), std::get<1>(two));
 }
 
+// Two-disc clusters among free discs, reordered by cell at every rebuild (so that some
+// clusters' members lie far apart in the arrays, on both sides of a thread's share), on a
+// floor and shaken: the same bits for 1 and 2 threads, the clusters stepped inside the
+// integration's region or after it.
+TEST(Determinism, ClustersSameHashForOneAndTwoThreads) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    auto s = test::make_sim(1e7, 1e7, 0.4);
+    s.settings.gravity = {0.0, -9.81};
+    s.settings.local_damping = 0.2;
+    s.settings.reorder_every = 1;
+    const double D = 0.004;
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> g(0.0, 0.3);
+    for (int k = 0; k < 1800; ++k) {
+      const double x = 0.0042 * (k % 60), y = 0.003 + 0.0042 * (k / 60);
+      if (k % 3 == 0) {
+        s.particles.add_disc(x, y, 0.45 * D, 2000.0, 0);
+      } else {
+        s.add_cluster({{{x - 0.2 * D, y}, 0.3 * D}, {{x + 0.2 * D, y}, 0.25 * D}}, 2000.0, 0);
+        s.clusters.vx.back() = g(rng);
+        s.clusters.omega.back() = 10.0 * g(rng);
+      }
+    }
+    s.walls.push_back(test::line_wall({0, 0}, {0, 1}));
+    s.settings.skin = 0.0004;
+    s.settings.dt = s.estimate_timestep(0.2);
+    s.run(800);
+    return std::make_tuple(s.state_hash(), s.rebuilds, s.clusters_stepped_late());
+  };
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_GT(std::get<1>(one), 3);              // reordered several times
+  EXPECT_EQ(std::get<2>(one), 0);              // one thread: every cluster in its share
+  EXPECT_GT(std::get<2>(two), 0);              // two: some across the boundary
+  EXPECT_EQ(std::get<0>(one), std::get<0>(two));
+  EXPECT_EQ(std::get<1>(one), std::get<1>(two));
+}
+
 // A simulation copied after a 2-thread neighbour build (over 4096 particles, so the
 // build ran on both threads) and then stepped inside another parallel region (its
 // passes on a 1-thread team, as the lab's tests side by side run) gives the same bits as

@@ -699,8 +699,10 @@ void Simulation::integrate() {
   max_disp2_ = 0.0;
   for (int64_t b = 0; b < nb; ++b) max_disp2_ = std::max(max_disp2_, block_c_[b]);
   if (nbody == 0) return;
-  for (int t = 0; t < threads_used; ++t)
+  for (int t = 0; t < threads_used; ++t) {
     for (int32_t b : straddle_[t]) step_cluster(cs, b);
+    clusters_late_ += static_cast<int64_t>(straddle_[t].size());
+  }
   // The clusters' energy terms: per block of kClusterBlock clusters in cluster order, then
   // the blocks in order (the sums of the cluster pass of sessions 4-6: the same bits).
   double damp_sum = 0.0, ke_sum = 0.0;

@@ -144,6 +144,9 @@ class Simulation {
   Energies energies() const;
   // FNV-1a hash of the bits of positions, velocities, rotations and contact history.
   uint64_t state_hash() const;
+  // Rigid clusters stepped after the integration's parallel region so far, because their
+  // members lay on both sides of a thread's share (a diagnostic: tests check that path).
+  int64_t clusters_stepped_late() const { return clusters_late_; }
 
   // The whole state (every particle, body, wall, material, law, contact with its history
   // and bond state, event, counter, and the private state that decides the next
@@ -188,7 +191,8 @@ class Simulation {
   // energy terms of this step.
   std::vector<int32_t> cluster_lo_, cluster_hi_, cluster_by_lo_, cluster_lo_sorted_;
   std::vector<std::vector<int32_t>> straddle_;
-  std::vector<double> cluster_damp_, cluster_ke_, cluster_disp2_;  // laws as columns, for the vector pair kernel
+  std::vector<double> cluster_damp_, cluster_ke_, cluster_disp2_;
+  int64_t clusters_late_ = 0;  // laws as columns, for the vector pair kernel
   std::vector<double> contact_cost_prefix_, part_cost_prefix_;
   void refresh_part_cost();
   // The shares follow the clock too (balance.h): the model's costs times the measured time
