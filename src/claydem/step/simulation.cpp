@@ -16,6 +16,7 @@ using core::Vec2;
 
 namespace {
 constexpr int64_t kPartBlock = 256;  // particles per block of the integration
+constexpr int64_t kLeapfrogBlockMax = kPartBlock;
 constexpr int64_t kContactBlock = contact::kPairBlockMax;  // contacts per block of the contact pass
 constexpr int64_t kClusterBlock = 256;  // rigid clusters per block of their energy sums
 // Below this many particles (contacts) a pass runs on one thread: the fork and join of
@@ -57,8 +58,15 @@ inline double pick(uint64_t mask, double a, double b) {
     double* __restrict px, double* __restrict py, double* __restrict pth,
     double* __restrict dmp, double* __restrict kin, double* __restrict dsq) {
   static_assert(core::kFixVx == 1 && core::kFixVy == 2 && core::kFixSpin == 4);
+  // The fixity bits and "free body" (bit 3) first as 64-bit words: with the 1-byte and
+  // 4-byte fields in the loop below, GCC took 32 particles per vector iteration (the lanes
+  // of the narrowest type), 8 registers per variable, and spilled most of them.
+  uint64_t bits[kLeapfrogBlockMax];
+  for (int64_t i = lo; i < hi; ++i)
+    bits[i - lo] = static_cast<uint64_t>(pfix[i]) | (static_cast<uint64_t>(pbody[i] < 0) << 3);
   for (int64_t i = lo; i < hi; ++i) {
-    const uint64_t free_body = 0 - static_cast<uint64_t>(pbody[i] < 0);
+    const uint64_t fix = bits[i - lo];
+    const uint64_t free_body = 0 - (fix >> 3);
     const double im = pim[i], ii = pii[i];
     const double m = pm[i];
     double Fx = pfx[i] + m * gx, Fy = pfy[i] + m * gy, T = ptq[i];
@@ -70,7 +78,6 @@ inline double pick(uint64_t mask, double a, double b) {
     Fy += dFy;
     T += dT;
     // the fixity bits as masks by shifts (a test of the bits into bool does not vectorise)
-    const uint64_t fix = pfix[i];
     const double vx1f = vx0 + Fx * im * dt, vy1f = vy0 + Fy * im * dt, w1f = w0 + T * ii * dt;
     const double vx1 = pick(0 - (fix & 1), vx0, vx1f);
     const double vy1 = pick(0 - ((fix >> 1) & 1), vy0, vy1f);
