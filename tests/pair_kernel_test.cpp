@@ -26,7 +26,9 @@ struct State {
 
 // n particles on a jittered grid (spacing about one diameter, so that neighbours overlap,
 // touch or stand apart) and every pair of grid neighbours as a candidate, a random history.
-State make_state(uint32_t seed, int nm, int side) {
+// Materials at random, or (banded) in bands of rows: most groups of four pairs then have
+// one law, some two (the vector kernel's two ways of reading the laws).
+State make_state(uint32_t seed, int nm, int side, bool banded) {
   std::mt19937_64 g(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   State s;
@@ -40,7 +42,8 @@ State make_state(uint32_t seed, int nm, int side) {
     s.vy.push_back(0.05 * u(g));
     s.om.push_back(2.0 * u(g));
     s.me.push_back(0.5 + 0.4 * u(g));
-    s.mat.push_back(static_cast<int32_t>(g() % nm));
+    s.mat.push_back(banded ? static_cast<int32_t>((q / side / 5) % nm)
+                           : static_cast<int32_t>(g() % nm));
   }
   for (int q = 0; q < n; ++q)
     for (int d : {1, side - 1, side, side + 1}) {
@@ -89,7 +92,8 @@ std::vector<contact::PairLaw> make_laws(int nm, uint32_t seed) {
 contact::PairArgs args_of(State& s, const std::vector<contact::PairLaw>& laws,
                           const contact::LawColumns& cols, int nm) {
   return {s.x.data(),  s.y.data(),  s.r.data(),   s.vx.data(),    s.vy.data(),
-          s.om.data(), s.me.data(), s.mat.data(), s.ci.data(),    s.cj.data(),
+          s.om.data(), s.me.data(), s.mat.data(), static_cast<int64_t>(s.x.size()),
+          s.ci.data(), s.cj.data(),
           s.fs.data(), s.fn.data(), s.flags.data(), s.force.data(), laws.data(),
           &cols,       nm,          1e-4};
 }
@@ -105,8 +109,8 @@ struct Coverage {
 
 // Runs both kernels over blocks of `block` pairs, `steps` times (each step moves the
 // particles a little, so that the histories evolve), and compares every bit.
-void compare(uint32_t seed, int nm, int64_t block, int steps, Coverage& cov) {
-  State s = make_state(seed, nm, 24);
+void compare(uint32_t seed, int nm, int64_t block, int steps, bool banded, Coverage& cov) {
+  State s = make_state(seed, nm, 24, banded);
   const auto laws = make_laws(nm, seed);
   for (size_t k = 0; k < s.ci.size(); ++k)
     if (!laws[s.mat[s.ci[k]] * nm + s.mat[s.cj[k]]].bondable())
@@ -157,11 +161,13 @@ TEST(PairKernel, VectorAndScalarGiveTheSameBits) {
   if (!contact::vector_pair_kernel()) GTEST_SKIP() << "no AVX2 on this processor";
   Coverage cov;
   for (int nm : {1, 3})
-    for (uint32_t seed : {1u, 2u, 3u, 4u, 5u})
-      for (int64_t block : {1, 3, 4, 5, 7, 64, 1021, 1024}) {
-        compare(seed, nm, block, 6, cov);
-        if (HasFatalFailure()) return;
-      }
+    for (bool banded : {false, true})
+      for (uint32_t seed : {1u, 2u, 3u, 4u, 5u})
+        for (int64_t block : {1, 3, 4, 5, 7, 64, 1021, 1024}) {
+          if (nm == 1 && banded) continue;
+          compare(seed, nm, block, 6, banded, cov);
+          if (HasFatalFailure()) return;
+        }
   // the states took the law's branches
   EXPECT_GT(cov.live, 1000);
   EXPECT_GT(cov.events, 50);

@@ -151,6 +151,32 @@ CLAYDEM_AVX2 V gather(const double* base, __m128i idx) {
 CLAYDEM_AVX2 V load4(const double* base, const int32_t* id) {
   return _mm256_setr_pd(base[id[0]], base[id[1]], base[id[2]], base[id[3]]);
 }
+// The first members of four consecutive pairs (sorted: i0 <= i1 <= i2 <= i3): where they
+// lie within four entries of i0, one load of base[i0 .. i0 + 3] and a lane permutation
+// replace the four loads and inserts (most groups: a particle is the first member of
+// one to two pairs).
+struct FirstMembers {
+  const int32_t* id;
+  int32_t i0;
+  bool near;
+  __m256i perm;  // 32-bit lane indices: 2 d, 2 d + 1 for d = i_l - i0
+};
+CLAYDEM_AVX2 FirstMembers first_members(const int32_t* id, int64_t n) {
+  FirstMembers f;
+  f.id = id;
+  f.i0 = id[0];
+  f.near = id[3] - id[0] <= 3 && id[0] + 4 <= n;
+  const __m128i d = _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(id)),
+                                  _mm_set1_epi32(id[0]));
+  const __m256i d2 = _mm256_slli_epi32(_mm256_cvtepu32_epi64(d), 1);  // 2 d in each 64-bit lane
+  f.perm = _mm256_or_si256(d2, _mm256_slli_epi64(_mm256_add_epi32(d2, _mm256_set1_epi32(1)), 32));
+  return f;
+}
+CLAYDEM_AVX2 V load_first(const double* base, const FirstMembers& f) {
+  if (!f.near) return load4(base, f.id);
+  const __m256i v = _mm256_castpd_si256(_mm256_loadu_pd(base + f.i0));
+  return _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(v, f.perm));
+}
 CLAYDEM_AVX2 V gather_mask(const uint64_t* base, __m128i idx) {
   return _mm256_castsi256_pd(_mm256_mask_i32gather_epi64(
       _mm256_setzero_si256(), reinterpret_cast<const long long*>(base), idx,
@@ -188,16 +214,17 @@ struct Consts {
 // force records. kBonds: some lane is bonded (else every bond branch is left out);
 // kOneLaw: the model has one material; kBeta: some law has viscous damping.
 template <bool kBonds, bool kOneLaw, bool kBeta>
-CLAYDEM_AVX2 void law_group(const PairArgs& a, const Consts& c, int64_t k, V dx, V dy, V d2,
-                            V rsum, V ri, V rj, VI fl, V bonded, V live, double& slip,
-                            double& visc, double& released, int64_t& events) {
+CLAYDEM_AVX2 void law_group(const PairArgs& a, const Consts& c, int64_t k,
+                            const FirstMembers& fi, V dx, V dy, V d2, V rsum, V ri, V rj,
+                            VI fl, V bonded, V live, double& slip, double& visc,
+                            double& released, int64_t& events) {
   const V zero = c.zero;
   const int32_t* ik = a.ci + k;
   const int32_t* jk = a.cj + k;
   const V dead = andnot(live, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
-  const V vxi = load4(a.vx, ik), vxj = load4(a.vx, jk);
-  const V vyi = load4(a.vy, ik), vyj = load4(a.vy, jk);
-  const V wi = load4(a.omega, ik), wj = load4(a.omega, jk);
+  const V vxi = load_first(a.vx, fi), vxj = load4(a.vx, jk);
+  const V vyi = load_first(a.vy, fi), vyj = load4(a.vy, jk);
+  const V wi = load_first(a.omega, fi), wj = load4(a.omega, jk);
   const V dist = _mm256_sqrt_pd(d2);
   const V nx = dvd(dx, dist), ny = dvd(dy, dist);
   const V tx = neg(ny), ty = nx;
@@ -221,19 +248,34 @@ CLAYDEM_AVX2 void law_group(const PairArgs& a, const Consts& c, int64_t k, V dx,
     alignas(16) int32_t law[4];
     _mm_store_si128(reinterpret_cast<__m128i*>(law), _mm_add_epi32(_mm_mullo_epi32(mi, c.nm), mj));
     const LawColumns& col = *a.columns;
-    kn = load4(col.kn.data(), law);
-    ks = load4(col.ks.data(), law);
-    mu = load4(col.mu.data(), law);
-    beta = load4(col.beta.data(), law);
-    if constexpr (kBonds) {
-      an = load4(col.an.data(), law);
-      as = load4(col.as.data(), law);
-      max_form = _mm256_castsi256_pd(_mm256_setr_epi64x(
-          static_cast<int64_t>(col.max_form[law[0]]), static_cast<int64_t>(col.max_form[law[1]]),
-          static_cast<int64_t>(col.max_form[law[2]]), static_cast<int64_t>(col.max_form[law[3]])));
-      breaks = _mm256_castsi256_pd(_mm256_setr_epi64x(
-          static_cast<int64_t>(col.breaks[law[0]]), static_cast<int64_t>(col.breaks[law[1]]),
-          static_cast<int64_t>(col.breaks[law[2]]), static_cast<int64_t>(col.breaks[law[3]])));
+    if (law[0] == law[1] && law[0] == law[2] && law[0] == law[3]) {
+      // one law for the four (most groups: inside the clay, inside the sand)
+      const int32_t l = law[0];
+      kn = _mm256_broadcast_sd(&col.kn[l]);
+      ks = _mm256_broadcast_sd(&col.ks[l]);
+      mu = _mm256_broadcast_sd(&col.mu[l]);
+      beta = _mm256_broadcast_sd(&col.beta[l]);
+      if constexpr (kBonds) {
+        an = _mm256_broadcast_sd(&col.an[l]);
+        as = _mm256_broadcast_sd(&col.as[l]);
+        max_form = _mm256_castsi256_pd(_mm256_set1_epi64x(static_cast<int64_t>(col.max_form[l])));
+        breaks = _mm256_castsi256_pd(_mm256_set1_epi64x(static_cast<int64_t>(col.breaks[l])));
+      }
+    } else {
+      kn = load4(col.kn.data(), law);
+      ks = load4(col.ks.data(), law);
+      mu = load4(col.mu.data(), law);
+      beta = load4(col.beta.data(), law);
+      if constexpr (kBonds) {
+        an = load4(col.an.data(), law);
+        as = load4(col.as.data(), law);
+        max_form = _mm256_castsi256_pd(_mm256_setr_epi64x(
+            static_cast<int64_t>(col.max_form[law[0]]), static_cast<int64_t>(col.max_form[law[1]]),
+            static_cast<int64_t>(col.max_form[law[2]]), static_cast<int64_t>(col.max_form[law[3]])));
+        breaks = _mm256_castsi256_pd(_mm256_setr_epi64x(
+            static_cast<int64_t>(col.breaks[law[0]]), static_cast<int64_t>(col.breaks[law[1]]),
+            static_cast<int64_t>(col.breaks[law[2]]), static_cast<int64_t>(col.breaks[law[3]])));
+      }
     }
   }
   const V rmin = _mm256_min_pd(rj, ri);  // std::min(ri, rj): rj < ri ? rj : ri
@@ -291,7 +333,7 @@ CLAYDEM_AVX2 void law_group(const PairArgs& a, const Consts& c, int64_t k, V dx,
   }
   V ftot = fn, vwork = zero;
   if constexpr (kBeta) {
-    const V mi = load4(a.mass_eff, ik), mj = load4(a.mass_eff, jk);
+    const V mi = load_first(a.mass_eff, fi), mj = load4(a.mass_eff, jk);
     const V meff = dvd(mul(mi, mj), add(mi, mj));
     V ft = add(fn, mul(mul(mul(c.two, beta), _mm256_sqrt_pd(mul(meff, kn))), closing));
     ft = sel(andnot(now_bonded, lt(ft, zero)), zero, ft);
@@ -380,9 +422,10 @@ __attribute__((target("avx2"))) void pair_groups(const PairArgs& a, int64_t lo, 
   for (int64_t k = lo; k < n4; k += 4) {
     const int32_t* ik = a.ci + k;
     const int32_t* jk = a.cj + k;
-    const V xi = load4(a.x, ik), xj = load4(a.x, jk);
-    const V yi = load4(a.y, ik), yj = load4(a.y, jk);
-    const V ri = load4(a.r, ik), rj = load4(a.r, jk);
+    const FirstMembers fi = first_members(ik, a.n_particles);
+    const V xi = load_first(a.x, fi), xj = load4(a.x, jk);
+    const V yi = load_first(a.y, fi), yj = load4(a.y, jk);
+    const V ri = load_first(a.r, fi), rj = load4(a.r, jk);
     const V dx = sub(xj, xi), dy = sub(yj, yi);
     const V d2 = add(mul(dx, dx), mul(dy, dy)), rsum = add(ri, rj);
     uint32_t fl4;
@@ -403,10 +446,10 @@ __attribute__((target("avx2"))) void pair_groups(const PairArgs& a, int64_t lo, 
     }
     live_n += std::popcount(static_cast<unsigned>(live_bits));
     if (_mm256_movemask_pd(bonded))
-      law_group<true, kOneLaw, kBeta>(a, c, k, dx, dy, d2, rsum, ri, rj, fl, bonded, live,
+      law_group<true, kOneLaw, kBeta>(a, c, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded, live,
                                       slip, visc, released, events);
     else
-      law_group<false, kOneLaw, kBeta>(a, c, k, dx, dy, d2, rsum, ri, rj, fl, bonded, live,
+      law_group<false, kOneLaw, kBeta>(a, c, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded, live,
                                        slip, visc, released, events);
   }
   s.slip = slip;

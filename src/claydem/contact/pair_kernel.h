@@ -35,6 +35,7 @@ struct PairArgs {
   // particles
   const double *x, *y, *r, *vx, *vy, *omega, *mass_eff;
   const int32_t* material;
+  int64_t n_particles;
   // the candidate pairs, their history (updated) and force records (written)
   const int32_t *ci, *cj;
   double *fs, *fn;

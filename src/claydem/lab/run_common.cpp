@@ -40,7 +40,10 @@ void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable
   for (size_t k = 0; k < c.size() && what.empty(); ++k) {
     if (!(c.flags[k] & contact::kTouching)) continue;
     const int32_t i = c.i[k], j = c.j[k];
-    const double overlap = p.r[i] + p.r[j] - std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]);
+    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    // (sqrt, not hypot: a check against half a radius needs no guard against overflow,
+    // and hypot made this scan of every touching contact 0.8 ms per check on the cap cover)
+    const double overlap = p.r[i] + p.r[j] - std::sqrt(dx * dx + dy * dy);
     const double rmin = std::min(p.r[i], p.r[j]);
     if (overlap > 0.5 * rmin) {
       std::ostringstream m;

@@ -393,7 +393,8 @@ void Simulation::contact_forces() {
   law_columns_.assign(laws);  // (materials.size()^2 entries; laws may have been edited)
   const contact::PairArgs args{p.x.data(),        p.y.data(),      p.r.data(),
                                p.vx.data(),       p.vy.data(),     p.omega.data(),
-                               p.mass_eff.data(), p.material.data(), c.i.data(),
+                               p.mass_eff.data(), p.material.data(),
+                               static_cast<int64_t>(p.size()), c.i.data(),
                                c.j.data(),        c.fs.data(),     c.fn.data(),
                                c.flags.data(),    c.force.data(),  laws.data(),
                                &law_columns_,     static_cast<int32_t>(materials.size()),
