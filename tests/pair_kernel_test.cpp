@@ -158,7 +158,7 @@ void compare(uint32_t seed, int nm, int64_t block, int steps, bool banded, Cover
 }
 
 TEST(PairKernel, VectorAndScalarGiveTheSameBits) {
-  if (!contact::vector_pair_kernel()) GTEST_SKIP() << "no AVX2 on this processor";
+  if (!contact::vector_kernels()) GTEST_SKIP() << "no AVX2 on this processor";
   Coverage cov;
   for (int nm : {1, 3})
     for (bool banded : {false, true})
@@ -177,17 +177,17 @@ TEST(PairKernel, VectorAndScalarGiveTheSameBits) {
 }
 
 TEST(PairKernel, TheSwitchSelectsTheScalarKernel) {
-  const bool had = contact::vector_pair_kernel();
-  contact::set_vector_pair_kernel(false);
-  EXPECT_FALSE(contact::vector_pair_kernel());
-  contact::set_vector_pair_kernel(true);
-  EXPECT_EQ(contact::vector_pair_kernel(), had);
+  const bool had = contact::vector_kernels();
+  contact::set_vector_kernels(false);
+  EXPECT_FALSE(contact::vector_kernels());
+  contact::set_vector_kernels(true);
+  EXPECT_EQ(contact::vector_kernels(), had);
 }
 
 // The engine: a bonded, compressed block of discs of two materials with viscous damping,
 // run with either kernel, ends in the same state.
 uint64_t run_block(bool vector) {
-  contact::set_vector_pair_kernel(vector);
+  contact::set_vector_kernels(vector);
   auto s = test::make_sim(2e8, 8e7, 0.4);
   s.materials.push_back({"m2", 2500.0, 1e8, 5e7, 0.3});
   s.default_laws();
@@ -213,12 +213,12 @@ uint64_t run_block(bool vector) {
     s.particles.vy[q] = 0.5 * u(g);
   }
   for (int k = 0; k < 400; ++k) s.step();
-  contact::set_vector_pair_kernel(true);
+  contact::set_vector_kernels(true);
   return s.state_hash();
 }
 
 TEST(PairKernel, EngineRunsAreTheSameWithEitherKernel) {
-  if (!contact::vector_pair_kernel()) GTEST_SKIP() << "no AVX2 on this processor";
+  if (!contact::vector_kernels()) GTEST_SKIP() << "no AVX2 on this processor";
   EXPECT_EQ(run_block(false), run_block(true));
 }
 

@@ -484,7 +484,7 @@ namespace {
 std::atomic<bool> g_vector_on{true};
 }
 
-bool vector_pair_kernel() {
+bool vector_kernels() {
 #if CLAYDEM_PAIR_AVX2
   return g_vector_on.load(std::memory_order_relaxed) && cpu_has_avx2();
 #else
@@ -492,11 +492,11 @@ bool vector_pair_kernel() {
 #endif
 }
 
-void set_vector_pair_kernel(bool on) { g_vector_on.store(on, std::memory_order_relaxed); }
+void set_vector_kernels(bool on) { g_vector_on.store(on, std::memory_order_relaxed); }
 
 void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
 #if CLAYDEM_PAIR_AVX2
-  if (vector_pair_kernel()) {
+  if (vector_kernels()) {
     pair_block_avx2(a, lo, hi, s);
     return;
   }

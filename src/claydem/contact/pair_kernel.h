@@ -61,9 +61,11 @@ void pair_block_scalar(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s);
 // The vector kernel where the processor has AVX2, else the scalar one.
 void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s);
 
-// Whether pair_block uses the vector kernel (the processor has AVX2 and it is not turned
-// off). set_vector_pair_kernel(false) makes pair_block scalar (tests, comparisons).
-bool vector_pair_kernel();
-void set_vector_pair_kernel(bool on);
+// Whether the vector kernels run (the processor has AVX2 and they are not turned off): the
+// pair kernel here and the integration's force gather (step/simulation.cpp). Either way the
+// results are the same bits; set_vector_kernels(false) runs the scalar code everywhere
+// (tests, comparisons).
+bool vector_kernels();
+void set_vector_kernels(bool on);
 
 }  // namespace claydem::contact

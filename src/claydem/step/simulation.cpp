@@ -9,6 +9,11 @@
 #include <numeric>
 #include <stdexcept>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define CLAYDEM_GATHER_AVX2 1
+#endif
+
 namespace claydem::step {
 
 using contact::ContactFlag;
@@ -97,6 +102,62 @@ inline double pick(uint64_t mask, double a, double b) {
     dsq[i - lo] = ddx * ddx + ddy * ddy;
   }
 }
+
+#if CLAYDEM_GATHER_AVX2
+// The force gather of particles [lo, hi) (one block) with AVX2: each particle's sum as one
+// 256-bit accumulator (fx, fy, torque, unused), a contact's record (fx, fy, ti, tj) added
+// in one instruction (as j: fx and fy subtracted, tj added, from the record's lanes
+// permuted), in the order of the scalar loops (its contacts as i, as j, its walls), each
+// lane the same IEEE operations: the same bits. Half the instructions of three scalar
+// read-modify-writes per contact.
+[[gnu::target("avx2")]] void gather_block_avx2(
+    int64_t lo, int64_t hi, const int32_t* __restrict cstart, const int32_t* __restrict jstart,
+    const int32_t* __restrict jlist, const int32_t* __restrict ci,
+    const int32_t* __restrict cj, const contact::PairForce* __restrict cforce,
+    const int32_t* __restrict wstart, const int32_t* __restrict wp,
+    const double* __restrict wfx, const double* __restrict wfy, const double* __restrict wtq,
+    double* __restrict pfx, double* __restrict pfy, double* __restrict ptq) {
+  alignas(32) double acc[kPartBlock][4];
+  const int64_t m = hi - lo;
+  const __m256d zero = _mm256_setzero_pd();
+  for (int64_t q = 0; q < m; ++q) _mm256_store_pd(acc[q], zero);
+  const double* f = &cforce[0].fx;
+  for (int32_t k = cstart[lo], e = cstart[hi]; k < e; ++k) {
+    double* a = acc[ci[k] - lo];
+    _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), _mm256_loadu_pd(f + 4 * k)));
+  }
+  for (int32_t s = jstart[lo], e = jstart[hi]; s < e; ++s) {
+    const int32_t k = jlist[s];
+    double* a = acc[cj[k] - lo];
+    // (fx, fy, ti, tj) -> (fx, fy, tj, ti); lanes 0, 1 subtracted, 2 added
+    const __m256d w = _mm256_permute4x64_pd(_mm256_loadu_pd(f + 4 * k), 0xB4);
+    const __m256d v = _mm256_load_pd(a);
+    _mm256_store_pd(a, _mm256_blend_pd(_mm256_sub_pd(v, w), _mm256_add_pd(v, w), 0xC));
+  }
+  for (int32_t k = wstart[lo], e = wstart[hi]; k < e; ++k) {
+    double* a = acc[wp[k] - lo];
+    a[0] += wfx[k];
+    a[1] += wfy[k];
+    a[2] += wtq[k];
+  }
+  // out, four particles at a time: their four sums transposed into fx, fy, torque vectors
+  int64_t q = 0;
+  for (; q + 4 <= m; q += 4) {
+    const __m256d r0 = _mm256_load_pd(acc[q]), r1 = _mm256_load_pd(acc[q + 1]);
+    const __m256d r2 = _mm256_load_pd(acc[q + 2]), r3 = _mm256_load_pd(acc[q + 3]);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    _mm256_storeu_pd(pfx + lo + q, _mm256_permute2f128_pd(t0, t2, 0x20));
+    _mm256_storeu_pd(pfy + lo + q, _mm256_permute2f128_pd(t1, t3, 0x20));
+    _mm256_storeu_pd(ptq + lo + q, _mm256_permute2f128_pd(t0, t2, 0x31));
+  }
+  for (; q < m; ++q) {
+    pfx[lo + q] = acc[q][0];
+    pfy[lo + q] = acc[q][1];
+    ptq[lo + q] = acc[q][2];
+  }
+}
+#endif
 
 // A rigid cluster's step: its members' forces summed about its centroid, the damped
 // leapfrog of the body, the members placed on it; its damping work, kinetic energy and
@@ -626,6 +687,7 @@ void Simulation::integrate() {
                        px, py, pth, pvx, pvy, pom, xb, yb, cluster_damp_.data(),
                        cluster_ke_.data(), cluster_disp2_.data(), gx, gy, alpha, dt};
   int threads_used = 1;
+  [[maybe_unused]] const bool vector_gather = contact::vector_kernels();
 #pragma omp parallel if (n > kParallelMin)
   {
   const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -640,7 +702,18 @@ void Simulation::integrate() {
     // same order for any thread count). The three lists of the block's particles are
     // contiguous, so each is one flat loop that adds into the particle's entry: no loop
     // per particle, whose trip counts of 0-5 mispredicted a branch or more per particle.
+    // With AVX2, gather_block_avx2 does the same with one vector per particle's sum.
     const int64_t lo = b * kPartBlock;
+#if CLAYDEM_GATHER_AVX2
+    // (where the block has at least two entries per particle: on sparse blocks, a loose
+    // deposition's, zeroing and copying out the accumulators costs more than it saves)
+    const int64_t entries = (cstart[hi] - cstart[lo]) + (jstart[hi] - jstart[lo]);
+    if (vector_gather && entries >= 2 * (hi - lo)) {
+      gather_block_avx2(lo, hi, cstart, jstart, jlist, ci, cj, cforce, wstart, wp, wfx, wfy,
+                        wtq, pfx, pfy, ptq);
+    } else
+#endif
+    {
     for (int64_t i = lo; i < hi; ++i) {
       pfx[i] = 0.0;
       pfy[i] = 0.0;
@@ -664,6 +737,7 @@ void Simulation::integrate() {
       pfx[i] += wfx[k];
       pfy[i] += wfy[k];
       ptq[i] += wtq[k];
+    }
     }
     // The leapfrog (leapfrog_block), then its energy terms summed in particle order,
     // skipping cluster members: the same sums, in the same order, as one loop that
