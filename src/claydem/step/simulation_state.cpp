@@ -348,6 +348,12 @@ void Simulation::load_state(core::ByteReader& r) {
   r.tag("end");
   validate_indices();
   mass_cache_n_ = static_cast<size_t>(-1);  // rebuilt from inv_mass at the next step
+  // The clusters' member spans and the integration's block costs are derived from the
+  // loaded arrays at the next step (a checkpoint resumes without a rebuild; kept from
+  // before the load, the spans could be another state's, and a thread could step a
+  // cluster whose member the other thread writes back).
+  cluster_lo_.clear();
+  part_cost_prefix_.clear();
 }
 
 }  // namespace claydem::step
