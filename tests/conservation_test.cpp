@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "claydem/core/bytes.h"
 #include "claydem/generate/lattice.h"
 #include "test_util.h"
 
@@ -210,29 +211,38 @@ TEST(Determinism, BondedPackingSameHashForOneAndTwoThreads) {
 // clusters' members lie far apart in the arrays, on both sides of a thread's share), on a
 // floor and shaken: the same bits for 1 and 2 threads, the clusters stepped inside the
 // integration's region or after it.
+// 1200 two-disc clusters among 600 free discs on a floor, shaken (`seed`), reordered by
+// cell at every rebuild, so that some clusters' members lie far apart in the arrays.
+step::Simulation clusters_bed(uint64_t seed) {
+  auto s = test::make_sim(1e7, 1e7, 0.4);
+  s.settings.gravity = {0.0, -9.81};
+  s.settings.local_damping = 0.2;
+  s.settings.reorder_every = 1;
+  const double D = 0.004;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 0.3);
+  for (int k = 0; k < 1800; ++k) {
+    const double x = 0.0042 * (k % 60), y = 0.003 + 0.0042 * (k / 60);
+    if (k % 3 == 0) {
+      s.particles.add_disc(x, y, 0.45 * D, 2000.0, 0);
+    } else {
+      s.add_cluster({{{x - 0.2 * D, y}, 0.3 * D}, {{x + 0.2 * D, y}, 0.25 * D}}, 2000.0, 0);
+      s.clusters.vx.back() = g(rng);
+      s.clusters.omega.back() = 10.0 * g(rng);
+    }
+  }
+  s.walls.push_back(test::line_wall({0, 0}, {0, 1}));
+  s.settings.skin = 0.0004;
+  s.settings.dt = s.estimate_timestep(0.2);
+  return s;
+}
+
+// The clusters on 1 and 2 threads: the same bits, with clusters stepped inside the
+// integration's region (their members all in one thread's share) or after it.
 TEST(Determinism, ClustersSameHashForOneAndTwoThreads) {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
-    auto s = test::make_sim(1e7, 1e7, 0.4);
-    s.settings.gravity = {0.0, -9.81};
-    s.settings.local_damping = 0.2;
-    s.settings.reorder_every = 1;
-    const double D = 0.004;
-    std::mt19937_64 rng(3);
-    std::normal_distribution<double> g(0.0, 0.3);
-    for (int k = 0; k < 1800; ++k) {
-      const double x = 0.0042 * (k % 60), y = 0.003 + 0.0042 * (k / 60);
-      if (k % 3 == 0) {
-        s.particles.add_disc(x, y, 0.45 * D, 2000.0, 0);
-      } else {
-        s.add_cluster({{{x - 0.2 * D, y}, 0.3 * D}, {{x + 0.2 * D, y}, 0.25 * D}}, 2000.0, 0);
-        s.clusters.vx.back() = g(rng);
-        s.clusters.omega.back() = 10.0 * g(rng);
-      }
-    }
-    s.walls.push_back(test::line_wall({0, 0}, {0, 1}));
-    s.settings.skin = 0.0004;
-    s.settings.dt = s.estimate_timestep(0.2);
+    auto s = clusters_bed(3);
     s.run(800);
     return std::make_tuple(s.state_hash(), s.rebuilds, s.clusters_stepped_late());
   };
@@ -243,6 +253,28 @@ TEST(Determinism, ClustersSameHashForOneAndTwoThreads) {
   EXPECT_GT(std::get<2>(two), 0);              // two: some across the boundary
   EXPECT_EQ(std::get<0>(one), std::get<0>(two));
   EXPECT_EQ(std::get<1>(one), std::get<1>(two));
+}
+
+// A clustered state loaded into a simulation that has as many clusters, elsewhere in its
+// arrays (another seed, never reordered), continues as the original does: nothing derived
+// from the old arrays (the clusters' member spans) survives the load.
+TEST(Determinism, ClusteredStateLoadedOverAnotherContinuesTheSame) {
+  omp_set_num_threads(2);
+  auto a = clusters_bed(3);
+  a.run(300);
+  auto b = clusters_bed(4);
+  b.settings.reorder_every = 0;  // its clusters' members stay in creation order
+  b.run(500);
+  ASSERT_EQ(a.clusters.size(), b.clusters.size());
+  core::ByteWriter w;
+  a.save_state(w);
+  const std::string bytes = w.take();
+  core::ByteReader r(bytes);
+  b.load_state(r);
+  a.run(500);
+  b.run(500);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(a.state_hash(), b.state_hash());
 }
 
 // A simulation copied after a 2-thread neighbour build (over 4096 particles, so the
