@@ -140,14 +140,8 @@ CLAYDEM_AVX2 V vabs(V x) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x); }
 CLAYDEM_AVX2 V lt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
 CLAYDEM_AVX2 V le(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LE_OQ); }
 CLAYDEM_AVX2 V gt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
-// (the masked forms with every lane on: the plain ones start from an undefined register,
-// which GCC 12 warns about)
-CLAYDEM_AVX2 V gather(const double* base, __m128i idx) {
-  const V on = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, idx, on, 8);
-}
-// four loads and inserts: on processors with the gather-data-sampling fix, the gather
-// instruction is several times slower than that
+// Four loads and inserts, not the vgatherdpd instruction: measured slower here (on
+// processors with the gather-data-sampling fix it is several times slower).
 CLAYDEM_AVX2 V load4(const double* base, const int32_t* id) {
   return _mm256_setr_pd(base[id[0]], base[id[1]], base[id[2]], base[id[3]]);
 }
@@ -176,11 +170,6 @@ CLAYDEM_AVX2 V load_first(const double* base, const FirstMembers& f) {
   if (!f.near) return load4(base, f.id);
   const __m256i v = _mm256_castpd_si256(_mm256_loadu_pd(base + f.i0));
   return _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(v, f.perm));
-}
-CLAYDEM_AVX2 V gather_mask(const uint64_t* base, __m128i idx) {
-  return _mm256_castsi256_pd(_mm256_mask_i32gather_epi64(
-      _mm256_setzero_si256(), reinterpret_cast<const long long*>(base), idx,
-      _mm256_set1_epi64x(-1), 8));
 }
 CLAYDEM_AVX2 V splat_mask(bool b) {
   return _mm256_castsi256_pd(_mm256_set1_epi64x(b ? -1 : 0));
