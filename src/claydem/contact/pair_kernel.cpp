@@ -19,6 +19,7 @@ void LawColumns::assign(const std::vector<PairLaw>& laws) {
   for (auto* v : {&kn, &ks, &mu, &an, &as, &beta}) v->resize(n);
   max_form.resize(n);
   breaks.resize(n);
+  any_beta = false;
   for (size_t k = 0; k < n; ++k) {
     const PairLaw& L = laws[k];
     kn[k] = L.kn;
@@ -27,6 +28,7 @@ void LawColumns::assign(const std::vector<PairLaw>& laws) {
     an[k] = L.an;
     as[k] = L.as;
     beta[k] = L.beta;
+    any_beta |= L.beta > 0.0;
     max_form[k] = (L.rule == BondRule::kPfc || L.rule == BondRule::kLaw2) ? ~uint64_t{0} : 0;
     breaks[k] = (L.rule == BondRule::kPfc || L.rule == BondRule::kLaw1) ? ~uint64_t{0} : 0;
   }
@@ -451,8 +453,7 @@ __attribute__((target("avx2"))) void pair_groups(const PairArgs& a, int64_t lo, 
 // Pairs [lo, hi): four at a time, the rest (fewer than four) by the scalar kernel.
 void pair_block_avx2(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
   const int64_t n4 = lo + ((hi - lo) & ~int64_t{3});
-  bool any_beta = false;
-  for (double b : a.columns->beta) any_beta |= b > 0.0;
+  const bool any_beta = a.columns->any_beta;
   if (a.nm == 1)
     any_beta ? pair_groups<true, true>(a, lo, n4, s) : pair_groups<true, false>(a, lo, n4, s);
   else

@@ -28,6 +28,7 @@ struct LawColumns {
   std::vector<double> kn, ks, mu, an, as, beta;
   std::vector<uint64_t> max_form;  // all ones: pfc/law2 (max(Cs, mu fn)); 0: law1/law3 (sum)
   std::vector<uint64_t> breaks;    // all ones: pfc/law1 (the bond is lost in shear)
+  bool any_beta = false;           // some law has viscous damping
   void assign(const std::vector<PairLaw>& laws);
 };
 
