@@ -18,6 +18,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)  # the pictures' writer (io/png_write)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)  # calibration optimiser
 # MPI (OpenMPI from Debian): `mpirun -np N claydem calibrate` spreads the fresh-sample
 # checks over ranks (calibrate/distributed.h). Optional: without it there is one rank.
@@ -38,7 +39,7 @@ set_property(TARGET claydem_lib PROPERTY POSITION_INDEPENDENT_CODE ON)
 set_target_properties(claydem_lib PROPERTIES OUTPUT_NAME claydem)
 target_include_directories(claydem_lib PUBLIC src)
 target_link_libraries(claydem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
-                      nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::NLOPT)
+                      nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::PNG PkgConfig::NLOPT)
 if(MPI_CXX_FOUND AND NOT CLAYDEM_SANITIZE)
   target_link_libraries(claydem_lib PUBLIC MPI::MPI_CXX)
   target_compile_definitions(claydem_lib PRIVATE CLAYDEM_HAVE_MPI)

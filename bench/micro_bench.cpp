@@ -10,6 +10,8 @@
 //   BM_NeighbourBuild    NeighbourFinder::build: cell binning + candidate pairs.
 //   BM_Rebuild           Simulation::rebuild() without reordering: build + history merge
 //                        + contact indexing + wall candidates.
+//   BM_RenderFrame       io::render_png of the 10k bed (a crack frame of the cap cover:
+//                        drawing, PNG compression, the write), into the temporary folder.
 // Every benchmark takes the OpenMP thread count as its argument (1, 2).
 // Data folder: $CLAYDEM_PEERS_DIR, else the compiled-in CLAYDEM_PEERS_DIR.
 #include <benchmark/benchmark.h>
@@ -17,9 +19,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
+#include "claydem/io/render_png.h"
 #include "peers_problems.h"
 
 using namespace claydem;
@@ -146,9 +150,19 @@ void BM_Rebuild(benchmark::State& st) {
 
 }  // namespace
 
+void BM_RenderFrame(benchmark::State& st) {
+  bench::Problem pb = warmed_p3();
+  const char* tmp = std::getenv("TMPDIR");
+  const std::string path = std::string(tmp ? tmp : "/tmp") + "/claydem_bench_frame.png";
+  for (auto _ : st) io::render_png(pb.sim, path, "P3 10k bed");
+  std::remove(path.c_str());
+  st.counters["discs"] = static_cast<double>(pb.sim.particles.size());
+}
+
 BENCHMARK(BM_ContactForcePass)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NeighbourBuild)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Rebuild)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
+BENCHMARK(BM_RenderFrame)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -1,4 +1,5 @@
 #include "claydem/io/plot_png.h"
+#include "claydem/io/png_write.h"
 
 #include <cairo.h>
 
@@ -153,11 +154,13 @@ void plot_png(const Plot& plot, const std::string& path, int W, int H) {
     cairo_show_text(cr, m.label.c_str());
   }
   cairo_destroy(cr);
-  const std::string tmp = path + ".tmp";
-  const cairo_status_t st = cairo_surface_write_to_png(surf, tmp.c_str());
+  try {
+    write_png(surf, path, 6);
+  } catch (...) {
+    cairo_surface_destroy(surf);
+    throw;
+  }
   cairo_surface_destroy(surf);
-  if (st != CAIRO_STATUS_SUCCESS || std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace claydem::io

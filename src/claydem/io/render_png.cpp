@@ -1,4 +1,5 @@
 #include "claydem/io/render_png.h"
+#include "claydem/io/png_write.h"
 
 #include <cairo.h>
 
@@ -10,6 +11,10 @@
 #include <vector>
 
 namespace claydem::io {
+
+// zlib level of the frames and pictures: with the Sub filter, level 3 writes the cap
+// cover's 1600 x 407 frame twice as fast as Cairo's own writer, and a smaller file
+constexpr int kFrameLevel = 3;
 
 void render_png(const step::Simulation& sim, const std::string& path, const std::string& title,
                 int width_px) {
@@ -67,21 +72,26 @@ void render_png(const step::Simulation& sim, const std::string& path, const std:
     if ((f & contact::kBonded) && (f & contact::kYielded))
       yielded[sim.contacts.i[k]] = yielded[sim.contacts.j[k]] = 1;
   }
-  cairo_set_line_width(cr, std::max(1.0, 0.08 * scale * 0.01));
+  // Each disc as two fills, the outline's colour at r + w/2 then the disc's at r - w/2: the
+  // pixels of a fill and a stroke of width w on r, at less than half the cost of a stroke.
   for (size_t i = 0; i < p.size(); ++i) {
     const double* c = palette[p.material[i] % 6];
-    cairo_new_path(cr);
-    cairo_arc(cr, X(p.x[i]), Y(p.y[i]), std::max(0.5, p.r[i] * scale), 0, 2 * std::numbers::pi);
-    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    cairo_fill_preserve(cr);
+    const double X0 = X(p.x[i]), Y0 = Y(p.y[i]), R = std::max(0.5, p.r[i] * scale);
+    const double w = broken[i] > 0 || yielded[i] ? 2.0 : 0.5;
     if (broken[i] > 0)
       cairo_set_source_rgb(cr, 0.85, 0.0, 0.0);
     else if (yielded[i])
       cairo_set_source_rgb(cr, 1.0, 0.55, 0.0);
     else
       cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    cairo_set_line_width(cr, broken[i] > 0 || yielded[i] ? 2.0 : 0.5);
-    cairo_stroke(cr);
+    cairo_new_path(cr);
+    cairo_arc(cr, X0, Y0, R + 0.5 * w, 0, 2 * std::numbers::pi);
+    cairo_fill(cr);
+    if (R > 0.5 * w) {
+      cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+      cairo_arc(cr, X0, Y0, R - 0.5 * w, 0, 2 * std::numbers::pi);
+      cairo_fill(cr);
+    }
   }
   for (const auto& e : sim.events) {
     cairo_new_path(cr);
@@ -115,11 +125,13 @@ void render_png(const step::Simulation& sim, const std::string& path, const std:
     cairo_stroke(cr);
   }
   cairo_destroy(cr);
-  const std::string tmp = path + ".tmp";
-  const cairo_status_t st = cairo_surface_write_to_png(surf, tmp.c_str());
+  try {
+    write_png(surf, path, kFrameLevel);
+  } catch (...) {
+    cairo_surface_destroy(surf);
+    throw;
+  }
   cairo_surface_destroy(surf);
-  if (st != CAIRO_STATUS_SUCCESS || std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot write " + path + ": " + cairo_status_to_string(st));
 }
 
 }  // namespace claydem::io
