@@ -24,8 +24,8 @@ Region model_region(const step::Simulation& s) {
 }
 
 void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable_dt,
-                const Region& region) {
-  const step::Energies e = s.energies();
+                const Region& region, const step::Energies* energies) {
+  const step::Energies e = energies ? *energies : s.energies();
   std::string what;
   bool bad = !std::isfinite(e.kinetic) || !std::isfinite(e.strain);
   for (size_t i = 0; i < s.particles.size() && !bad; ++i)

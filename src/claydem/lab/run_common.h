@@ -20,8 +20,9 @@ Region model_region(const step::Simulation& s);
 // Throws RunError (naming the step and the likely cause) when the state is no longer
 // physical: non-finite values, a particle thrown out of `region`, or an overlap beyond
 // half the smaller radius (springs that soft let particles pass through each other).
+// energies: s.energies() where the caller has them for this step (else computed here).
 void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable_dt,
-                const Region& region);
+                const Region& region, const step::Energies* energies = nullptr);
 
 // events.csv: every bond failure (step, time, point, particles, mode, forces).
 void write_events(const step::Simulation& s, const std::string& path);

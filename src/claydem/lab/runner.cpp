@@ -56,8 +56,9 @@ struct History {
   // Balance: K + U + P + dissipated (local and viscous damping, friction slip, the springs
   // of bonds that broke open) - work of the walls stays equal to its value at the first row (plus the strain energy of bonds
   // installed since, see bonds_installed). Updates last_error and last_scale.
-  step::Energies balance(const step::Simulation& s) {
-    const step::Energies e = s.energies();
+  step::Energies balance(const step::Simulation& s) { return balance(s.energies()); }
+  // (the same, from this step's energies)
+  const step::Energies& balance(const step::Energies& e) {
     const double total = e.kinetic + e.strain + e.potential + e.damping + e.friction +
                          e.bond_released - e.wall_work;
     if (!have_e0) {
@@ -75,8 +76,9 @@ struct History {
   void bonds_installed(double energy) {
     if (have_e0) e0 += energy;
   }
-  void row(const step::Simulation& s, const std::string& stage) {
-    const step::Energies e = balance(s);
+  void row(const step::Simulation& s, const std::string& stage) { row(s, stage, s.energies()); }
+  void row(const step::Simulation& s, const std::string& stage, const step::Energies& energies) {
+    const step::Energies& e = balance(energies);
     out << s.step_count << "," << s.time << "," << stage << "," << s.settings.dt << "," << e.kinetic
         << "," << e.strain << "," << e.potential << "," << e.damping << "," << e.friction << ","
         << e.wall_work << "," << e.bond_strain << "," << e.bond_released << "," << last_error << "," << s.unbalanced_ratio() << ","
@@ -366,8 +368,8 @@ class StageRun {
 
   // Energy created from nothing (the balance gains more than a quarter of all the energy
   // exchanged): an unstable integration, caught before positions become non-finite.
-  void check_energy(double stable_dt) {
-    const step::Energies e = hist_.balance(sim_);
+  void check_energy(double stable_dt, const step::Energies& energies) {
+    const step::Energies& e = hist_.balance(energies);
     if (!(hist_.last_error > kCreatedEnergyFraction * hist_.last_scale) || hist_.last_scale <= 0.0)
       return;
     std::ostringstream m;
@@ -419,10 +421,14 @@ class StageRun {
           }
           const int64_t n = sim_.step_count - pr_.step0;
           const bool row_due = n % st.history_every == 0, check_due = n % st.check_every == 0;
-          // never a non-finite number in history.csv: the checks run before a row
-          if (row_due || check_due) check_sane(sim_, sc_, stable_dt, pr_.region);
-          if (row_due) hist_.row(sim_, st.name);
-          if (check_due) check_energy(stable_dt);
+          // never a non-finite number in history.csv: the checks run before a row (the
+          // step's energies computed once for the three)
+          if (row_due || check_due) {
+            const step::Energies e = sim_.energies();
+            check_sane(sim_, sc_, stable_dt, pr_.region, &e);
+            if (row_due) hist_.row(sim_, st.name, e);
+            if (check_due) check_energy(stable_dt, e);
+          }
           reason = stage_stop(st, sim_, n, pr_.t0);
           if (!reason.empty()) break;
           if (!opt_.quiet && (n & 255) == 0)

@@ -960,6 +960,8 @@ int64_t Simulation::contacts_touching() const {
   return n;
 }
 
+// (sqrt, not std::hypot, for the magnitudes: forces need no guard against overflow, and
+// hypot made this scan 0.6 ms on the cap cover, at every history row and stage check)
 double Simulation::unbalanced_ratio() const {
   const auto& p = particles;
   double fsum = 0.0;
@@ -968,13 +970,15 @@ double Simulation::unbalanced_ratio() const {
     if (p.body[i] >= 0 || p.fixity[i] == (core::kFixVx | core::kFixVy | core::kFixSpin))
       continue;
     const double m = 1.0 / p.inv_mass[i];
-    fsum += std::hypot(p.fx[i] + m * settings.gravity.x, p.fy[i] + m * settings.gravity.y);
+    const double fx = p.fx[i] + m * settings.gravity.x, fy = p.fy[i] + m * settings.gravity.y;
+    fsum += std::sqrt(fx * fx + fy * fy);
     ++nbody;
   }
   for (size_t b = 0; b < clusters.size(); ++b) {
     const double m = clusters.mass[b];
-    fsum += std::hypot(clusters.fx[b] + m * settings.gravity.x,
-                       clusters.fy[b] + m * settings.gravity.y);
+    const double fx = clusters.fx[b] + m * settings.gravity.x;
+    const double fy = clusters.fy[b] + m * settings.gravity.y;
+    fsum += std::sqrt(fx * fx + fy * fy);
     ++nbody;
   }
   double csum = 0.0;
@@ -982,13 +986,13 @@ double Simulation::unbalanced_ratio() const {
   const auto& c = contacts;
   for (size_t k = 0; k < c.size(); ++k)
     if (c.flags[k] & contact::kTouching) {
-      csum += std::hypot(c.force[k].fx, c.force[k].fy);
+      csum += std::sqrt(c.force[k].fx * c.force[k].fx + c.force[k].fy * c.force[k].fy);
       ++ncont;
     }
   const auto& w = wall_contacts;
   for (size_t k = 0; k < w.size(); ++k)
     if (w.flags[k] & contact::kTouching) {
-      csum += std::hypot(w.fx[k], w.fy[k]);
+      csum += std::sqrt(w.fx[k] * w.fx[k] + w.fy[k] * w.fy[k]);
       ++ncont;
     }
   if (ncont == 0 || nbody == 0 || csum == 0.0) return 0.0;
