@@ -67,8 +67,42 @@ inline double pick(uint64_t mask, double a, double b) {
   // 4-byte fields in the loop below, GCC took 32 particles per vector iteration (the lanes
   // of the narrowest type), 8 registers per variable, and spilled most of them.
   uint64_t bits[kLeapfrogBlockMax];
-  for (int64_t i = lo; i < hi; ++i)
+  uint64_t all_free = 8;
+  for (int64_t i = lo; i < hi; ++i) {
     bits[i - lo] = static_cast<uint64_t>(pfix[i]) | (static_cast<uint64_t>(pbody[i] < 0) << 3);
+    all_free &= bits[i - lo] == 8 ? 8 : 0;
+  }
+  if (all_free) {
+    // Every particle of the block free and unfixed (most blocks): the loop below without
+    // its selects (each of which would pick the first value: the same bits), a quarter of
+    // its instructions.
+    for (int64_t i = lo; i < hi; ++i) {
+      const double im = pim[i], ii = pii[i];
+      const double m = pm[i];
+      double Fx = pfx[i] + m * gx, Fy = pfy[i] + m * gy, T = ptq[i];
+      const double vx0 = pvx[i], vy0 = pvy[i], w0 = pom[i];
+      const double dFx = -alpha * Fx * sgn(Fx * vx0);
+      const double dFy = -alpha * Fy * sgn(Fy * vy0);
+      const double dT = -alpha * T * sgn(T * w0);
+      Fx += dFx;
+      Fy += dFy;
+      T += dT;
+      const double vx1 = vx0 + Fx * im * dt, vy1 = vy0 + Fy * im * dt, w1 = w0 + T * ii * dt;
+      const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
+      dmp[i - lo] = (dFx * vxm + dFy * vym + dT * wm) * dt;
+      kin[i - lo] = 0.5 * m * (vxm * vxm + vym * vym) + phi[i] * wm * wm;
+      const double x1 = px[i] + vx1 * dt, y1 = py[i] + vy1 * dt, th1 = pth[i] + w1 * dt;
+      pvx[i] = vx1;
+      pvy[i] = vy1;
+      pom[i] = w1;
+      px[i] = x1;
+      py[i] = y1;
+      pth[i] = th1;
+      const double ddx = x1 - xb[i], ddy = y1 - yb[i];
+      dsq[i - lo] = ddx * ddx + ddy * ddy;
+    }
+    return;
+  }
   for (int64_t i = lo; i < hi; ++i) {
     const uint64_t fix = bits[i - lo];
     const uint64_t free_body = 0 - (fix >> 3);
