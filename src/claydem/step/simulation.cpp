@@ -133,7 +133,7 @@ inline double pick(uint64_t mask, double a, double b) {
     py[i] = pick(free_body, y1, y0);
     pth[i] = pick(free_body, th1, th0);
     const double ddx = x1 - xb[i], ddy = y1 - yb[i];
-    dsq[i - lo] = ddx * ddx + ddy * ddy;
+    dsq[i - lo] = pick(free_body, ddx * ddx + ddy * ddy, 0.0);  // (a member's: its body's)
   }
 }
 
@@ -783,7 +783,17 @@ void Simulation::integrate() {
       if (pbody[i] >= 0) continue;  // cluster member: integrated with its body
       damp -= dmp[i - lo];
       ke += kin[i - lo];
-      disp2 = std::max(disp2, dsq[i - lo]);
+    }
+    // The largest squared displacement (0 for a member): a max is the same in any order,
+    // so four chains of it (one chain of maxsd was the loop's critical path).
+    {
+      double m4[4] = {0.0, 0.0, 0.0, 0.0};
+      const int64_t nq = hi - lo;
+      int64_t q = 0;
+      for (; q + 4 <= nq; q += 4)
+        for (int l = 0; l < 4; ++l) m4[l] = std::max(m4[l], dsq[q + l]);
+      for (; q < nq; ++q) m4[0] = std::max(m4[0], dsq[q]);
+      disp2 = std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3]));
     }
     damp_blocks[b] = damp;
     ke_blocks[b] = ke;
