@@ -833,17 +833,22 @@ void Simulation::integrate() {
   // the blocks in order (the sums of the cluster pass of sessions 4-6: the same bits).
   double damp_sum = 0.0, ke_sum = 0.0;
   for (int64_t blk = 0; blk * kClusterBlock < nbody; ++blk) {
-    double damp = 0.0, ke = 0.0, disp2 = 0.0;
+    double damp = 0.0, ke = 0.0;
     for (int64_t b = blk * kClusterBlock, hi = std::min(nbody, (blk + 1) * kClusterBlock);
          b < hi; ++b) {
       damp -= cluster_damp_[b];
       ke += cluster_ke_[b];
-      disp2 = std::max(disp2, cluster_disp2_[b]);
     }
     damp_sum += damp;
     ke_sum += ke;
-    max_disp2_ = std::max(max_disp2_, disp2);
   }
+  // (the largest displacement in four max chains, as for the particles: the same value)
+  double m4[4] = {0.0, 0.0, 0.0, 0.0};
+  int64_t b = 0;
+  for (; b + 4 <= nbody; b += 4)
+    for (int l = 0; l < 4; ++l) m4[l] = std::max(m4[l], cluster_disp2_[b + l]);
+  for (; b < nbody; ++b) m4[0] = std::max(m4[0], cluster_disp2_[b]);
+  max_disp2_ = std::max(max_disp2_, std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3])));
   damping_work_ += damp_sum;
   kinetic_ += ke_sum;
 }
