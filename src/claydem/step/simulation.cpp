@@ -210,56 +210,89 @@ struct ClusterStep {
   double gx, gy, alpha, dt;
 };
 
-inline void step_cluster(const ClusterStep& s, int64_t b) {
+// The step of the clusters list[0 .. n), n <= kClusterBatch, in three passes over the
+// batch: each cluster's sums, damped leapfrog and orientation; the cosines and sines; the
+// members placed. Each cluster gets the operations of stepping it alone, in the same order
+// (the same bits); the batch gives the processor independent clusters side by side, where
+// one cluster at a time was a chain of latencies (a division, then sin and cos, then the
+// members).
+constexpr int kClusterBatch = 8;
+inline void step_clusters(const ClusterStep& s, const int32_t* list, int n) {
   const double gx = s.gx, gy = s.gy, alpha = s.alpha, dt = s.dt;
-  const double mass = s.mass[b], inertia = s.inertia[b];
-  const double x0 = s.x[b], y0 = s.y[b];
-  const int32_t m0 = s.first[b], m1 = s.first[b] + s.count[b];
-  double Fx = mass * gx, Fy = mass * gy, T = 0.0;
-  for (int32_t m = m0; m < m1; ++m) {
-    const int32_t k = s.member[m];
-    Fx += s.pfx[k];
-    Fy += s.pfy[k];
-    T += (s.px[k] - x0) * s.pfy[k] - (s.py[k] - y0) * s.pfx[k] + s.ptq[k];
+  double X1[kClusterBatch], Y1[kClusterBatch], TH1[kClusterBatch];
+  double VX1[kClusterBatch], VY1[kClusterBatch], W1[kClusterBatch];
+  for (int q = 0; q < n; ++q) {
+    const int32_t b = list[q];
+    const double mass = s.mass[b], inertia = s.inertia[b];
+    const double x0 = s.x[b], y0 = s.y[b];
+    const int32_t m0 = s.first[b], m1 = s.first[b] + s.count[b];
+    double Fx = mass * gx, Fy = mass * gy, T = 0.0;
+    for (int32_t m = m0; m < m1; ++m) {
+      const int32_t k = s.member[m];
+      Fx += s.pfx[k];
+      Fy += s.pfy[k];
+      T += (s.px[k] - x0) * s.pfy[k] - (s.py[k] - y0) * s.pfx[k] + s.ptq[k];
+    }
+    s.fx[b] = Fx - mass * gx;
+    s.fy[b] = Fy - mass * gy;
+    s.tq[b] = T;
+    const double vx0 = s.vx[b], vy0 = s.vy[b], w0 = s.om[b];
+    const double dFx = -alpha * Fx * sgn(Fx * vx0), dFy = -alpha * Fy * sgn(Fy * vy0);
+    const double dT = -alpha * T * sgn(T * w0);
+    Fx += dFx;
+    Fy += dFy;
+    T += dT;
+    const double vx1 = vx0 + Fx / mass * dt, vy1 = vy0 + Fy / mass * dt;
+    const double w1 = w0 + T / inertia * dt;
+    const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
+    s.damp[b] = (dFx * vxm + dFy * vym + dT * wm) * dt;
+    s.ke[b] = 0.5 * mass * (vxm * vxm + vym * vym) + 0.5 * inertia * wm * wm;
+    s.vx[b] = vx1;
+    s.vy[b] = vy1;
+    s.om[b] = w1;
+    const double x1 = x0 + vx1 * dt, y1 = y0 + vy1 * dt, th1 = s.th[b] + w1 * dt;
+    s.x[b] = x1;
+    s.y[b] = y1;
+    s.th[b] = th1;
+    X1[q] = x1;
+    Y1[q] = y1;
+    TH1[q] = th1;
+    VX1[q] = vx1;
+    VY1[q] = vy1;
+    W1[q] = w1;
   }
-  s.fx[b] = Fx - mass * gx;
-  s.fy[b] = Fy - mass * gy;
-  s.tq[b] = T;
-  const double vx0 = s.vx[b], vy0 = s.vy[b], w0 = s.om[b];
-  const double dFx = -alpha * Fx * sgn(Fx * vx0), dFy = -alpha * Fy * sgn(Fy * vy0);
-  const double dT = -alpha * T * sgn(T * w0);
-  Fx += dFx;
-  Fy += dFy;
-  T += dT;
-  const double vx1 = vx0 + Fx / mass * dt, vy1 = vy0 + Fy / mass * dt;
-  const double w1 = w0 + T / inertia * dt;
-  const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
-  s.damp[b] = (dFx * vxm + dFy * vym + dT * wm) * dt;
-  s.ke[b] = 0.5 * mass * (vxm * vxm + vym * vym) + 0.5 * inertia * wm * wm;
-  s.vx[b] = vx1;
-  s.vy[b] = vy1;
-  s.om[b] = w1;
-  const double x1 = x0 + vx1 * dt, y1 = y0 + vy1 * dt, th1 = s.th[b] + w1 * dt;
-  s.x[b] = x1;
-  s.y[b] = y1;
-  s.th[b] = th1;
-  const double cs = std::cos(th1), sn = std::sin(th1);
-  double disp2 = 0.0;
-  for (int32_t m = m0; m < m1; ++m) {
-    const int32_t k = s.member[m];
-    const double ox = cs * s.mdx[m] - sn * s.mdy[m];
-    const double oy = sn * s.mdx[m] + cs * s.mdy[m];
-    const double xk = x1 + ox, yk = y1 + oy;
-    s.px[k] = xk;
-    s.py[k] = yk;
-    s.pvx[k] = vx1 - w1 * oy;
-    s.pvy[k] = vy1 + w1 * ox;
-    s.pom[k] = w1;
-    s.pth[k] = th1;
-    const double ddx = xk - s.xb[k], ddy = yk - s.yb[k];
-    disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
+  double CS[kClusterBatch], SN[kClusterBatch];
+  for (int q = 0; q < n; ++q) {
+    CS[q] = std::cos(TH1[q]);
+    SN[q] = std::sin(TH1[q]);
   }
-  s.disp2[b] = disp2;  // (a max over squares: any grouping gives the same value)
+  for (int q = 0; q < n; ++q) {
+    const int32_t b = list[q];
+    const int32_t m0 = s.first[b], m1 = s.first[b] + s.count[b];
+    const double cs = CS[q], sn = SN[q], x1 = X1[q], y1 = Y1[q], th1 = TH1[q];
+    const double vx1 = VX1[q], vy1 = VY1[q], w1 = W1[q];
+    double disp2 = 0.0;
+    for (int32_t m = m0; m < m1; ++m) {
+      const int32_t k = s.member[m];
+      const double ox = cs * s.mdx[m] - sn * s.mdy[m];
+      const double oy = sn * s.mdx[m] + cs * s.mdy[m];
+      const double xk = x1 + ox, yk = y1 + oy;
+      s.px[k] = xk;
+      s.py[k] = yk;
+      s.pvx[k] = vx1 - w1 * oy;
+      s.pvy[k] = vy1 + w1 * ox;
+      s.pom[k] = w1;
+      s.pth[k] = th1;
+      const double ddx = xk - s.xb[k], ddy = yk - s.yb[k];
+      disp2 = std::max(disp2, ddx * ddx + ddy * ddy);
+    }
+    s.disp2[b] = disp2;  // (a max over squares: any grouping gives the same value)
+  }
+}
+// The clusters list[0 .. n), a batch at a time.
+inline void step_cluster_list(const ClusterStep& s, const int32_t* list, size_t n) {
+  for (size_t q = 0; q < n; q += kClusterBatch)
+    step_clusters(s, list + q, static_cast<int>(std::min<size_t>(kClusterBatch, n - q)));
 }
 
 // Relative costs of the work items (estimates: a live contact's law against the
@@ -809,13 +842,21 @@ void Simulation::integrate() {
     const int64_t q1 = std::lower_bound(lo_sorted, lo_sorted + nbody, p1) - lo_sorted;
     auto& later = straddle_[t];
     later.clear();
+    int32_t batch[kClusterBatch];
+    int nbatch = 0;
     for (int64_t q = q0; q < q1; ++q) {
       const int32_t b = cluster_by_lo_[q];
-      if (cluster_hi_[b] < p1)
-        step_cluster(cs, b);
-      else
+      if (cluster_hi_[b] < p1) {
+        batch[nbatch++] = b;
+        if (nbatch == kClusterBatch) {
+          step_clusters(cs, batch, nbatch);
+          nbatch = 0;
+        }
+      } else {
         later.push_back(b);
+      }
     }
+    step_clusters(cs, batch, nbatch);
   }
   part_balance_.finish(t, nt);
   }
@@ -826,7 +867,7 @@ void Simulation::integrate() {
   for (int64_t b = 0; b < nb; ++b) max_disp2_ = std::max(max_disp2_, block_c_[b]);
   if (nbody == 0) return;
   for (int t = 0; t < threads_used; ++t) {
-    for (int32_t b : straddle_[t]) step_cluster(cs, b);
+    step_cluster_list(cs, straddle_[t].data(), straddle_[t].size());
     clusters_late_ += static_cast<int64_t>(straddle_[t].size());
   }
   // The clusters' energy terms: per block of kClusterBlock clusters in cluster order, then
