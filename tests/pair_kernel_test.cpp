@@ -109,7 +109,10 @@ struct Coverage {
 
 // Runs both kernels over blocks of `block` pairs, `steps` times (each step moves the
 // particles a little, so that the histories evolve), and compares every bit.
-void compare(uint32_t seed, int nm, int64_t block, int steps, bool banded, Coverage& cov) {
+// pair_law: the vector kernel reads each pair's law index (the engine's contacts.law)
+// instead of the particles' materials.
+void compare(uint32_t seed, int nm, int64_t block, int steps, bool banded, bool pair_law,
+             Coverage& cov) {
   State s = make_state(seed, nm, 24, banded);
   const auto laws = make_laws(nm, seed);
   for (size_t k = 0; k < s.ci.size(); ++k)
@@ -119,12 +122,17 @@ void compare(uint32_t seed, int nm, int64_t block, int steps, bool banded, Cover
   cols.assign(laws);
   State v = s;
   const int64_t nc = static_cast<int64_t>(s.ci.size());
+  std::vector<uint16_t> law(nc);
+  for (int64_t k = 0; k < nc; ++k)
+    law[k] = static_cast<uint16_t>(s.mat[s.ci[k]] * nm + s.mat[s.cj[k]]);
   for (int step = 0; step < steps; ++step) {
     for (int64_t lo = 0; lo < nc; lo += block) {
       const int64_t hi = std::min(nc, lo + block);
       contact::PairSums a, b;
       contact::pair_block_scalar(args_of(s, laws, cols, nm), lo, hi, a);
-      contact::pair_block(args_of(v, laws, cols, nm), lo, hi, b);
+      contact::PairArgs va = args_of(v, laws, cols, nm);
+      if (pair_law) va.pair_law = law.data();
+      contact::pair_block(va, lo, hi, b);
       ASSERT_TRUE(same_bits(a.slip, b.slip)) << "block " << lo << " step " << step;
       ASSERT_TRUE(same_bits(a.visc, b.visc)) << "block " << lo << " step " << step;
       ASSERT_TRUE(same_bits(a.released, b.released)) << "block " << lo << " step " << step;
@@ -162,12 +170,13 @@ TEST(PairKernel, VectorAndScalarGiveTheSameBits) {
   Coverage cov;
   for (int nm : {1, 3})
     for (bool banded : {false, true})
-      for (uint32_t seed : {1u, 2u, 3u, 4u, 5u})
-        for (int64_t block : {1, 3, 4, 5, 7, 64, 1021, 1024}) {
-          if (nm == 1 && banded) continue;
-          compare(seed, nm, block, 6, banded, cov);
-          if (HasFatalFailure()) return;
-        }
+      for (bool pair_law : {false, true})
+        for (uint32_t seed : {1u, 2u, 3u, 4u, 5u})
+          for (int64_t block : {1, 3, 4, 5, 7, 64, 1021, 1024}) {
+            if (nm == 1 && (banded || pair_law)) continue;
+            compare(seed, nm, block, 6, banded, pair_law, cov);
+            if (HasFatalFailure()) return;
+          }
   // the states took the law's branches
   EXPECT_GT(cov.live, 1000);
   EXPECT_GT(cov.events, 50);

@@ -30,6 +30,10 @@ struct ContactList {
   std::vector<uint8_t> flags;  // ContactFlag bits
   std::vector<PairForce> force;
   std::vector<int32_t> start, jstart, jlist;
+  // Each pair's law, material(i) * nm + material(j), where the model has several
+  // materials (else empty): derived from the pairs and the particles' materials at each
+  // neighbour rebuild (Simulation::refresh_pair_laws), not part of the history.
+  std::vector<uint16_t> law;
 
   size_t size() const { return i.size(); }
   void resize(size_t n) {

@@ -232,14 +232,26 @@ CLAYDEM_AVX2 void law_group(const PairArgs& a, const Consts& c, int64_t k,
     kn = c.kn, ks = c.ks, mu = c.mu, an = c.an, as = c.as, beta = c.beta;
     max_form = c.max_form, breaks = c.breaks;
   } else {
-    const __m128i mi = _mm_setr_epi32(a.material[ik[0]], a.material[ik[1]],
-                                      a.material[ik[2]], a.material[ik[3]]);
-    const __m128i mj = _mm_setr_epi32(a.material[jk[0]], a.material[jk[1]],
-                                      a.material[jk[2]], a.material[jk[3]]);
     alignas(16) int32_t law[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(law), _mm_add_epi32(_mm_mullo_epi32(mi, c.nm), mj));
+    bool one;
+    if (a.pair_law) {
+      // the four pairs' law indices in one 8-byte load; one law if all four equal the first
+      uint64_t l4;
+      std::memcpy(&l4, a.pair_law + k, 8);
+      one = l4 == (l4 & 0xFFFF) * 0x0001000100010001ull;
+      _mm_store_si128(reinterpret_cast<__m128i*>(law),
+                      _mm_cvtepu16_epi32(_mm_cvtsi64_si128(static_cast<int64_t>(l4))));
+    } else {
+      const __m128i mi = _mm_setr_epi32(a.material[ik[0]], a.material[ik[1]],
+                                        a.material[ik[2]], a.material[ik[3]]);
+      const __m128i mj = _mm_setr_epi32(a.material[jk[0]], a.material[jk[1]],
+                                        a.material[jk[2]], a.material[jk[3]]);
+      _mm_store_si128(reinterpret_cast<__m128i*>(law),
+                      _mm_add_epi32(_mm_mullo_epi32(mi, c.nm), mj));
+      one = law[0] == law[1] && law[0] == law[2] && law[0] == law[3];
+    }
     const LawColumns& col = *a.columns;
-    if (law[0] == law[1] && law[0] == law[2] && law[0] == law[3]) {
+    if (one) {
       // one law for the four (most groups: inside the clay, inside the sand)
       const int32_t l = law[0];
       kn = _mm256_broadcast_sd(&col.kn[l]);

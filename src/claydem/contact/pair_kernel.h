@@ -47,6 +47,9 @@ struct PairArgs {
   const LawColumns* columns;
   int32_t nm;
   double dt;
+  // each pair's law index (material(i) * nm + material(j)), or null: looked up from the
+  // particles' materials
+  const uint16_t* pair_law = nullptr;
 };
 
 // Running sums of one block, added to in pair order.

@@ -469,6 +469,7 @@ void Simulation::rebuild() {
   finder_.build(p, settings.skin, new_i_, new_j_);
   contact::merge_pairs(contacts, new_i_, new_j_, contacts_scratch_);
   contacts.index(p.size());
+  refresh_pair_laws();
   contact::NeighbourFinder::build_walls(p, walls, settings.skin, new_i_, new_j_);
   contact::merge_pairs(wall_contacts, new_i_, new_j_, wall_contacts_scratch_);
   wall_contacts.index(p.size());
@@ -510,10 +511,31 @@ void Simulation::rescale(double f) {
 
 // ---------------------------------------------------------------- forces
 
+// Each pair's law index, from the particles' materials (which change only with a
+// rebuild: new particles mark the simulation dirty), for the vector pair kernel. Empty
+// with one material (the kernel then has a single law) or too many for 16 bits.
+void Simulation::refresh_pair_laws() {
+  auto& c = contacts;
+  const auto& p = particles;
+  const size_t nm = materials.size();
+  pair_law_nm_ = nm;
+  if (nm <= 1 || nm * nm > 65536) {
+    c.law.clear();
+    return;
+  }
+  c.law.resize(c.size());
+  for (size_t k = 0; k < c.size(); ++k)
+    c.law[k] = static_cast<uint16_t>(p.material[c.i[k]] * nm + p.material[c.j[k]]);
+}
+
 void Simulation::contact_forces() {
   const auto& p = particles;
   auto& c = contacts;
   const int64_t nc = static_cast<int64_t>(c.size());
+  // (stale after a load, or if materials were added since the last rebuild)
+  if (pair_law_nm_ != materials.size() ||
+      (materials.size() > 1 && c.law.size() != c.size()))
+    refresh_pair_laws();
   const int64_t nb = (nc + kContactBlock - 1) / kContactBlock;
   block_a_.resize(std::max<int64_t>(nb, 1));
   block_v_.resize(std::max<int64_t>(nb, 1));
@@ -526,7 +548,7 @@ void Simulation::contact_forces() {
                                c.j.data(),        c.fs.data(),     c.fn.data(),
                                c.flags.data(),    c.force.data(),  laws.data(),
                                &law_columns_,     static_cast<int32_t>(materials.size()),
-                               settings.dt};
+                               settings.dt,       c.law.empty() ? nullptr : c.law.data()};
   double* __restrict slip_blocks = block_a_.data();
   double* __restrict visc_blocks = block_v_.data();
   double* __restrict released_blocks = block_r_.data();

@@ -165,6 +165,8 @@ class Simulation {
   void integrate();
   void refresh_mass_cache();
   void refresh_cluster_spans();
+  void refresh_pair_laws();
+  size_t pair_law_nm_ = 0;  // materials.size() when contacts.law was derived
   void move_walls();
   void log_events();
   void reorder();

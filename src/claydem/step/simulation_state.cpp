@@ -354,6 +354,8 @@ void Simulation::load_state(core::ByteReader& r) {
   // cluster whose member the other thread writes back).
   cluster_lo_.clear();
   part_cost_prefix_.clear();
+  contacts.law.clear();  // (each pair's law: derived again at the next step)
+  pair_law_nm_ = 0;
 }
 
 }  // namespace claydem::step
