@@ -44,6 +44,17 @@ void NeighbourFinder::bin(const core::Particles& p, double skin) {
     std::vector<int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (int32_t k = 0; k < n; ++k) items_[fill[cell_of_[k]]++] = k;
   }
+  cx_.resize(n);
+  cy_.resize(n);
+  cr_.resize(n);
+  cbody_.resize(n);
+  for (int32_t s = 0; s < n; ++s) {
+    const int32_t k = items_[s];
+    cx_[s] = p.x[k];
+    cy_[s] = p.y[k];
+    cr_[s] = p.r[k];
+    cbody_[s] = p.body[k];
+  }
 }
 
 void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<int32_t>& out_i,
@@ -78,24 +89,34 @@ void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<i
     bj.clear();
     const int32_t lo = static_cast<int32_t>(static_cast<int64_t>(n) * t / T);
     const int32_t hi = static_cast<int32_t>(static_cast<int64_t>(n) * (t + 1) / T);
+    std::vector<int32_t> cand;  // this particle's accepted neighbours (grown as needed)
     for (int32_t i = lo; i < hi; ++i) {
       const int32_t c = cell_of_[i];
       const int32_t cx = c % nx, cy = c / nx;
-      const size_t first = bj.size();
       const double xi = p.x[i], yi = p.y[i], ri = p.r[i];
       const int32_t bodyi = p.body[i];
-      for (int32_t yy = std::max(0, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy)
-        for (int32_t xx = std::max(0, cx - 1); xx <= std::min(nx - 1, cx + 1); ++xx) {
-          const int32_t cc = yy * nx + xx;
-          for (int32_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
-            const int32_t j = items_[s];
-            if (j <= i) continue;
-            if (bodyi >= 0 && p.body[j] == bodyi) continue;
-            const double dx = p.x[j] - xi, dy = p.y[j] - yi, cut = ri + p.r[j] + skin;
-            if (dx * dx + dy * dy < cut * cut) bj.push_back(j);
-          }
+      const int32_t y0 = std::max(0, cy - 1), y1 = std::min(ny - 1, cy + 1);
+      const int32_t x0 = std::max(0, cx - 1), x1 = std::min(nx - 1, cx + 1);
+      size_t most = 0;
+      for (int32_t yy = y0; yy <= y1; ++yy)
+        most += static_cast<size_t>(cell_start_[yy * nx + x1 + 1] - cell_start_[yy * nx + x0]);
+      if (cand.size() < most) cand.resize(most);
+      // Every candidate written, the count moved on only for a neighbour: no branch on
+      // j > i or on the distance (taken about half the time and a fifth of the time).
+      int32_t* out = cand.data();
+      size_t found = 0;
+      for (int32_t yy = y0; yy <= y1; ++yy)
+        for (int32_t s = cell_start_[yy * nx + x0], se = cell_start_[yy * nx + x1 + 1]; s < se;
+             ++s) {
+          const int32_t j = items_[s];
+          const double dx = cx_[s] - xi, dy = cy_[s] - yi, cut = ri + cr_[s] + skin;
+          const bool near = dx * dx + dy * dy < cut * cut;
+          const bool other_body = bodyi < 0 || cbody_[s] != bodyi;
+          out[found] = j;
+          found += static_cast<size_t>((j > i) & near & other_body);
         }
-      std::sort(bj.begin() + first, bj.end());
+      std::sort(out, out + found);
+      bj.insert(bj.end(), out, out + found);
       bi.resize(bj.size(), i);
     }
   }
