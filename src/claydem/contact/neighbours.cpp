@@ -44,17 +44,6 @@ void NeighbourFinder::bin(const core::Particles& p, double skin) {
     std::vector<int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (int32_t k = 0; k < n; ++k) items_[fill[cell_of_[k]]++] = k;
   }
-  cx_.resize(n);
-  cy_.resize(n);
-  cr_.resize(n);
-  cbody_.resize(n);
-  for (int32_t s = 0; s < n; ++s) {
-    const int32_t k = items_[s];
-    cx_[s] = p.x[k];
-    cy_[s] = p.y[k];
-    cr_[s] = p.r[k];
-    cbody_[s] = p.body[k];
-  }
 }
 
 void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<int32_t>& out_i,
@@ -109,9 +98,9 @@ void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<i
         for (int32_t s = cell_start_[yy * nx + x0], se = cell_start_[yy * nx + x1 + 1]; s < se;
              ++s) {
           const int32_t j = items_[s];
-          const double dx = cx_[s] - xi, dy = cy_[s] - yi, cut = ri + cr_[s] + skin;
+          const double dx = p.x[j] - xi, dy = p.y[j] - yi, cut = ri + p.r[j] + skin;
           const bool near = dx * dx + dy * dy < cut * cut;
-          const bool other_body = bodyi < 0 || cbody_[s] != bodyi;
+          const bool other_body = bodyi < 0 || p.body[j] != bodyi;
           out[found] = j;
           found += static_cast<size_t>((j > i) & near & other_body);
         }

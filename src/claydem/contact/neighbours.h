@@ -33,10 +33,6 @@ class NeighbourFinder {
   void bin(const core::Particles& p, double skin);
   int32_t nx_ = 0, ny_ = 0;
   std::vector<int32_t> cell_of_, cell_start_, items_;
-  // the binned particles' x, y, r and body in cell order (items_): the pair search reads
-  // a cell's candidates from contiguous memory
-  std::vector<double> cx_, cy_, cr_;
-  std::vector<int32_t> cbody_;
   std::vector<std::vector<int32_t>> ti_, tj_;
 };
 
