@@ -65,6 +65,7 @@ void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<i
   const int nt = omp_get_max_threads();
   ti_.resize(nt);
   tj_.resize(nt);
+  cand_.resize(nt);
   for (int t = 0; t < nt; ++t) {
     ti_[t].clear();
     tj_[t].clear();
@@ -78,7 +79,7 @@ void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<i
     bj.clear();
     const int32_t lo = static_cast<int32_t>(static_cast<int64_t>(n) * t / T);
     const int32_t hi = static_cast<int32_t>(static_cast<int64_t>(n) * (t + 1) / T);
-    std::vector<int32_t> cand;  // this particle's accepted neighbours (grown as needed)
+    auto& cand = cand_[t];  // a particle's candidates, then its neighbours (grown as needed)
     for (int32_t i = lo; i < hi; ++i) {
       const int32_t c = cell_of_[i];
       const int32_t cx = c % nx, cy = c / nx;

@@ -33,7 +33,7 @@ class NeighbourFinder {
   void bin(const core::Particles& p, double skin);
   int32_t nx_ = 0, ny_ = 0;
   std::vector<int32_t> cell_of_, cell_start_, items_;
-  std::vector<std::vector<int32_t>> ti_, tj_;
+  std::vector<std::vector<int32_t>> ti_, tj_, cand_;  // per thread of the search
 };
 
 // O(N^2) reference for tests.
