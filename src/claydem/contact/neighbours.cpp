@@ -73,13 +73,15 @@ void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<i
 #pragma omp parallel if (n > 4096)
   {
     const int t = omp_get_thread_num(), T = omp_get_num_threads();
-    auto& bi = ti_[t];
-    auto& bj = tj_[t];
+    // The thread's buffers moved into locals for the search and back after it: the
+    // vectors' headers side by side in ti_ (one cache line for both threads) were written
+    // at every particle by both, and that false sharing made two threads slower than one.
+    std::vector<int32_t> bi = std::move(ti_[t]), bj = std::move(tj_[t]), cand = std::move(cand_[t]);
     bi.clear();
     bj.clear();
     const int32_t lo = static_cast<int32_t>(static_cast<int64_t>(n) * t / T);
     const int32_t hi = static_cast<int32_t>(static_cast<int64_t>(n) * (t + 1) / T);
-    auto& cand = cand_[t];  // a particle's candidates, then its neighbours (grown as needed)
+    // (cand: a particle's candidates, then its neighbours; grown as needed)
     for (int32_t i = lo; i < hi; ++i) {
       const int32_t c = cell_of_[i];
       const int32_t cx = c % nx, cy = c / nx;
@@ -109,6 +111,9 @@ void NeighbourFinder::build(const core::Particles& p, double skin, std::vector<i
       bj.insert(bj.end(), out, out + found);
       bi.resize(bj.size(), i);
     }
+    ti_[t] = std::move(bi);
+    tj_[t] = std::move(bj);
+    cand_[t] = std::move(cand);
   }
   size_t total = 0;
   for (int t = 0; t < nt; ++t) total += ti_[t].size();
