@@ -131,14 +131,37 @@ void NeighbourFinder::build_walls(const core::Particles& p, const std::vector<co
   out_p.clear();
   out_w.clear();
   const int32_t n = static_cast<int32_t>(p.size());
-  for (int32_t k = 0; k < n; ++k)
-    for (int32_t w = 0; w < static_cast<int32_t>(walls.size()); ++w) {
-      const WallGap g = wall_gap(walls[w], {p.x[k], p.y[k]});
-      if (g.dist < p.r[k] + skin) {
-        out_p.push_back(k);
-        out_w.push_back(w);
+  const int32_t nw = static_cast<int32_t>(walls.size());
+  const int nt = omp_get_max_threads();
+  ti_.resize(nt);
+  tj_.resize(nt);
+  for (int t = 0; t < nt; ++t) {
+    ti_[t].clear();
+    tj_[t].clear();
+  }
+#pragma omp parallel if (n > 4096)
+  {
+    const int t = omp_get_thread_num(), T = omp_get_num_threads();
+    std::vector<int32_t> bp = std::move(ti_[t]), bw = std::move(tj_[t]);  // (locals: see build)
+    bp.clear();
+    bw.clear();
+    const int32_t lo = static_cast<int32_t>(static_cast<int64_t>(n) * t / T);
+    const int32_t hi = static_cast<int32_t>(static_cast<int64_t>(n) * (t + 1) / T);
+    for (int32_t k = lo; k < hi; ++k)
+      for (int32_t w = 0; w < nw; ++w) {
+        const WallGap g = wall_gap(walls[w], {p.x[k], p.y[k]});
+        if (g.dist < p.r[k] + skin) {
+          bp.push_back(k);
+          bw.push_back(w);
+        }
       }
-    }
+    ti_[t] = std::move(bp);
+    tj_[t] = std::move(bw);
+  }
+  for (int t = 0; t < nt; ++t) {
+    out_p.insert(out_p.end(), ti_[t].begin(), ti_[t].end());
+    out_w.insert(out_w.end(), tj_[t].begin(), tj_[t].end());
+  }
 }
 
 void brute_force_pairs(const core::Particles& p, double skin, std::vector<int32_t>& out_i,

@@ -19,9 +19,10 @@ class NeighbourFinder {
  public:
   void build(const core::Particles& p, double skin, std::vector<int32_t>& out_i,
              std::vector<int32_t>& out_j);
-  // Candidate (particle, wall) couples: distance from the wall < r + skin.
-  static void build_walls(const core::Particles& p, const std::vector<core::Wall>& walls,
-                          double skin, std::vector<int32_t>& out_p, std::vector<int32_t>& out_w);
+  // Candidate (particle, wall) couples: distance from the wall < r + skin; in particle
+  // order, then wall order (the particles shared between the threads, the same list).
+  void build_walls(const core::Particles& p, const std::vector<core::Wall>& walls, double skin,
+                   std::vector<int32_t>& out_p, std::vector<int32_t>& out_w);
   // The particle indices in cell order (row-major cells, index order within a cell):
   // reordering the store by it puts neighbours close in memory.
   const std::vector<int32_t>& cell_order(const core::Particles& p, double skin) {

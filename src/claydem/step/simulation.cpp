@@ -470,7 +470,7 @@ void Simulation::rebuild() {
   contact::merge_pairs(contacts, new_i_, new_j_, contacts_scratch_);
   contacts.index(p.size());
   refresh_pair_laws();
-  contact::NeighbourFinder::build_walls(p, walls, settings.skin, new_i_, new_j_);
+  finder_.build_walls(p, walls, settings.skin, new_i_, new_j_);
   contact::merge_pairs(wall_contacts, new_i_, new_j_, wall_contacts_scratch_);
   wall_contacts.index(p.size());
   x_build_ = p.x;
