@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <type_traits>
 #include <stdexcept>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -72,39 +73,11 @@ inline double pick(uint64_t mask, double a, double b) {
     bits[i - lo] = static_cast<uint64_t>(pfix[i]) | (static_cast<uint64_t>(pbody[i] < 0) << 3);
     all_free &= bits[i - lo] == 8 ? 8 : 0;
   }
-  if (all_free) {
-    // Every particle of the block free and unfixed (most blocks): the loop below without
-    // its selects (each of which would pick the first value: the same bits), a quarter of
-    // its instructions.
-    for (int64_t i = lo; i < hi; ++i) {
-      const double im = pim[i], ii = pii[i];
-      const double m = pm[i];
-      double Fx = pfx[i] + m * gx, Fy = pfy[i] + m * gy, T = ptq[i];
-      const double vx0 = pvx[i], vy0 = pvy[i], w0 = pom[i];
-      const double dFx = -alpha * Fx * sgn(Fx * vx0);
-      const double dFy = -alpha * Fy * sgn(Fy * vy0);
-      const double dT = -alpha * T * sgn(T * w0);
-      Fx += dFx;
-      Fy += dFy;
-      T += dT;
-      const double vx1 = vx0 + Fx * im * dt, vy1 = vy0 + Fy * im * dt, w1 = w0 + T * ii * dt;
-      const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
-      dmp[i - lo] = (dFx * vxm + dFy * vym + dT * wm) * dt;
-      kin[i - lo] = 0.5 * m * (vxm * vxm + vym * vym) + phi[i] * wm * wm;
-      const double x1 = px[i] + vx1 * dt, y1 = py[i] + vy1 * dt, th1 = pth[i] + w1 * dt;
-      pvx[i] = vx1;
-      pvy[i] = vy1;
-      pom[i] = w1;
-      px[i] = x1;
-      py[i] = y1;
-      pth[i] = th1;
-      const double ddx = x1 - xb[i], ddy = y1 - yb[i];
-      dsq[i - lo] = ddx * ddx + ddy * ddy;
-    }
-    return;
-  }
+  // (all_free: every particle of the block free and unfixed, most blocks; the loop is then
+  // built a second time with the bits known, its selects folded away: the same bits)
+  const auto loop = [&](auto all_free_tag) __attribute__((always_inline)) {
   for (int64_t i = lo; i < hi; ++i) {
-    const uint64_t fix = bits[i - lo];
+    const uint64_t fix = decltype(all_free_tag)::value ? uint64_t{8} : bits[i - lo];
     const uint64_t free_body = 0 - (fix >> 3);
     const double im = pim[i], ii = pii[i];
     const double m = pm[i];
@@ -135,6 +108,11 @@ inline double pick(uint64_t mask, double a, double b) {
     const double ddx = x1 - xb[i], ddy = y1 - yb[i];
     dsq[i - lo] = pick(free_body, ddx * ddx + ddy * ddy, 0.0);  // (a member's: its body's)
   }
+  };
+  if (all_free)
+    loop(std::true_type{});
+  else
+    loop(std::false_type{});
 }
 
 #if CLAYDEM_GATHER_AVX2
