@@ -56,8 +56,7 @@ struct History {
   // Balance: K + U + P + dissipated (local and viscous damping, friction slip, the springs
   // of bonds that broke open) - work of the walls stays equal to its value at the first row (plus the strain energy of bonds
   // installed since, see bonds_installed). Updates last_error and last_scale.
-  step::Energies balance(const step::Simulation& s) { return balance(s.energies()); }
-  // (the same, from this step's energies)
+  // (from this step's energies, Simulation::energies(); returns them)
   const step::Energies& balance(const step::Energies& e) {
     const double total = e.kinetic + e.strain + e.potential + e.damping + e.friction +
                          e.bond_released - e.wall_work;
