@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 
@@ -59,6 +60,9 @@ void plot_png(const Plot& plot, const std::string& path, int W, int H) {
   auto X = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
   auto Y = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
   cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+  // (destroyed on every way out, an error of the writer included)
+  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owner(
+      surf, cairo_surface_destroy);
   cairo_t* cr = cairo_create(surf);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
@@ -154,13 +158,7 @@ void plot_png(const Plot& plot, const std::string& path, int W, int H) {
     cairo_show_text(cr, m.label.c_str());
   }
   cairo_destroy(cr);
-  try {
-    write_png(surf, path, 6);
-  } catch (...) {
-    cairo_surface_destroy(surf);
-    throw;
-  }
-  cairo_surface_destroy(surf);
+  write_png(surf, path, 6);
 }
 
 }  // namespace claydem::io

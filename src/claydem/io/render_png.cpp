@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -44,6 +45,9 @@ void render_png(const step::Simulation& sim, const std::string& path, const std:
   const int title_h = 40;
   const int height_px = std::clamp(static_cast<int>((ymax - ymin) * scale), 50, 8000) + title_h;
   cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_px, height_px);
+  // (destroyed on every way out, an error of the writer included)
+  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owner(
+      surf, cairo_surface_destroy);
   cairo_t* cr = cairo_create(surf);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
@@ -125,13 +129,7 @@ void render_png(const step::Simulation& sim, const std::string& path, const std:
     cairo_stroke(cr);
   }
   cairo_destroy(cr);
-  try {
-    write_png(surf, path, kFrameLevel);
-  } catch (...) {
-    cairo_surface_destroy(surf);
-    throw;
-  }
-  cairo_surface_destroy(surf);
+  write_png(surf, path, kFrameLevel);
 }
 
 }  // namespace claydem::io
