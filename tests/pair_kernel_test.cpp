@@ -165,17 +165,29 @@ void compare(uint32_t seed, int nm, int64_t block, int steps, bool banded, bool 
   }
 }
 
-TEST(PairKernel, VectorAndScalarGiveTheSameBits) {
-  if (!contact::vector_kernels()) GTEST_SKIP() << "no AVX2 on this processor";
+// The lane widths this processor runs: 4 (AVX2) and 8 (AVX-512), each capped in turn.
+std::vector<int> lane_widths() {
+  std::vector<int> w;
+  for (int lanes : {4, 8}) {
+    contact::set_vector_lanes(lanes);
+    if (contact::vector_lanes() == lanes) w.push_back(lanes);
+  }
+  contact::set_vector_kernels(true);
+  return w;
+}
+
+void vector_and_scalar_same_bits(int lanes) {
+  contact::set_vector_lanes(lanes);
+  ASSERT_EQ(contact::vector_lanes(), lanes);
   Coverage cov;
   for (int nm : {1, 3})
     for (bool banded : {false, true})
       for (bool pair_law : {false, true})
         for (uint32_t seed : {1u, 2u, 3u, 4u, 5u})
-          for (int64_t block : {1, 3, 4, 5, 7, 64, 1021, 1024}) {
+          for (int64_t block : {1, 3, 4, 5, 7, 8, 12, 13, 15, 64, 1021, 1024}) {
             if (nm == 1 && (banded || pair_law)) continue;
             compare(seed, nm, block, 6, banded, pair_law, cov);
-            if (HasFatalFailure()) return;
+            if (::testing::Test::HasFatalFailure()) return;
           }
   // the states took the law's branches
   EXPECT_GT(cov.live, 1000);
@@ -183,20 +195,44 @@ TEST(PairKernel, VectorAndScalarGiveTheSameBits) {
   EXPECT_GT(cov.slip, 50);
   EXPECT_GT(cov.released, 50);
   EXPECT_GT(cov.visc, 50);
+  contact::set_vector_kernels(true);
+}
+
+TEST(PairKernel, VectorAndScalarGiveTheSameBits) {
+  const auto widths = lane_widths();
+  if (widths.empty()) GTEST_SKIP() << "no AVX2 on this processor";
+  for (int lanes : widths) {
+    SCOPED_TRACE(lanes);
+    vector_and_scalar_same_bits(lanes);
+    if (HasFatalFailure()) return;
+  }
+}
+
+TEST(PairKernel, EightLanesWhereTheProcessorHasAvx512) {
+  if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512dq") ||
+      !__builtin_cpu_supports("avx512bw") || !__builtin_cpu_supports("avx512vl"))
+    GTEST_SKIP() << "no AVX-512 on this processor";
+  EXPECT_EQ(contact::vector_lanes(), 8);
+  EXPECT_EQ(lane_widths(), (std::vector<int>{4, 8}));
 }
 
 TEST(PairKernel, TheSwitchSelectsTheScalarKernel) {
   const bool had = contact::vector_kernels();
+  const int lanes = contact::vector_lanes();
   contact::set_vector_kernels(false);
   EXPECT_FALSE(contact::vector_kernels());
+  EXPECT_EQ(contact::vector_lanes(), 0);
+  contact::set_vector_lanes(4);
+  EXPECT_EQ(contact::vector_lanes(), had ? 4 : 0);
   contact::set_vector_kernels(true);
   EXPECT_EQ(contact::vector_kernels(), had);
+  EXPECT_EQ(contact::vector_lanes(), lanes);
 }
 
 // The engine: a bonded, compressed block of discs of two materials with viscous damping,
 // run with either kernel, ends in the same state.
-uint64_t run_block(bool vector) {
-  contact::set_vector_kernels(vector);
+uint64_t run_block(bool vector, int lanes = 8) {
+  contact::set_vector_lanes(vector ? lanes : 0);
   auto s = test::make_sim(2e8, 8e7, 0.4);
   s.materials.push_back({"m2", 2500.0, 1e8, 5e7, 0.3});
   s.default_laws();
@@ -227,8 +263,14 @@ uint64_t run_block(bool vector) {
 }
 
 TEST(PairKernel, EngineRunsAreTheSameWithEitherKernel) {
-  if (!contact::vector_kernels()) GTEST_SKIP() << "no AVX2 on this processor";
-  EXPECT_EQ(run_block(false), run_block(true));
+  const auto widths = lane_widths();
+  if (widths.empty()) GTEST_SKIP() << "no AVX2 on this processor";
+  const uint64_t scalar = run_block(false);
+  for (int lanes : widths) {
+    contact::set_vector_lanes(lanes);
+    EXPECT_EQ(run_block(true, lanes), scalar) << lanes << " lanes";
+  }
+  contact::set_vector_kernels(true);
 }
 
 }  // namespace

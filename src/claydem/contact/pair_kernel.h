@@ -5,12 +5,14 @@
 // Two implementations give the same bits:
 //  * pair_block_scalar: a branch-free first pass lists the live pairs (bonded, or
 //    overlapping), then apply_law() on each live pair in order;
-//  * pair_block_avx2 (x86-64 processors with AVX2, chosen at run time): four pairs at a
-//    time in 256-bit registers, every branch of apply_law() a lane mask, the same IEEE
-//    operations in the same order per lane (no fused multiply-add: the function's target
-//    is AVX2 alone, and the project builds with -ffp-contract=off). The block's sums (slip,
-//    viscous and released energy) are added in pair order, an open pair's +0.0 included:
-//    a sum that starts at +0.0 never becomes -0.0, so adding +0.0 leaves it unchanged.
+//  * the vector kernel (x86-64, chosen at run time): eight pairs at a time in 512-bit
+//    registers where the processor has AVX-512 (F, DQ, BW, VL), four at a time in 256-bit
+//    ones where it has AVX2, the last few by the scalar code; one body for both widths
+//    (pair_group.inc). Every branch of apply_law() is a lane mask, and each lane does the
+//    same IEEE operations in the same order (no fused multiply-add: the project builds
+//    with -ffp-contract=off). The block's sums (slip, viscous and released energy) are
+//    added in pair order, an open pair's +0.0 included: a sum that starts at +0.0 never
+//    becomes -0.0, so adding +0.0 leaves it unchanged.
 // The choice of kernel enters no result; tests/pair_kernel_test.cpp runs both on the same
 // states (every bond rule, several materials, viscous damping) and compares every bit.
 #pragma once
@@ -62,13 +64,18 @@ struct PairSums {
 // Pairs [lo, hi), hi - lo <= kPairBlockMax.
 constexpr int64_t kPairBlockMax = 1024;
 void pair_block_scalar(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s);
-// The vector kernel where the processor has AVX2, else the scalar one.
+// The vector kernel where the processor has AVX2 (eight lanes with AVX-512), else the
+// scalar one.
 void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s);
 
-// Whether the vector kernels run (the processor has AVX2 and they are not turned off): the
-// pair kernel here and the integration's force gather (step/simulation.cpp). Either way the
-// results are the same bits; set_vector_kernels(false) runs the scalar code everywhere
-// (tests, comparisons).
+// The widest vector kernel that runs: 8 (AVX-512), 4 (AVX2) or 0 (scalar), the processor's
+// widest capped by set_vector_lanes (8 by default). Either way the results are the same
+// bits; tests and comparisons cap it.
+int vector_lanes();
+void set_vector_lanes(int max_lanes);
+// Whether the vector kernels run (vector_lanes() >= 4): the pair kernel here and the
+// integration's force gather (step/simulation.cpp); set_vector_kernels(false) runs the
+// scalar code everywhere, set_vector_kernels(true) lifts the cap.
 bool vector_kernels();
 void set_vector_kernels(bool on);
 
