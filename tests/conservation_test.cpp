@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "claydem/contact/pair_kernel.h"
 #include "claydem/core/bytes.h"
 #include "claydem/generate/lattice.h"
 #include "test_util.h"
@@ -213,7 +214,8 @@ TEST(Determinism, BondedPackingSameHashForOneAndTwoThreads) {
 // integration's region or after it.
 // 1200 two-disc clusters among 600 free discs on a floor, shaken (`seed`), reordered by
 // cell at every rebuild, so that some clusters' members lie far apart in the arrays.
-step::Simulation clusters_bed(uint64_t seed) {
+// three_disc: every other cluster has a third disc (clusters of 2 and 3 members side by side).
+step::Simulation clusters_bed(uint64_t seed, bool three_disc = false) {
   auto s = test::make_sim(1e7, 1e7, 0.4);
   s.settings.gravity = {0.0, -9.81};
   s.settings.local_damping = 0.2;
@@ -226,7 +228,9 @@ step::Simulation clusters_bed(uint64_t seed) {
     if (k % 3 == 0) {
       s.particles.add_disc(x, y, 0.45 * D, 2000.0, 0);
     } else {
-      s.add_cluster({{{x - 0.2 * D, y}, 0.3 * D}, {{x + 0.2 * D, y}, 0.25 * D}}, 2000.0, 0);
+      std::vector<core::DiscShape> discs = {{{x - 0.2 * D, y}, 0.3 * D}, {{x + 0.2 * D, y}, 0.25 * D}};
+      if (three_disc && k % 3 == 2) discs.push_back({{x + 0.2 * D, y + 0.3 * D}, 0.12 * D});
+      s.add_cluster(discs, 2000.0, 0);
       s.clusters.vx.back() = g(rng);
       s.clusters.omega.back() = 10.0 * g(rng);
     }
@@ -253,6 +257,23 @@ TEST(Determinism, ClustersSameHashForOneAndTwoThreads) {
   EXPECT_GT(std::get<2>(two), 0);              // two: some across the boundary
   EXPECT_EQ(std::get<0>(one), std::get<0>(two));
   EXPECT_EQ(std::get<1>(one), std::get<1>(two));
+}
+
+// The clusters stepped eight at a time (AVX-512, where the processor has it), four-lane
+// kernels, or scalar code: the same bits, with clusters of two and three members in a batch.
+TEST(Determinism, ClustersSameBitsWithEveryVectorWidth) {
+  auto run = [](int lanes) {
+    contact::set_vector_lanes(lanes);
+    auto s = clusters_bed(5, true);
+    s.run(600);
+    contact::set_vector_kernels(true);
+    return s.state_hash();
+  };
+  omp_set_num_threads(2);
+  const uint64_t scalar = run(0), four = run(4), eight = run(8);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(four, scalar);
+  EXPECT_EQ(eight, scalar);
 }
 
 // A clustered state loaded into a simulation that has as many clusters, elsewhere in its

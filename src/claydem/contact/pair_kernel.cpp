@@ -8,7 +8,13 @@
 #include <type_traits>
 
 #if defined(__x86_64__) && defined(__GNUC__)
+// (GCC 12's AVX-512 intrinsics start masked operations from an undefined register, which
+// its -Wmaybe-uninitialized reports wherever they are inlined: GCC bug 105593, fixed in 13)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
+#pragma GCC diagnostic pop
 #define CLAYDEM_PAIR_AVX2 1
 #endif
 
@@ -303,7 +309,7 @@ CLAYDEM_SIMD VI iand(VI v, int64_t bits) { return _mm512_and_si512(v, _mm512_set
 CLAYDEM_SIMD V loadj(const double* base, const int32_t* id) {
   const __m256d lo = _mm256_setr_pd(base[id[0]], base[id[1]], base[id[2]], base[id[3]]);
   const __m256d hi = _mm256_setr_pd(base[id[4]], base[id[5]], base[id[6]], base[id[7]]);
-  return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+  return _mm512_insertf64x4(_mm512_zextpd256_pd512(lo), hi, 1);
 }
 CLAYDEM_SIMD M load_masks(const uint64_t* base, const int32_t* id) {
   unsigned m = 0;

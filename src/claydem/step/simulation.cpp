@@ -11,7 +11,13 @@
 #include <stdexcept>
 
 #if defined(__x86_64__) && defined(__GNUC__)
+// (GCC 12's AVX-512 intrinsics start masked operations from an undefined register, which
+// its -Wmaybe-uninitialized reports wherever they are inlined: GCC bug 105593, fixed in 13)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
+#pragma GCC diagnostic pop
 #define CLAYDEM_GATHER_AVX2 1
 #endif
 
@@ -186,6 +192,7 @@ struct ClusterStep {
   const double *xb, *yb;
   double *damp, *ke, *disp2;
   double gx, gy, alpha, dt;
+  bool wide;  // full batches with AVX-512 (step_clusters8): the same bits
 };
 
 // The step of the clusters list[0 .. n), n <= kClusterBatch, in three passes over the
@@ -195,7 +202,139 @@ struct ClusterStep {
 // one cluster at a time was a chain of latencies (a division, then sin and cos, then the
 // members).
 constexpr int kClusterBatch = 8;
+#if CLAYDEM_GATHER_AVX2
+// step_clusters for a full batch of eight with AVX-512: each cluster a lane, the same IEEE
+// operations per cluster in the same order (a member beyond a cluster's count leaves its
+// lane's sums unchanged by a masked add), the cosines and sines still one at a time (glibc's
+// scalar sincos; a vector one gives other bits). Loads and stores of the clusters' and the
+// members' entries go through their indices one lane at a time.
+#define CLAYDEM_AVX512 [[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline
+CLAYDEM_AVX512 __m512d load8(const double* base, const int32_t* id) {
+  const __m256d lo = _mm256_setr_pd(base[id[0]], base[id[1]], base[id[2]], base[id[3]]);
+  const __m256d hi = _mm256_setr_pd(base[id[4]], base[id[5]], base[id[6]], base[id[7]]);
+  return _mm512_insertf64x4(_mm512_zextpd256_pd512(lo), hi, 1);
+}
+CLAYDEM_AVX512 void store8(double* base, const int32_t* id, __m512d v, unsigned lanes = 0xFF) {
+  alignas(64) double t[8];
+  _mm512_store_pd(t, v);
+  for (int l = 0; l < 8; ++l)
+    if (lanes >> l & 1) base[id[l]] = t[l];
+}
+// sgn(v): (v > 0 ? 1 : 0) - (v < 0 ? 1 : 0)
+CLAYDEM_AVX512 __m512d sgn8(__m512d v) {
+  const __m512d z = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+  return _mm512_sub_pd(_mm512_maskz_mov_pd(_mm512_cmp_pd_mask(v, z, _CMP_GT_OQ), one),
+                       _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(v, z, _CMP_LT_OQ), one));
+}
+#undef CLAYDEM_AVX512
+
+[[gnu::target("avx512f,avx512dq,avx512vl")]] void step_clusters8(const ClusterStep& s,
+                                                                 const int32_t* list) {
+  using V = __m512d;
+  alignas(32) int32_t b8[8], m0[8], cnt[8], k8[8];
+  int maxc = 0;
+  for (int l = 0; l < 8; ++l) {
+    b8[l] = list[l];
+    m0[l] = s.first[b8[l]];
+    cnt[l] = s.count[b8[l]];
+    maxc = std::max(maxc, cnt[l]);
+  }
+  const V mass = load8(s.mass, b8), inertia = load8(s.inertia, b8);
+  const V x0 = load8(s.x, b8), y0 = load8(s.y, b8);
+  const V gx = _mm512_set1_pd(s.gx), gy = _mm512_set1_pd(s.gy), dt = _mm512_set1_pd(s.dt);
+  const V half = _mm512_set1_pd(0.5), malpha = _mm512_set1_pd(-s.alpha);
+  V Fx = _mm512_mul_pd(mass, gx), Fy = _mm512_mul_pd(mass, gy), T = _mm512_setzero_pd();
+  // the members' indices of round m (a lane past its count repeats its first member, masked)
+  const auto members = [&](int m) {
+    unsigned act = 0;
+    for (int l = 0; l < 8; ++l) {
+      const bool in = m < cnt[l];
+      k8[l] = s.member[m0[l] + (in ? m : 0)];
+      act |= static_cast<unsigned>(in) << l;
+    }
+    return static_cast<__mmask8>(act);
+  };
+  for (int m = 0; m < maxc; ++m) {
+    const __mmask8 act = members(m);
+    const V fx = load8(s.pfx, k8), fy = load8(s.pfy, k8), tq = load8(s.ptq, k8);
+    const V xk = load8(s.px, k8), yk = load8(s.py, k8);
+    Fx = _mm512_mask_add_pd(Fx, act, Fx, fx);
+    Fy = _mm512_mask_add_pd(Fy, act, Fy, fy);
+    const V t = _mm512_add_pd(_mm512_sub_pd(_mm512_mul_pd(_mm512_sub_pd(xk, x0), fy),
+                                            _mm512_mul_pd(_mm512_sub_pd(yk, y0), fx)),
+                              tq);
+    T = _mm512_mask_add_pd(T, act, T, t);
+  }
+  store8(s.fx, b8, _mm512_sub_pd(Fx, _mm512_mul_pd(mass, gx)));
+  store8(s.fy, b8, _mm512_sub_pd(Fy, _mm512_mul_pd(mass, gy)));
+  store8(s.tq, b8, T);
+  const V vx0 = load8(s.vx, b8), vy0 = load8(s.vy, b8), w0 = load8(s.om, b8);
+  const V dFx = _mm512_mul_pd(_mm512_mul_pd(malpha, Fx), sgn8(_mm512_mul_pd(Fx, vx0)));
+  const V dFy = _mm512_mul_pd(_mm512_mul_pd(malpha, Fy), sgn8(_mm512_mul_pd(Fy, vy0)));
+  const V dT = _mm512_mul_pd(_mm512_mul_pd(malpha, T), sgn8(_mm512_mul_pd(T, w0)));
+  Fx = _mm512_add_pd(Fx, dFx);
+  Fy = _mm512_add_pd(Fy, dFy);
+  T = _mm512_add_pd(T, dT);
+  const V vx1 = _mm512_add_pd(vx0, _mm512_mul_pd(_mm512_div_pd(Fx, mass), dt));
+  const V vy1 = _mm512_add_pd(vy0, _mm512_mul_pd(_mm512_div_pd(Fy, mass), dt));
+  const V w1 = _mm512_add_pd(w0, _mm512_mul_pd(_mm512_div_pd(T, inertia), dt));
+  const V vxm = _mm512_mul_pd(half, _mm512_add_pd(vx0, vx1));
+  const V vym = _mm512_mul_pd(half, _mm512_add_pd(vy0, vy1));
+  const V wm = _mm512_mul_pd(half, _mm512_add_pd(w0, w1));
+  store8(s.damp, b8,
+         _mm512_mul_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dFx, vxm), _mm512_mul_pd(dFy, vym)),
+                                     _mm512_mul_pd(dT, wm)),
+                       dt));
+  store8(s.ke, b8,
+         _mm512_add_pd(_mm512_mul_pd(_mm512_mul_pd(half, mass),
+                                     _mm512_add_pd(_mm512_mul_pd(vxm, vxm), _mm512_mul_pd(vym, vym))),
+                       _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, inertia), wm), wm)));
+  store8(s.vx, b8, vx1);
+  store8(s.vy, b8, vy1);
+  store8(s.om, b8, w1);
+  const V x1 = _mm512_add_pd(x0, _mm512_mul_pd(vx1, dt));
+  const V y1 = _mm512_add_pd(y0, _mm512_mul_pd(vy1, dt));
+  const V th1 = _mm512_add_pd(load8(s.th, b8), _mm512_mul_pd(w1, dt));
+  store8(s.x, b8, x1);
+  store8(s.y, b8, y1);
+  store8(s.th, b8, th1);
+  alignas(64) double TH[8], CS[8], SN[8];
+  _mm512_store_pd(TH, th1);
+  for (int l = 0; l < 8; ++l) {
+    CS[l] = std::cos(TH[l]);
+    SN[l] = std::sin(TH[l]);
+  }
+  const V cs = _mm512_load_pd(CS), sn = _mm512_load_pd(SN);
+  V disp2 = _mm512_setzero_pd();
+  alignas(32) int32_t mi[8];
+  for (int m = 0; m < maxc; ++m) {
+    const __mmask8 act = members(m);
+    for (int l = 0; l < 8; ++l) mi[l] = m0[l] + (m < cnt[l] ? m : 0);
+    const V mdx = load8(s.mdx, mi), mdy = load8(s.mdy, mi);
+    const V ox = _mm512_sub_pd(_mm512_mul_pd(cs, mdx), _mm512_mul_pd(sn, mdy));
+    const V oy = _mm512_add_pd(_mm512_mul_pd(sn, mdx), _mm512_mul_pd(cs, mdy));
+    const V xk = _mm512_add_pd(x1, ox), yk = _mm512_add_pd(y1, oy);
+    store8(s.px, k8, xk, act);
+    store8(s.py, k8, yk, act);
+    store8(s.pvx, k8, _mm512_sub_pd(vx1, _mm512_mul_pd(w1, oy)), act);
+    store8(s.pvy, k8, _mm512_add_pd(vy1, _mm512_mul_pd(w1, ox)), act);
+    store8(s.pom, k8, w1, act);
+    store8(s.pth, k8, th1, act);
+    const V ddx = _mm512_sub_pd(xk, load8(s.xb, k8)), ddy = _mm512_sub_pd(yk, load8(s.yb, k8));
+    const V d = _mm512_add_pd(_mm512_mul_pd(ddx, ddx), _mm512_mul_pd(ddy, ddy));
+    // std::max(disp2, d), d < disp2 ... as (disp2 < d ? d : disp2): max_pd(d, disp2)
+    disp2 = _mm512_mask_max_pd(disp2, act, d, disp2);
+  }
+  store8(s.disp2, b8, disp2);
+}
+#endif
 inline void step_clusters(const ClusterStep& s, const int32_t* list, int n) {
+#if CLAYDEM_GATHER_AVX2
+  if (n == 8 && s.wide) {
+    step_clusters8(s, list);
+    return;
+  }
+#endif
   const double gx = s.gx, gy = s.gy, alpha = s.alpha, dt = s.dt;
   double X1[kClusterBatch], Y1[kClusterBatch], TH1[kClusterBatch];
   double VX1[kClusterBatch], VY1[kClusterBatch], W1[kClusterBatch];
@@ -752,7 +891,8 @@ void Simulation::integrate() {
                        cl.x.data(), cl.y.data(), cl.theta.data(), cl.vx.data(), cl.vy.data(),
                        cl.omega.data(), cl.fx.data(), cl.fy.data(), cl.tq.data(), pfx, pfy, ptq,
                        px, py, pth, pvx, pvy, pom, xb, yb, cluster_damp_.data(),
-                       cluster_ke_.data(), cluster_disp2_.data(), gx, gy, alpha, dt};
+                       cluster_ke_.data(), cluster_disp2_.data(), gx, gy, alpha, dt,
+                       contact::vector_lanes() >= 8};
   int threads_used = 1;
   [[maybe_unused]] const bool vector_gather = contact::vector_kernels();
 #pragma omp parallel if (n > kParallelMin)
