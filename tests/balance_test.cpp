@@ -3,6 +3,7 @@
 // first measurement. (That the split enters no result is what the thread-count
 // determinism tests check: tests/conservation_test.cpp.)
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <vector>
 
@@ -100,4 +101,41 @@ TEST(Balance, OneThreadIsNeverTimed) {
   bal.update();  // nothing measured: the model stays
   bal.prepare(model.data(), 4);
   EXPECT_DOUBLE_EQ(bal.block_cost(2), 1.0);
+}
+
+// Two threads sharing blocks from both ends: every block taken once, thread 0's from the
+// front, thread 1's from the back, whatever their speeds; an empty pass and one block.
+TEST(Balance, TwoEndsTileTheBlocksFromBothEnds) {
+  using claydem::step::TwoEnds;
+  for (int64_t nb : {0, 1, 2, 7, 35, 1000}) {
+    for (int slow : {0, 1}) {  // one thread takes far longer per block
+      TwoEnds ends;
+      ends.reset(nb);
+      std::vector<int> owner(static_cast<size_t>(nb), -1);
+      std::vector<int64_t> taken(2, 0);
+#pragma omp parallel num_threads(2)
+      {
+        const int t = omp_get_thread_num();
+        int64_t b0, b1;
+        if (omp_get_num_threads() == 2)
+          while (ends.claim(t, b0, b1)) {
+            for (int64_t b = b0; b < b1; ++b) {
+              EXPECT_EQ(owner[b], -1) << "block " << b << " taken twice";
+              owner[b] = t;
+            }
+            taken[t] += b1 - b0;
+            if (t == slow) {
+              volatile double x = 0.0;
+              for (int k = 0; k < 20000; ++k) x = x + 1.0;
+            }
+          }
+      }
+      if (omp_get_max_threads() < 2) GTEST_SKIP() << "one thread";
+      EXPECT_EQ(taken[0] + taken[1], nb);
+      // a prefix for thread 0, the rest for thread 1
+      for (int64_t b = 0; b < taken[0]; ++b) EXPECT_EQ(owner[b], 0) << b;
+      for (int64_t b = taken[0]; b < nb; ++b) EXPECT_EQ(owner[b], 1) << b;
+      if (nb >= 35) EXPECT_GT(taken[1 - slow], taken[slow]) << "the faster thread takes more";
+    }
+  }
 }

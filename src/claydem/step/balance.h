@@ -18,6 +18,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -114,6 +115,40 @@ class Balancer {
   bool measured_ = false;
   std::vector<double> rate_, prefix_, seconds_;
   std::vector<int64_t> first_;
+};
+
+// Two threads sharing fixed blocks [0, nb) from both ends: thread 0 takes blocks from the
+// front, thread 1 from the back, a quarter of what is left at a time (at least one block),
+// until they meet. Whichever thread runs a block enters no result (see above); the meeting
+// point follows each step's actual speeds, a thread slowed for a moment included, where a
+// split made before the pass can only follow the last steps'. Each thread keeps to its end
+// of the arrays, as with contiguous shares.
+class TwoEnds {
+ public:
+  TwoEnds() = default;
+  // (a copy starts empty: the ends are set by reset() before every pass)
+  TwoEnds(const TwoEnds&) {}
+  TwoEnds& operator=(const TwoEnds&) { return *this; }
+  void reset(int64_t nb) { ends_.store(static_cast<uint64_t>(nb) << 32, std::memory_order_relaxed); }
+  // The next blocks [b0, b1) of thread t (0: front, 1: back); false when none are left.
+  bool claim(int t, int64_t& b0, int64_t& b1) {
+    uint64_t e = ends_.load(std::memory_order_relaxed);
+    for (;;) {
+      const int64_t f = static_cast<int64_t>(e & 0xFFFFFFFFu), b = static_cast<int64_t>(e >> 32);
+      if (f >= b) return false;
+      const int64_t n = std::max<int64_t>(1, (b - f) / 4);
+      const uint64_t next = t == 0 ? (static_cast<uint64_t>(b) << 32) | static_cast<uint64_t>(f + n)
+                                   : (static_cast<uint64_t>(b - n) << 32) | static_cast<uint64_t>(f);
+      if (ends_.compare_exchange_weak(e, next, std::memory_order_relaxed)) {
+        b0 = t == 0 ? f : b - n;
+        b1 = t == 0 ? f + n : b;
+        return true;
+      }
+    }
+  }
+
+ private:
+  alignas(64) std::atomic<uint64_t> ends_{0};
 };
 
 }  // namespace claydem::step

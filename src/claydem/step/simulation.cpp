@@ -680,6 +680,7 @@ void Simulation::contact_forces() {
         static_cast<double>(std::min(nc, (b + 1) * kContactBlock) - b * kContactBlock) +
         kLiveContactCost * static_cast<double>(contact_block_live_[b]);
   contact_balance_.prepare(contact_cost_prefix_.data(), nb);
+  contact_ends_.reset(nb);
   const int64_t nwc = static_cast<int64_t>(wall_contacts.size());
   wall_live_.resize(nwc);
   for (auto* v : {&wall_moment_, &wall_kn_, &wall_slip_, &wall_visc_}) v->resize(nwc);
@@ -688,22 +689,29 @@ void Simulation::contact_forces() {
 #pragma omp parallel reduction(+ : nevents) if (nc > kParallelMin)
   {
   const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-  int64_t b_first, b_last;
-  contact_balance_.share(t, nt, b_first, b_last);
-  for (int64_t b = b_first; b < b_last; ++b) {
-    // The block's pairs (contact/pair_kernel.h: the vector kernel where the processor has
-    // AVX2, the same bits either way); its sums in pair order.
-    contact::PairSums sums;
-    contact::pair_block(args, b * kContactBlock, std::min(nc, (b + 1) * kContactBlock), sums);
-    slip_blocks[b] = sums.slip;
-    visc_blocks[b] = sums.visc;
-    released_blocks[b] = sums.released;
-    live_blocks[b] = sums.live;
-    nevents += sums.events;
-  }
-  // The wall contacts too, an equal share each (they touch none of the arrays above).
+  const auto blocks = [&](int64_t b0, int64_t b1) {
+    for (int64_t b = b0; b < b1; ++b) {
+      // The block's pairs (contact/pair_kernel.h: the vector kernel where the processor has
+      // AVX2, the same bits either way); its sums in pair order.
+      contact::PairSums sums;
+      contact::pair_block(args, b * kContactBlock, std::min(nc, (b + 1) * kContactBlock), sums);
+      slip_blocks[b] = sums.slip;
+      visc_blocks[b] = sums.visc;
+      released_blocks[b] = sums.released;
+      live_blocks[b] = sums.live;
+      nevents += sums.events;
+    }
+  };
+  // The wall contacts first, an equal share each (they touch none of the arrays below).
   wall_contact_range(nwc * t / nt, nwc * (t + 1) / nt);
-  contact_balance_.finish(t, nt);
+  int64_t b_first, b_last;
+  if (nt == 2) {
+    while (contact_ends_.claim(t, b_first, b_last)) blocks(b_first, b_last);
+  } else {
+    contact_balance_.share(t, nt, b_first, b_last);
+    blocks(b_first, b_last);
+    contact_balance_.finish(t, nt);
+  }
   }
   contact_balance_.update();
   friction_work_ += sum_blocks(block_a_, nb);

@@ -200,6 +200,8 @@ class Simulation {
   // The shares follow the clock too (balance.h): the model's costs times the measured time
   // per unit of cost of each block.
   Balancer contact_balance_, part_balance_;
+  // On two threads the contact pass shares its blocks from both ends instead (balance.h).
+  TwoEnds contact_ends_;
   // Per wall contact, from the parallel part of the wall pass to its ordered sums.
   std::vector<uint8_t> wall_live_;
   std::vector<double> wall_moment_, wall_kn_, wall_slip_, wall_visc_;
