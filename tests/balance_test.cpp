@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <vector>
 
 #include "claydem/step/balance.h"
@@ -103,39 +104,70 @@ TEST(Balance, OneThreadIsNeverTimed) {
   EXPECT_DOUBLE_EQ(bal.block_cost(2), 1.0);
 }
 
-// Two threads sharing blocks from both ends: every block taken once, thread 0's from the
-// front, thread 1's from the back, whatever their speeds; an empty pass and one block.
+// Two threads sharing blocks from both ends, simulated: a block costs thread 0 `ratio` times
+// what it costs thread 1, and the thread whose work ends first claims next. Every block
+// taken once, thread 0's a prefix, thread 1's the rest, the faster thread taking more; an
+// empty pass and one block.
 TEST(Balance, TwoEndsTileTheBlocksFromBothEnds) {
   using claydem::step::TwoEnds;
-  for (int64_t nb : {0, 1, 2, 7, 35, 1000}) {
-    for (int slow : {0, 1}) {  // one thread takes far longer per block
+  for (int64_t nb : {0, 1, 2, 7, 35, 1000})
+    for (int ratio : {1, 3}) {
+      TwoEnds ends;
+      ends.reset(nb);
+      std::vector<int> owner(static_cast<size_t>(nb), -1);
+      int64_t taken[2] = {0, 0};
+      double clock[2] = {0.0, 0.0};
+      const double cost[2] = {static_cast<double>(ratio), 1.0};
+      bool open[2] = {true, true};
+      while (open[0] || open[1]) {
+        const int t = !open[1] || (open[0] && clock[0] <= clock[1]) ? 0 : 1;
+        int64_t b0, b1;
+        open[t] = ends.claim(t, b0, b1);
+        if (!open[t]) continue;
+        ASSERT_LT(b0, b1);
+        for (int64_t b = b0; b < b1; ++b) {
+          ASSERT_EQ(owner[b], -1) << "block " << b << " taken twice";
+          owner[b] = t;
+        }
+        taken[t] += b1 - b0;
+        clock[t] += cost[t] * static_cast<double>(b1 - b0);
+      }
+      EXPECT_EQ(taken[0] + taken[1], nb);
+      for (int64_t b = 0; b < taken[0]; ++b) EXPECT_EQ(owner[b], 0) << b;
+      for (int64_t b = taken[0]; b < nb; ++b) EXPECT_EQ(owner[b], 1) << b;
+      if (nb >= 35) {
+        // the two finish within a few blocks of each other
+        EXPECT_GT(taken[1], (ratio == 1 ? 0.8 : 2.0) * static_cast<double>(taken[0])) << nb;
+        EXPECT_LT(std::abs(clock[0] - clock[1]), 0.15 * std::max(clock[0], clock[1])) << nb;
+      }
+    }
+}
+
+// The same from two OpenMP threads at once (whatever their speeds: a thread may even start
+// after the other has taken everything): every block once, a prefix and a suffix.
+TEST(Balance, TwoEndsFromTwoThreadsAtOnce) {
+  using claydem::step::TwoEnds;
+  for (int64_t nb : {0, 1, 35, 1000})
+    for (int rep = 0; rep < 20; ++rep) {
       TwoEnds ends;
       ends.reset(nb);
       std::vector<int> owner(static_cast<size_t>(nb), -1);
       std::vector<int64_t> taken(2, 0);
+      int threads = 1;
 #pragma omp parallel num_threads(2)
       {
         const int t = omp_get_thread_num();
+        if (t == 0) threads = omp_get_num_threads();
         int64_t b0, b1;
         if (omp_get_num_threads() == 2)
           while (ends.claim(t, b0, b1)) {
-            for (int64_t b = b0; b < b1; ++b) {
-              EXPECT_EQ(owner[b], -1) << "block " << b << " taken twice";
-              owner[b] = t;
-            }
+            for (int64_t b = b0; b < b1; ++b) owner[b] = owner[b] == -1 ? t : 2;  // 2: twice
             taken[t] += b1 - b0;
-            if (t == slow) {
-              volatile double x = 0.0;
-              for (int k = 0; k < 20000; ++k) x = x + 1.0;
-            }
           }
       }
-      if (omp_get_max_threads() < 2) GTEST_SKIP() << "one thread";
+      if (threads < 2) GTEST_SKIP() << "one thread";
       EXPECT_EQ(taken[0] + taken[1], nb);
-      // a prefix for thread 0, the rest for thread 1
-      for (int64_t b = 0; b < taken[0]; ++b) EXPECT_EQ(owner[b], 0) << b;
-      for (int64_t b = taken[0]; b < nb; ++b) EXPECT_EQ(owner[b], 1) << b;
-      if (nb >= 35) EXPECT_GT(taken[1 - slow], taken[slow]) << "the faster thread takes more";
+      for (int64_t b = 0; b < taken[0]; ++b) ASSERT_EQ(owner[b], 0) << b;
+      for (int64_t b = taken[0]; b < nb; ++b) ASSERT_EQ(owner[b], 1) << b;
     }
-  }
 }
