@@ -112,6 +112,47 @@ TEST(ClusterMotion, FallingSpinningClusterKeepsItsShape) {
   EXPECT_GT(s.clusters.y[b], 0.9);
 }
 
+// A cloud of clusters only (800 member discs: the integration's blocks of 256 particles hold
+// no free body, and its leapfrog skips them) falls freely: every body follows g, its members
+// sit on it exactly, move with it, and the neighbour lists are rebuilt as often as the
+// bodies' displacement (not a member's stale one) asks: once per half skin of fall.
+TEST(ClusterMotion, CloudOfClustersOnlyFallsAndRebuildsByItsDisplacement) {
+  auto s = test::make_sim(1e7, 1e7, 0.5);
+  s.settings.gravity = {0.0, -9.81};
+  const double D = 0.02;
+  for (int k = 0; k < 400; ++k) {
+    const double x = 0.05 * (k % 20), y = 1.0 + 0.05 * (k / 20);
+    s.add_cluster({{{x, y}, D / 2}, {{x + 0.8 * D, y}, 0.45 * D}}, 2000.0, 0);
+    s.clusters.omega.back() = 0.2 * (k % 7) - 0.6;
+  }
+  s.settings.skin = 0.002;
+  s.settings.dt = s.estimate_timestep(0.2);
+  const std::vector<double> y0 = s.clusters.y;
+  s.run(2000);
+  const double t = s.time, fall = 0.5 * 9.81 * t * t;
+  const auto& cl = s.clusters;
+  const auto& p = s.particles;
+  for (size_t b = 0; b < cl.size(); ++b) {
+    EXPECT_NEAR(cl.y[b], y0[b] - fall, 9.81 * t * s.settings.dt);
+    const double cs = std::cos(cl.theta[b]), sn = std::sin(cl.theta[b]);
+    for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
+      const int32_t i = cl.member_particle[m];
+      const double ox = cs * cl.member_dx[m] - sn * cl.member_dy[m];
+      const double oy = sn * cl.member_dx[m] + cs * cl.member_dy[m];
+      EXPECT_DOUBLE_EQ(p.x[i], cl.x[b] + ox);
+      EXPECT_DOUBLE_EQ(p.y[i], cl.y[b] + oy);
+      EXPECT_DOUBLE_EQ(p.vy[i], cl.vy[b] + cl.omega[b] * ox);
+      EXPECT_EQ(p.omega[i], cl.omega[b]);
+    }
+  }
+  // the first build, then one per half skin of fall (the spin adds a little to the
+  // members' displacement: at most one more)
+  const double per_half_skin = fall / (0.5 * s.settings.skin);
+  ASSERT_GT(per_half_skin, 5.0);
+  EXPECT_GE(s.rebuilds, static_cast<int64_t>(per_half_skin));
+  EXPECT_LE(s.rebuilds, static_cast<int64_t>(per_half_skin) + 2);
+}
+
 // The engine sorts its clusters by their members' place in the (cell-ordered) particle
 // arrays at a reordering rebuild: every cluster keeps its members, shape and motion, the
 // body indices follow, and a bed of clusters made in random order continues the same

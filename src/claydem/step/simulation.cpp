@@ -74,10 +74,18 @@ inline double pick(uint64_t mask, double a, double b) {
   // 4-byte fields in the loop below, GCC took 32 particles per vector iteration (the lanes
   // of the narrowest type), 8 registers per variable, and spilled most of them.
   uint64_t bits[kLeapfrogBlockMax];
-  uint64_t all_free = 8;
+  uint64_t all_free = 8, any_free = 0;
   for (int64_t i = lo; i < hi; ++i) {
     bits[i - lo] = static_cast<uint64_t>(pfix[i]) | (static_cast<uint64_t>(pbody[i] < 0) << 3);
     all_free &= bits[i - lo] == 8 ? 8 : 0;
+    any_free |= bits[i - lo] & 8;
+  }
+  // (a block of cluster members only, common in a layer of clusters: the loop below would
+  // keep every state and give each a squared displacement of 0, and the caller skips the
+  // members' damping and energy terms: the same bits without it)
+  if (!any_free) {
+    for (int64_t i = lo; i < hi; ++i) dsq[i - lo] = 0.0;
+    return;
   }
   // (all_free: every particle of the block free and unfixed, most blocks; the loop is then
   // built a second time with the bits known, its selects folded away: the same bits)
