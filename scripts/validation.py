@@ -2,6 +2,7 @@
 """Writes docs/validation.md (paper against claydem) from the runs' summary.json files.
 
     /usr/bin/python3 scripts/validation.py [results/paper] [results/trends]
+    /usr/bin/python3 scripts/validation.py --cap-cover-only
 
 Inputs: the runs of scripts/paper_lab.sh (results/paper/<scenario>_s<seed>/), of
 scripts/lab_trends.sh (results/trends/<variant>/) and of scripts/cap_cover_seeds.sh
@@ -9,6 +10,10 @@ scripts/lab_trends.sh (results/trends/<variant>/) and of scripts/cap_cover_seeds
 SCENARIO=scenarios/cap_cover_clay09.toml, results/cap_cover_clay09_seeds/seed<N>/). Every number in the page comes from
 those files; plots are copied (claydem's own) or drawn here with matplotlib from the
 runs' history.csv files, into docs/img/validation/. Nothing is typed by hand.
+
+--cap-cover-only rewrites only the last section (the field test, from the cap-cover runs)
+and keeps the page above it as it is: the laboratory runs take hours, the cap-cover seeds
+minutes each.
 """
 import csv
 import json
@@ -24,8 +29,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PAPER = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "results", "paper")
-TRENDS = sys.argv[2] if len(sys.argv) > 2 else os.path.join(ROOT, "results", "trends")
+CAP_COVER_ONLY = "--cap-cover-only" in sys.argv[1:]
+ARGS = [a for a in sys.argv[1:] if a != "--cap-cover-only"]
+PAPER = ARGS[0] if len(ARGS) > 0 else os.path.join(ROOT, "results", "paper")
+TRENDS = ARGS[1] if len(ARGS) > 1 else os.path.join(ROOT, "results", "trends")
+CAP_COVER_HEADING = "## The field bursting test (cap cover, Figures 7-9)"
 IMG = os.path.join(ROOT, "docs", "img", "validation")
 os.makedirs(IMG, exist_ok=True)
 
@@ -417,13 +425,16 @@ else:
     w("")
 
 # ---------------------------------------------------------------------------------------
-# the field test (cap cover), 3 seeds per geometry
-w("## The field bursting test (cap cover, Figures 7-9): 3 seeds")
+# the field test (cap cover), every seed run per geometry
+cap_cover_start = len(lines)
+w(CAP_COVER_HEADING)
 w("")
 w("Every figure below from `results/cap_cover_seeds/seed<N>/summary.json` "
-  "(`bash scripts/cap_cover_seeds.sh`) and `results/cap_cover_clay09_seeds/seed<N>/summary.json` "
+  "(`bash scripts/cap_cover_seeds.sh results/cap_cover_seeds $(seq 1 16)`) and "
+  "`results/cap_cover_clay09_seeds/seed<N>/summary.json` "
   "(`SCENARIO=scenarios/cap_cover_clay09.toml bash scripts/cap_cover_seeds.sh "
-  "results/cap_cover_clay09_seeds`). The paper gives no layer thickness; docs/cap_cover.md "
+  "results/cap_cover_clay09_seeds`), at the scenarios' `timestep_safety = 0.3` (docs/performance.md, "
+  "\"The timestep, session 11\"). The paper gives no layer thickness; docs/cap_cover.md "
   "explains the two geometries (0.5 m of clay, the default; 0.9 m, the thickness at which the "
   "end load meets the field's, so the end load there is a fit and the first crack the check).")
 w("")
@@ -436,7 +447,8 @@ for label, folder in [("clay 0.5 m (default)", "cap_cover_seeds"), ("clay 0.9 m"
     if ss:
         cc[label] = ss
 if cc:
-    w("| figure | " + " | ".join(f"{k}: mean ± sd (seeds)" for k in cc) + " | paper DEM | field | issue band |")
+    w("| figure | " + " | ".join(f"{k}: mean ± sd over {len(ss)} seeds (each seed)" for k, ss in cc.items())
+      + " | paper DEM | field | issue band |")
     w("|---|" + "---|" * len(cc) + "---|---|---|")
     for name, key, scale, paper, field, band in [
             ("first crack (cm)", "first_crack_displacement_m", 100, "1.7", "2", "1.0-3.0"),
@@ -466,6 +478,12 @@ else:
     w("")
 
 path = os.path.join(ROOT, "docs", "validation.md")
+if CAP_COVER_ONLY:
+    old = open(path).read().split("\n")
+    at = [k for k, line in enumerate(old) if line.startswith(CAP_COVER_HEADING)]
+    if not at:
+        sys.exit(f"{path}: no line starting with '{CAP_COVER_HEADING}' to replace")
+    lines = old[:at[0]] + lines[cap_cover_start:]
 with open(path + ".tmp", "w") as f:
     f.write("\n".join(lines) + "\n")
 os.replace(path + ".tmp", path)
