@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <random>
+#include <set>
+#include <tuple>
 
 #include "claydem/contact/neighbours.h"
 #include "test_util.h"
@@ -33,6 +36,72 @@ TEST(Neighbours, GridMatchesBruteForce) {
       ASSERT_GT(bi.size(), 1000u);
       EXPECT_EQ(gi, bi);
       EXPECT_EQ(gj, bj);
+    }
+  }
+}
+
+// The in-place merge against a plain merge into fresh arrays, on random sorted lists: the old
+// list with history and some bonded pairs, the new one overlapping it, each also empty, equal
+// to the other, or disjoint from it. Catches an overwrite before a read (the in-place
+// passes' hazard), a lost bonded pair, a history given to the wrong pair.
+TEST(Neighbours, InPlaceMergeMatchesAFreshMerge) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 400; ++trial) {
+    const int range = 2 + static_cast<int>(rng() % 40);
+    const int mode = trial % 5;  // 0-1 random, 2 new empty, 3 old empty, 4 new = old
+    auto draw = [&](double density) {
+      std::set<std::pair<int32_t, int32_t>> s;
+      for (int a = 0; a < range; ++a)
+        for (int b = a + 1; b < range; ++b)
+          if (std::uniform_real_distribution<double>(0, 1)(rng) < density) s.insert({a, b});
+      return s;
+    };
+    const auto old_set = mode == 3 ? std::set<std::pair<int32_t, int32_t>>{} : draw(0.3);
+    const auto new_set = mode == 2 ? std::set<std::pair<int32_t, int32_t>>{}
+                         : mode == 4 ? old_set
+                                     : draw(0.3);
+    contact::ContactList list;
+    for (const auto& [a, b] : old_set) {
+      list.i.push_back(a);
+      list.j.push_back(b);
+      list.fs.push_back(0.001 * (list.i.size() + 7));
+      list.fn.push_back(-0.5 * list.i.size());
+      list.flags.push_back(static_cast<uint8_t>((rng() % 3 == 0 ? contact::kBonded : 0) |
+                                                (rng() % 2 ? contact::kTouching : 0)));
+    }
+    list.resize_outputs(list.i.size());
+    std::vector<int32_t> ni, nj;
+    for (const auto& [a, b] : new_set) {
+      ni.push_back(a);
+      nj.push_back(b);
+    }
+    // the reference: every new pair (with the old history where present), then every bonded
+    // old pair absent from the new list, all sorted by (i, j)
+    std::vector<std::tuple<int32_t, int32_t, double, double, uint8_t>> want;
+    for (size_t n = 0; n < ni.size(); ++n) {
+      double fs = 0.0, fn = 0.0;
+      uint8_t fl = 0;
+      for (size_t o = 0; o < list.i.size(); ++o)
+        if (list.i[o] == ni[n] && list.j[o] == nj[n]) {
+          fs = list.fs[o];
+          fn = list.fn[o];
+          fl = list.flags[o];
+        }
+      want.emplace_back(ni[n], nj[n], fs, fn, fl);
+    }
+    for (size_t o = 0; o < list.i.size(); ++o)
+      if ((list.flags[o] & contact::kBonded) && !new_set.count({list.i[o], list.j[o]}))
+        want.emplace_back(list.i[o], list.j[o], list.fs[o], list.fn[o], list.flags[o]);
+    std::sort(want.begin(), want.end());
+    contact::merge_pairs(list, ni, nj);
+    ASSERT_EQ(list.size(), want.size()) << "trial " << trial;
+    ASSERT_EQ(list.force.size(), want.size());
+    for (size_t k = 0; k < want.size(); ++k) {
+      EXPECT_EQ(list.i[k], std::get<0>(want[k])) << "trial " << trial << " entry " << k;
+      EXPECT_EQ(list.j[k], std::get<1>(want[k])) << "trial " << trial << " entry " << k;
+      EXPECT_EQ(list.fs[k], std::get<2>(want[k])) << "trial " << trial << " entry " << k;
+      EXPECT_EQ(list.fn[k], std::get<3>(want[k])) << "trial " << trial << " entry " << k;
+      EXPECT_EQ(list.flags[k], std::get<4>(want[k])) << "trial " << trial << " entry " << k;
     }
   }
 }

@@ -30,74 +30,100 @@ void WallContactList::index(size_t n_particles) {
 }
 
 namespace {
-// Generic merge-join of two (a, b)-sorted pair lists.
+// Grows v to n entries; where that needs more room, to exactly n plus 1/16 (the standard
+// growth doubles the capacity, and with it the memory of a contact array).
+template <class T>
+void grow_to(std::vector<T>& v, size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 16);
+  v.resize(n);
+}
+
+// The merge-join of the (a, b)-sorted old list with the (a, b)-sorted new pairs, in place:
+// no second copy of the list. First the old entries that survive (those in the new list,
+// and bonded ones absent from it) are moved down over those that do not (a write never
+// passes its read). Then, from the back, each output goes to its final place: a new pair
+// with its matching old entry's history or none, or a surviving bonded pair. There, the
+// write index never falls below the read index of the old entries (every old entry still
+// to read that is also in the new list has its own new pair still to write), so no old
+// entry is overwritten before it is read. The same pairs, order and history as a merge
+// into fresh arrays.
 template <class List>
 void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> List::*B,
-                const std::vector<int32_t>& na, const std::vector<int32_t>& nb,
-                List& out) {
-  const auto& oa = list.*A;
-  const auto& ob = list.*B;
+                const std::vector<int32_t>& na, const std::vector<int32_t>& nb) {
+  auto& oa = list.*A;
+  auto& ob = list.*B;
+  auto& fs = list.fs;
+  auto& fn = list.fn;
+  auto& flags = list.flags;
   const size_t no = oa.size(), nn = na.size();
   auto less = [](int32_t a1, int32_t b1, int32_t a2, int32_t b2) {
     return a1 < a2 || (a1 == a2 && b1 < b2);
   };
-  // First pass: the exact size (new pairs + old bonded pairs absent from the new list),
-  // so that the arrays hold no spare capacity.
-  size_t total = nn;
-  for (size_t o = 0, n = 0; o < no;) {
-    if (n < nn && less(na[n], nb[n], oa[o], ob[o])) {
-      ++n;
-    } else {
-      if (!(n < nn && oa[o] == na[n] && ob[o] == nb[n]) && (list.flags[o] & kBonded)) ++total;
-      ++o;
+  size_t keep = 0, matched = 0;
+  for (size_t o = 0, n = 0; o < no; ++o) {
+    while (n < nn && less(na[n], nb[n], oa[o], ob[o])) ++n;
+    const bool in_new = n < nn && na[n] == oa[o] && nb[n] == ob[o];
+    if (!in_new && !(flags[o] & kBonded)) continue;
+    matched += in_new ? 1 : 0;
+    if (keep != o) {
+      oa[keep] = oa[o];
+      ob[keep] = ob[o];
+      fs[keep] = fs[o];
+      fn[keep] = fn[o];
+      flags[keep] = flags[o];
     }
+    ++keep;
   }
-  out.resize_history(total);
-  size_t o = 0, n = 0, k = 0;
-  auto copy_old = [&](size_t from, size_t to) {
-    out.fs[to] = list.fs[from];
-    out.fn[to] = list.fn[from];
-    out.flags[to] = list.flags[from];
-  };
-  while (n < nn || o < no) {
-    const bool have_new = n < nn, have_old = o < no;
-    if (have_old && (!have_new || less(oa[o], ob[o], na[n], nb[n]))) {
-      // old pair not in the new list: keep it only if it is bonded
-      if (list.flags[o] & kBonded) {
-        (out.*A)[k] = oa[o];
-        (out.*B)[k] = ob[o];
-        copy_old(o, k);
-        ++k;
-      }
-      ++o;
-    } else {
-      (out.*A)[k] = na[n];
-      (out.*B)[k] = nb[n];
-      if (have_old && oa[o] == na[n] && ob[o] == nb[n]) {
-        copy_old(o, k);
-        ++o;
-      } else {
-        out.fs[k] = 0.0;
-        out.fn[k] = 0.0;
-        out.flags[k] = 0;
-      }
-      ++k;
-      ++n;
+  const size_t total = nn + (keep - matched);
+  grow_to(oa, total);
+  grow_to(ob, total);
+  grow_to(fs, total);
+  grow_to(fn, total);
+  grow_to(flags, total);
+  // from the back; o and k count the entries left to place (old kept, and outputs)
+  size_t o = keep, n = nn, k = total;
+  while (n > 0) {
+    const size_t m = n - 1;
+    if (o > 0 && less(na[m], nb[m], oa[o - 1], ob[o - 1])) {
+      // the last old entry comes after every new pair left: a bonded pair not in the list
+      --o;
+      --k;
+      oa[k] = oa[o];
+      ob[k] = ob[o];
+      fs[k] = fs[o];
+      fn[k] = fn[o];
+      flags[k] = flags[o];
+      continue;
     }
+    --k;
+    const bool match = o > 0 && oa[o - 1] == na[m] && ob[o - 1] == nb[m];
+    if (match) {
+      --o;
+      fs[k] = fs[o];
+      fn[k] = fn[o];
+      flags[k] = flags[o];
+    } else {
+      fs[k] = 0.0;
+      fn[k] = 0.0;
+      flags[k] = 0;
+    }
+    oa[k] = na[m];
+    ob[k] = nb[m];
+    --n;
   }
-  list.swap_history(out);
+  // (the old entries left, o of them, all before every new pair, are in place: k == o)
   list.resize_outputs(total);
 }
 }  // namespace
 
 void merge_pairs(ContactList& list, const std::vector<int32_t>& ni,
-                 const std::vector<int32_t>& nj, ContactList& scratch) {
-  merge_impl(list, &ContactList::i, &ContactList::j, ni, nj, scratch);
+                 const std::vector<int32_t>& nj) {
+  merge_impl(list, &ContactList::i, &ContactList::j, ni, nj);
 }
 
 void merge_pairs(WallContactList& list, const std::vector<int32_t>& np,
-                 const std::vector<int32_t>& nw, WallContactList& scratch) {
-  merge_impl(list, &WallContactList::p, &WallContactList::w, np, nw, scratch);
+                 const std::vector<int32_t>& nw) {
+  merge_impl(list, &WallContactList::p, &WallContactList::w, np, nw);
 }
 
 }  // namespace claydem::contact

@@ -102,11 +102,11 @@ struct WallContactList {
 
 // Replaces `list`'s pairs by the sorted new pairs (ni, nj), carrying the history of the
 // pairs present in both, and keeping old bonded pairs that are absent from the new list.
-// `scratch` is reused storage for the pairs and history only. The force outputs are
-// resized, not carried (the next force pass writes every one of them).
+// In place (no second copy of the list's arrays). The force outputs are resized, not
+// carried (the next force pass writes every one of them).
 void merge_pairs(ContactList& list, const std::vector<int32_t>& ni,
-                 const std::vector<int32_t>& nj, ContactList& scratch);
+                 const std::vector<int32_t>& nj);
 void merge_pairs(WallContactList& list, const std::vector<int32_t>& np,
-                 const std::vector<int32_t>& nw, WallContactList& scratch);
+                 const std::vector<int32_t>& nw);
 
 }  // namespace claydem::contact

@@ -477,6 +477,21 @@ bool Simulation::need_rebuild() const {
   return dirty_ || !(std::sqrt(max_disp2_) + wall_disp_since_build_ <= 0.5 * settings.skin);
 }
 
+// fs, fn and flags put in the order `order` (entry k takes the old entry order[k]), through
+// one spare array for the two double fields.
+static void permute_by(const std::vector<uint32_t>& order, std::vector<double>& fs,
+                       std::vector<double>& fn, std::vector<uint8_t>& flags) {
+  const size_t n = order.size();
+  std::vector<double> spare(n);
+  for (size_t k = 0; k < n; ++k) spare[k] = fs[order[k]];
+  fs.swap(spare);
+  for (size_t k = 0; k < n; ++k) spare[k] = fn[order[k]];
+  fn.swap(spare);
+  std::vector<uint8_t> f(n);
+  for (size_t k = 0; k < n; ++k) f[k] = flags[order[k]];
+  flags.swap(f);
+}
+
 void Simulation::reorder() {
   auto& p = particles;
   const std::vector<int32_t> perm = finder_.cell_order(p, settings.skin);
@@ -487,31 +502,24 @@ void Simulation::reorder() {
   for (auto& m : clusters.member_particle) m = inv[m];
   reorder_clusters();
   // Remap the contact history; the shear scalar is invariant under swapping i and j
-  // (both the tangent and the force on "i" change sign).
+  // (both the tangent and the force on "i" change sign). The lists are re-sorted in place,
+  // one field at a time through one spare array (not a second copy of every array).
   auto& c = contacts;
   const size_t nc = c.size();
   std::vector<uint64_t> key(nc);
   for (size_t k = 0; k < nc; ++k) {
     int32_t a = inv[c.i[k]], b = inv[c.j[k]];
     if (a > b) std::swap(a, b);
-    c.i[k] = a;
-    c.j[k] = b;
     key[k] = (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
   }
-  std::vector<size_t> order(nc);
-  std::iota(order.begin(), order.end(), size_t{0});
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
-  auto& s = contacts_scratch_;
-  s.resize_history(nc);
+  std::vector<uint32_t> order(nc);
+  std::iota(order.begin(), order.end(), uint32_t{0});
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] < key[b]; });
   for (size_t k = 0; k < nc; ++k) {
-    const size_t o = order[k];
-    s.i[k] = c.i[o];
-    s.j[k] = c.j[o];
-    s.fs[k] = c.fs[o];
-    s.fn[k] = c.fn[o];
-    s.flags[k] = c.flags[o];
+    c.i[k] = static_cast<int32_t>(key[order[k]] >> 32);
+    c.j[k] = static_cast<int32_t>(key[order[k]] & 0xffffffffu);
   }
-  c.swap_history(s);
+  permute_by(order, c.fs, c.fn, c.flags);
   c.resize_outputs(nc);
   auto& w = wall_contacts;
   const size_t nw = w.size();
@@ -521,19 +529,13 @@ void Simulation::reorder() {
     key[k] = (static_cast<uint64_t>(w.p[k]) << 32) | static_cast<uint32_t>(w.w[k]);
   }
   order.resize(nw);
-  std::iota(order.begin(), order.end(), size_t{0});
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
-  auto& ws = wall_contacts_scratch_;
-  ws.resize_history(nw);
+  std::iota(order.begin(), order.end(), uint32_t{0});
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] < key[b]; });
   for (size_t k = 0; k < nw; ++k) {
-    const size_t o = order[k];
-    ws.p[k] = w.p[o];
-    ws.w[k] = w.w[o];
-    ws.fs[k] = w.fs[o];
-    ws.fn[k] = w.fn[o];
-    ws.flags[k] = w.flags[o];
+    w.p[k] = static_cast<int32_t>(key[order[k]] >> 32);
+    w.w[k] = static_cast<int32_t>(key[order[k]] & 0xffffffffu);
   }
-  w.swap_history(ws);
+  permute_by(order, w.fs, w.fn, w.flags);
   w.resize_outputs(nw);
 }
 
@@ -592,11 +594,11 @@ void Simulation::rebuild() {
                                " (the run blew up: timestep too large for the stiffness?)");
   if (settings.reorder_every > 0 && rebuilds % settings.reorder_every == 0) reorder();
   finder_.build(p, settings.skin, new_i_, new_j_);
-  contact::merge_pairs(contacts, new_i_, new_j_, contacts_scratch_);
+  contact::merge_pairs(contacts, new_i_, new_j_);
   contacts.index(p.size());
   refresh_pair_laws();
   finder_.build_walls(p, walls, settings.skin, new_i_, new_j_);
-  contact::merge_pairs(wall_contacts, new_i_, new_j_, wall_contacts_scratch_);
+  contact::merge_pairs(wall_contacts, new_i_, new_j_);
   wall_contacts.index(p.size());
   x_build_ = p.x;
   y_build_ = p.y;

@@ -173,8 +173,6 @@ class Simulation {
   void reorder_clusters();
 
   contact::NeighbourFinder finder_;
-  contact::ContactList contacts_scratch_;
-  contact::WallContactList wall_contacts_scratch_;
   std::vector<int32_t> new_i_, new_j_;
   std::vector<double> x_build_, y_build_;
   double wall_disp_since_build_ = 0.0;
