@@ -1,9 +1,9 @@
 // The claydem command: parses the command line, then calls the library.
 //   claydem run [SCENARIO.toml] [--out DIR] [--threads N] [--quiet] [--seed N]
-//               [--checkpoint-every STEPS] [--checkpoint-minutes M] [--stop-after STEPS]
-//               [--vtk-every STEPS]
+//               [--set KEY=VALUE ...] [--checkpoint-every STEPS] [--checkpoint-minutes M]
+//               [--stop-after STEPS] [--vtk-every STEPS]
 //   claydem run --resume CHECKPOINT [--out DIR] [--threads N] [--quiet] [--stop-after STEPS]
-//   claydem check SCENARIO.toml      validate only
+//   claydem check SCENARIO.toml [--set KEY=VALUE ...]      validate only
 //   claydem plot DIR                 redraw the standard figures of a results folder
 //   claydem keys                     the scenario reference (Markdown)
 //   [mpirun -np N] claydem calibrate TARGETS.toml [--out DIR] [--threads N] [--resume CSV]
@@ -16,6 +16,9 @@
 #include <unistd.h>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "claydem/io/keys.h"
 #include "claydem/io/scenario_reader.h"
@@ -55,11 +58,22 @@ int main(int argc, char** argv) {
   uint64_t seed = 0;
   CLI::Option* seed_opt =
       run->add_option("--seed", seed, "replaces the scenario's [simulation] seed (another sample)");
+  std::vector<std::string> sets;
+  const char* set_help =
+      "replaces (or adds) one key of the scenario, e.g. --set simulation.timestep_safety=0.4 or "
+      "--set stage.lift.max_time_s=2 (an entry of [[stage]], [[material]], [[wall]]... by its "
+      "name or index from 0); VALUE is TOML (a string in quotes); checked as the file's own "
+      "keys; repeatable";
+  // (one value per --set: a vector option would otherwise take the scenario file too)
+  CLI::Option* set_opt = run->add_option("--set", sets, set_help)
+                             ->type_name("KEY=VALUE")
+                             ->allow_extra_args(false);
   std::string resume_path;
   lab::RunOptions ropt;
   run->add_option("--resume", resume_path,
                   "continue the run saved in this checkpoint (its scenario is inside it)")
-      ->excludes(seed_opt);
+      ->excludes(seed_opt)
+      ->excludes(set_opt);
   run->add_option("--checkpoint-every", ropt.checkpoint_every,
                   "also write checkpoint.bin every this many steps (default: only at the end of "
                   "each stage and by time)")
@@ -79,6 +93,10 @@ int main(int argc, char** argv) {
   std::string check_path;
   CLI::App* check = app.add_subcommand("check", "validate a scenario file and exit");
   check->add_option("scenario", check_path, "scenario TOML file")->required();
+  std::vector<std::string> check_sets;
+  check->add_option("--set", check_sets, set_help)
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
 
   CLI::App* keys = app.add_subcommand("keys", "print the scenario reference (Markdown)");
 
@@ -137,7 +155,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*check) {
-      const io::Scenario sc = io::read_scenario_file(check_path);
+      const io::Scenario sc = io::read_scenario_file(check_path, std::nullopt, check_sets);
       if (sc.lab.enabled)
         std::printf("%s: valid (laboratory: %zu test kinds on one ERDF sample of %lld %s)\n",
                     check_path.c_str(), sc.lab.tests.size(),
@@ -168,8 +186,8 @@ int main(int argc, char** argv) {
     if (seed_opt->count() > 0) seed_override = seed;
     io::Scenario sc = scenario_path.empty()
                           ? io::read_scenario_text(app::kDefaultScenario, "<built-in cap_cover.toml>",
-                                                   ".", seed_override)
-                          : io::read_scenario_file(scenario_path, seed_override);
+                                                   ".", seed_override, sets)
+                          : io::read_scenario_file(scenario_path, seed_override, sets);
     lab::RunOptions opt = ropt;
     opt.threads = threads;
     opt.quiet = quiet;

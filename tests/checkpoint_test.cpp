@@ -157,6 +157,20 @@ TEST_F(CheckpointFile, RoundTripAndRefusals) {
   spit(path("flipped.bin"), flipped);
   EXPECT_NE(refusal(path("flipped.bin")).find("corrupted"), std::string::npos);
 
+  // every version from the oldest read is accepted and reported; older and newer are not
+  for (uint32_t v = io::kCheckpointOldestVersion; v <= io::kCheckpointVersion; ++v) {
+    std::string older = file;
+    older[20] = static_cast<char>(v);
+    spit(path("older.bin"), older);
+    uint32_t got = 0;
+    EXPECT_EQ(io::read_checkpoint(path("older.bin"), &got), payload);
+    EXPECT_EQ(got, v);
+  }
+  std::string oldest = file;
+  oldest[20] = static_cast<char>(io::kCheckpointOldestVersion - 1);
+  spit(path("too_old.bin"), oldest);
+  EXPECT_NE(refusal(path("too_old.bin")).find("reads versions"), std::string::npos);
+
   std::string version = file;
   version[20] = static_cast<char>(io::kCheckpointVersion + 1);
   spit(path("version.bin"), version);

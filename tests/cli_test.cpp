@@ -522,6 +522,29 @@ TEST(CliRun, StateHashDoesNotDependOnThreads) {
   EXPECT_EQ(hash[0], hash[1]);
 }
 
+// --set: one value per occurrence, before or after the scenario file; a bad override is bad
+// input (exit status 2, the argument and the allowed range named, no output folder).
+TEST(CliSet, OverridesTakeOneValueEachAndABadOneIsBadInput) {
+  TempDir tmp;
+  const std::string demo = quote((kSource / "scenarios" / "demo.toml").string());
+  Result r = claydem("check --set simulation.seed=4 " + demo + " --set simulation.timestep_safety=0.3", tmp);
+  EXPECT_EQ(r.status, 0) << r.err;
+  const fs::path out = tmp.path() / "bad_set";
+  r = claydem("run --set simulation.timestep_safety=2 " + demo + " --out " + quote(out.string()) +
+                  " --quiet",
+              tmp);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--set simulation.timestep_safety=2: key 'simulation.timestep_safety' = 2"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("allowed (0, 1]"), std::string::npos) << r.err;
+  for (const auto& e : fs::directory_iterator(tmp.path()))
+    EXPECT_NE(e.path().filename().string().rfind("bad_set", 0), 0u) << e.path();
+  r = claydem("run " + demo + " --set stage.nope.max_steps=1 --out " + quote(out.string()), tmp);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("no [[stage]] entry 'nope' (entries: settle, lift)"), std::string::npos)
+      << r.err;
+}
+
 TEST(CliCheck, GoodFilesAreValid) {
   TempDir tmp;
   for (const fs::path& p : {kGood / "minimal.toml", kSource / "scenarios" / "demo.toml"}) {

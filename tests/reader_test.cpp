@@ -1,6 +1,10 @@
 // Scenario reader to simulation: stiffness conventions, pair overrides, defaults.
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/build.h"
 
@@ -31,6 +35,86 @@ max_steps = 1
 [simulation]
 gravity_m_per_s2 = [0.0, 0.0]  # no wall holds the discs: no gravity either
 )";
+
+// --set KEY=VALUE: applied to the parsed file before it is checked, so an override is
+// held to the file's own rules, and its messages name the argument, not a line.
+std::string override_error(const std::vector<std::string>& sets) {
+  try {
+    io::read_scenario_text(kBase, "t.toml", ".", std::nullopt, sets);
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Reader, OverridesReplaceAddAndPickEntriesByNameOrIndex) {
+  const auto sc = io::read_scenario_text(
+      kBase, "t.toml", ".", std::nullopt,
+      {"simulation.timestep_safety=0.35", "material.b.mu=0.3", "material.0.kn_N_per_m=3e7",
+       "stage.s.max_steps=7", "title=\"renamed\""});
+  EXPECT_EQ(sc.timestep_safety, 0.35);  // added: the file has no timestep_safety
+  EXPECT_EQ(sc.materials[1].mu, 0.3);
+  EXPECT_EQ(sc.materials[0].kn, 3e7);
+  EXPECT_EQ(sc.stages[0].max_steps, 7);
+  EXPECT_EQ(sc.title, "renamed");
+  EXPECT_EQ(sc.overrides.size(), 5u);
+  // the last of two overrides of one key wins; a missing table is made
+  const char* no_sim = R"(
+[[material]]
+name = "a"
+density_kg_per_m3 = 2000.0
+kn_N_per_m = 2.0e7
+ks_N_per_m = 1.0e7
+mu = 0.4
+[[disc]]
+x_m = 0.0
+y_m = 0.0
+r_m = 0.01
+material = "a"
+[[stage]]
+name = "s"
+max_steps = 1
+)";
+  const auto sc2 = io::read_scenario_text(no_sim, "u.toml", ".", std::nullopt,
+                                          {"simulation.seed=5", "simulation.seed=9",
+                                           "simulation.gravity_m_per_s2=[0.0, 0.0]"});
+  EXPECT_EQ(sc2.seed, 9u);
+  // the text a checkpoint carries is the file's, the overrides apart
+  EXPECT_EQ(sc2.source_text, no_sim);
+}
+
+TEST(Reader, BadOverridesNameTheArgumentTheKeyAndTheRange) {
+  std::string e = override_error({"simulation.timestep_safety=2"});
+  EXPECT_NE(e.find("t.toml: --set simulation.timestep_safety=2: key 'simulation.timestep_safety' = 2"),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("allowed (0, 1]"), std::string::npos) << e;
+  e = override_error({"simulation.timestep_safty=0.3"});
+  EXPECT_NE(e.find("unknown key 'simulation.timestep_safty'"), std::string::npos) << e;
+  EXPECT_NE(e.find("--set simulation.timestep_safty=0.3"), std::string::npos) << e;
+  e = override_error({"material.c.mu=0.1"});
+  EXPECT_NE(e.find("no [[material]] entry 'c' (entries: a, b)"), std::string::npos) << e;
+  e = override_error({"material.5.mu=0.1"});
+  EXPECT_NE(e.find("no [[material]] entry '5'"), std::string::npos) << e;
+  e = override_error({"material.a.kn_N_per_m=-1"});
+  EXPECT_NE(e.find("key 'material[0].kn_N_per_m' = -1: out of range"), std::string::npos) << e;
+  e = override_error({"title=plain"});
+  EXPECT_NE(e.find("is not a TOML value"), std::string::npos) << e;
+  EXPECT_NE(e.find("a string needs quotes"), std::string::npos) << e;
+  e = override_error({"simulation=1"});
+  EXPECT_NE(e.find("'simulation' is a section, not a value"), std::string::npos) << e;
+  e = override_error({"material.mu=0.1"});
+  EXPECT_NE(e.find("name one entry"), std::string::npos) << e;
+  e = override_error({"simulation.gravity_m_per_s2.x=1"});
+  EXPECT_NE(e.find("'simulation.gravity_m_per_s2' is a value, not a table"), std::string::npos) << e;
+  // a table made by an override, then found wanting: the message says so (no line)
+  e = override_error({"simulation.seed.x=1"});
+  EXPECT_NE(e.find("t.toml: (made by a --set override): key 'simulation.seed'"), std::string::npos)
+      << e;
+  e = override_error({"no_equals_sign"});
+  EXPECT_NE(e.find("expected KEY=VALUE"), std::string::npos) << e;
+  e = override_error({"simulation..seed=1"});
+  EXPECT_NE(e.find("empty part"), std::string::npos) << e;
+}
 
 TEST(Reader, DefaultPairLawIsSeriesStiffnessAndSmallerFriction) {
   const auto sc = io::read_scenario_text(kBase, "t.toml");

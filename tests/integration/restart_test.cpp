@@ -3,6 +3,8 @@
 // whatever the thread counts; damaged checkpoints are refused with exit status 2.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -95,6 +97,45 @@ TEST(Restart, StopAfterMidStageThenResumeWithOtherThreadsIsBitwiseIdentical) {
   EXPECT_EQ(again.summary["state_hash"], full.summary["state_hash"]);
   expect_same_file(full.dir / "history.csv", again.dir / "history.csv");
   for (const auto* r : {&full, &part, &resumed, &again}) fs::remove_all(r->dir);
+}
+
+// --set overrides travel in the checkpoint: a run with two overrides, stopped mid-lift and
+// resumed, ends bitwise as a file with the two changes made by hand, run in one go; the
+// summary lists the overrides, and --resume takes none of its own.
+TEST(Restart, SetOverridesAreCarriedThroughACheckpoint) {
+  const std::string sc = kSrc + "/scenarios/demo.toml";
+  std::string text = slurp(sc);
+  const std::string from = "timestep_safety = 0.2", to = "timestep_safety = 0.3";
+  const std::string from2 = "max_time_s = 1.0", to2 = "max_time_s = 0.5";
+  ASSERT_EQ(text.find(from), text.rfind(from));
+  ASSERT_NE(text.find(from), std::string::npos);
+  ASSERT_EQ(text.find(from2), text.rfind(from2));
+  ASSERT_NE(text.find(from2), std::string::npos);
+  text.replace(text.find(from), from.size(), to);
+  text.replace(text.find(from2), from2.size(), to2);
+  const fs::path edited = fs::temp_directory_path() / ("claydem_set_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(edited) << text;
+  const auto ref = run_claydem("run " + edited.string() + " --quiet --threads 1", "set_ref");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  const std::string sets = " --set simulation.timestep_safety=0.3 --set stage.lift.max_time_s=0.5";
+  const auto part = run_claydem("run " + sc + sets + " --quiet --threads 2 --stop-after 12000", "set_part");
+  ASSERT_EQ(WEXITSTATUS(part.status), 0) << part.err;
+  const fs::path staging = partial_of(part.dir);
+  ASSERT_FALSE(staging.empty());
+  const std::string ck = (staging / "checkpoint.bin").string();
+  const auto refused = run_claydem("run --resume " + ck + " --set simulation.seed=2 --quiet", "set_refused");
+  EXPECT_NE(WEXITSTATUS(refused.status), 0);
+  const auto resumed = run_claydem("run --resume " + ck + " --quiet --threads 1", "set_part");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  for (const char* f : {"history.csv", "events.csv", "particles_final.csv"})
+    expect_same_file(ref.dir / f, resumed.dir / f);
+  EXPECT_EQ(ref.summary.at("state_hash"), resumed.summary.at("state_hash"));
+  EXPECT_EQ(resumed.summary.at("overrides"),
+            nlohmann::json({"simulation.timestep_safety=0.3", "stage.lift.max_time_s=0.5"}));
+  EXPECT_TRUE(ref.summary.at("overrides").empty());
+  fs::remove(edited);
+  fs::remove_all(ref.dir);
+  fs::remove_all(resumed.dir);
 }
 
 TEST(Restart, SigintWritesACheckpointAndTheResumedCapCoverMatches) {

@@ -46,7 +46,7 @@ void write_checkpoint(const std::string& path, const std::string& payload) {
   write_file_atomic(path, file);
 }
 
-std::string read_checkpoint(const std::string& path) {
+std::string read_checkpoint(const std::string& path, uint32_t* version_out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CheckpointError(path + ": cannot open the checkpoint file");
   std::stringstream ss;
@@ -58,10 +58,13 @@ std::string read_checkpoint(const std::string& path) {
     throw CheckpointError(path + ": truncated checkpoint (" + std::to_string(s.size()) +
                           " bytes, shorter than its header)");
   const uint32_t version = get<uint32_t>(s, sizeof kMagic);
-  if (version != kCheckpointVersion)
+  if (version < kCheckpointOldestVersion || version > kCheckpointVersion)
     throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
-                          ", this claydem reads version " + std::to_string(kCheckpointVersion) +
+                          ", this claydem reads versions " +
+                          std::to_string(kCheckpointOldestVersion) + " to " +
+                          std::to_string(kCheckpointVersion) +
                           " only: resume it with the claydem that wrote it");
+  if (version_out) *version_out = version;
   if (get<uint32_t>(s, sizeof kMagic + 4) != kByteOrder)
     throw CheckpointError(path + ": checkpoint written on a machine of another byte order");
   const uint64_t size = get<uint64_t>(s, sizeof kMagic + 8);

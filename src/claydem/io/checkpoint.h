@@ -16,7 +16,10 @@
 
 namespace claydem::io {
 
-constexpr uint32_t kCheckpointVersion = 1;
+// Version 2 (session 11) adds the run's --set overrides after its --seed; version 1 files
+// are still read (no overrides).
+constexpr uint32_t kCheckpointVersion = 2;
+constexpr uint32_t kCheckpointOldestVersion = 1;
 
 class CheckpointError : public InputError {
  public:
@@ -28,6 +31,6 @@ uint64_t fnv1a64(const char* data, size_t size);
 // Writes atomically; throws std::runtime_error on an I/O error (a full disk included).
 void write_checkpoint(const std::string& path, const std::string& payload);
 // The verified payload; throws CheckpointError.
-std::string read_checkpoint(const std::string& path);
+std::string read_checkpoint(const std::string& path, uint32_t* version = nullptr);
 
 }  // namespace claydem::io

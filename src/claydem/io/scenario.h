@@ -108,9 +108,11 @@ struct LabSpec {
 struct Scenario {
   std::string file;             // path it was read from ("<built-in>" for the default)
   // What it was read from, so that a checkpoint can carry the scenario and a resumed run
-  // parse the very same one: the TOML text, the folder of its relative paths, the --seed.
+  // parse the very same one: the TOML text, the folder of its relative paths, the --seed
+  // and the --set KEY=VALUE overrides.
   std::string source_text, base_dir;
   std::optional<uint64_t> seed_override;
+  std::vector<std::string> overrides;
   std::string title;
   uint64_t seed = 1;
   double timestep_safety = 0.2;

@@ -49,6 +49,15 @@ std::string node_text(const toml::node& n) {
   return s.str();
 }
 
+// A value given on the command line (--set KEY=VALUE) is parsed with the source name
+// "--set KEY=VALUE": messages about it name that, not a line of the file.
+constexpr std::string_view kOverridePrefix = "--set ";
+const std::string* override_of(const toml::node* n) {
+  if (!n || !n->source().path) return nullptr;
+  const std::string& p = *n->source().path;
+  return p.compare(0, kOverridePrefix.size(), kOverridePrefix) == 0 ? &p : nullptr;
+}
+
 class Section {
  public:
   Section(const std::string& file, const toml::table& t, std::string section, std::string where,
@@ -59,12 +68,18 @@ class Section {
   [[noreturn]] void fail_at(int line, const std::string& msg) const {
     throw InputError(file_ + ":" + std::to_string(line) + ": " + msg);
   }
+  // at the node's line, or its --set argument
+  [[noreturn]] void fail_node(const toml::node* n, const std::string& msg) const {
+    if (const std::string* o = override_of(n)) throw InputError(file_ + ": " + *o + ": " + msg);
+    if (n && n->source().begin.line == 0 && !n->source().path)  // a table a --set made
+      throw InputError(file_ + ": (made by a --set override): " + msg);
+    fail_at(n ? static_cast<int>(n->source().begin.line) : table_line(), msg);
+  }
   [[noreturn]] void fail(std::string_view key, const std::string& msg) const {
     const toml::node* n = t_.get(key);
-    const int line = n ? static_cast<int>(n->source().begin.line) : table_line();
     std::string what = "key '" + path(key) + "'";
     if (n) what += " = " + node_text(*n);
-    fail_at(line, what + ": " + msg);
+    fail_node(n, what + ": " + msg);
   }
   int table_line() const { return static_cast<int>(t_.source().begin.line); }
   std::string path(std::string_view key) const {
@@ -203,11 +218,10 @@ class Section {
       for (const auto& s : key_table())
         if (s.section == sec_) allowed += (allowed.empty() ? "" : ", ") + std::string(s.key);
       for (const auto& s : subs_) allowed += ", " + s;
-      const int line = static_cast<int>(v.source().begin.line);
       if (find_key(sec_, key))
-        fail_at(line, "key '" + path(key) + "' does not apply here (see the other keys of " +
+        fail_node(&v, "key '" + path(key) + "' does not apply here (see the other keys of " +
                           where_ + ")");
-      fail_at(line, "unknown key '" + path(key) + "'; allowed keys: " + allowed);
+      fail_node(&v, "unknown key '" + path(key) + "'; allowed keys: " + allowed);
     }
   }
 
@@ -751,8 +765,88 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
 
 }  // namespace
 
+namespace {
+
+// One --set KEY=VALUE on the parsed file: KEY a dotted path from the top of the file
+// (simulation.timestep_safety, cap_cover.frame_every_m, title); an entry of an array of
+// tables ([[stage]], [[material]], [[wall]], ...) is chosen by its name or by its index from
+// 0 (stage.lift.max_time_s, material.0.mu, stage.lift.wall.plate.velocity_m_per_s). VALUE is
+// a TOML value (a string in quotes). The key is replaced, or added to its table (missing
+// tables are made); the reader then checks it as any key of the file, its messages naming
+// the --set argument.
+void apply_override(toml::table& root, const std::string& arg, const std::string& file) {
+  const std::string where = file + ": --set " + arg + ": ";
+  const size_t eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(where + "expected KEY=VALUE, e.g. simulation.timestep_safety=0.3");
+  const std::string key = arg.substr(0, eq), value = arg.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, std::string(kOverridePrefix) + arg);
+  } catch (const toml::parse_error& e) {
+    throw InputError(where + "'" + value + "' is not a TOML value (" +
+                     std::string(e.description()) +
+                     "); a string needs quotes, e.g. title='\"my run\"'");
+  }
+  std::vector<std::string> part;
+  for (size_t a = 0;;) {
+    const size_t b = key.find('.', a);
+    part.push_back(key.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  for (const auto& p : part)
+    if (p.empty()) throw InputError(where + "empty part in the key '" + key + "'");
+  toml::table* t = &root;
+  std::string done;  // the path walked so far, for messages
+  for (size_t c = 0; c + 1 < part.size(); ++c) {
+    const std::string& name = part[c];
+    done += (done.empty() ? "" : ".") + name;
+    toml::node* n = t->get(name);
+    if (!n) {
+      t->insert(name, toml::table{});
+      n = t->get(name);
+    }
+    if (toml::table* sub = n->as_table()) {
+      t = sub;
+      continue;
+    }
+    toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      throw InputError(where + "'" + done + "' is a value, not a table");
+    if (c + 2 >= part.size())
+      throw InputError(where + "'" + done + "' is an array of tables ([[" + name +
+                       "]]): name one entry, by its name or index, then its key (" + done +
+                       ".<name or index>.<key>)");
+    const std::string& pick = part[++c];
+    toml::table* found = nullptr;
+    std::string names;
+    const bool index = std::all_of(pick.begin(), pick.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+    for (size_t k = 0; k < arr->size(); ++k) {
+      toml::table* e = (*arr)[k].as_table();
+      const std::string ename = (*e)["name"].value_or(std::string());
+      names += (names.empty() ? "" : ", ") + (ename.empty() ? std::to_string(k) : ename);
+      if ((index && std::to_string(k) == pick) || (!index && ename == pick)) found = e;
+    }
+    if (!found)
+      throw InputError(where + "no [[" + done + "]] entry '" + pick + "' (" +
+                       (names.empty() ? std::string("none in the file") : "entries: " + names) +
+                       ")");
+    done += "." + pick;
+    t = found;
+  }
+  const std::string& last = part.back();
+  if (const toml::node* old = t->get(last);
+      old && (old->is_table() || (old->is_array() && old->as_array()->is_array_of_tables())))
+    throw InputError(where + "'" + key + "' is a section, not a value: set one of its keys");
+  parsed["v"].node()->visit([&](auto&& v) { t->insert_or_assign(last, std::move(v)); });
+}
+
+}  // namespace
+
 Scenario read_scenario_text(const std::string& text, const std::string& name,
-                            const std::string& base_dir, std::optional<uint64_t> seed) {
+                            const std::string& base_dir, std::optional<uint64_t> seed,
+                            const std::vector<std::string>& overrides) {
   toml::table root;
   try {
     root = toml::parse(text, name);
@@ -760,10 +854,12 @@ Scenario read_scenario_text(const std::string& text, const std::string& name,
     throw InputError(name + ":" + std::to_string(e.source().begin.line) +
                      ": not valid TOML: " + std::string(e.description()));
   }
+  for (const auto& o : overrides) apply_override(root, o, name);
   Scenario sc = parse(root, name, base_dir, seed);
   sc.source_text = text;
   sc.base_dir = base_dir;
   sc.seed_override = seed;
+  sc.overrides = overrides;
   return sc;
 }
 
@@ -868,7 +964,8 @@ CalibrationSpec read_calibration_file(const std::string& path) {
   return c;
 }
 
-Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> seed) {
+Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> seed,
+                            const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scenario file");
   std::stringstream ss;
@@ -877,7 +974,7 @@ Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> see
   if (text.find('\0') != std::string::npos)
     throw InputError(path + ":1: not a TOML text file (contains NUL bytes)");
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return read_scenario_text(text, path, dir.empty() ? "." : dir, seed);
+  return read_scenario_text(text, path, dir.empty() ? "." : dir, seed, overrides);
 }
 
 }  // namespace claydem::io

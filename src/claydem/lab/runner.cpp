@@ -294,6 +294,8 @@ class StageRun {
     w.str(std::filesystem::absolute(sc_.base_dir).string());  // resumable from any folder
     w.pod<uint8_t>(sc_.seed_override.has_value());
     w.pod<uint64_t>(sc_.seed_override.value_or(0));
+    w.pod<uint64_t>(sc_.overrides.size());  // (format version 2)
+    for (const auto& o : sc_.overrides) w.str(o);
     w.str(dir_->target().string());
     save_progress(w, p);
     w.str(stages_.dump());
@@ -519,6 +521,7 @@ class StageRun {
         {"scenario", sc_.file},
         {"title", sc_.title},
         {"seed", sc_.seed},
+        {"overrides", sc_.overrides},
         {"threads", omp_get_max_threads()},
         {"particles", sim_.particles.size()},
         {"clusters", sim_.clusters.size()},
@@ -642,9 +645,20 @@ RunReport run_scenario(const io::Scenario& sc, const RunOptions& opt) {
   return run.fresh();
 }
 
+// The --set overrides a checkpoint carries after its --seed (none before format version 2).
+static std::vector<std::string> read_overrides(core::ByteReader& r, uint32_t version) {
+  std::vector<std::string> out;
+  if (version < 2) return out;
+  const uint64_t n = r.pod<uint64_t>();
+  if (n > 100000) throw core::TruncatedError("inconsistent state: --set override count");
+  for (uint64_t k = 0; k < n; ++k) out.push_back(r.str());
+  return out;
+}
+
 RunReport resume_scenario(const std::string& checkpoint, const RunOptions& opt_in) {
   if (opt_in.threads > 0) omp_set_num_threads(opt_in.threads);
-  const std::string payload = io::read_checkpoint(checkpoint);
+  uint32_t version = 0;
+  const std::string payload = io::read_checkpoint(checkpoint, &version);
   Saved saved;  // outlives the run: the StageRun refers to its scenario
   std::unique_ptr<StageRun> run;
   try {
@@ -653,8 +667,10 @@ RunReport resume_scenario(const std::string& checkpoint, const RunOptions& opt_i
     const std::string text = r.str(), file = r.str(), base_dir = r.str();
     const bool has_seed = r.pod<uint8_t>();
     const uint64_t seed = r.pod<uint64_t>();
+    const std::vector<std::string> overrides = read_overrides(r, version);
     saved.scenario = io::read_scenario_text(text, file, base_dir,
-                                            has_seed ? std::optional<uint64_t>(seed) : std::nullopt);
+                                            has_seed ? std::optional<uint64_t>(seed) : std::nullopt,
+                                            overrides);
     saved.target = r.str();
     load_progress(r, saved.progress);
     saved.stages_json = r.str();
@@ -675,13 +691,15 @@ RunReport resume_scenario(const std::string& checkpoint, const RunOptions& opt_i
 }
 
 step::Simulation checkpoint_model(const std::string& checkpoint) {
-  const std::string payload = io::read_checkpoint(checkpoint);
+  uint32_t version = 0;
+  const std::string payload = io::read_checkpoint(checkpoint, &version);
   try {
     core::ByteReader r(payload);
     r.tag("claydem-run");
     for (int k = 0; k < 3; ++k) r.str();  // scenario text, file, base folder
     r.pod<uint8_t>();
     r.pod<uint64_t>();
+    read_overrides(r, version);
     r.str();  // target folder
     Progress p;
     load_progress(r, p);
