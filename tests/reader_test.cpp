@@ -59,22 +59,8 @@ TEST(Reader, OverridesReplaceAddAndPickEntriesByNameOrIndex) {
   EXPECT_EQ(sc.title, "renamed");
   EXPECT_EQ(sc.overrides.size(), 5u);
   // the last of two overrides of one key wins; a missing table is made
-  const char* no_sim = R"(
-[[material]]
-name = "a"
-density_kg_per_m3 = 2000.0
-kn_N_per_m = 2.0e7
-ks_N_per_m = 1.0e7
-mu = 0.4
-[[disc]]
-x_m = 0.0
-y_m = 0.0
-r_m = 0.01
-material = "a"
-[[stage]]
-name = "s"
-max_steps = 1
-)";
+  const std::string base = kBase, no_sim = base.substr(0, base.find("[simulation]"));
+  ASSERT_EQ(no_sim.find("simulation"), std::string::npos);
   const auto sc2 = io::read_scenario_text(no_sim, "u.toml", ".", std::nullopt,
                                           {"simulation.seed=5", "simulation.seed=9",
                                            "simulation.gravity_m_per_s2=[0.0, 0.0]"});
@@ -84,36 +70,31 @@ max_steps = 1
 }
 
 TEST(Reader, BadOverridesNameTheArgumentTheKeyAndTheRange) {
-  std::string e = override_error({"simulation.timestep_safety=2"});
-  EXPECT_NE(e.find("t.toml: --set simulation.timestep_safety=2: key 'simulation.timestep_safety' = 2"),
-            std::string::npos) << e;
-  EXPECT_NE(e.find("allowed (0, 1]"), std::string::npos) << e;
-  e = override_error({"simulation.timestep_safty=0.3"});
-  EXPECT_NE(e.find("unknown key 'simulation.timestep_safty'"), std::string::npos) << e;
-  EXPECT_NE(e.find("--set simulation.timestep_safty=0.3"), std::string::npos) << e;
-  e = override_error({"material.c.mu=0.1"});
-  EXPECT_NE(e.find("no [[material]] entry 'c' (entries: a, b)"), std::string::npos) << e;
-  e = override_error({"material.5.mu=0.1"});
-  EXPECT_NE(e.find("no [[material]] entry '5'"), std::string::npos) << e;
-  e = override_error({"material.a.kn_N_per_m=-1"});
-  EXPECT_NE(e.find("key 'material[0].kn_N_per_m' = -1: out of range"), std::string::npos) << e;
-  e = override_error({"title=plain"});
-  EXPECT_NE(e.find("is not a TOML value"), std::string::npos) << e;
-  EXPECT_NE(e.find("a string needs quotes"), std::string::npos) << e;
-  e = override_error({"simulation=1"});
-  EXPECT_NE(e.find("'simulation' is a section, not a value"), std::string::npos) << e;
-  e = override_error({"material.mu=0.1"});
-  EXPECT_NE(e.find("name one entry"), std::string::npos) << e;
-  e = override_error({"simulation.gravity_m_per_s2.x=1"});
-  EXPECT_NE(e.find("'simulation.gravity_m_per_s2' is a value, not a table"), std::string::npos) << e;
-  // a table made by an override, then found wanting: the message says so (no line)
-  e = override_error({"simulation.seed.x=1"});
-  EXPECT_NE(e.find("t.toml: (made by a --set override): key 'simulation.seed'"), std::string::npos)
-      << e;
-  e = override_error({"no_equals_sign"});
-  EXPECT_NE(e.find("expected KEY=VALUE"), std::string::npos) << e;
-  e = override_error({"simulation..seed=1"});
-  EXPECT_NE(e.find("empty part"), std::string::npos) << e;
+  const struct {
+    const char* set;
+    std::vector<const char*> says;
+  } cases[] = {
+      {"simulation.timestep_safety=2",
+       {"t.toml: --set simulation.timestep_safety=2: key 'simulation.timestep_safety' = 2",
+        "allowed (0, 1]"}},
+      {"simulation.timestep_safty=0.3",
+       {"unknown key 'simulation.timestep_safty'", "--set simulation.timestep_safty=0.3"}},
+      {"material.c.mu=0.1", {"no [[material]] entry 'c' (entries: a, b)"}},
+      {"material.5.mu=0.1", {"no [[material]] entry '5'"}},
+      {"material.a.kn_N_per_m=-1", {"key 'material[0].kn_N_per_m' = -1: out of range"}},
+      {"title=plain", {"is not a TOML value", "a string needs quotes"}},
+      {"simulation=1", {"'simulation' is a section, not a value"}},
+      {"material.mu=0.1", {"name one entry"}},
+      {"simulation.gravity_m_per_s2.x=1", {"'simulation.gravity_m_per_s2' is a value, not a table"}},
+      // a table made by an override, then found wanting: the message says so (no line)
+      {"simulation.seed.x=1", {"t.toml: (made by a --set override): key 'simulation.seed'"}},
+      {"no_equals_sign", {"expected KEY=VALUE"}},
+      {"simulation..seed=1", {"empty part"}},
+  };
+  for (const auto& c : cases) {
+    const std::string e = override_error({c.set});
+    for (const char* say : c.says) EXPECT_NE(e.find(say), std::string::npos) << c.set << ": " << e;
+  }
 }
 
 TEST(Reader, DefaultPairLawIsSeriesStiffnessAndSmallerFriction) {
