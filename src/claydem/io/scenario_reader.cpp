@@ -763,10 +763,6 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
   return sc;
 }
 
-}  // namespace
-
-namespace {
-
 // One --set KEY=VALUE on the parsed file: KEY a dotted path from the top of the file
 // (simulation.timestep_safety, cap_cover.frame_every_m, title); an entry of an array of
 // tables ([[stage]], [[material]], [[wall]], ...) is chosen by its name or by its index from
@@ -821,7 +817,8 @@ void apply_override(toml::table& root, const std::string& arg, const std::string
     const std::string& pick = part[++c];
     toml::table* found = nullptr;
     std::string names;
-    const bool index = std::all_of(pick.begin(), pick.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+    const bool index =
+        std::all_of(pick.begin(), pick.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
     for (size_t k = 0; k < arr->size(); ++k) {
       toml::table* e = (*arr)[k].as_table();
       const std::string ename = (*e)["name"].value_or(std::string());
