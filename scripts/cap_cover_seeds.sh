@@ -2,7 +2,9 @@
 # The cap-cover test (scenarios/cap_cover.toml, or $SCENARIO) for several seeds, and a
 # Markdown table of the headline figures against the paper and the field, with mean and
 # spread. A seed whose OUTDIR/seedN/summary.json exists is not run again.
-# Usage: [SCENARIO=FILE] bash scripts/cap_cover_seeds.sh [OUTDIR] [SEED ...]   (seeds 1 2 3)
+# Usage: [SCENARIO=FILE] [RUN_ARGS="--set KEY=VALUE ..."] bash scripts/cap_cover_seeds.sh
+#        [OUTDIR] [SEED ...]   (seeds 1 2 3; RUN_ARGS go to every `claydem run`, e.g.
+#        RUN_ARGS="--set simulation.timestep_safety=0.4 --threads 1" for a timestep study)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-results/cap_cover_seeds}
@@ -11,7 +13,8 @@ seeds=${*:-1 2 3}
 mkdir -p "$out"
 for s in $seeds; do
   sed "s/^seed = 1$/seed = $s/" "${SCENARIO:-scenarios/cap_cover.toml}" > "$out/seed$s.toml"
-  [ -f "$out/seed$s/summary.json" ] || ./build/claydem run "$out/seed$s.toml" --out "$out/seed$s" --quiet
+  # shellcheck disable=SC2086  # (RUN_ARGS: words on purpose)
+  [ -f "$out/seed$s/summary.json" ] || ./build/claydem run "$out/seed$s.toml" --out "$out/seed$s" --quiet ${RUN_ARGS:-}
 done
 python3 - "$out" $seeds <<'PY'
 # Up to three seeds: every seed's value; more: the first three, then mean ± sd and range
