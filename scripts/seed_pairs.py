@@ -6,11 +6,10 @@
 DIR_A and DIR_B hold seed<N>/summary.json folders, as scripts/cap_cover_seeds.sh writes them,
 for two variants of one scenario (a timestep, say: RUN_ARGS="--set
 simulation.timestep_safety=0.4" bash scripts/cap_cover_seeds.sh DIR_B $(seq 1 16)). Since the
-seed fixes the ERDF samples (the
-generation keeps its own timestep), a seed's two runs start from the same sample and their
-difference is the variant's effect plus that run's chaos; the mean over the seeds present in
-both folders, with its standard error and t, says whether the variant moves a figure. Prints
-a Markdown table: B minus A for each headline figure.
+seed fixes the ERDF samples (the generation keeps its own timestep), a seed's two runs start
+from the same sample and their difference is the variant's effect plus that run's chaos; the
+mean over the seeds present in both folders, with its standard error and t, says whether the
+variant moves a figure. Prints a Markdown table: B minus A for each headline figure.
 """
 import json
 import math
