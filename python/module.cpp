@@ -14,6 +14,7 @@
 
 #include <omp.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -44,8 +45,49 @@ py::object json_to_py(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
-io::Scenario load(const std::string& path, std::optional<uint64_t> seed) {
-  return io::read_scenario_file(path, seed);
+// A Python value as TOML text, for an override: bool, int, float, str, or a list of those.
+std::string toml_text(const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::int_>(v)) return py::str(v).cast<std::string>();
+  if (py::isinstance<py::float_>(v)) {
+    const double d = v.cast<double>();
+    if (std::isnan(d)) return "nan";
+    if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
+    std::string r = py::repr(v).cast<std::string>();  // the shortest text that reads back
+    if (r.find_first_of(".eE") == std::string::npos) r += ".0";
+    return r;
+  }
+  if (py::isinstance<py::str>(v)) return nlohmann::json(v.cast<std::string>()).dump();
+  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    std::string out = "[";
+    bool first = true;
+    for (const auto& e : v) {
+      out += (first ? "" : ", ") + toml_text(e);
+      first = false;
+    }
+    return out + "]";
+  }
+  throw io::InputError("override value " + py::repr(v).cast<std::string>() +
+                       ": give a bool, int, float, str or a list of those");
+}
+
+// `overrides`: None, a dict {"simulation.timestep_safety": 0.3, ...} or a list of
+// "KEY=VALUE" strings (TOML values), as the command line's --set.
+std::vector<std::string> override_list(const py::object& overrides) {
+  std::vector<std::string> out;
+  if (overrides.is_none()) return out;
+  if (py::isinstance<py::dict>(overrides)) {
+    for (const auto& [k, v] : overrides.cast<py::dict>())
+      out.push_back(py::str(k).cast<std::string>() + "=" + toml_text(v));
+    return out;
+  }
+  for (const auto& e : overrides) out.push_back(py::str(e).cast<std::string>());
+  return out;
+}
+
+io::Scenario load(const std::string& path, std::optional<uint64_t> seed,
+                  const py::object& overrides) {
+  return io::read_scenario_file(path, seed, override_list(overrides));
 }
 
 class Model {
@@ -171,6 +213,8 @@ PYBIND11_MODULE(claydem, m) {
       .def_readonly("file", &io::Scenario::file)
       .def_readonly("title", &io::Scenario::title)
       .def_readonly("seed", &io::Scenario::seed)
+      .def_readonly("timestep_safety", &io::Scenario::timestep_safety)
+      .def_readonly("overrides", &io::Scenario::overrides)
       .def_property_readonly("is_lab", [](const io::Scenario& s) { return s.lab.enabled; })
       .def_property_readonly("stages",
                              [](const io::Scenario& s) {
@@ -185,13 +229,20 @@ PYBIND11_MODULE(claydem, m) {
       });
 
   m.def("read_scenario", &load, py::arg("path"), py::arg("seed") = py::none(),
-        "Reads and validates a scenario file (raises claydem.InputError with file, line, key).");
+        py::arg("overrides") = py::none(),
+        "Reads and validates a scenario file (raises claydem.InputError with file, line, key). "
+        "overrides: keys replaced or added before the check, as `claydem run --set`: a dict "
+        "{\"simulation.timestep_safety\": 0.3, \"stage.lift.max_time_s\": 2.0} or a list of "
+        "\"KEY=VALUE\" strings.");
   m.def(
       "read_scenario_text",
       [](const std::string& text, const std::string& name, const std::string& base_dir,
-         std::optional<uint64_t> seed) { return io::read_scenario_text(text, name, base_dir, seed); },
+         std::optional<uint64_t> seed, const py::object& overrides) {
+        return io::read_scenario_text(text, name, base_dir, seed, override_list(overrides));
+      },
       py::arg("text"), py::arg("name") = "<python>", py::arg("base_dir") = ".",
-      py::arg("seed") = py::none(), "Reads a scenario from a TOML string.");
+      py::arg("seed") = py::none(), py::arg("overrides") = py::none(),
+      "Reads a scenario from a TOML string (overrides as for read_scenario).");
 
   m.def(
       "run",

@@ -24,6 +24,30 @@ def test_read_scenario_and_input_errors(src):
         claydem.read_scenario_text("[[material]]\nname = 1\n")
 
 
+def test_overrides_as_a_dict_or_as_command_line_strings(src):
+    path = os.path.join(src, "scenarios", "demo.toml")
+    sc = claydem.read_scenario(path, overrides={"simulation.timestep_safety": 0.3,
+                                                "stage.lift.max_time_s": 0.5,
+                                                "title": 'a "quoted" title',
+                                                "simulation.gravity_m_per_s2": [0.0, -9.0]})
+    assert sc.timestep_safety == 0.3 and sc.title == 'a "quoted" title'
+    assert sc.overrides == ["simulation.timestep_safety=0.3", "stage.lift.max_time_s=0.5",
+                            'title="a \\"quoted\\" title"', "simulation.gravity_m_per_s2=[0.0, -9.0]"]
+    sc2 = claydem.read_scenario(path, overrides=["simulation.timestep_safety=0.3"])
+    assert sc2.timestep_safety == 0.3 and sc2.overrides == ["simulation.timestep_safety=0.3"]
+    assert demo(src).timestep_safety == 0.2 and demo(src).overrides == []
+    with pytest.raises(claydem.InputError) as e:
+        claydem.read_scenario(path, overrides={"simulation.timestep_safety": 2.0})
+    assert "--set simulation.timestep_safety=2.0" in str(e.value) and "allowed (0, 1]" in str(e.value)
+    with pytest.raises(claydem.InputError) as e:
+        claydem.read_scenario(path, overrides={"stage.lift.max_time_s": None})
+    assert "give a bool, int, float, str" in str(e.value)
+    text = open(path).read()
+    sc3 = claydem.read_scenario_text(text, "demo.toml", os.path.join(src, "scenarios"),
+                                     overrides={"material.clay.mu": 0.3})
+    assert sc3.overrides == ["material.clay.mu=0.3"]
+
+
 def test_stages_from_python_give_the_same_bits_as_the_command(src, tmp_path):
     sc = demo(src)
     model = claydem.Model(sc)
