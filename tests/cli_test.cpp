@@ -165,6 +165,7 @@ const std::vector<BadCase> kBadCases = {
   // 1e400: a TOML parse error, or inf and then a range error; either names the value.
   {"huge_number.toml", nullptr, false, {"1.0e400|= inf"}},
   {"huge_integer.toml", nullptr, false, {"99999999999999999999"}},
+  {"integer_beyond_double.toml", "material[0].density_kg_per_m3", true, {"780033333333333333"}},
   // names and duplicates
   {"unknown_material.toml", "disc[0].material", false, {"sand", "clay"}},
   {"duplicate_material.toml", "material[1].name", false, {"clay", "duplicate"}},

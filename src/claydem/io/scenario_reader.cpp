@@ -49,6 +49,14 @@ std::string node_text(const toml::node& n) {
   return s.str();
 }
 
+// A number node as a double. toml++ refuses value<double>() for an integer that a double
+// cannot hold exactly (above 2^53), so integers are converted here; the range checks that
+// follow then judge the value (found by fuzzing: density_kg_per_m3 = 780033333333333333).
+double as_double(const toml::node& n) {
+  if (const auto i = n.value_exact<int64_t>()) return static_cast<double>(*i);
+  return n.value<double>().value();
+}
+
 // A value given on the command line (--set KEY=VALUE) is parsed with the source name
 // "--set KEY=VALUE": messages about it name that, not a line of the file.
 constexpr std::string_view kOverridePrefix = "--set ";
@@ -102,7 +110,7 @@ class Section {
     const toml::node* n = get(key, s);
     if (!n) return s.def;
     if (!n->is_number()) fail(key, "must be a number");
-    const double v = n->value<double>().value();
+    const double v = as_double(*n);
     check_range(key, s, v);
     return v;
   }
@@ -136,7 +144,7 @@ class Section {
     const toml::array* a = n->as_array();
     if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
       fail(key, "must be an array of two numbers [x, y]");
-    const core::Vec2 v{(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    const core::Vec2 v{as_double((*a)[0]), as_double((*a)[1])};
     check_range(key, s, v.x);
     check_range(key, s, v.y);
     return v;
@@ -201,7 +209,7 @@ class Section {
         for (const auto& x : *t) ok = ok && x.is_number();
       if (!ok) fail(key, "every member must be [x_m, y_m, r_m] (three numbers)");
       std::array<double, 3> v{};
-      for (int k = 0; k < 3; ++k) v[k] = (*t)[k].value<double>().value();
+      for (int k = 0; k < 3; ++k) v[k] = as_double((*t)[k]);
       for (double x : v) check_range(key, s, x);
       if (!(v[2] > 0.0)) fail(key, "member radius " + fmt(v[2]) + " must be > 0");
       out.push_back(v);
