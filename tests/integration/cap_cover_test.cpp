@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -41,6 +42,24 @@ TEST(CapCoverSmall, LoadRisesFailuresAreTensileInTheClayNoneInTheSand) {
   for (const char* f : {"history.csv", "events.csv", "load_displacement.png", "report.txt",
                         "final.png", "frames/frame_000.png", "load_curve.csv"})
     EXPECT_TRUE(fs::exists(r.dir / f)) << f;
+  // one crack frame per centimetre of lift, from 0, every one drawn (the frames are drawn
+  // in pairs on the two threads: the last, unpaired one by the report), and the snapshot
+  // of the first crack
+  {
+    const double d = s["final_displacement_m"].get<double>();
+    ASSERT_GT(d, 0.05);
+    const int expected = static_cast<int>(std::floor(d / 0.01 + 1e-9)) + 1;
+    int frames = 0;
+    for (const auto& e : fs::directory_iterator(r.dir / "frames"))
+      frames += e.path().extension() == ".png" && fs::file_size(e.path()) > 1000;
+    EXPECT_EQ(frames, expected) << "final displacement " << d;
+    for (int k = 0; k < expected; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frames/frame_%03d.png", k);
+      EXPECT_TRUE(fs::exists(r.dir / name)) << name;
+    }
+    EXPECT_TRUE(fs::exists(r.dir / "first_crack.png"));
+  }
   // `claydem plot` redraws Figure 7 from load_curve.csv and final.png from checkpoint.bin
   claydem_test::expect_plot_redraws(r.dir, {"load_displacement.png", "final.png"});
   // the layers' weight is on the plate before the lift: (0.3 m x 1.7 + 0.5 m x 2.0) t/m3 g

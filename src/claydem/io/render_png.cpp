@@ -17,9 +17,14 @@ namespace claydem::io {
 // cover's 1600 x 407 frame twice as fast as Cairo's own writer, and a smaller file
 constexpr int kFrameLevel = 3;
 
-void render_png(const step::Simulation& sim, const std::string& path, const std::string& title,
-                int width_px) {
+namespace {
+const double kPalette[][3] = {{0.80, 0.62, 0.38}, {0.55, 0.55, 0.60}, {0.45, 0.65, 0.85},
+                              {0.55, 0.75, 0.45}, {0.75, 0.55, 0.75}, {0.85, 0.80, 0.40}};
+}  // namespace
+
+Picture picture_of(const step::Simulation& sim, const std::string& title, int width_px) {
   const auto& p = sim.particles;
+  Picture pic;
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (size_t i = 0; i < p.size(); ++i) {
     xmin = std::min(xmin, p.x[i] - p.r[i]);
@@ -35,7 +40,7 @@ void render_png(const step::Simulation& sim, const std::string& path, const std:
         ymin = std::min(ymin, q.y);
         ymax = std::max(ymax, q.y);
       }
-  if (!(xmax > xmin) || !(ymax > ymin)) return;
+  if (!(xmax > xmin) || !(ymax > ymin)) return pic;
   const double margin = 0.03 * std::max(xmax - xmin, ymax - ymin);
   xmin -= margin;
   xmax += margin;
@@ -43,23 +48,11 @@ void render_png(const step::Simulation& sim, const std::string& path, const std:
   ymax += margin;
   const double scale = width_px / (xmax - xmin);
   const int title_h = 40;
-  const int height_px = std::clamp(static_cast<int>((ymax - ymin) * scale), 50, 8000) + title_h;
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_px, height_px);
-  // (destroyed on every way out, an error of the writer included)
-  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owner(
-      surf, cairo_surface_destroy);
-  cairo_t* cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 18);
-  cairo_move_to(cr, 10, 26);
-  cairo_show_text(cr, title.c_str());
+  pic.width = width_px;
+  pic.height = std::clamp(static_cast<int>((ymax - ymin) * scale), 50, 8000) + title_h;
+  pic.title = title;
   auto X = [&](double x) { return (x - xmin) * scale; };
   auto Y = [&](double y) { return title_h + (ymax - y) * scale; };
-  static const double palette[][3] = {{0.80, 0.62, 0.38}, {0.55, 0.55, 0.60}, {0.45, 0.65, 0.85},
-                                      {0.55, 0.75, 0.45}, {0.75, 0.55, 0.75}, {0.85, 0.80, 0.40}};
   std::vector<int> broken(p.size(), 0);
   {
     std::vector<int32_t> index_of(p.size());
@@ -76,60 +69,92 @@ void render_png(const step::Simulation& sim, const std::string& path, const std:
     if ((f & contact::kBonded) && (f & contact::kYielded))
       yielded[sim.contacts.i[k]] = yielded[sim.contacts.j[k]] = 1;
   }
+  pic.discs.resize(p.size());
+  for (size_t i = 0; i < p.size(); ++i)
+    pic.discs[i] = {X(p.x[i]), Y(p.y[i]), std::max(0.5, p.r[i] * scale),
+                    static_cast<uint8_t>(p.material[i] % 6),
+                    static_cast<uint8_t>(broken[i] > 0 ? 1 : yielded[i] ? 2 : 0)};
+  pic.marks.reserve(sim.events.size());
+  for (const auto& e : sim.events)
+    pic.marks.push_back({X(e.x), Y(e.y), e.mode == step::FailureMode::kTensile});
+  for (const auto& w : sim.walls) {
+    core::Vec2 a = w.p0, b = w.p1;
+    if (w.kind != core::WallKind::kSegment) {
+      const core::Vec2 t{-w.normal.y, w.normal.x};
+      const double L = 4.0 * (xmax - xmin + ymax - ymin);
+      a = {w.p0.x - L * t.x, w.p0.y - L * t.y};
+      b = {w.p0.x + L * t.x, w.p0.y + L * t.y};
+    }
+    pic.lines.insert(pic.lines.end(), {X(a.x), Y(a.y), X(b.x), Y(b.y)});
+  }
+  return pic;
+}
+
+void draw_picture(const Picture& pic, const std::string& path) {
+  if (pic.width <= 0 || pic.height <= 0) return;
+  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, pic.width, pic.height);
+  // (destroyed on every way out, an error of the writer included)
+  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owner(
+      surf, cairo_surface_destroy);
+  cairo_t* cr = cairo_create(surf);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 18);
+  cairo_move_to(cr, 10, 26);
+  cairo_show_text(cr, pic.title.c_str());
   // Each disc as two fills, the outline's colour at r + w/2 then the disc's at r - w/2: the
   // pixels of a fill and a stroke of width w on r, at less than half the cost of a stroke.
-  for (size_t i = 0; i < p.size(); ++i) {
-    const double* c = palette[p.material[i] % 6];
-    const double X0 = X(p.x[i]), Y0 = Y(p.y[i]), R = std::max(0.5, p.r[i] * scale);
-    const double w = broken[i] > 0 || yielded[i] ? 2.0 : 0.5;
-    if (broken[i] > 0)
+  for (const Picture::Disc& d : pic.discs) {
+    const double* c = kPalette[d.colour];
+    const double w = d.outline ? 2.0 : 0.5;
+    if (d.outline == 1)
       cairo_set_source_rgb(cr, 0.85, 0.0, 0.0);
-    else if (yielded[i])
+    else if (d.outline == 2)
       cairo_set_source_rgb(cr, 1.0, 0.55, 0.0);
     else
       cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
     cairo_new_path(cr);
-    cairo_arc(cr, X0, Y0, R + 0.5 * w, 0, 2 * std::numbers::pi);
+    cairo_arc(cr, d.x, d.y, d.r + 0.5 * w, 0, 2 * std::numbers::pi);
     cairo_fill(cr);
-    if (R > 0.5 * w) {
+    if (d.r > 0.5 * w) {
       cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-      cairo_arc(cr, X0, Y0, R - 0.5 * w, 0, 2 * std::numbers::pi);
+      cairo_arc(cr, d.x, d.y, d.r - 0.5 * w, 0, 2 * std::numbers::pi);
       cairo_fill(cr);
     }
   }
-  for (const auto& e : sim.events) {
+  for (const Picture::Mark& m : pic.marks) {
     cairo_new_path(cr);
-    if (e.mode == step::FailureMode::kTensile) {
+    if (m.tensile) {
       cairo_set_source_rgb(cr, 0.9, 0.0, 0.0);
-      cairo_arc(cr, X(e.x), Y(e.y), 2.5, 0, 2 * std::numbers::pi);
+      cairo_arc(cr, m.x, m.y, 2.5, 0, 2 * std::numbers::pi);
       cairo_fill(cr);
     } else {
       cairo_set_source_rgb(cr, 1.0, 0.55, 0.0);
       cairo_set_line_width(cr, 1.5);
-      cairo_move_to(cr, X(e.x) - 3, Y(e.y) - 3);
-      cairo_line_to(cr, X(e.x) + 3, Y(e.y) + 3);
-      cairo_move_to(cr, X(e.x) - 3, Y(e.y) + 3);
-      cairo_line_to(cr, X(e.x) + 3, Y(e.y) - 3);
+      cairo_move_to(cr, m.x - 3, m.y - 3);
+      cairo_line_to(cr, m.x + 3, m.y + 3);
+      cairo_move_to(cr, m.x - 3, m.y + 3);
+      cairo_line_to(cr, m.x + 3, m.y - 3);
       cairo_stroke(cr);
     }
   }
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 3.0);
-  for (const auto& w : sim.walls) {
+  for (size_t k = 0; k + 3 < pic.lines.size(); k += 4) {
     cairo_new_path(cr);
-    if (w.kind == core::WallKind::kSegment) {
-      cairo_move_to(cr, X(w.p0.x), Y(w.p0.y));
-      cairo_line_to(cr, X(w.p1.x), Y(w.p1.y));
-    } else {
-      const core::Vec2 t{-w.normal.y, w.normal.x};
-      const double L = 4.0 * (xmax - xmin + ymax - ymin);
-      cairo_move_to(cr, X(w.p0.x - L * t.x), Y(w.p0.y - L * t.y));
-      cairo_line_to(cr, X(w.p0.x + L * t.x), Y(w.p0.y + L * t.y));
-    }
+    cairo_move_to(cr, pic.lines[k], pic.lines[k + 1]);
+    cairo_line_to(cr, pic.lines[k + 2], pic.lines[k + 3]);
     cairo_stroke(cr);
   }
   cairo_destroy(cr);
   write_png(surf, path, kFrameLevel);
+}
+
+void render_png(const step::Simulation& sim, const std::string& path, const std::string& title,
+                int width_px) {
+  draw_picture(picture_of(sim, title, width_px), path);
 }
 
 }  // namespace claydem::io

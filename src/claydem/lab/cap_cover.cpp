@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
+#include <omp.h>
+#include <stdexcept>
 #include <sstream>
 
 #include "claydem/io/output_dir.h"
@@ -42,6 +44,7 @@ double CapCoverReport::load_kPa(const step::Simulation& sim) const {
 }
 
 void CapCoverReport::stage_started(const step::Simulation& sim, const std::string& stage) {
+  draw_frames();
   lifting_ = stage == spec_.lift_stage;
   if (!lifting_) return;
   lifted_ = true;
@@ -80,10 +83,31 @@ void CapCoverReport::after_step(const step::Simulation& sim) {
     std::snprintf(title, sizeof title, "plate displacement %.1f cm, load %.1f kN/m2, %lld broken bonds",
                   100 * d, load_kPa(sim),
                   static_cast<long long>(sim.broken_tensile + sim.broken_shear));
-    io::render_png(sim, dir_.path(name), title);
+    pending_.emplace_back(io::picture_of(sim, title), name);
     frames_.push_back({d, name});
     next_frame_ += spec_.frame_every;
+    if (pending_.size() >= static_cast<size_t>(std::max(1, omp_get_max_threads()))) draw_frames();
   }
+}
+
+// One picture per thread (a frame takes about 0.1 s on one; the step's threads are idle
+// meanwhile): with 2 threads the 27 frames of the cap cover cost half the wall time.
+void CapCoverReport::draw_frames() {
+  const int64_t n = static_cast<int64_t>(pending_.size());
+  if (n == 0) return;
+  std::vector<std::string> paths(n), errors(n);
+  for (int64_t k = 0; k < n; ++k) paths[k] = dir_.path(pending_[k].second);
+#pragma omp parallel for schedule(static, 1) if (n > 1)
+  for (int64_t k = 0; k < n; ++k) {
+    try {
+      io::draw_picture(pending_[k].first, paths[k]);
+    } catch (const std::exception& e) {
+      errors[k] = e.what();
+    }
+  }
+  pending_.clear();
+  for (const auto& e : errors)
+    if (!e.empty()) throw std::runtime_error(e);
 }
 
 void CapCoverReport::save_state(core::ByteWriter& w) const {
@@ -154,6 +178,7 @@ void CapCoverReport::history_row(std::ostream& out, const step::Simulation& sim)
 
 nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& text) {
   using nlohmann::json;
+  draw_frames();
   const auto& p = sim.particles;
   json out;
   if (!lifted_) return out;

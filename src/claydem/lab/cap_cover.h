@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "claydem/io/output_dir.h"
+#include "claydem/io/render_png.h"
 #include "claydem/io/scenario.h"
 #include "claydem/step/simulation.h"
 
@@ -40,6 +41,10 @@ class CapCoverReport {
   // Checkpoints: the analysis state (curve so far, reference positions, frames). Loading
   // copies the frames already drawn from the folder of the checkpoint (`from_dir`) into
   // this run's folder; a frame that is no longer there is reported in `missing`.
+  // Crack frames are taken as pictures (io::Picture) and drawn later, as many at once as
+  // the run has threads: this draws those taken so far. Called before a checkpoint (whose
+  // frames must exist), at a stage's start and by finish().
+  void draw_frames();
   void save_state(core::ByteWriter& w) const;
   void load_state(core::ByteReader& r, const std::string& from_dir, std::string& missing);
   // The loaded state fits the model: reference positions for every particle id (once the
@@ -68,6 +73,7 @@ class CapCoverReport {
   double next_frame_ = 0.0;
   int frame_ = 0;
   std::vector<std::pair<double, std::string>> frames_;  // displacement, file
+  std::vector<std::pair<io::Picture, std::string>> pending_;  // taken, not drawn: file
 };
 
 }  // namespace claydem::lab

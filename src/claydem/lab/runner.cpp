@@ -270,6 +270,7 @@ class StageRun {
 
   // The run's state as a checkpoint payload (history.csv so far included).
   void checkpoint() {
+    if (cap_) cap_->draw_frames();  // (the checkpoint lists them: they must exist)
     hist_.out.flush();
     if (!hist_.out) throw std::runtime_error("cannot write " + dir_->path("history.csv") + " (disk full?)");
     std::string history;
