@@ -203,6 +203,22 @@ struct ClusterStep {
   bool wide;  // full batches with AVX-512 (step_clusters8): the same bits
 };
 
+ClusterStep cluster_step_of(Simulation& sim, const std::vector<double>& xb,
+                            const std::vector<double>& yb, std::vector<double>& damp,
+                            std::vector<double>& ke, std::vector<double>& disp2) {
+  auto& cl = sim.clusters;
+  auto& p = sim.particles;
+  return ClusterStep{cl.mass.data(), cl.inertia.data(), cl.first.data(), cl.count.data(),
+                     cl.member_particle.data(), cl.member_dx.data(), cl.member_dy.data(),
+                     cl.x.data(), cl.y.data(), cl.theta.data(), cl.vx.data(), cl.vy.data(),
+                     cl.omega.data(), cl.fx.data(), cl.fy.data(), cl.tq.data(), p.fx.data(),
+                     p.fy.data(), p.tq.data(), p.x.data(), p.y.data(), p.theta.data(),
+                     p.vx.data(), p.vy.data(), p.omega.data(), xb.data(), yb.data(),
+                     damp.data(), ke.data(), disp2.data(), sim.settings.gravity.x,
+                     sim.settings.gravity.y, sim.settings.local_damping, sim.settings.dt,
+                     contact::vector_lanes() >= 8};
+}
+
 // The step of the clusters list[0 .. n), n <= kClusterBatch, in three passes over the
 // batch: each cluster's sums, damped leapfrog and orientation; the cosines and sines; the
 // members placed. Each cluster gets the operations of stepping it alone, in the same order
@@ -655,7 +671,10 @@ void Simulation::refresh_pair_laws() {
     c.law[k] = static_cast<uint16_t>(p.material[c.i[k]] * nm + p.material[c.j[k]]);
 }
 
-void Simulation::contact_forces() {
+// The contact pass in three parts, so that step() can run it and the integration in one
+// parallel region: contact_prepare() (serial), contact_share() (every thread),
+// contact_finish() (serial, after every share).
+void Simulation::contact_prepare() {
   const auto& p = particles;
   auto& c = contacts;
   const int64_t nc = static_cast<int64_t>(c.size());
@@ -668,17 +687,14 @@ void Simulation::contact_forces() {
   block_v_.resize(std::max<int64_t>(nb, 1));
   block_r_.resize(std::max<int64_t>(nb, 1));
   law_columns_.assign(laws);  // (materials.size()^2 entries; laws may have been edited)
-  const contact::PairArgs args{p.x.data(),        p.y.data(),      p.r.data(),
-                               p.vx.data(),       p.vy.data(),     p.omega.data(),
-                               p.mass_eff.data(), p.material.data(),
-                               static_cast<int64_t>(p.size()), c.i.data(),
-                               c.j.data(),        c.fs.data(),     c.fn.data(),
-                               c.flags.data(),    c.force.data(),  laws.data(),
-                               &law_columns_,     static_cast<int32_t>(materials.size()),
-                               settings.dt,       c.law.empty() ? nullptr : c.law.data()};
-  double* __restrict slip_blocks = block_a_.data();
-  double* __restrict visc_blocks = block_v_.data();
-  double* __restrict released_blocks = block_r_.data();
+  pair_args_ = contact::PairArgs{p.x.data(),        p.y.data(),      p.r.data(),
+                                 p.vx.data(),       p.vy.data(),     p.omega.data(),
+                                 p.mass_eff.data(), p.material.data(),
+                                 static_cast<int64_t>(p.size()), c.i.data(),
+                                 c.j.data(),        c.fs.data(),     c.fn.data(),
+                                 c.flags.data(),    c.force.data(),  laws.data(),
+                                 &law_columns_,     static_cast<int32_t>(materials.size()),
+                                 settings.dt,       c.law.empty() ? nullptr : c.law.data()};
   // Shares of equal cost: every contact costs its first pass, a live one its law too
   // (counted on the last step; only the split between the threads depends on it).
   contact_block_live_.resize(std::max<int64_t>(nb, 1), 0);
@@ -694,11 +710,17 @@ void Simulation::contact_forces() {
   const int64_t nwc = static_cast<int64_t>(wall_contacts.size());
   wall_live_.resize(nwc);
   for (auto* v : {&wall_moment_, &wall_kn_, &wall_slip_, &wall_visc_}) v->resize(nwc);
+}
+
+// Thread t of nt: its wall contacts and its blocks of pairs; adds its bond events to
+// `events`.
+void Simulation::contact_share(int t, int nt, int64_t& events) {
+  const int64_t nc = static_cast<int64_t>(contacts.size());
+  const contact::PairArgs& args = pair_args_;
+  double* __restrict slip_blocks = block_a_.data();
+  double* __restrict visc_blocks = block_v_.data();
+  double* __restrict released_blocks = block_r_.data();
   int32_t* __restrict live_blocks = contact_block_live_.data();
-  int64_t nevents = 0;
-#pragma omp parallel reduction(+ : nevents) if (nc > kParallelMin)
-  {
-  const int t = omp_get_thread_num(), nt = omp_get_num_threads();
   const auto blocks = [&](int64_t b0, int64_t b1) {
     for (int64_t b = b0; b < b1; ++b) {
       // The block's pairs (contact/pair_kernel.h: the vector kernel where the processor has
@@ -709,10 +731,11 @@ void Simulation::contact_forces() {
       visc_blocks[b] = sums.visc;
       released_blocks[b] = sums.released;
       live_blocks[b] = sums.live;
-      nevents += sums.events;
+      events += sums.events;
     }
   };
   // The wall contacts first, an equal share each (they touch none of the arrays below).
+  const int64_t nwc = static_cast<int64_t>(wall_contacts.size());
   wall_contact_range(nwc * t / nt, nwc * (t + 1) / nt);
   int64_t b_first, b_last;
   if (nt == 2) {
@@ -722,12 +745,23 @@ void Simulation::contact_forces() {
     blocks(b_first, b_last);
     contact_balance_.finish(t, nt);
   }
-  }
+}
+
+void Simulation::contact_finish(int64_t events) {
+  const int64_t nb = (static_cast<int64_t>(contacts.size()) + kContactBlock - 1) / kContactBlock;
   contact_balance_.update();
   friction_work_ += sum_blocks(block_a_, nb);
   damping_work_ += sum_blocks(block_v_, nb);
   bond_released_ += sum_blocks(block_r_, nb);
-  pending_events_ = nevents;
+  pending_events_ = events;
+}
+
+void Simulation::contact_forces() {
+  contact_prepare();
+  int64_t nevents = 0;
+#pragma omp parallel reduction(+ : nevents) if (static_cast<int64_t>(contacts.size()) > kParallelMin)
+  contact_share(omp_get_thread_num(), omp_get_num_threads(), nevents);
+  contact_finish(nevents);
 }
 
 // The wall contacts [k0, k1): gap, law, force on the particle, and what the wall sums
@@ -852,23 +886,34 @@ void Simulation::refresh_part_cost() {
   for (int64_t b = 0; b < nb; ++b) part_cost_prefix_[b + 1] += part_cost_prefix_[b];
 }
 
-void Simulation::integrate() {
-  auto& p = particles;
-  const auto& c = contacts;
-  const auto& wc = wall_contacts;
+// The integration in three parts, as the contact pass: integrate_prepare() (serial; it
+// reads nothing that the contact pass writes, so step() calls it before that pass),
+// integrate_share() (every thread), integrate_finish() (serial, after every share).
+void Simulation::integrate_prepare() {
+  const auto& p = particles;
+  const auto& cl = clusters;
   const int64_t n = static_cast<int64_t>(p.size());
   // Blocks of kPartBlock particles: enough of them to share between threads evenly.
   const int64_t nb = (n + kPartBlock - 1) / kPartBlock;
   if (mass_cache_n_ != p.size()) refresh_mass_cache();
-  auto& cl = clusters;
-  const int64_t nbody = static_cast<int64_t>(cl.size());
   if (cluster_lo_.size() != cl.size()) {
     refresh_cluster_spans();
     part_cost_prefix_.clear();  // (its cluster costs were from other spans)
   }
-  block_a_.resize(std::max<int64_t>(nb, 1));
-  block_b_.resize(std::max<int64_t>(nb, 1));
-  block_c_.resize(std::max<int64_t>(nb, 1));
+  part_damp_.resize(std::max<int64_t>(nb, 1));
+  part_ke_.resize(std::max<int64_t>(nb, 1));
+  part_disp_.resize(std::max<int64_t>(nb, 1));
+  if (part_cost_prefix_.size() != static_cast<size_t>(nb + 1)) refresh_part_cost();
+  part_balance_.prepare(part_cost_prefix_.data(), nb);
+}
+
+void Simulation::integrate_share(int t, int nt) {
+  auto& p = particles;
+  const auto& c = contacts;
+  const auto& wc = wall_contacts;
+  const int64_t n = static_cast<int64_t>(p.size());
+  auto& cl = clusters;
+  const int64_t nbody = static_cast<int64_t>(cl.size());
   const double dt = settings.dt, alpha = settings.local_damping;
   const double gx = settings.gravity.x, gy = settings.gravity.y;
   const int32_t* __restrict cstart = c.start.data();
@@ -899,24 +944,12 @@ void Simulation::integrate() {
   const uint8_t* __restrict pfix = p.fixity.data();
   const double* __restrict xb = x_build_.data();
   const double* __restrict yb = y_build_.data();
-  double* __restrict damp_blocks = block_a_.data();
-  double* __restrict ke_blocks = block_b_.data();
-  double* __restrict disp_blocks = block_c_.data();
-  if (part_cost_prefix_.size() != static_cast<size_t>(nb + 1)) refresh_part_cost();
-  part_balance_.prepare(part_cost_prefix_.data(), nb);
-  const ClusterStep cs{cl.mass.data(), cl.inertia.data(), cl.first.data(), cl.count.data(),
-                       cl.member_particle.data(), cl.member_dx.data(), cl.member_dy.data(),
-                       cl.x.data(), cl.y.data(), cl.theta.data(), cl.vx.data(), cl.vy.data(),
-                       cl.omega.data(), cl.fx.data(), cl.fy.data(), cl.tq.data(), pfx, pfy, ptq,
-                       px, py, pth, pvx, pvy, pom, xb, yb, cluster_damp_.data(),
-                       cluster_ke_.data(), cluster_disp2_.data(), gx, gy, alpha, dt,
-                       contact::vector_lanes() >= 8};
-  int threads_used = 1;
+  double* __restrict damp_blocks = part_damp_.data();
+  double* __restrict ke_blocks = part_ke_.data();
+  double* __restrict disp_blocks = part_disp_.data();
+  const ClusterStep cs = cluster_step_of(*this, x_build_, y_build_, cluster_damp_, cluster_ke_,
+                                         cluster_disp2_);
   [[maybe_unused]] const bool vector_gather = contact::vector_kernels();
-#pragma omp parallel if (n > kParallelMin)
-  {
-  const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-  if (t == 0) threads_used = nt;
   int64_t b_first, b_last;
   part_balance_.share(t, nt, b_first, b_last);
   for (int64_t b = b_first; b < b_last; ++b) {
@@ -1017,12 +1050,19 @@ void Simulation::integrate() {
     step_clusters(cs, batch, nbatch);
   }
   part_balance_.finish(t, nt);
-  }
+}
+
+void Simulation::integrate_finish(int threads_used) {
+  const int64_t n = static_cast<int64_t>(particles.size());
+  const int64_t nb = (n + kPartBlock - 1) / kPartBlock;
+  const int64_t nbody = static_cast<int64_t>(clusters.size());
+  const ClusterStep cs = cluster_step_of(*this, x_build_, y_build_, cluster_damp_, cluster_ke_,
+                                         cluster_disp2_);
   part_balance_.update();
-  damping_work_ += sum_blocks(block_a_, nb);
-  kinetic_ = sum_blocks(block_b_, nb);
+  damping_work_ += sum_blocks(part_damp_, nb);
+  kinetic_ = sum_blocks(part_ke_, nb);
   max_disp2_ = 0.0;
-  for (int64_t b = 0; b < nb; ++b) max_disp2_ = std::max(max_disp2_, block_c_[b]);
+  for (int64_t b = 0; b < nb; ++b) max_disp2_ = std::max(max_disp2_, part_disp_[b]);
   if (nbody == 0) return;
   for (int t = 0; t < threads_used; ++t) {
     step_cluster_list(cs, straddle_[t].data(), straddle_[t].size());
@@ -1050,6 +1090,18 @@ void Simulation::integrate() {
   max_disp2_ = std::max(max_disp2_, std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3])));
   damping_work_ += damp_sum;
   kinetic_ += ke_sum;
+}
+
+void Simulation::integrate() {
+  integrate_prepare();
+  int threads_used = 1;
+#pragma omp parallel if (static_cast<int64_t>(particles.size()) > kParallelMin)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    if (t == 0) threads_used = nt;
+    integrate_share(t, nt);
+  }
+  integrate_finish(threads_used);
 }
 
 
@@ -1151,10 +1203,48 @@ void Simulation::log_events() {
 void Simulation::step() {
   if (!(settings.dt > 0.0)) throw std::invalid_argument("timestep must be > 0");
   if (need_rebuild()) rebuild();
-  contact_forces();
-  if (pending_events_ > 0) log_events();
-  wall_forces();
-  integrate();
+  const int64_t nc = static_cast<int64_t>(contacts.size());
+  const int64_t n = static_cast<int64_t>(particles.size());
+  if (nc > kParallelMin && n > kParallelMin && omp_get_max_threads() > 1) {
+    // Both passes in one parallel region (one fork and join a step, not two): the contact
+    // pass; a barrier; the bond events logged (if any: on one thread, before any position
+    // moves) and the wall sums on the master (which no share of the integration reads);
+    // the integration. The same work and sums as the passes one after the other.
+    contact_prepare();
+    integrate_prepare();
+    events_by_thread_.resize(static_cast<size_t>(omp_get_max_threads()));
+    int threads_used = 1;
+#pragma omp parallel
+    {
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+      int64_t events = 0;
+      contact_share(t, nt, events);
+      events_by_thread_[t] = events;
+#pragma omp barrier
+      int64_t all = 0;
+      for (int s = 0; s < nt; ++s) all += events_by_thread_[s];
+      if (all > 0) {  // (the same on every thread: all meet the single's barrier)
+#pragma omp single
+        {
+          contact_finish(all);
+          log_events();
+        }
+      }
+#pragma omp master
+      {
+        threads_used = nt;
+        if (all == 0) contact_finish(0);
+        wall_forces();
+      }
+      integrate_share(t, nt);
+    }
+    integrate_finish(threads_used);
+  } else {
+    contact_forces();
+    if (pending_events_ > 0) log_events();
+    wall_forces();
+    integrate();
+  }
   move_walls();
   ++step_count;
   time += settings.dt;

@@ -159,10 +159,18 @@ class Simulation {
  private:
   bool need_rebuild() const;
   void validate_indices() const;  // load_state: throws core::TruncatedError
-  void contact_forces();
+  // The contact pass and the integration, each as prepare (serial), share (every thread
+  // of a parallel region) and finish (serial): step() runs both in one region.
+  void contact_prepare();
+  void contact_share(int t, int nt, int64_t& events);
+  void contact_finish(int64_t events);
+  void contact_forces();  // the three in a region of its own
   void wall_forces();
   void wall_contact_range(int64_t k0, int64_t k1);
-  void integrate();
+  void integrate_prepare();
+  void integrate_share(int t, int nt);
+  void integrate_finish(int threads_used);
+  void integrate();  // the three in a region of its own
   void refresh_mass_cache();
   void refresh_cluster_spans();
   void refresh_pair_laws();
@@ -179,7 +187,10 @@ class Simulation {
   double max_disp2_ = 0.0;
   bool dirty_ = true;
   int64_t pending_events_ = 0;
-  std::vector<double> block_a_, block_b_, block_c_, block_v_, block_r_;  // fixed-block partial sums
+  // fixed-block partial sums: of the contact pass, of the integration
+  std::vector<double> block_a_, block_v_, block_r_, part_damp_, part_ke_, part_disp_;
+  contact::PairArgs pair_args_{};       // the contact pass's arguments (contact_prepare)
+  std::vector<int64_t> events_by_thread_;  // bond events of each thread's share
   // Load balance (changes no bits: which thread runs a fixed block does not enter any
   // result): the running cost of the blocks of the contact pass (live contacts of the
   // last step per block) and of the integration (contact entries, free bodies; refreshed
