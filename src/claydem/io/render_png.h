@@ -36,7 +36,8 @@ struct Picture {
 Picture picture_of(const step::Simulation& sim, const std::string& title, int width_px = 1600);
 
 // Draws `pic` and writes it to `path` (a temporary name, then renamed); throws
-// std::runtime_error naming the file on failure. Thread-safe for distinct pictures.
+// std::runtime_error naming the file on failure. Thread-safe for distinct paths (each
+// is written to "<path>.tmp", then renamed).
 void draw_picture(const Picture& pic, const std::string& path);
 
 void render_png(const step::Simulation& sim, const std::string& path, const std::string& title,

@@ -42,8 +42,9 @@ class CapCoverReport {
   // copies the frames already drawn from the folder of the checkpoint (`from_dir`) into
   // this run's folder; a frame that is no longer there is reported in `missing`.
   // Crack frames are taken as pictures (io::Picture) and drawn later, as many at once as
-  // the run has threads: this draws those taken so far. Called before a checkpoint (whose
-  // frames must exist), at a stage's start and by finish().
+  // the run has threads: this draws those taken so far. Called by after_step() once as many
+  // are taken as the run has threads, and before a checkpoint (whose frames must exist),
+  // at a stage's start, by finish() and when a run fails (its last frames).
   void draw_frames();
   void save_state(core::ByteWriter& w) const;
   void load_state(core::ByteReader& r, const std::string& from_dir, std::string& missing);

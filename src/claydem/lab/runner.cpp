@@ -475,9 +475,16 @@ class StageRun {
         }
       }
     } catch (const RunError& e) {
-      // Keep what was written so far, under the staging name, and say where it is.
+      // Keep what was written so far, under the staging name, and say where it is (the
+      // crack frames taken but not yet drawn too: the last ones before the failure).
       hist_.out.close();
       write_events(sim_, dir_->path("events.csv"));
+      if (cap_) {
+        try {
+          cap_->draw_frames();
+        } catch (const std::exception&) {  // (the run's own error is the one to report)
+        }
+      }
       throw RunError(std::string(e.what()) + " Partial history and events kept in " +
                      std::filesystem::path(dir_->path("")).string());
     }

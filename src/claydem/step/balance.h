@@ -12,7 +12,8 @@
 // thread slowed by the machine) is then measured, not guessed.
 //
 // Use: prepare() (serial, before the parallel region) -> share() and finish() by every
-// thread inside it -> update() (serial, after it). Allocates only when the block count
+// thread inside it -> update() (serial, once every share is done: after the region, or
+// inside it on one thread after a barrier, as Simulation::step does for the contact pass). Allocates only when the block count
 // changes or the thread count grows. One thread: the clock is not read.
 
 #include <omp.h>

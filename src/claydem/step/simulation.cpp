@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <exception>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -1214,6 +1215,7 @@ void Simulation::step() {
     integrate_prepare();
     events_by_thread_.resize(static_cast<size_t>(omp_get_max_threads()));
     int threads_used = 1;
+    std::exception_ptr failure;
 #pragma omp parallel
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -1227,7 +1229,11 @@ void Simulation::step() {
 #pragma omp single
         {
           contact_finish(all);
-          log_events();
+          try {  // (an exception must not leave the region: rethrown after it)
+            log_events();
+          } catch (...) {
+            failure = std::current_exception();
+          }
         }
       }
 #pragma omp master
@@ -1238,6 +1244,7 @@ void Simulation::step() {
       }
       integrate_share(t, nt);
     }
+    if (failure) std::rethrow_exception(failure);
     integrate_finish(threads_used);
   } else {
     contact_forces();
