@@ -91,7 +91,7 @@ void CapCoverReport::after_step(const step::Simulation& sim) {
 }
 
 // One picture per thread (a frame takes about 0.1 s on one; the step's threads are idle
-// meanwhile): with 2 threads the 27 frames of the cap cover cost half the wall time.
+// meanwhile): with 2 threads the 26 frames of the cap cover (0 to 25 cm) cost half the wall time.
 void CapCoverReport::draw_frames() {
   const int64_t n = static_cast<int64_t>(pending_.size());
   if (n == 0) return;
