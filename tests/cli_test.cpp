@@ -193,6 +193,12 @@ const std::vector<BadCase> kBadCases = {
   {"erdf_porosity_above_1.toml", "erdf[0].porosity", true, {"1.2", "(0, 1)"}},
   {"erdf_porosity_zero.toml", "erdf[0].porosity", true, {"= 0", "(0, 1)"}},
   {"erdf_dmax_below_dmin.toml", "erdf[0].diameter_ratio", true, {"0.5", "[1, 100]"}},
+  {"erdf_tolerance_negative.toml", "erdf[0].porosity_tolerance", true, {"-1e-05|-1.0e-5", "[0, 0.01]"}},
+  {"erdf_tolerance_above_porosity.toml", "erdf[0].porosity_tolerance", false,
+   {"0.008", "below the target porosity (porosity = 0.005)"}},
+  {"erdf_safety_zero.toml", "erdf[0].timestep_safety", true, {"= 0", "(0, 1]"}},
+  {"erdf_stable_ratio_above_1.toml", "erdf[0].stable_ratio", true, {"= 2", "(0, 1]"}},
+  {"erdf_stabilise_negative.toml", "erdf[0].stabilise_steps", true, {"-100", "[0, 1e+10]"}},
   // particles CSV
   {"csv_not_number.toml", "particles_csv[0].file", false, {"abc"}, "csv_not_number.csv"},
   {"csv_missing_field.toml", "particles_csv[0].file", false, {"0.1,0.0,0.01"},

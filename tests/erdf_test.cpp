@@ -58,6 +58,53 @@ TEST(Erdf, ClustersReachTargetPorosityFromUnionArea) {
   EXPECT_NEAR(r.clusters[0][1].r / r.clusters[0][0].r, 0.9, 1e-12);
 }
 
+// The final stabilisation is bounded by stabilise_steps (0: none), and the porosity
+// tolerance ends the slow last approach to the target earlier, never later.
+TEST(Erdf, StabilisationBudgetAndPorosityTolerance) {
+  generate::ErdfSpec sp;
+  sp.lo = {0.0, 0.0};
+  sp.hi = {0.3, 0.3};
+  sp.count = 300;
+  sp.porosity = 0.18;
+  sp.seed = 2;
+  sp.stabilise_steps = 0;
+  const auto none = generate::erdf(sp, clay(), clay_law());
+  EXPECT_LE(none.porosity, 0.18);  // measured where the growth stopped: at the target
+  EXPECT_GT(none.unbalanced_ratio, 0.0);  // that of the last growth cycle, not a stand-in
+  EXPECT_LT(none.unbalanced_ratio, 1.0);
+  sp.stabilise_steps = 250;  // not a multiple of the 100-step checks
+  sp.stable_ratio = 1e-9;    // (never reached: the whole budget runs)
+  const auto some = generate::erdf(sp, clay(), clay_law());
+  EXPECT_EQ(some.steps, none.steps + 250);
+  sp.stabilise_steps = 0;
+  sp.porosity_tolerance = 2e-3;
+  const auto loose = generate::erdf(sp, clay(), clay_law());
+  EXPECT_LT(loose.steps, none.steps);
+  EXPECT_LE(loose.porosity, 0.18 + 2e-3);
+  EXPECT_GT(loose.porosity, 0.18);  // (stopped before the target itself)
+}
+
+TEST(Erdf, TimestepSafetyIsUsedAndChecked) {
+  generate::ErdfSpec sp;
+  sp.lo = {0.0, 0.0};
+  sp.hi = {0.3, 0.3};
+  sp.count = 200;
+  sp.porosity = 0.2;
+  sp.seed = 4;
+  sp.timestep_safety = 0.3;
+  const auto r = generate::erdf(sp, clay(), clay_law());
+  EXPECT_NEAR(r.porosity, 0.2, 0.003);
+  sp.timestep_safety = 0.2;
+  EXPECT_NE(generate::erdf(sp, clay(), clay_law()).steps, r.steps);
+  for (double bad : {0.0, -0.1, 1.5}) {
+    sp.timestep_safety = bad;
+    EXPECT_THROW(generate::erdf(sp, clay(), clay_law()), generate::ErdfError) << bad;
+  }
+  sp.timestep_safety = 0.2;
+  sp.porosity_tolerance = 0.25;  // not below the target
+  EXPECT_THROW(generate::erdf(sp, clay(), clay_law()), generate::ErdfError);
+}
+
 TEST(Erdf, UnreachablePorosityIsReportedNotLooped) {
   generate::ErdfSpec sp;
   sp.lo = {0.0, 0.0};

@@ -133,6 +133,11 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
   if (!(sp.hi.x > sp.lo.x && sp.hi.y > sp.lo.y)) throw ErdfError("ERDF: empty box");
   if (!(sp.porosity > 0.0 && sp.porosity < 1.0))
     throw ErdfError("ERDF: porosity " + num(sp.porosity) + " outside (0, 1)");
+  if (!(sp.porosity_tolerance >= 0.0 && sp.porosity_tolerance < sp.porosity))
+    throw ErdfError("ERDF: porosity tolerance " + num(sp.porosity_tolerance) +
+                    " outside [0, porosity)");
+  if (!(sp.timestep_safety > 0.0 && sp.timestep_safety <= 1.0))
+    throw ErdfError("ERDF: timestep safety " + num(sp.timestep_safety) + " outside (0, 1]");
   const double W = sp.hi.x - sp.lo.x, H = sp.hi.y - sp.lo.y;
   std::mt19937_64 rng(sp.seed);
   const std::vector<Shape> shapes = draw_shapes(sp, rng);
@@ -180,7 +185,7 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
   double rmin = 1e300;
   for (double r : sim.particles.r) rmin = std::min(rmin, r);
   sim.settings.skin = 0.5 * rmin * s_target / s;  // half the final smallest radius
-  sim.settings.dt = sim.estimate_timestep(0.2);
+  sim.settings.dt = sim.estimate_timestep(sp.timestep_safety);
   // Porosity is measured as PFC does, inside a window away from the walls (a band of
   // one largest diameter along each wall is excluded: the packing is looser against a
   // flat wall), from the exact area of each disc inside the window.
@@ -247,14 +252,18 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
       last = std::chrono::steady_clock::now();
       sp.progress(sim.step_count, n_now, mu);
     }
-    if (n_now <= sp.porosity) break;
+    // (The last growth aims at the target, but the window's edges clip the discs that
+    // grow across them, so the porosity measured after it is often a few 1e-6 above
+    // the target; each later growth closes a fraction of that gap, and the approach can
+    // take thousands of steps. A tolerance ends it.)
+    if (n_now <= sp.porosity + sp.porosity_tolerance) break;
     if (p < sp.stress_Pa) {
       // grow; the last growth lands on the target (solid area scales as f^2)
       const double f = std::min(1.0 + sp.growth_per_cycle * (1.0 - p / sp.stress_Pa),
                                 std::sqrt((1.0 - sp.porosity) / (1.0 - n_now)) * (1.0 + 1e-12));
       sim.rescale(f);
       s *= f;
-      sim.settings.dt = sim.estimate_timestep(0.2);
+      sim.settings.dt = sim.estimate_timestep(sp.timestep_safety);
       jammed_at_min = 0;
     } else if (mu > sp.mu_min) {
       mu *= 1.0 - sp.friction_decrease;
@@ -272,10 +281,10 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
   sim.law(0, 0).mu = law.mu;
   // Until static (ratio below stable_ratio), or without contacts (a loose sample that no
   // longer touches itself is static too), or for at most stabilise_steps.
-  double ratio = 1.0;
+  double ratio = sim.unbalanced_ratio();  // (that of the last growth cycle, if no steps)
   const int64_t stab_end = sim.step_count + sp.stabilise_steps;
   while (sim.step_count < stab_end) {
-    sim.run(100);
+    sim.run(std::min<int64_t>(100, stab_end - sim.step_count));
     ratio = sim.unbalanced_ratio();
     if (ratio < sp.stable_ratio) break;
   }

@@ -45,6 +45,8 @@ struct ErdfSpec {
   double cluster_ratio = 0.9;     // second disc diameter / first (the paper: 0.9)
   double cluster_size_ratio = 2.0;  // big clusters / small clusters (the paper: 2, 50% each)
   double porosity = 0.2;          // target, in (0, 1)
+  double porosity_tolerance = 0.0;  // reached at porosity <= target + this (see erdf.cpp)
+  double timestep_safety = 0.2;   // of the sqrt(m/k) estimate, as simulation.timestep_safety
   double stress_Pa = 5e3;         // small isotropic stress of the growth phase
   double growth_per_cycle = 0.004;  // largest relative radius growth in one cycle
   int64_t steps_per_cycle = 50;

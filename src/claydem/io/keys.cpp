@@ -133,6 +133,18 @@ constexpr KeySpec kKeys[] = {
    "Small isotropic stress that stops radius growth and starts friction decrease (Pa)."},
   {"erdf", "max_steps", T::kInteger, false, 1, 1e10, false, false, 2e6, "2000000",
    "Step budget of the generation."},
+  {"erdf", "porosity_tolerance", T::kNumber, false, 0, 0.01, false, false, 0, "0",
+   "The target is reached at porosity <= porosity + this: the last growths approach the "
+   "target slowly (1e-5 saves thousands of steps)."},
+  {"erdf", "timestep_safety", T::kNumber, false, 0, 1, true, false, 0.2, "0.2",
+   "Fraction of the sqrt(m/k) estimate used as the generation's timestep."},
+  {"erdf", "stable_ratio", T::kNumber, false, 0, 1, true, false, 1e-3, "0.001",
+   "The final stabilisation (radii frozen, friction restored) ends when the unbalanced-force "
+   "ratio falls below this."},
+  {"erdf", "stabilise_steps", T::kInteger, false, 0, 1e10, false, false, 2e4, "20000",
+   "At most this many steps of the final stabilisation (0: none). Without gravity the ratio "
+   "often stalls above stable_ratio (rattlers); a layer that settles again under gravity "
+   "afterwards needs little of it."},
   // wall
   {"wall", "name", T::kString, true, 0, 0, false, false, 0, "", "Unique name (history columns)."},
   {"wall", "type", T::kString, true, 0, 0, false, false, 0, "",

@@ -645,6 +645,13 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     g.cluster_size_ratio = s.number("cluster_size_ratio");
     g.stress_Pa = s.number("stress_Pa");
     g.max_steps = s.integer("max_steps");
+    g.porosity_tolerance = s.number("porosity_tolerance");
+    if (g.porosity_tolerance >= g.porosity)
+      s.fail("porosity_tolerance",
+             "must be below the target porosity (porosity = " + fmt(g.porosity) + ")");
+    g.timestep_safety = s.number("timestep_safety");
+    g.stable_ratio = s.number("stable_ratio");
+    g.stabilise_steps = s.integer("stabilise_steps");
     g.seed = sc.seed * 1000003ull + 7919ull * (k + 1);
     sc.erdf.push_back(e);
   });
