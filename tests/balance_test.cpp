@@ -33,6 +33,14 @@ std::vector<int64_t> bounds(Balancer& bal, int nt) {
   return out;
 }
 
+// The balancer sizes its timers for omp_get_max_threads(): the timed tests model two
+// threads, so they need at least two whatever OMP_NUM_THREADS says (restored after).
+struct AtLeastTwoThreads {
+  int saved = omp_get_max_threads();
+  AtLeastTwoThreads() { omp_set_num_threads(saved < 2 ? 2 : saved); }
+  ~AtLeastTwoThreads() { omp_set_num_threads(saved); }
+};
+
 }  // namespace
 
 TEST(Balance, SharesTileTheBlocksForAnyThreadCount) {
@@ -47,6 +55,7 @@ TEST(Balance, SharesTileTheBlocksForAnyThreadCount) {
 }
 
 TEST(Balance, TheSplitFollowsTheMeasuredTimes) {
+  const AtLeastTwoThreads two;
   const auto model = uniform_prefix(8);
   Balancer bal;
   bal.prepare(model.data(), 8);
@@ -80,6 +89,7 @@ TEST(Balance, TheSplitFollowsTheMeasuredTimes) {
 }
 
 TEST(Balance, AnUntimedFirstShareLeavesTheModel) {
+  const AtLeastTwoThreads two;
   const auto model = uniform_prefix(6);
   Balancer bal;
   bal.prepare(model.data(), 6);
@@ -93,6 +103,7 @@ TEST(Balance, AnUntimedFirstShareLeavesTheModel) {
 }
 
 TEST(Balance, OneThreadIsNeverTimed) {
+  const AtLeastTwoThreads two;
   const auto model = uniform_prefix(4);
   Balancer bal;
   bal.prepare(model.data(), 4);
@@ -109,6 +120,7 @@ TEST(Balance, OneThreadIsNeverTimed) {
 // taken once, thread 0's a prefix, thread 1's the rest, the faster thread taking more; an
 // empty pass and one block.
 TEST(Balance, TwoEndsTileTheBlocksFromBothEnds) {
+  const AtLeastTwoThreads two;
   using claydem::step::TwoEnds;
   for (int64_t nb : {0, 1, 2, 7, 35, 1000})
     for (int ratio : {1, 3}) {
@@ -146,6 +158,7 @@ TEST(Balance, TwoEndsTileTheBlocksFromBothEnds) {
 // The same from two OpenMP threads at once (whatever their speeds: a thread may even start
 // after the other has taken everything): every block once, a prefix and a suffix.
 TEST(Balance, TwoEndsFromTwoThreadsAtOnce) {
+  const AtLeastTwoThreads two;
   using claydem::step::TwoEnds;
   for (int64_t nb : {0, 1, 35, 1000})
     for (int rep = 0; rep < 20; ++rep) {
