@@ -9,8 +9,10 @@
 //    packing is looser against a flat wall (each disc counts with its area inside the
 //    window; a cluster with its union area times the inside fraction of its discs);
 //  * every cycle the radii grow by a factor (1 + g (1 - p/p_target)), p the mean wall
-//    stress, while p < p_target (the small isotropic stress); the last growth lands on
-//    the target porosity;
+//    stress, while p < p_target (the small isotropic stress); the last growth aims at
+//    the target porosity, reached when the porosity is at most target +
+//    porosity_tolerance (0 by default; the window's edges make the last growths land a
+//    few 1e-6 short, so the exact target can take thousands of steps);
 //  * while the packing is jammed (p >= p_target) short of s_target, the inter-particle
 //    friction is lowered by `friction_decrease` (5%) every cycle so the grains rearrange;
 //  * at the target the radii are frozen, the friction restored, and the sample stabilised
@@ -23,6 +25,7 @@
 // If the friction has fallen below mu_min and the packing still cannot grow, the target
 // is too dense for the size distribution: ErdfError says so, with the porosity reached.
 // Absolute sizes follow from the box, the count and the porosity: D is an output.
+// The timestep is timestep_safety (0.2) of Simulation::estimate_timestep's sqrt(m/k).
 // Deterministic for a given seed (and any thread count).
 #pragma once
 #include <cstdint>
