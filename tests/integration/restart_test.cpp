@@ -29,12 +29,14 @@ fs::path partial_of(const fs::path& dir) {
 
 // Runs `args` in the background, sends `sig` `delay` seconds after its stage loop has
 // started (history.csv exists in its staging folder), returns the exit status.
+// The run is signalled `delay` s after `wait_for` appears in its staging folder (polled
+// every 0.1 s, for at most 60 s).
 int run_and_signal(const std::string& args, const fs::path& out, double delay, const char* sig,
-                   std::string& err) {
+                   std::string& err, const std::string& wait_for = "history.csv") {
   const fs::path errf = out.string() + ".err";
   const std::string cmd = "sh -c '" + kBin + " " + args + " --out " + out.string() + " > /dev/null 2> " +
                           errf.string() + " & p=$!; k=0; while [ $k -lt 600 ] && ! ls " + out.string() +
-                          ".partial-*/history.csv > /dev/null 2>&1; do sleep 0.1; k=$((k+1)); done; sleep " +
+                          ".partial-*/" + wait_for + " > /dev/null 2>&1; do sleep 0.1; k=$((k+1)); done; sleep " +
                           std::to_string(delay) + "; kill -" + sig + " $p; wait $p; exit $?'";
   const int st = std::system(cmd.c_str());
   err = slurp(errf);
@@ -145,7 +147,11 @@ TEST(Restart, SigintWritesACheckpointAndTheResumedCapCoverMatches) {
   const fs::path out = fs::temp_directory_path() / ("claydem_restart_cc_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::string err;
-  const int st = run_and_signal("run " + sc + " --quiet --threads 1", out, 3.0, "INT", err);
+  // Signalled once the lift's second frame is drawn (2 of its 8 cm): mid-lift, with frames
+  // to carry over, and not at a fixed delay, which a fast machine outran (the reduced model
+  // takes about 7 s on one thread, 2.7 s of it after history.csv appears).
+  const int st =
+      run_and_signal("run " + sc + " --quiet --threads 1", out, 0.0, "INT", err, "frames/frame_002.png");
   ASSERT_EQ(st, 130) << err;
   EXPECT_NE(err.find("interrupted by SIGINT"), std::string::npos) << err;
   const fs::path staging = partial_of(out);
