@@ -15,6 +15,17 @@ contact::PairLaw clay_law() {
   return L;
 }
 
+// Discs in a 0.3 m x 0.3 m box.
+generate::ErdfSpec box_of_discs(int64_t count, double porosity, uint64_t seed) {
+  generate::ErdfSpec sp;
+  sp.lo = {0.0, 0.0};
+  sp.hi = {0.3, 0.3};
+  sp.count = count;
+  sp.porosity = porosity;
+  sp.seed = seed;
+  return sp;
+}
+
 TEST(Erdf, DiscsReachTargetPorosity) {
   generate::ErdfSpec sp;
   sp.lo = {0.0, 0.0};
@@ -61,12 +72,7 @@ TEST(Erdf, ClustersReachTargetPorosityFromUnionArea) {
 // The final stabilisation is bounded by stabilise_steps (0: none), and the porosity
 // tolerance ends the slow last approach to the target earlier, never later.
 TEST(Erdf, StabilisationBudgetAndPorosityTolerance) {
-  generate::ErdfSpec sp;
-  sp.lo = {0.0, 0.0};
-  sp.hi = {0.3, 0.3};
-  sp.count = 300;
-  sp.porosity = 0.18;
-  sp.seed = 2;
+  generate::ErdfSpec sp = box_of_discs(300, 0.18, 2);
   sp.stabilise_steps = 0;
   const auto none = generate::erdf(sp, clay(), clay_law());
   EXPECT_LE(none.porosity, 0.18);  // measured where the growth stopped: at the target
@@ -85,12 +91,7 @@ TEST(Erdf, StabilisationBudgetAndPorosityTolerance) {
 }
 
 TEST(Erdf, TimestepSafetyIsUsedAndChecked) {
-  generate::ErdfSpec sp;
-  sp.lo = {0.0, 0.0};
-  sp.hi = {0.3, 0.3};
-  sp.count = 200;
-  sp.porosity = 0.2;
-  sp.seed = 4;
+  generate::ErdfSpec sp = box_of_discs(200, 0.2, 4);
   sp.timestep_safety = 0.3;
   const auto r = generate::erdf(sp, clay(), clay_law());
   EXPECT_NEAR(r.porosity, 0.2, 0.003);
