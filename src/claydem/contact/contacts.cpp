@@ -1,5 +1,8 @@
 #include "claydem/contact/contacts.h"
 
+#include <algorithm>
+#include <type_traits>
+
 #include "claydem/contact/laws.h"
 
 namespace claydem::contact {
@@ -55,6 +58,17 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
   auto& fs = list.fs;
   auto& fn = list.fn;
   auto& flags = list.flags;
+  // (the extended laws' rows travel with their contacts, for the pair list alone)
+  double* ext = nullptr;
+  size_t stride = 0;
+  if constexpr (std::is_same_v<List, ContactList>) stride = static_cast<size_t>(list.ext_stride);
+  const auto move_row = [&](size_t to, size_t from) {
+    if (stride && to != from) std::copy_n(ext + from * stride, stride, ext + to * stride);
+  };
+  const auto clear_row = [&](size_t at) {
+    if (stride) std::fill_n(ext + at * stride, stride, 0.0);
+  };
+  if constexpr (std::is_same_v<List, ContactList>) ext = list.ext.data();
   const size_t no = oa.size(), nn = na.size();
   auto less = [](int32_t a1, int32_t b1, int32_t a2, int32_t b2) {
     return a1 < a2 || (a1 == a2 && b1 < b2);
@@ -71,6 +85,7 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
       fs[keep] = fs[o];
       fn[keep] = fn[o];
       flags[keep] = flags[o];
+      move_row(keep, o);
     }
     ++keep;
   }
@@ -80,6 +95,10 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
   grow_to(fs, total);
   grow_to(fn, total);
   grow_to(flags, total);
+  if constexpr (std::is_same_v<List, ContactList>) {
+    grow_to(list.ext, total * stride);
+    ext = list.ext.data();
+  }
   // from the back; o and k count the entries left to place (old kept, and outputs)
   size_t o = keep, n = nn, k = total;
   while (n > 0) {
@@ -93,6 +112,7 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
       fs[k] = fs[o];
       fn[k] = fn[o];
       flags[k] = flags[o];
+      move_row(k, o);
       continue;
     }
     --k;
@@ -102,10 +122,12 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
       fs[k] = fs[o];
       fn[k] = fn[o];
       flags[k] = flags[o];
+      move_row(k, o);
     } else {
       fs[k] = 0.0;
       fn[k] = 0.0;
       flags[k] = 0;
+      clear_row(k);
     }
     oa[k] = na[m];
     ob[k] = nb[m];
@@ -115,6 +137,16 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
   list.resize_outputs(total);
 }
 }  // namespace
+
+void ContactList::set_ext_stride(int32_t stride) {
+  if (stride == ext_stride) return;
+  const size_t n = size(), old = static_cast<size_t>(ext_stride), now = static_cast<size_t>(stride);
+  std::vector<double> rows(n * now, 0.0);
+  for (size_t k = 0; k < n; ++k)
+    std::copy_n(ext.data() + k * old, std::min(old, now), rows.data() + k * now);
+  ext.swap(rows);
+  ext_stride = stride;
+}
 
 void merge_pairs(ContactList& list, const std::vector<int32_t>& ni,
                  const std::vector<int32_t>& nj) {

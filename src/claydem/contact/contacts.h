@@ -15,6 +15,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace claydem::contact {
@@ -34,8 +35,15 @@ struct ContactList {
   // materials (else empty): derived from the pairs and the particles' materials at each
   // neighbour rebuild (Simulation::refresh_pair_laws), not part of the history.
   std::vector<uint16_t> law;
+  // The extended laws' per-contact state (contact/extended_law.h: rolling moment, a bond's
+  // rest overlap, the flat joint's rotation and elements), ext_stride doubles a contact;
+  // stride 0 and no rows where no law of the model is extended. History, carried like fs.
+  int32_t ext_stride = 0;
+  std::vector<double> ext;
 
   size_t size() const { return i.size(); }
+  double* ext_row(size_t k) { return ext.data() + k * static_cast<size_t>(ext_stride); }
+  const double* ext_row(size_t k) const { return ext.data() + k * static_cast<size_t>(ext_stride); }
   void resize(size_t n) {
     resize_history(n);
     resize_outputs(n);
@@ -47,6 +55,7 @@ struct ContactList {
     fs.resize(n);
     fn.resize(n);
     flags.resize(n);
+    ext.resize(n * static_cast<size_t>(ext_stride));
   }
   void swap_history(ContactList& o) {
     i.swap(o.i);
@@ -54,7 +63,11 @@ struct ContactList {
     fs.swap(o.fs);
     fn.swap(o.fn);
     flags.swap(o.flags);
+    ext.swap(o.ext);
+    std::swap(ext_stride, o.ext_stride);
   }
+  // Gives every contact a row of `stride` doubles (the old rows' first columns kept).
+  void set_ext_stride(int32_t stride);
   // ... and the outputs of the force pass (recomputed every step), zero until the next
   // pass: a scratch list used to merge or reorder holds no outputs, so the contact
   // arrays are not held twice.

@@ -35,6 +35,10 @@
 namespace claydem::contact {
 
 enum class BondRule : uint8_t { kNone, kPfc, kLaw1, kLaw2, kLaw3 };
+// Which contacts of a pair law with rolling resistance carry the rolling spring: every
+// touching or bonded contact, or only those without an intact bond (the spring then
+// starts from zero when a bond breaks).
+enum class RollingOn : uint8_t { kAll, kUnbonded };
 
 struct PairLaw {
   double kn = 0.0;    // contact normal stiffness, N/m (per metre of thickness)
@@ -44,7 +48,21 @@ struct PairLaw {
   double an = 0.0;    // normal adherence, N/m  (Cn = an * Dmin/2)
   double as = 0.0;    // shear adherence, N/m   (Cs = as * Dmin/2)
   double beta = 0.0;  // normal viscous damping, fraction of critical
+  // Opt-in terms (contact/extended_law.h). Their defaults leave the law above exactly as
+  // it is, and a model none of whose laws uses one runs the paper's kernels untouched.
+  double rolling_mu = 0.0;         // rolling friction mu_r: |M| <= mu_r R_r fn (0: off)
+  double rolling_stiffness = 1.0;  // k_r = rolling_stiffness kn R_r^2, R_r = ri rj/(ri+rj)
+  RollingOn rolling_on = RollingOn::kAll;
+  double bond_range = 0.0;      // bonds also across gaps < bond_range (ri + rj)/2, at rest
+  int32_t fj_elements = 0;      // flat joint: the bond an interface of N elements (0: point)
+  double fj_radius = 1.0;       // the interface's half-width, times the smaller radius
+  bool bond_sample_diameter = false;  // Cn, Cs from the sample's D_min (bond_radius)
+  double bond_radius = 0.0;     // > 0: the radius in Cn = an R, Cs = as R, else min(ri, rj)
   bool bondable() const { return rule != BondRule::kNone; }
+  bool extended() const {
+    return rolling_mu > 0.0 || bond_range > 0.0 || fj_elements > 0 || bond_radius > 0.0 ||
+           bond_sample_diameter;
+  }
 };
 
 // Contact flag bits.

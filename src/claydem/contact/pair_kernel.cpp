@@ -1,5 +1,7 @@
 #include "claydem/contact/pair_kernel.h"
 
+#include "claydem/contact/extended_law.h"
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -26,8 +28,10 @@ void LawColumns::assign(const std::vector<PairLaw>& laws) {
   max_form.resize(n);
   breaks.resize(n);
   any_beta = false;
+  any_extended = false;
   for (size_t k = 0; k < n; ++k) {
     const PairLaw& L = laws[k];
+    any_extended |= L.extended();
     kn[k] = L.kn;
     ks[k] = L.ks;
     mu[k] = L.mu;
@@ -42,10 +46,13 @@ void LawColumns::assign(const std::vector<PairLaw>& laws) {
 
 namespace {
 
-// The law on live pair k (scalar): kinematics at the contact point, apply_law(), the
-// history and the force record; the block's sums added to in order.
-inline void live_pair(const PairArgs& a, int64_t k, PairSums& s) {
-  const int32_t i = a.ci[k], j = a.cj[k];
+// The geometry and kinematics of pair k at the contact point.
+struct PairGeom {
+  double nx, ny, tx, ty;  // normal from i to j, tangent
+  double overlap, li, lj;  // overlap; lever arms of i and j
+  double closing, vs;      // approach speed; tangential velocity of j relative to i
+};
+inline PairGeom pair_geometry(const PairArgs& a, int32_t i, int32_t j) {
   const double* __restrict px = a.x;
   const double* __restrict py = a.y;
   const double* __restrict pr = a.r;
@@ -54,36 +61,75 @@ inline void live_pair(const PairArgs& a, int64_t k, PairSums& s) {
   const double* __restrict pom = a.omega;
   const double dx = px[j] - px[i], dy = py[j] - py[i];
   const double d2 = dx * dx + dy * dy, rsum = pr[i] + pr[j];
-  uint8_t flags = a.flags[k];
   const double dist = std::sqrt(d2);
-  const double nx = dx / dist, ny = dy / dist;  // from i to j
-  const double tx = -ny, ty = nx;
-  const double overlap = rsum - dist;
-  const double li = pr[i] - 0.5 * overlap, lj = pr[j] - 0.5 * overlap;
+  PairGeom g;
+  g.nx = dx / dist, g.ny = dy / dist;  // from i to j
+  g.tx = -g.ny, g.ty = g.nx;
+  g.overlap = rsum - dist;
+  g.li = pr[i] - 0.5 * g.overlap, g.lj = pr[j] - 0.5 * g.overlap;
   // velocity of j relative to i at the contact point
-  const double spin = -lj * pom[j] - li * pom[i];
-  const double rvx = pvx[j] - pvx[i] + spin * tx;
-  const double rvy = pvy[j] - pvy[i] + spin * ty;
-  const double closing = -(rvx * nx + rvy * ny);
-  const double vs = rvx * tx + rvy * ty;
-  const PairLaw& L = a.nm == 1 ? a.laws[0] : a.laws[a.material[i] * a.nm + a.material[j]];
-  // The effective mass only enters the law's viscous term (beta > 0).
-  double meff = 0.0;
-  if (L.beta > 0.0) {
-    const double mi = a.mass_eff[i], mj = a.mass_eff[j];
-    meff = mi * mj / (mi + mj);
-  }
-  double fs = a.fs[k];
-  const LawResult res =
-      apply_law(L, overlap, closing, vs, a.dt, meff, std::min(pr[i], pr[j]), fs, flags);
+  const double spin = -g.lj * pom[j] - g.li * pom[i];
+  const double rvx = pvx[j] - pvx[i] + spin * g.tx;
+  const double rvy = pvy[j] - pvy[i] + spin * g.ty;
+  g.closing = -(rvx * g.nx + rvy * g.ny);
+  g.vs = rvx * g.tx + rvy * g.ty;
+  return g;
+}
+
+inline const PairLaw& law_of(const PairArgs& a, int32_t i, int32_t j) {
+  return a.nm == 1 ? a.laws[0] : a.laws[a.material[i] * a.nm + a.material[j]];
+}
+
+// The effective mass, which only enters a law's viscous term (beta > 0).
+inline double effective_mass(const PairArgs& a, const PairLaw& L, int32_t i, int32_t j) {
+  if (!(L.beta > 0.0)) return 0.0;
+  const double mi = a.mass_eff[i], mj = a.mass_eff[j];
+  return mi * mj / (mi + mj);
+}
+
+inline void add_sums(const LawResult& res, uint8_t flags, PairSums& s) {
   s.slip += res.slip_work;
   s.visc += res.visc_work;
   s.released += res.released;
   if (flags & (kEventTensile | kEventShear)) ++s.events;
+}
+
+// The law on live pair k (scalar): kinematics at the contact point, apply_law(), the
+// history and the force record; the block's sums added to in order.
+inline void live_pair(const PairArgs& a, int64_t k, PairSums& s) {
+  const int32_t i = a.ci[k], j = a.cj[k];
+  const PairGeom g = pair_geometry(a, i, j);
+  uint8_t flags = a.flags[k];
+  const PairLaw& L = law_of(a, i, j);
+  const double meff = effective_mass(a, L, i, j);
+  double fs = a.fs[k];
+  const LawResult res = apply_law(L, g.overlap, g.closing, g.vs, a.dt, meff,
+                                  std::min(a.r[i], a.r[j]), fs, flags);
+  add_sums(res, flags, s);
   a.fs[k] = fs;
   a.fn[k] = res.fn_elastic;
   a.flags[k] = flags;
-  a.force[k] = {-res.fn * nx + fs * tx, -res.fn * ny + fs * ty, li * fs, lj * fs};
+  a.force[k] = {-res.fn * g.nx + fs * g.tx, -res.fn * g.ny + fs * g.ty, g.li * fs, g.lj * fs};
+}
+
+// Pair k of an extended law (extended_law.h): the moment enters the torques.
+inline void extended_pair(const PairArgs& a, int64_t k, const PairLaw& L, double* row,
+                          PairSums& s) {
+  const int32_t i = a.ci[k], j = a.cj[k];
+  const PairGeom g = pair_geometry(a, i, j);
+  uint8_t flags = a.flags[k];
+  const double ri = a.r[i], rj = a.r[j];
+  double fs = a.fs[k];
+  const ExtResult res = apply_extended(L, g.overlap, g.closing, g.vs, a.omega[j] - a.omega[i],
+                                       a.dt, effective_mass(a, L, i, j), std::min(ri, rj),
+                                       ri * rj / (ri + rj), fs, flags, row);
+  add_sums(res.law, flags, s);
+  a.fs[k] = fs;
+  a.fn[k] = res.law.fn_elastic;
+  a.flags[k] = flags;
+  const double fn = res.law.fn;
+  a.force[k] = {-fn * g.nx + fs * g.tx, -fn * g.ny + fs * g.ty, g.li * fs + res.moment,
+                g.lj * fs - res.moment};
 }
 
 }  // namespace
@@ -121,6 +167,37 @@ void pair_block_scalar(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
   // Pass 2: the law on the live pairs, in pair order.
   for (int32_t q = 0; q < na; ++q) live_pair(a, active[q], s);
   s.live += na;
+}
+
+// A model with an extended law: every pair one at a time, in order; a pair of a plain law
+// as pair_block_scalar does it, one of an extended law by apply_extended(). A pair of an
+// extended law is also live while its row holds a moment or an active flat joint (so that
+// they are released or dropped when it opens).
+void pair_block_extended(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
+  const size_t stride = static_cast<size_t>(a.ext_stride);
+  for (int64_t k = lo; k < hi; ++k) {
+    const int32_t i = a.ci[k], j = a.cj[k];
+    const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i];
+    const double d2 = dx * dx + dy * dy, rsum = a.r[i] + a.r[j];
+    const uint8_t flags = a.flags[k];
+    const PairLaw& L = law_of(a, i, j);
+    double* row = a.ext + static_cast<size_t>(k) * stride;
+    const bool ext = L.extended();
+    const bool live = (flags & kBonded) || d2 < rsum * rsum ||
+                      (ext && (row[kExtMoment] != 0.0 || (ext_mask(row) & kFjActive)));
+    if (!live) {
+      a.force[k] = PairForce{};
+      a.fs[k] = 0.0;
+      a.fn[k] = 0.0;
+      a.flags[k] = static_cast<uint8_t>(flags & ~kTouching);
+      continue;
+    }
+    ++s.live;
+    if (ext)
+      extended_pair(a, k, L, row, s);
+    else
+      live_pair(a, k, s);
+  }
 }
 
 #if CLAYDEM_PAIR_AVX2
@@ -436,6 +513,10 @@ bool vector_kernels() { return vector_lanes() >= 4; }
 void set_vector_kernels(bool on) { set_vector_lanes(on ? 8 : 0); }
 
 void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
+  if (a.columns->any_extended) {
+    pair_block_extended(a, lo, hi, s);
+    return;
+  }
 #if CLAYDEM_PAIR_AVX2
   if (const int lanes = vector_lanes(); lanes >= 4) {
     pair_block_vector(a, lo, hi, s, lanes);

@@ -31,6 +31,7 @@ struct LawColumns {
   std::vector<uint64_t> max_form;  // all ones: pfc/law2 (max(Cs, mu fn)); 0: law1/law3 (sum)
   std::vector<uint64_t> breaks;    // all ones: pfc/law1 (the bond is lost in shear)
   bool any_beta = false;           // some law has viscous damping
+  bool any_extended = false;       // some law is extended (extended_law.h)
   void assign(const std::vector<PairLaw>& laws);
 };
 
@@ -52,6 +53,9 @@ struct PairArgs {
   // each pair's law index (material(i) * nm + material(j)), or null: looked up from the
   // particles' materials
   const uint16_t* pair_law = nullptr;
+  // the extended laws' rows (ContactList::ext), where some law is extended
+  double* ext = nullptr;
+  int32_t ext_stride = 0;
 };
 
 // Running sums of one block, added to in pair order.
@@ -64,6 +68,9 @@ struct PairSums {
 // Pairs [lo, hi), hi - lo <= kPairBlockMax.
 constexpr int64_t kPairBlockMax = 1024;
 void pair_block_scalar(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s);
+// Pairs [lo, hi) of a model with an extended law (LawColumns::any_extended), one at a
+// time: pair_block() runs it for such a model.
+void pair_block_extended(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s);
 // The vector kernel where the processor has AVX2 (eight lanes with AVX-512), else the
 // scalar one.
 void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s);

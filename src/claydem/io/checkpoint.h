@@ -16,10 +16,10 @@
 
 namespace claydem::io {
 
-// Version 2 (session 11) adds the run's --set overrides after its --seed; version 1 files
-// are still read (no overrides).
-constexpr uint32_t kCheckpointVersion = 2;
-constexpr uint32_t kCheckpointOldestVersion = 1;
+// Version 3 adds the extended pair laws (contact/extended_law.h) and the contacts' rows
+// of extended state to the model state; older files are refused with that message.
+constexpr uint32_t kCheckpointVersion = 3;
+constexpr uint32_t kCheckpointOldestVersion = 3;
 
 class CheckpointError : public InputError {
  public:

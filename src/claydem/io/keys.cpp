@@ -83,6 +83,28 @@ constexpr KeySpec kKeys[] = {
    "Shear adherence a_s (N/m): shear strength Cs = a_s Dmin/2."},
   {"pair", "damping_ratio", T::kNumber, false, 0, 1, false, false, 0, "0",
    "Viscous normal damping, fraction of critical."},
+  {"pair", "rolling_friction", T::kNumber, false, 0, 10, false, false, 0, "0",
+   "Rolling resistance mu_r (docs/contact_models.md): a rolling spring whose moment is held "
+   "at mu_r R_r fn, R_r = ri rj/(ri + rj); 0: none."},
+  {"pair", "rolling_stiffness", T::kNumber, false, 0, 1e3, true, false, 1, "1",
+   "Rolling stiffness k_r as a multiple of kn R_r^2, with rolling_friction > 0."},
+  {"pair", "rolling_contacts", T::kString, false, 0, 0, false, false, 0, "\"all\"",
+   "Contacts with the rolling spring, with rolling_friction > 0: \"all\" (touching or "
+   "bonded) or \"unbonded\" (without an intact bond: switched on when a bond breaks)."},
+  {"pair", "bond_range", T::kNumber, false, 0, 5, false, false, 0, "0",
+   "Interaction range: bonds are also installed across gaps below bond_range x the mean "
+   "radius (ri + rj)/2, at rest (their gap is their rest length); needs a bond_rule."},
+  {"pair", "bond_model", T::kString, false, 0, 0, false, false, 0, "\"point\"",
+   "\"point\": the paper's contact bond; \"flat_joint\": an interface of "
+   "flat_joint_elements elements that breaks element by element and carries a moment "
+   "(docs/contact_models.md); needs a bond_rule."},
+  {"pair", "flat_joint_elements", T::kInteger, false, 1, 16, false, false, 4, "4",
+   "Elements of a flat joint, with bond_model = \"flat_joint\"."},
+  {"pair", "flat_joint_radius", T::kNumber, false, 0, 2, true, false, 1, "1",
+   "Half-width of a flat joint's interface as a multiple of the smaller radius."},
+  {"pair", "bond_diameter", T::kString, false, 0, 0, false, false, 0, "\"pair\"",
+   "D_min in Cn = a_n Dmin/2, Cs = a_s Dmin/2: \"pair\" (the smaller disc of the pair) or "
+   "\"sample\" (the smallest disc of the pair's materials, the paper's D_min)."},
   // disc
   {"disc", "x_m", T::kNumber, true, -1e9, 1e9, false, false, 0, "", "Centre x (m)."},
   {"disc", "y_m", T::kNumber, true, -1e9, 1e9, false, false, 0, "", "Centre y (m)."},

@@ -290,6 +290,34 @@ int32_t material_index(const Scenario& sc, Section& s, std::string_view key,
   s.fail(key, "no material of that name; defined: " + known);
 }
 
+// The opt-in terms of a [[pair]] (contact/extended_law.h): each checked against the rest.
+void read_extended_terms(Section& s, PairSpec& p) {
+  const bool bonds = p.rule != contact::BondRule::kNone;
+  p.rolling_friction = s.number("rolling_friction");
+  p.rolling_stiffness = s.number("rolling_stiffness");
+  const std::string on = s.string("rolling_contacts", "all");
+  if (on != "all" && on != "unbonded") s.fail("rolling_contacts", "allowed values: \"all\", \"unbonded\"");
+  p.rolling_on = on == "all" ? contact::RollingOn::kAll : contact::RollingOn::kUnbonded;
+  for (const char* k : {"rolling_stiffness", "rolling_contacts"})
+    if (s.has(k) && !(p.rolling_friction > 0.0)) s.fail(k, "only with rolling_friction > 0");
+  p.bond_range = s.number("bond_range");
+  if (p.bond_range > 0.0 && !bonds) s.fail("bond_range", "an interaction range needs a bond_rule");
+  const std::string model = s.string("bond_model", "point");
+  if (model != "point" && model != "flat_joint")
+    s.fail("bond_model", "allowed values: \"point\", \"flat_joint\"");
+  if (model == "flat_joint" && !bonds) s.fail("bond_model", "a flat joint needs a bond_rule");
+  if (model == "flat_joint") {
+    p.flat_joint_elements = static_cast<int32_t>(s.integer("flat_joint_elements"));
+    p.flat_joint_radius = s.number("flat_joint_radius");
+  } else {
+    for (const char* k : {"flat_joint_elements", "flat_joint_radius"})
+      if (s.has(k)) s.fail(k, "only with bond_model = \"flat_joint\"");
+  }
+  const std::string dmin = s.string("bond_diameter", "pair");
+  if (dmin != "pair" && dmin != "sample") s.fail("bond_diameter", "allowed values: \"pair\", \"sample\"");
+  p.bond_sample_diameter = dmin == "sample";
+}
+
 contact::BondRule parse_rule(Section& s, const std::string& v) {
   if (v == "none") return contact::BondRule::kNone;
   if (v == "pfc") return contact::BondRule::kPfc;
@@ -581,6 +609,7 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
       s.fail(p.an > 0.0 ? "an_N_per_m" : "as_N_per_m",
              "bond strengths need a bond_rule (pfc, law1, law2, law3)");
     p.damping_ratio = s.number("damping_ratio");
+    read_extended_terms(s, p);
     sc.pairs.push_back(p);
   });
   each_table(top, root, "disc", "disc", [&](Section& s, const toml::table& t, size_t) {

@@ -1,5 +1,7 @@
 #include "claydem/step/simulation.h"
 
+#include "claydem/contact/extended_law.h"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -524,9 +526,13 @@ void Simulation::reorder() {
   auto& c = contacts;
   const size_t nc = c.size();
   std::vector<uint64_t> key(nc);
+  std::vector<uint8_t> swapped(c.ext_stride > 0 ? nc : 0);
   for (size_t k = 0; k < nc; ++k) {
     int32_t a = inv[c.i[k]], b = inv[c.j[k]];
-    if (a > b) std::swap(a, b);
+    if (a > b) {
+      std::swap(a, b);
+      if (!swapped.empty()) swapped[k] = 1;
+    }
     key[k] = (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
   }
   std::vector<uint32_t> order(nc);
@@ -537,6 +543,17 @@ void Simulation::reorder() {
     c.j[k] = static_cast<int32_t>(key[order[k]] & 0xffffffffu);
   }
   permute_by(order, c.fs, c.fn, c.flags);
+  if (c.ext_stride > 0) {  // the extended rows, turned where i and j swapped places
+    const size_t st = static_cast<size_t>(c.ext_stride);
+    std::vector<double> rows(c.ext.size());
+    for (size_t k = 0; k < nc; ++k) {
+      double* row = rows.data() + k * st;
+      std::copy_n(c.ext.data() + order[k] * st, st, row);
+      if (swapped[order[k]])
+        contact::swap_ext_row(row, law(p.material[c.i[k]], p.material[c.j[k]]).fj_elements);
+    }
+    c.ext.swap(rows);
+  }
   c.resize_outputs(nc);
   auto& w = wall_contacts;
   const size_t nw = w.size();
@@ -672,6 +689,18 @@ void Simulation::refresh_pair_laws() {
     c.law[k] = static_cast<uint16_t>(p.material[c.i[k]] * nm + p.material[c.j[k]]);
 }
 
+// Rows of extended state for every contact where some law is extended (sized to the
+// largest flat joint), none otherwise.
+void Simulation::refresh_ext_rows() {
+  bool any = false;
+  int n_fj = 0;
+  for (const auto& L : laws) {
+    any |= L.extended();
+    n_fj = std::max(n_fj, static_cast<int>(L.fj_elements));
+  }
+  contacts.set_ext_stride(any ? contact::ext_stride_for(n_fj) : 0);
+}
+
 // The contact pass in three parts, so that step() can run it and the integration in one
 // parallel region: contact_prepare() (serial), contact_share() (every thread),
 // contact_finish() (serial, after every share).
@@ -688,6 +717,7 @@ void Simulation::contact_prepare() {
   block_v_.resize(std::max<int64_t>(nb, 1));
   block_r_.resize(std::max<int64_t>(nb, 1));
   law_columns_.assign(laws);  // (materials.size()^2 entries; laws may have been edited)
+  refresh_ext_rows();
   pair_args_ = contact::PairArgs{p.x.data(),        p.y.data(),      p.r.data(),
                                  p.vx.data(),       p.vy.data(),     p.omega.data(),
                                  p.mass_eff.data(), p.material.data(),
@@ -695,7 +725,8 @@ void Simulation::contact_prepare() {
                                  c.j.data(),        c.fs.data(),     c.fn.data(),
                                  c.flags.data(),    c.force.data(),  laws.data(),
                                  &law_columns_,     static_cast<int32_t>(materials.size()),
-                                 settings.dt,       c.law.empty() ? nullptr : c.law.data()};
+                                 settings.dt,       c.law.empty() ? nullptr : c.law.data(),
+                                 c.ext.empty() ? nullptr : c.ext.data(), c.ext_stride};
   // Shares of equal cost: every contact costs its first pass, a live one its law too
   // (counted on the last step; only the split between the threads depends on it).
   contact_block_live_.resize(std::max<int64_t>(nb, 1), 0);
@@ -1260,26 +1291,67 @@ void Simulation::step() {
 // ---------------------------------------------------------------- bonds, diagnostics
 
 int64_t Simulation::install_bonds(int32_t ma, int32_t mb, double gap_tolerance, double* energy) {
+  auto& p = particles;
+  const auto match = [&](int32_t a, int32_t b) {
+    return (ma < 0 || a == ma || b == ma) && (mb < 0 || a == mb || b == mb) &&
+           (ma < 0 || mb < 0 || (a == ma && b == mb) || (a == mb && b == ma));
+  };
+  // A law's interaction range reaches bond_range times the largest radius at most.
+  double rmax = 0.0, reach = gap_tolerance;
+  for (double r : p.r) rmax = std::max(rmax, r);
+  const size_t nm = materials.size();
+  for (size_t a = 0; a < nm; ++a)
+    for (size_t b = 0; b < nm; ++b)
+      if (match(static_cast<int32_t>(a), static_cast<int32_t>(b)) && laws[a * nm + b].bondable())
+        reach = std::max(reach, laws[a * nm + b].bond_range * rmax);
+  // The paper's reading "C_n = a_n D_min / 2" with the sample's D_min: the smallest radius
+  // of the particles of the pair's materials, fixed at the first installation.
+  for (size_t a = 0; a < nm; ++a)
+    for (size_t b = 0; b < nm; ++b) {
+      contact::PairLaw& L = laws[a * nm + b];
+      if (!L.bond_sample_diameter || L.bond_radius > 0.0 ||
+          !match(static_cast<int32_t>(a), static_cast<int32_t>(b)))
+        continue;
+      double rmin = 0.0;
+      for (size_t k = 0; k < p.size(); ++k)
+        if (p.material[k] == static_cast<int32_t>(a) || p.material[k] == static_cast<int32_t>(b))
+          rmin = rmin > 0.0 ? std::min(rmin, p.r[k]) : p.r[k];
+      L.bond_radius = rmin;
+    }
   const double saved_skin = settings.skin;
-  if (gap_tolerance > settings.skin) settings.skin = gap_tolerance * 1.01;
+  if (reach > settings.skin) settings.skin = reach * 1.01;
   rebuild();
   settings.skin = saved_skin;
-  dirty_ = gap_tolerance > saved_skin;
-  auto& p = particles;
+  dirty_ = reach > saved_skin;
+  refresh_ext_rows();
   auto& c = contacts;
   int64_t n = 0;
   for (size_t k = 0; k < c.size(); ++k) {
     const int32_t i = c.i[k], j = c.j[k];
     const int32_t a = p.material[i], b = p.material[j];
-    const bool match = (ma < 0 || a == ma || b == ma) && (mb < 0 || a == mb || b == mb) &&
-                       (ma < 0 || mb < 0 || (a == ma && b == mb) || (a == mb && b == ma));
-    if (!match || !law(a, b).bondable()) continue;
+    const contact::PairLaw& L = law(a, b);
+    if (!match(a, b) || !L.bondable()) continue;
     const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     const double gap = std::sqrt(dx * dx + dy * dy) - p.r[i] - p.r[j];
-    if (gap > gap_tolerance) continue;
+    const double range = L.bond_range * 0.5 * (p.r[i] + p.r[j]);
+    if (gap > gap_tolerance && !(gap < range)) continue;
     if (!(c.flags[k] & contact::kBonded)) {
       ++n;
-      if (energy && gap > 0.0) *energy += 0.5 * law(a, b).kn * gap * gap;
+      // a bond within the law's range starts at rest; one across the stage's gap
+      // tolerance holds the gap's spring
+      const bool at_rest = gap > 0.0 && gap < range;
+      if (energy && gap > 0.0 && !at_rest) *energy += 0.5 * L.kn * gap * gap;
+      if (L.extended()) {
+        double* row = c.ext_row(k);
+        row[contact::kExtRest] = at_rest ? -gap : 0.0;
+        if (L.fj_elements > 0) {
+          row[contact::kExtMoment] = 0.0;
+          row[contact::kExtTheta] = 0.0;
+          contact::set_ext_mask(row, ((1u << L.fj_elements) - 1u) | contact::kFjActive);
+          for (int e = 0; e < L.fj_elements; ++e)
+            row[contact::kExtElements + e] = c.fs[k] / L.fj_elements;
+        }
+      }
     }
     c.flags[k] |= contact::kBonded | contact::kWasBonded;
   }
@@ -1361,7 +1433,20 @@ Energies Simulation::energies() const {
   const auto& c = contacts;
   for (size_t k = 0; k < c.size(); ++k)
     if (c.flags[k] & contact::kTouching) {
-      const double u = spring(law(p.material[c.i[k]], p.material[c.j[k]]), c.fn[k], c.fs[k]);
+      const contact::PairLaw& L = law(p.material[c.i[k]], p.material[c.j[k]]);
+      double u;
+      if (L.extended()) {
+        const int32_t i = c.i[k], j = c.j[k];
+        const double* row = c.ext_row(k);
+        const double ri = p.r[i], rj = p.r[j];
+        if (L.fj_elements > 0 && (contact::ext_mask(row) & contact::kFjActive)) {
+          u = contact::flat_joint_energy(L, std::min(ri, rj), row);
+        } else {
+          u = spring(L, c.fn[k], c.fs[k]) + contact::rolling_energy(L, ri * rj / (ri + rj), row);
+        }
+      } else {
+        u = spring(L, c.fn[k], c.fs[k]);
+      }
       e.strain += u;
       if (c.flags[k] & contact::kBonded) e.bond_strain += u;
     }
@@ -1392,6 +1477,7 @@ uint64_t Simulation::state_hash() const {
   mix(p.id.data(), p.id.size() * sizeof(int32_t));
   mix(contacts.fs.data(), contacts.fs.size() * sizeof(double));
   mix(contacts.flags.data(), contacts.flags.size());
+  if (contacts.ext_stride > 0) mix(contacts.ext.data(), contacts.ext.size() * sizeof(double));
   return h;
 }
 

@@ -127,8 +127,10 @@ class Simulation {
   void rescale(double factor);
 
   // Installs a bond on every candidate pair of materials (ma, mb) (either order; -1 =
-  // any) whose law has a failure rule and whose gap ri + rj - d >= -gap_tolerance.
-  // Returns the number of bonds installed.
+  // any) whose law has a failure rule and whose gap d - ri - rj <= gap_tolerance, or is
+  // below the law's interaction range bond_range (ri + rj)/2 (such a bond starts at rest:
+  // its gap is its rest overlap). A flat-joint law's bond starts with every element
+  // bonded. Returns the number of bonds installed.
   // `energy`, when given, gets the strain energy the new bonds across a gap will hold at
   // the next step (0.5 Kn gap^2 each): the work of the installation.
   int64_t install_bonds(int32_t ma, int32_t mb, double gap_tolerance, double* energy = nullptr);
@@ -142,7 +144,8 @@ class Simulation {
   double unbalanced_ratio() const;
   // Energies at the end of the last step (kinetic from synchronised velocities).
   Energies energies() const;
-  // FNV-1a hash of the bits of positions, velocities, rotations and contact history.
+  // FNV-1a hash of the bits of positions, velocities, rotations and contact history (the
+  // extended laws' rows included, where the model has them).
   uint64_t state_hash() const;
   // Rigid clusters stepped after the integration's parallel region so far, because their
   // members lay on both sides of a thread's share (a diagnostic: tests check that path).
@@ -174,6 +177,7 @@ class Simulation {
   void refresh_mass_cache();
   void refresh_cluster_spans();
   void refresh_pair_laws();
+  void refresh_ext_rows();
   size_t pair_law_nm_ = 0;  // materials.size() when contacts.law was derived
   void move_walls();
   void log_events();

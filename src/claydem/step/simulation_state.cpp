@@ -4,6 +4,8 @@
 
 #include "claydem/step/simulation.h"
 
+#include "claydem/contact/extended_law.h"
+
 namespace claydem::step {
 
 namespace {
@@ -71,6 +73,11 @@ core::Wall load_wall(core::ByteReader& r) {
 void save_law(core::ByteWriter& w, const contact::PairLaw& L) {
   for (double d : {L.kn, L.ks, L.mu, L.an, L.as, L.beta}) w.pod(d);
   w.pod(L.rule);
+  for (double d : {L.rolling_mu, L.rolling_stiffness, L.bond_range, L.fj_radius, L.bond_radius})
+    w.pod(d);
+  w.pod(L.rolling_on);
+  w.pod(L.fj_elements);
+  w.pod(static_cast<uint8_t>(L.bond_sample_diameter));
 }
 contact::PairLaw load_law(core::ByteReader& r) {
   contact::PairLaw L;
@@ -78,6 +85,15 @@ contact::PairLaw load_law(core::ByteReader& r) {
   r.pod(L.rule);
   if (static_cast<uint8_t>(L.rule) > static_cast<uint8_t>(contact::BondRule::kLaw3))
     throw core::TruncatedError("inconsistent state: an unknown bond rule");
+  for (double* d : {&L.rolling_mu, &L.rolling_stiffness, &L.bond_range, &L.fj_radius,
+                    &L.bond_radius})
+    r.pod(*d);
+  r.pod(L.rolling_on);
+  r.pod(L.fj_elements);
+  L.bond_sample_diameter = r.pod<uint8_t>() != 0;
+  if (static_cast<uint8_t>(L.rolling_on) > static_cast<uint8_t>(contact::RollingOn::kUnbonded) ||
+      L.fj_elements < 0 || L.fj_elements > contact::kMaxFjElements)
+    throw core::TruncatedError("inconsistent state: an unknown extended law");
   return L;
 }
 void save_event(core::ByteWriter& w, const BondEvent& e) {
@@ -155,6 +171,8 @@ void Simulation::save_state(core::ByteWriter& w) const {
     }
   }
   w.vec(k.flags);
+  w.pod(k.ext_stride);
+  w.vec(k.ext);
   const auto& q = wall_contacts;
   w.vec(q.p);
   w.vec(q.w);
@@ -284,6 +302,11 @@ void Simulation::load_state(core::ByteReader& r) {
   std::vector<double> fcol[4];
   for (auto& col : fcol) r.vec(col);
   r.vec(k.flags);
+  r.pod(k.ext_stride);
+  r.vec(k.ext);
+  if (k.ext_stride < 0 || k.ext_stride > contact::ext_stride_for(contact::kMaxFjElements) ||
+      k.ext.size() != k.i.size() * static_cast<size_t>(k.ext_stride))
+    throw core::TruncatedError("inconsistent state: the contacts' extended rows");
   for (const auto* v : {&k.fs, &k.fn, &fcol[0], &fcol[1], &fcol[2], &fcol[3]})
     check_size(*v, k.i.size(), "contacts");
   k.force.resize(k.i.size());
