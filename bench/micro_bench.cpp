@@ -10,6 +10,12 @@
 //   BM_NeighbourBuild    NeighbourFinder::build: cell binning + candidate pairs.
 //   BM_Rebuild           Simulation::rebuild() without reordering: build + history merge
 //                        + contact indexing + wall candidates.
+//   BM_PairKernel        the engine's own pair kernel (contact::pair_block, one thread) on
+//                        the bed, per variant: 0 the paper's law (vector kernel), 1 the
+//                        same forced scalar, 2 rolling resistance on every contact
+//                        (extended_law.h), 3 the bed bonded (PFC bonds on touching pairs),
+//                        4 the bonded bed with flat joints of 4 elements; time per contact
+//                        in the counter s_per_contact.
 //   BM_RenderFrame       io::render_png of the 10k bed (a crack frame of the cap cover:
 //                        drawing, PNG compression, the write), into the temporary folder.
 // Every benchmark takes the OpenMP thread count as its argument (1, 2).
@@ -23,6 +29,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "claydem/contact/pair_kernel.h"
 #include "claydem/io/render_png.h"
 #include "peers_problems.h"
 
@@ -148,6 +155,56 @@ void BM_Rebuild(benchmark::State& st) {
   set_counters(st, pb.sim);
 }
 
+// The pair kernel's arguments as Simulation::contact_prepare() builds them.
+struct KernelArgs {
+  contact::LawColumns columns;
+  contact::PairArgs args{};
+};
+void prepare(step::Simulation& s, KernelArgs& k) {
+  auto& p = s.particles;
+  auto& c = s.contacts;
+  k.columns.assign(s.laws);
+  k.args = contact::PairArgs{p.x.data(), p.y.data(), p.r.data(), p.vx.data(), p.vy.data(),
+                             p.omega.data(), p.mass_eff.data(), p.material.data(),
+                             static_cast<int64_t>(p.size()), c.i.data(), c.j.data(),
+                             c.fs.data(), c.fn.data(), c.flags.data(), c.force.data(),
+                             s.laws.data(), &k.columns, static_cast<int32_t>(s.materials.size()),
+                             s.settings.dt, c.law.empty() ? nullptr : c.law.data(),
+                             c.ext.empty() ? nullptr : c.ext.data(), c.ext_stride};
+}
+
+void BM_PairKernel(benchmark::State& st) {
+  omp_set_num_threads(1);
+  const int variant = static_cast<int>(st.range(0));
+  auto pb = warmed_p3();
+  auto& s = pb.sim;
+  contact::PairLaw& L = s.law(0, 0);
+  if (variant == 2) L.rolling_mu = 0.1;
+  if (variant >= 3) {
+    L.rule = contact::BondRule::kPfc;
+    L.an = L.as = 1e12;  // (the bed does not break within the benchmark)
+    if (variant == 4) L.fj_elements = 4;
+    s.install_bonds(0, 0, 0.0);
+  }
+  s.run(20);  // the extended rows sized and filled by the engine's own pass
+  if (variant == 1) contact::set_vector_lanes(0);
+  KernelArgs k;
+  prepare(s, k);
+  const int64_t nc = static_cast<int64_t>(s.contacts.size());
+  for (auto _ : st) {
+    contact::PairSums sums;
+    for (int64_t lo = 0; lo < nc; lo += kBlock)
+      contact::pair_block(k.args, lo, std::min(nc, lo + kBlock), sums);
+    benchmark::DoNotOptimize(sums.slip);
+  }
+  contact::set_vector_lanes(8);
+  st.counters["contacts"] = static_cast<double>(nc);
+  st.counters["live"] = static_cast<double>(s.contacts_touching());
+  st.counters["s_per_contact"] = benchmark::Counter(
+      static_cast<double>(nc) * st.iterations(),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
 void BM_RenderFrame(benchmark::State& st) {
@@ -163,6 +220,8 @@ BENCHMARK(BM_ContactForcePass)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::k
 BENCHMARK(BM_Step)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NeighbourBuild)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Rebuild)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+BENCHMARK(BM_PairKernel)->DenseRange(0, 4)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_RenderFrame)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -8,6 +8,7 @@
 // rows may change after a step (reordering by cell): `id` gives each row's identity.
 // Contacts, events and walls are returned as copies (their arrays are rebuilt as contacts
 // come and go).
+#include <bit>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -19,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "claydem/contact/extended_law.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/build.h"
 #include "claydem/lab/runner.h"
@@ -347,6 +349,19 @@ PYBIND11_MODULE(claydem, m) {
             d["fy"] = copy(fy);
             d["bonded"] = copy(bonded).attr("astype")("bool");
             d["touching"] = copy(touching).attr("astype")("bool");
+            // the extended laws' state (contact/extended_law.h): the moment on i, a flat
+            // joint's intact elements (-1: not a flat joint); zeros and -1 without them
+            std::vector<double> moment(c.size(), 0.0);
+            std::vector<int32_t> elements(c.size(), -1);
+            if (c.ext_stride > 0)
+              for (size_t k = 0; k < c.size(); ++k) {
+                const double* row = c.ext_row(k);
+                const uint32_t mask = contact::ext_mask(row);
+                moment[k] = row[contact::kExtMoment];
+                if (mask & contact::kFjActive) elements[k] = std::popcount(mask & ~contact::kFjActive);
+              }
+            d["moment"] = copy(moment);
+            d["bonded_elements"] = copy(elements);
             return d;
           },
           "The candidate contacts (copies): particle ids, elastic normal force fn (compression > "

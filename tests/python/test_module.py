@@ -100,6 +100,27 @@ def test_contacts_and_walls(src):
     assert np.all(c["fn"][touching] != 0.0)
     walls = {w["name"]: w for w in model.walls()}
     assert "plate" in walls and walls["plate"]["force"][1] < 0.0  # the beam rests on it
+    # a plain model: no moment, no flat joint
+    assert np.all(c["moment"] == 0.0) and np.all(c["bonded_elements"] == -1)
+
+
+def test_contacts_carry_the_extended_laws_state(src):
+    path = os.path.join(src, "scenarios", "demo.toml")
+    sc = claydem.read_scenario(path, overrides={"pair.0.bond_model": "flat_joint",
+                                                "pair.0.flat_joint_elements": 4,
+                                                "pair.0.rolling_friction": 0.5})
+    model = claydem.Model(sc)
+    model.run_stage("settle")
+    bonds = model.start_stage("lift")
+    model.step(200)
+    c = model.contacts()
+    assert bonds > 0 and c["bonded"].sum() > 0
+    joints = c["bonded_elements"] >= 0
+    # every bonded pair is a flat joint with its elements, and carries a moment
+    assert np.all(joints[c["bonded"]])
+    assert np.all(c["bonded_elements"][c["bonded"]] >= 1)
+    assert np.all(c["bonded_elements"] <= 4)
+    assert np.any(c["moment"][c["bonded"]] != 0.0)
 
 
 def test_a_loading_loop_in_python(tmp_path):

@@ -50,6 +50,14 @@ io::Scenario apply(const io::CalibrationSpec& spec, const io::Scenario& base,
       s.pairs[spec.pair].an = v;
     } else if (p == "as") {
       s.pairs[spec.pair].as = v;
+    } else if (p == "rolling_friction") {
+      s.pairs[spec.pair].rolling_friction = v;
+    } else if (p == "rolling_stiffness") {
+      s.pairs[spec.pair].rolling_stiffness = v;
+    } else if (p == "bond_range") {
+      s.pairs[spec.pair].bond_range = v;
+    } else if (p == "flat_joint_radius") {
+      s.pairs[spec.pair].flat_joint_radius = v;
     }
   }
   return s;
@@ -63,6 +71,10 @@ double start_value(const io::CalibrationSpec& spec, const std::string& p) {
   if (p == "mu") return pr && pr->mu ? *pr->mu : m.mu;
   if (p == "an") return pr ? pr->an : 0.0;
   if (p == "as") return pr ? pr->as : 0.0;
+  if (p == "rolling_friction") return pr ? pr->rolling_friction : 0.0;
+  if (p == "rolling_stiffness") return pr ? pr->rolling_stiffness : 0.0;
+  if (p == "bond_range") return pr ? pr->bond_range : 0.0;
+  if (p == "flat_joint_radius") return pr ? pr->flat_joint_radius : 0.0;
   return 0.0;
 }
 

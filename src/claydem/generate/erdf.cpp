@@ -155,9 +155,12 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
   step::Simulation sim;
   sim.materials = {mat, {"erdf_wall", mat.density, mat.kn, mat.ks, 0.0}};
   sim.default_laws();
-  sim.law(0, 0) = law;
-  sim.law(0, 0).rule = contact::BondRule::kNone;
-  sim.law(0, 0).beta = 0.0;
+  // the sample's own contact: the law's stiffnesses and friction, no bond, no damping and
+  // none of the extended terms (every contact model of a material gets the same sample)
+  sim.law(0, 0) = contact::PairLaw{};
+  sim.law(0, 0).kn = law.kn;
+  sim.law(0, 0).ks = law.ks;
+  sim.law(0, 0).mu = law.mu;
   for (auto* L : {&sim.law(0, 1), &sim.law(1, 0)}) {
     L->kn = law.kn;
     L->ks = law.ks;

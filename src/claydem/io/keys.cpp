@@ -251,7 +251,9 @@ constexpr KeySpec kKeys[] = {
   {"target", "tolerance", T::kNumber, false, 0, 10, true, false, 0.05, "0.05",
    "Relative tolerance: the target is met within it."},
   {"free", "parameter", T::kString, true, 0, 0, false, false, 0, "",
-   "kn (ks follows at the scenario's ks/kn unless ks is free too), ks, an, as or mu."},
+   "kn (ks follows at the scenario's ks/kn unless ks is free too), ks, an, as, mu, or one of "
+   "the calibrated [[pair]]'s extended terms it switches on: rolling_friction, "
+   "rolling_stiffness, bond_range, flat_joint_radius."},
   {"free", "lo", T::kNumber, true, 0, 1e15, true, false, 0, "", "Lower bound (> 0)."},
   {"free", "hi", T::kNumber, true, 0, 1e15, true, false, 0, "", "Upper bound (> lo)."},
   // lab

@@ -983,9 +983,24 @@ CalibrationSpec read_calibration_file(const std::string& path) {
   each_table(top, root, "free", "free", [&](Section& s, const toml::table&, size_t) {
     CalibrationFreeSpec f;
     f.parameter = s.string("parameter");
-    if (f.parameter != "kn" && f.parameter != "ks" && f.parameter != "an" &&
-        f.parameter != "as" && f.parameter != "mu")
-      s.fail("parameter", "unknown; allowed: kn, ks, an, as, mu");
+    static const char* const kFree[] = {"kn", "ks", "an", "as", "mu", "rolling_friction",
+                                        "rolling_stiffness", "bond_range", "flat_joint_radius"};
+    if (std::find(std::begin(kFree), std::end(kFree), f.parameter) == std::end(kFree))
+      s.fail("parameter", "unknown; allowed: kn, ks, an, as, mu, rolling_friction, "
+                          "rolling_stiffness, bond_range, flat_joint_radius");
+    // a pair key: the calibrated pair must have it switched on (its range is the key's own)
+    const io::PairSpec* pr = c.pair >= 0 ? &c.scenario.pairs[c.pair] : nullptr;
+    if (f.parameter == "rolling_friction" || f.parameter == "rolling_stiffness") {
+      if (!pr || !(pr->rolling_friction > 0.0))
+        s.fail("parameter", "rolling resistance needs rolling_friction > 0 in the calibrated "
+                            "[[pair]] of " + c.scenario.file);
+    }
+    if (f.parameter == "bond_range" && (!pr || pr->rule == contact::BondRule::kNone))
+      s.fail("parameter", "an interaction range needs a [[pair]] with a bond_rule for the "
+                          "calibrated pair in " + c.scenario.file);
+    if (f.parameter == "flat_joint_radius" && (!pr || pr->flat_joint_elements == 0))
+      s.fail("parameter", "a flat joint's radius needs bond_model = \"flat_joint\" in the "
+                          "calibrated [[pair]] of " + c.scenario.file);
     if ((f.parameter == "an" || f.parameter == "as") &&
         (c.pair < 0 || c.scenario.pairs[c.pair].rule == contact::BondRule::kNone))
       s.fail("parameter", "a bond strength needs a [[pair]] with a bond_rule for the "
@@ -997,6 +1012,8 @@ CalibrationSpec read_calibration_file(const std::string& path) {
     f.lo = s.number("lo");
     f.hi = s.number("hi");
     if (!(f.hi > f.lo)) s.fail("hi", "must be above lo = " + fmt(f.lo));
+    if (const KeySpec* k = find_key("pair", f.parameter); k && f.hi > k->hi)
+      s.fail("hi", "above the largest " + f.parameter + " of a [[pair]]; allowed " + range_text(*k));
     for (const auto& o : c.free)
       if (o.parameter == f.parameter) s.fail("parameter", "given twice");
     c.free.push_back(f);

@@ -1,10 +1,13 @@
 #include "claydem/io/vtk.h"
 
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <sstream>
+
+#include "claydem/contact/extended_law.h"
 
 #include "claydem/contact/neighbours.h"
 #include "claydem/io/output_dir.h"
@@ -149,8 +152,9 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
   }
   {
     std::vector<int64_t> lines;
-    std::vector<double> fn, fs_, force;
-    std::vector<int32_t> state;
+    std::vector<double> fn, fs_, force, moment;
+    std::vector<int32_t> state, elements;
+    const bool ext = c.ext_stride > 0;  // a model with extended laws: their state too
     for (size_t k = 0; k < c.size(); ++k) {
       if (!(c.flags[k] & (contact::kTouching | contact::kBonded))) continue;
       lines.insert(lines.end(), {c.i[k], c.j[k]});
@@ -158,6 +162,14 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
       fs_.push_back(c.fs[k]);
       force.insert(force.end(), {c.force[k].fx, c.force[k].fy, 0.0});
       state.push_back((c.flags[k] & contact::kBonded) ? 1 : 0);
+      if (ext) {
+        const double* row = c.ext_row(k);
+        const uint32_t mask = contact::ext_mask(row);
+        moment.push_back(row[contact::kExtMoment]);
+        elements.push_back((mask & contact::kFjActive)
+                               ? std::popcount(mask & ~contact::kFjActive)
+                               : -1);
+      }
     }
     // every failed bond, whether its discs still touch or not (the cracks)
     for (const auto& [pair, st] : failed) {
@@ -166,6 +178,10 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
       fs_.push_back(0.0);
       force.insert(force.end(), {0.0, 0.0, 0.0});
       state.push_back(st);
+      if (ext) {
+        moment.push_back(0.0);
+        elements.push_back(-1);
+      }
     }
     Xml x;
     x.begin(n, 0, fn.size());
@@ -175,6 +191,10 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
     x.array("Float64", "fs", 1, fs_);
     x.array("Float64", "force", 3, force);
     x.array("Int32", "bond_state", 1, state);
+    if (ext) {
+      x.array("Float64", "moment", 1, moment);
+      x.array("Int32", "bonded_elements", 1, elements);
+    }
     x.s() << "</CellData>\n";
     x.cells("Lines", lines, 2);
     x.end();

@@ -8,7 +8,10 @@
 //                    Pa: sum over its contacts of force x branch vector / disc area)
 //   contacts_k.vtp   one line per contact that carries a force or a bond, centre to centre:
 //                    fn (elastic normal force, compression > 0, N/m), fs (N/m), force (on
-//                    the first disc, N/m), bond_state (0 no bond, 1 intact); then one line
+//                    the first disc, N/m), bond_state (0 no bond, 1 intact); in a model
+//                    with extended laws (contact/extended_law.h) also moment (the
+//                    contact's moment on the first disc, N m/m) and bonded_elements (a
+//                    flat joint's intact elements, -1 for other contacts); then one line
 //                    per failed bond so far (bond_state 2 broken in tension, 3 in shear;
 //                    forces 0), whether its discs still touch or not: the cracks
 //   walls_k.vtp      one line per wall (line walls clipped to `extent`): force (of the

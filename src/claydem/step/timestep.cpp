@@ -7,6 +7,9 @@
 //                                             cluster, member offset + radius)
 // For a cluster of n discs the mass and inertia are shared among its n members
 // (m/n, I/n), since each member can carry its own contacts.
+// An extended law (contact/extended_law.h) adds its rotational springs to the rotation's:
+// dt_r = sqrt(I / (Ks l^2 + Kr)), Kr bounded by the disc's own radius r (R_r < r, the
+// flat joint's half-width fj_radius r at most): rolling_stiffness kn r^2, kn fj_radius^2 r^2.
 // The critical timestep of one such oscillator under leapfrog is 2 sqrt(m/K); a disc in a
 // dense packing meets ~4-6 contacts at once, so the returned value, safety * min(dt),
 // with safety 0.2 by default (the peers' benchmark choice, 0.2 sqrt(m_min/kn)), leaves a
@@ -26,12 +29,17 @@ double Simulation::estimate_timestep(double safety) const {
   std::vector<char> used(nm, 0);
   for (int32_t m : p.material) used[m] = 1;
   for (const auto& w : walls) used[w.material] = 1;
-  std::vector<double> kmax(nm, 0.0), ksmax(nm, 0.0);
+  std::vector<double> kmax(nm, 0.0), ksmax(nm, 0.0), krot(nm, 0.0);  // krot: per r^2
   for (size_t a = 0; a < nm; ++a)
     for (size_t b = 0; b < nm; ++b)
       if (used[b]) {
-        kmax[a] = std::max(kmax[a], laws[a * nm + b].kn);
-        ksmax[a] = std::max(ksmax[a], laws[a * nm + b].ks);
+        const contact::PairLaw& L = laws[a * nm + b];
+        kmax[a] = std::max(kmax[a], L.kn);
+        ksmax[a] = std::max(ksmax[a], L.ks);
+        double kr = 0.0;
+        if (L.rolling_mu > 0.0) kr += L.rolling_stiffness * L.kn;
+        if (L.fj_elements > 0) kr += L.fj_radius * L.fj_radius * L.kn;
+        krot[a] = std::max(krot[a], kr);
       }
   double dt = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < p.size(); ++i) {
@@ -49,7 +57,10 @@ double Simulation::estimate_timestep(double safety) const {
     }
     const double k = std::max(kmax[m], ksmax[m]);
     if (k > 0.0) dt = std::min(dt, std::sqrt(mass / k));
-    if (ksmax[m] > 0.0) dt = std::min(dt, std::sqrt(inertia / (ksmax[m] * lever * lever)));
+    if (krot[m] > 0.0)
+      dt = std::min(dt, std::sqrt(inertia / (ksmax[m] * lever * lever + krot[m] * p.r[i] * p.r[i])));
+    else if (ksmax[m] > 0.0)
+      dt = std::min(dt, std::sqrt(inertia / (ksmax[m] * lever * lever)));
   }
   return safety * dt;
 }
