@@ -134,6 +134,68 @@ damping_ratio = 0.1
   EXPECT_DOUBLE_EQ(sim.law(0, 0).kn, 1.0e7);  // untouched
 }
 
+TEST(Reader, ExtendedPairTermsReachTheLaw) {
+  const std::string text = std::string(kBase) + R"(
+[[pair]]
+materials = ["a", "a"]
+bond_rule = "law2"
+an_N_per_m = 1.0e5
+rolling_friction = 0.4
+rolling_stiffness = 3.0
+rolling_contacts = "unbonded"
+bond_range = 0.5
+bond_model = "flat_joint"
+flat_joint_elements = 6
+flat_joint_radius = 1.5
+bond_diameter = "sample"
+)";
+  const auto sim = lab::build_simulation(io::read_scenario_text(text, "t.toml"));
+  const auto& L = sim.law(0, 0);
+  EXPECT_DOUBLE_EQ(L.rolling_mu, 0.4);
+  EXPECT_DOUBLE_EQ(L.rolling_stiffness, 3.0);
+  EXPECT_EQ(L.rolling_on, contact::RollingOn::kUnbonded);
+  EXPECT_DOUBLE_EQ(L.bond_range, 0.5);
+  EXPECT_EQ(L.fj_elements, 6);
+  EXPECT_DOUBLE_EQ(L.fj_radius, 1.5);
+  EXPECT_TRUE(L.bond_sample_diameter);
+  EXPECT_TRUE(L.extended());
+  EXPECT_FALSE(sim.law(0, 1).extended());  // the other pairs keep the paper's law
+}
+
+// Each extended key out of its range, or without what it needs: the line, the key, the
+// value and what is allowed.
+TEST(Reader, BadExtendedPairTermsNameTheLineKeyValueAndRange) {
+  struct Case {
+    const char* keys;
+    std::vector<const char*> says;
+  };
+  const std::vector<Case> cases = {
+      {"bond_rule = \"law2\"\nrolling_friction = -0.1", {"t.toml:", "pair[0].rolling_friction", "-0.1", "[0, 10]"}},
+      {"bond_rule = \"law2\"\nrolling_friction = 11", {"pair[0].rolling_friction", "11", "[0, 10]"}},
+      {"rolling_stiffness = 2.0", {"pair[0].rolling_stiffness", "only with rolling_friction > 0"}},
+      {"rolling_friction = 0.1\nrolling_contacts = \"some\"", {"pair[0].rolling_contacts", "\"all\", \"unbonded\""}},
+      {"bond_range = 0.5", {"t.toml:26", "pair[0].bond_range", "0.5", "needs a bond_rule"}},
+      {"bond_rule = \"pfc\"\nbond_range = 6", {"pair[0].bond_range", "6", "[0, 5]"}},
+      {"bond_rule = \"pfc\"\nbond_model = \"beam\"", {"pair[0].bond_model", "\"point\", \"flat_joint\""}},
+      {"bond_model = \"flat_joint\"", {"pair[0].bond_model", "needs a bond_rule"}},
+      {"bond_rule = \"pfc\"\nbond_model = \"flat_joint\"\nflat_joint_elements = 17", {"pair[0].flat_joint_elements", "17", "[1, 16]"}},
+      {"bond_rule = \"pfc\"\nbond_model = \"flat_joint\"\nflat_joint_radius = 0", {"pair[0].flat_joint_radius", "(0, 2]"}},
+      {"bond_rule = \"pfc\"\nflat_joint_elements = 4", {"pair[0].flat_joint_elements", "only with bond_model"}},
+      {"bond_rule = \"pfc\"\nbond_diameter = \"mean\"", {"pair[0].bond_diameter", "\"pair\", \"sample\""}},
+  };
+  for (const auto& c : cases) {
+    const std::string text = std::string(kBase) + "[[pair]]\nmaterials = [\"a\", \"a\"]\n" + c.keys + "\n";
+    std::string e;
+    try {
+      io::read_scenario_text(text, "t.toml");
+    } catch (const io::InputError& err) {
+      e = err.what();
+    }
+    ASSERT_FALSE(e.empty()) << c.keys;
+    for (const char* say : c.says) EXPECT_NE(e.find(say), std::string::npos) << c.keys << ": " << e;
+  }
+}
+
 TEST(Reader, ClusterMassIsTheUnionOfItsDiscs) {
   const std::string text = std::string(kBase) + R"(
 [[cluster]]
