@@ -170,7 +170,8 @@ void prepare(step::Simulation& s, KernelArgs& k) {
                              c.fs.data(), c.fn.data(), c.flags.data(), c.force.data(),
                              s.laws.data(), &k.columns, static_cast<int32_t>(s.materials.size()),
                              s.settings.dt, c.law.empty() ? nullptr : c.law.data(),
-                             c.ext.empty() ? nullptr : c.ext.data(), c.ext_stride};
+                             c.ext.empty() ? nullptr : c.ext.data(), c.ext_stride,
+                             c.moment.empty() ? nullptr : c.moment.data()};
 }
 
 void BM_PairKernel(benchmark::State& st) {

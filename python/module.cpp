@@ -357,7 +357,7 @@ PYBIND11_MODULE(claydem, m) {
               for (size_t k = 0; k < c.size(); ++k) {
                 const double* row = c.ext_row(k);
                 const uint32_t mask = contact::ext_mask(row);
-                moment[k] = row[contact::kExtMoment];
+                moment[k] = c.moment[k];
                 if (mask & contact::kFjActive) elements[k] = std::popcount(mask & ~contact::kFjActive);
               }
             d["moment"] = copy(moment);

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "claydem/contact/extended_law.h"
+#include "claydem/contact/pair_kernel.h"
 #include "claydem/core/bytes.h"
 #include "claydem/generate/lattice.h"
 #include "test_util.h"
@@ -37,12 +38,12 @@ TEST(RollingResistance, ElasticThenHeldAtTheLimit) {
   const double r = 0.01, rroll = 0.5 * r, fn = 100.0, dt = 1e-6, domega = 0.5;
   const double kr = L.kn * rroll * rroll, limit = 0.1 * rroll * fn;
   double row[static_cast<int>(kStride)] = {};
-  double fs = 0.0, slip = 0.0;
+  double fs = 0.0, slip = 0.0, mom = 0.0;
   uint8_t flags = 0;
   bool reached = false;
   for (int k = 1; k <= 4000; ++k) {
     const contact::ExtResult res =
-        contact::apply_extended(L, fn / L.kn, 0.0, 0.0, domega, dt, 1.0, r, rroll, fs, flags, row);
+        contact::apply_extended(L, fn / L.kn, 0.0, 0.0, domega, dt, 1.0, r, rroll, fs, flags, row, mom);
     slip += res.law.slip_work;
     const double theta = domega * dt * k;
     if (kr * theta <= limit) {
@@ -60,7 +61,7 @@ TEST(RollingResistance, ElasticThenHeldAtTheLimit) {
   EXPECT_DOUBLE_EQ(fs, 0.0);
   // turned back: the spring unloads elastically from the limit
   const contact::ExtResult back =
-      contact::apply_extended(L, fn / L.kn, 0.0, 0.0, -domega, dt, 1.0, r, rroll, fs, flags, row);
+      contact::apply_extended(L, fn / L.kn, 0.0, 0.0, -domega, dt, 1.0, r, rroll, fs, flags, row, mom);
   EXPECT_NEAR(back.moment, limit - kr * domega * dt, 1e-12 * limit);
 }
 
@@ -73,19 +74,19 @@ TEST(RollingResistance, UnbondedContactsOnlyStartsWhenTheBondBreaks) {
   L.as = 1e3;  // Cs = 10 N/m with r = 0.01
   const double r = 0.01, rroll = 0.5 * r, fn = 100.0, dt = 1e-6, domega = 0.5;
   double row[static_cast<int>(kStride)] = {};
-  double fs = 0.0;
+  double fs = 0.0, mom = 0.0;
   uint8_t flags = contact::kBonded | contact::kWasBonded;
   int k = 0;
   for (; k < 100000 && (flags & contact::kBonded); ++k) {
     const contact::ExtResult res =
-        contact::apply_extended(L, fn / L.kn, 0.0, 1.0, domega, dt, 1.0, r, rroll, fs, flags, row);
+        contact::apply_extended(L, fn / L.kn, 0.0, 1.0, domega, dt, 1.0, r, rroll, fs, flags, row, mom);
     if (flags & contact::kBonded) {
       EXPECT_EQ(res.moment, 0.0);
     }
   }
   ASSERT_FALSE(flags & contact::kBonded);
   const contact::ExtResult res =
-      contact::apply_extended(L, fn / L.kn, 0.0, 1.0, domega, dt, 1.0, r, rroll, fs, flags, row);
+      contact::apply_extended(L, fn / L.kn, 0.0, 1.0, domega, dt, 1.0, r, rroll, fs, flags, row, mom);
   EXPECT_NEAR(res.moment, 2.0 * L.kn * rroll * rroll * domega * dt, 1e-15);
 }
 
@@ -117,7 +118,7 @@ TEST(FlatJoint, OpensElementByElementUnderAGrowingMoment) {
   const double r = 0.01, h = r, dt = 1e-6, domega = 9.7, cn = L.an * r;
   double row[static_cast<int>(kStride)];
   bond_flat_joint(L, row);
-  double fs = 0.0;
+  double fs = 0.0, mom = 0.0;
   uint8_t flags = contact::kBonded | contact::kWasBonded;
   const double kne = L.kn / n;
   std::vector<bool> broken(n, false);
@@ -126,7 +127,7 @@ TEST(FlatJoint, OpensElementByElementUnderAGrowingMoment) {
   for (int k = 1; k <= 20000; ++k) {
     const double theta = domega * dt * k;
     const contact::ExtResult res =
-        contact::flat_joint(L, 0.0, 0.0, 0.0, domega, dt, 1.0, r, r, fs, flags, row);
+        contact::flat_joint(L, 0.0, 0.0, 0.0, domega, dt, 1.0, r, r, fs, flags, row, mom);
     double expected = 0.0;
     for (int e = 0; e < n; ++e) {
       const double s = contact::fj_position(h, n, e);
@@ -154,10 +155,10 @@ TEST(FlatJoint, RotationalStiffnessMatchesTheClosedForm) {
     const double r = 0.01, h = r, dt = 1e-6, domega = 1e-3;
     double row[static_cast<int>(kStride)];
     bond_flat_joint(L, row);
-    double fs = 0.0;
+    double fs = 0.0, mom = 0.0;
     uint8_t flags = contact::kBonded;
     const contact::ExtResult res =
-        contact::flat_joint(L, 1e-6, 0.0, 0.0, domega, dt, 1.0, r, r, fs, flags, row);
+        contact::flat_joint(L, 1e-6, 0.0, 0.0, domega, dt, 1.0, r, r, fs, flags, row, mom);
     double sum_s2 = 0.0;
     for (int e = 0; e < n; ++e) sum_s2 += std::pow(contact::fj_position(h, n, e), 2);
     const double theta = domega * dt;
@@ -176,13 +177,13 @@ TEST(FlatJoint, UniformTensionBreaksLikeThePointBond) {
   const double r = 0.01, cn = L.an * r;
   double row[static_cast<int>(kStride)];
   bond_flat_joint(L, row);
-  double fs = 0.0;
+  double fs = 0.0, mom = 0.0;
   uint8_t flags = contact::kBonded | contact::kWasBonded;
   const double below = -0.999 * cn / L.kn, above = -1.001 * cn / L.kn;
-  contact::ExtResult res = contact::flat_joint(L, below, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row);
+  contact::ExtResult res = contact::flat_joint(L, below, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row, mom);
   EXPECT_NEAR(res.law.fn_elastic, -0.999 * cn, 1e-9 * cn);
   EXPECT_TRUE(flags & contact::kBonded);
-  res = contact::flat_joint(L, above, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row);
+  res = contact::flat_joint(L, above, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row, mom);
   EXPECT_FALSE(flags & contact::kBonded);
   EXPECT_TRUE(flags & contact::kEventTensile);
   EXPECT_NEAR(res.law.released, 0.5 * std::pow(1.001 * cn, 2) / L.kn, 1e-9 * cn * cn / L.kn);
@@ -198,23 +199,26 @@ TEST(FlatJoint, SwappedRowGivesTheMirroredContact) {
   const double r = 0.01;
   double a[static_cast<int>(kStride)], b[static_cast<int>(kStride)];
   bond_flat_joint(L, a);
-  double fa = 0.0, fb = 0.0;
+  double fa = 0.0, fb = 0.0, ma = 0.0, mb = 0.0;
   uint8_t ga = contact::kBonded, gb = contact::kBonded;
   for (int k = 0; k < 300; ++k)  // damage one side, shear it
-    contact::flat_joint(L, -2e-5, 0.0, 0.2, 3.0, 1e-5, 1.0, r, r, fa, ga, a);
+    contact::flat_joint(L, -2e-5, 0.0, 0.2, 3.0, 1e-5, 1.0, r, r, fa, ga, a, ma);
   std::copy(a, a + static_cast<int>(kStride), b);
-  contact::swap_ext_row(b, L.fj_elements);
+  mb = ma;
+  contact::swap_ext_row(b, L.fj_elements, mb);
+  EXPECT_EQ(mb, -ma);
   fb = fa;
   gb = ga;
   for (int k = 0; k < 50; ++k) {
-    const auto ra = contact::flat_joint(L, -2e-5, 0.0, 0.2, 2.0, 1e-5, 1.0, r, r, fa, ga, a);
-    const auto rb = contact::flat_joint(L, -2e-5, 0.0, 0.2, -2.0, 1e-5, 1.0, r, r, fb, gb, b);
+    const auto ra = contact::flat_joint(L, -2e-5, 0.0, 0.2, 2.0, 1e-5, 1.0, r, r, fa, ga, a, ma);
+    const auto rb = contact::flat_joint(L, -2e-5, 0.0, 0.2, -2.0, 1e-5, 1.0, r, r, fb, gb, b, mb);
     EXPECT_NEAR(ra.moment, -rb.moment, 1e-12 * (1.0 + std::abs(ra.moment)));
     EXPECT_NEAR(fa, fb, 1e-9 * (1.0 + std::abs(fa)));
     EXPECT_EQ(ga, gb);
   }
-  contact::swap_ext_row(b, L.fj_elements);
+  contact::swap_ext_row(b, L.fj_elements, mb);
   for (int q = 0; q < kStride; ++q) EXPECT_NEAR(a[q], b[q], 1e-9 * (1.0 + std::abs(a[q])));
+  EXPECT_NEAR(ma, mb, 1e-12 * (1.0 + std::abs(ma)));
 }
 
 // Bonds on a hexagonal lattice against the interaction range: spacing 2r, shells at gaps
@@ -391,6 +395,47 @@ TEST(ExtendedDeterminism, PlainModelsKeepNoRows) {
   s.run(10);
   EXPECT_EQ(s.contacts.ext_stride, 0);
   EXPECT_TRUE(s.contacts.ext.empty());
+}
+
+}  // namespace
+}  // namespace claydem
+
+namespace claydem {
+namespace {
+
+// Rolling resistance alone runs in the vector pair kernel: every width gives the bits of
+// the scalar extended kernel, with one law and with several (rolling on one pair only),
+// bonds breaking, springs held at their limits and released.
+TEST(ExtendedDeterminism, RollingVectorKernelGivesTheScalarBits) {
+  for (int materials : {1, 2}) {
+    uint64_t hash[3];
+    int64_t events[3];
+    const int widths[3] = {0, 4, 8};
+    for (int w = 0; w < 3; ++w) {
+      contact::set_vector_lanes(widths[w]);
+      auto s = extended_box(0.05, 0, 0.0, 30, 30);
+      if (materials == 2) {
+        s.materials.push_back({"other", 2000.0, 1e7, 1e7, 0.4});
+        s.default_laws();
+        contact::PairLaw& L = s.law(0, 0);
+        L.rule = BondRule::kLaw1;
+        L.an = 2e4;
+        L.as = 2e4;
+        L.rolling_mu = 0.2;
+        L.rolling_on = contact::RollingOn::kUnbonded;
+        for (size_t k = 0; k < s.particles.size(); k += 3) s.particles.material[k] = 1;
+        s.rebuild();
+        s.install_bonds(0, 0, 0.03 * 0.005);
+      }
+      s.run(2000);
+      hash[w] = s.state_hash();
+      events[w] = s.broken_tensile + s.broken_shear;
+    }
+    contact::set_vector_lanes(8);
+    EXPECT_EQ(hash[0], hash[1]) << materials;
+    EXPECT_EQ(hash[0], hash[2]) << materials;
+    EXPECT_GT(events[0], 10) << materials;
+  }
 }
 
 }  // namespace

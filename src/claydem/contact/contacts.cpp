@@ -60,15 +60,25 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
   auto& flags = list.flags;
   // (the extended laws' rows travel with their contacts, for the pair list alone)
   double* ext = nullptr;
+  double* mom = nullptr;
   size_t stride = 0;
   if constexpr (std::is_same_v<List, ContactList>) stride = static_cast<size_t>(list.ext_stride);
   const auto move_row = [&](size_t to, size_t from) {
-    if (stride && to != from) std::copy_n(ext + from * stride, stride, ext + to * stride);
+    if (stride && to != from) {
+      std::copy_n(ext + from * stride, stride, ext + to * stride);
+      mom[to] = mom[from];
+    }
   };
   const auto clear_row = [&](size_t at) {
-    if (stride) std::fill_n(ext + at * stride, stride, 0.0);
+    if (stride) {
+      std::fill_n(ext + at * stride, stride, 0.0);
+      mom[at] = 0.0;
+    }
   };
-  if constexpr (std::is_same_v<List, ContactList>) ext = list.ext.data();
+  if constexpr (std::is_same_v<List, ContactList>) {
+    ext = list.ext.data();
+    mom = list.moment.data();
+  }
   const size_t no = oa.size(), nn = na.size();
   auto less = [](int32_t a1, int32_t b1, int32_t a2, int32_t b2) {
     return a1 < a2 || (a1 == a2 && b1 < b2);
@@ -97,7 +107,9 @@ void merge_impl(List& list, std::vector<int32_t> List::*A, std::vector<int32_t> 
   grow_to(flags, total);
   if constexpr (std::is_same_v<List, ContactList>) {
     grow_to(list.ext, total * stride);
+    grow_to(list.moment, stride ? total : 0);
     ext = list.ext.data();
+    mom = list.moment.data();
   }
   // from the back; o and k count the entries left to place (old kept, and outputs)
   size_t o = keep, n = nn, k = total;
@@ -145,6 +157,8 @@ void ContactList::set_ext_stride(int32_t stride) {
   for (size_t k = 0; k < n; ++k)
     std::copy_n(ext.data() + k * old, std::min(old, now), rows.data() + k * now);
   ext.swap(rows);
+  moment.resize(stride > 0 ? n : 0, 0.0);
+  if (stride == 0) moment.clear();
   ext_stride = stride;
 }
 

@@ -38,8 +38,9 @@ struct ContactList {
   // The extended laws' per-contact state (contact/extended_law.h: rolling moment, a bond's
   // rest overlap, the flat joint's rotation and elements), ext_stride doubles a contact;
   // stride 0 and no rows where no law of the model is extended. History, carried like fs.
+  // With rows, each contact's moment too (extended_law.h: on i, -moment on j).
   int32_t ext_stride = 0;
-  std::vector<double> ext;
+  std::vector<double> ext, moment;
 
   size_t size() const { return i.size(); }
   double* ext_row(size_t k) { return ext.data() + k * static_cast<size_t>(ext_stride); }
@@ -56,6 +57,7 @@ struct ContactList {
     fn.resize(n);
     flags.resize(n);
     ext.resize(n * static_cast<size_t>(ext_stride));
+    moment.resize(ext_stride > 0 ? n : 0);
   }
   void swap_history(ContactList& o) {
     i.swap(o.i);
@@ -64,6 +66,7 @@ struct ContactList {
     fn.swap(o.fn);
     flags.swap(o.flags);
     ext.swap(o.ext);
+    moment.swap(o.moment);
     std::swap(ext_stride, o.ext_stride);
   }
   // Gives every contact a row of `stride` doubles (the old rows' first columns kept).

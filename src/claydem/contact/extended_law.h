@@ -25,8 +25,9 @@
 //     Cs = as R (the paper's "C_n = a_n D_min / 2" read with the sample's D_min).
 // The moment M acts on i and -M on j (M > 0 when j turns faster than i: it drags i along
 // and holds j back).
-// Per contact, such a law keeps a row of ContactList::ext (ExtSlot); a model none of
-// whose laws is extended has no rows and runs the pair kernels of pair_kernel.h alone.
+// Per contact, such a law keeps a row of ContactList::ext (ExtSlot) and a moment
+// (ContactList::moment); a model none of whose laws is extended has neither and runs the
+// pair kernels of pair_kernel.h alone.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -36,14 +37,15 @@
 
 namespace claydem::contact {
 
-// Layout of a contact's row of extended state (ContactList::ext, ext_stride doubles).
+// Layout of a contact's row of extended state (ContactList::ext, ext_stride doubles). The
+// contact's moment (the rolling spring's, or the flat joint's sum fn_e s_e, on i, N m/m)
+// is kept apart, in ContactList::moment (one contiguous array for the vector kernel).
 enum ExtSlot : int {
-  kExtMoment = 0,   // rolling moment, or the flat joint's sum fn_e s_e (on i), N m/m
-  kExtRest = 1,     // the bond's rest overlap u0 (0, or the gap it was installed across)
-  kExtTheta = 2,    // flat joint: relative rotation theta_j - theta_i since the bond, rad
-  kExtMask = 3,     // flat joint: bonded elements (bit e) and kFjActive, as an exact integer
-  kExtOpening = 4,  // flat joint: overlap - u0 at the last force pass (for its energy), m
-  kExtElements = 5  // flat joint: the elements' shear forces, N/m (N of them)
+  kExtRest = 0,     // the bond's rest overlap u0 (0, or the gap it was installed across)
+  kExtTheta = 1,    // flat joint: relative rotation theta_j - theta_i since the bond, rad
+  kExtMask = 2,     // flat joint: bonded elements (bit e) and kFjActive, as an exact integer
+  kExtOpening = 3,  // flat joint: overlap - u0 at the last force pass (for its energy), m
+  kExtElements = 4  // flat joint: the elements' shear forces, N/m (N of them)
 };
 constexpr uint32_t kFjActive = 1u << 30;  // the interface exists (bonded once, touching)
 constexpr int kMaxFjElements = 16;
@@ -60,10 +62,9 @@ struct ExtResult {
   double moment = 0.0;   // on i (j gets -moment)
 };
 
-// Rolling spring energy of a row (J/m).
-inline double rolling_energy(const PairLaw& L, double rroll, const double* row) {
+// Rolling spring energy of a contact's moment m (J/m).
+inline double rolling_energy(const PairLaw& L, double rroll, double m) {
   const double kr = L.rolling_stiffness * L.kn * rroll * rroll;
-  const double m = row[kExtMoment];
   return kr > 0.0 ? 0.5 * m * m / kr : 0.0;
 }
 
@@ -86,11 +87,12 @@ inline double flat_joint_energy(const PairLaw& L, double rmin, const double* row
 }
 
 // The flat joint of an active interface (row's kFjActive set). Arguments as apply_law's,
-// plus domega = omega_j - omega_i and the row; fs and flags are updated as apply_law does
-// (fs: the elements' shear sum; kBonded cleared with an event when the last element breaks).
+// plus domega = omega_j - omega_i, the row and the contact's moment; fs and flags are
+// updated as apply_law does (fs: the elements' shear sum; kBonded cleared with an event
+// when the last element breaks).
 inline ExtResult flat_joint(const PairLaw& L, double overlap, double closing, double vs,
                             double domega, double dt, double m_eff, double rmin, double rbond,
-                            double& fs, uint8_t& flags, double* row) {
+                            double& fs, uint8_t& flags, double* row, double& moment_out) {
   const int n = L.fj_elements;
   const double kne = L.kn / n, kse = L.ks / n, h = L.fj_radius * rmin;
   const double cne = L.an * rbond / n, cse = L.as * rbond / n;
@@ -169,7 +171,7 @@ inline ExtResult flat_joint(const PairLaw& L, double overlap, double closing, do
     row[kExtOpening] = 0.0;
   }
   set_ext_mask(row, mask);
-  row[kExtMoment] = moment;
+  moment_out = moment;
   fs = fs_sum;
   double ftot = fn_sum, visc = 0.0;
   if (L.beta > 0.0 && touching) {
@@ -188,16 +190,18 @@ inline ExtResult flat_joint(const PairLaw& L, double overlap, double closing, do
 // ri rj / (ri + rj), domega = omega_j - omega_i.
 inline ExtResult apply_extended(const PairLaw& L, double overlap, double closing, double vs,
                                 double domega, double dt, double m_eff, double rmin,
-                                double rroll, double& fs, uint8_t& flags, double* row) {
+                                double rroll, double& fs, uint8_t& flags, double* row,
+                                double& moment) {
   const double rbond = L.bond_radius > 0.0 ? L.bond_radius : rmin;
   if (L.fj_elements > 0 && (ext_mask(row) & kFjActive))
-    return flat_joint(L, overlap, closing, vs, domega, dt, m_eff, rmin, rbond, fs, flags, row);
+    return flat_joint(L, overlap, closing, vs, domega, dt, m_eff, rmin, rbond, fs, flags, row,
+                      moment);
   const bool bonded = flags & kBonded;
   const double ov = bonded ? overlap - row[kExtRest] : overlap;
   ExtResult r;
   r.law = apply_law(L, ov, closing, vs, dt, m_eff, rbond, fs, flags);
   if (!(flags & kBonded)) row[kExtRest] = 0.0;
-  double m = row[kExtMoment];
+  double m = moment;
   if (L.rolling_mu > 0.0) {
     const bool bonded_now = flags & kBonded;
     const bool on = (flags & (kTouching | kBonded)) &&
@@ -223,7 +227,7 @@ inline ExtResult apply_extended(const PairLaw& L, double overlap, double closing
   } else {
     m = 0.0;
   }
-  row[kExtMoment] = m;
+  moment = m;
   r.moment = m;
   return r;
 }
@@ -231,8 +235,8 @@ inline ExtResult apply_extended(const PairLaw& L, double overlap, double closing
 // A contact's row with i and j swapped (the particles reordered): the moment and the
 // rotation change sign, the elements' order reverses along the reversed tangent (their
 // shear forces, like fs, keep theirs).
-inline void swap_ext_row(double* row, int n_elements) {
-  row[kExtMoment] = -row[kExtMoment];
+inline void swap_ext_row(double* row, int n_elements, double& moment) {
+  moment = -moment;
   row[kExtTheta] = -row[kExtTheta];
   const uint32_t m = ext_mask(row);
   uint32_t r = m & kFjActive;

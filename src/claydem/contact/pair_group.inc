@@ -14,14 +14,17 @@
 struct OneLaw {
   V kn, ks, mu, an, as, beta;
   M max_form, breaks;
+  V roll_mu, roll_k;  // rolling resistance (kRoll)
+  M roll_all;
 };
 
 // kLanes live-or-open pairs k.. whose geometry is computed: the law, the history and the
 // force records. kBonds: some lane is bonded (else every bond branch is left out);
 // kOneLaw: the model has one material; kBeta: some law has viscous damping.
-template <bool kBonds, bool kOneLaw, bool kBeta>
+template <bool kBonds, bool kOneLaw, bool kBeta, bool kRoll>
 CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, const First& fi,
                             V dx, V dy, V d2, V rsum, V ri, V rj, VI fl, M bonded, M live,
+                            V m_row,
                             double& slip, double& visc, double& released, int64_t& events) {
   const V zero = splat(0.0), half = splat(0.5), one = splat(1.0), mone = splat(-1.0);
   const int32_t* jk = a.cj + k;
@@ -72,6 +75,21 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
         max_form = load_masks(col.max_form.data(), law);
         breaks = load_masks(col.breaks.data(), law);
       }
+    }
+  }
+  // the rolling spring's parameters, per lane (0 where a lane's law has none)
+  V roll_mu = zero, roll_k = zero;
+  M roll_all = mask_of(false);
+  if constexpr (kRoll) {
+    if constexpr (kOneLaw) {
+      roll_mu = L1.roll_mu, roll_k = L1.roll_k, roll_all = L1.roll_all;
+    } else {
+      alignas(64) int32_t law[kLanes];
+      read_laws(a, k, law);
+      const LawColumns& col = *a.columns;
+      roll_mu = loadj(col.rolling_mu.data(), law);
+      roll_k = loadj(col.rolling_k.data(), law);
+      roll_all = load_masks(col.roll_all.data(), law);
     }
   }
   const V rmin = vmin(rj, ri);  // std::min(ri, rj): rj < ri ? rj : ri
@@ -145,8 +163,7 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
   const V f_app = sel(nothing, zero, ftot);
   const V fx = sel(dead, zero, add(mul(neg(f_app), nx), mul(fs_out, tx)));
   const V fy = sel(dead, zero, add(mul(neg(f_app), ny), mul(fs_out, ty)));
-  const V ti = sel(dead, zero, mul(li, fs_out));
-  const V tj = sel(dead, zero, mul(lj, fs_out));
+  V ti_l = mul(li, fs_out), tj_l = mul(lj, fs_out);
   // flags
   VI fl_c = fl;
   if constexpr (kBonds)
@@ -158,20 +175,62 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
     fl_out = seli(m_tensile, ior(iand(fl, ~int64_t{kBonded | kTouching}), kEventTensile), fl_out);
   fl_out = seli(bor(m_open, dead), iand(fl, ~int64_t{kTouching}), fl_out);
   events += count(band(has_bits(fl_out, kEventTensile | kEventShear), live));
+  // the rolling spring (extended_law.h's apply_extended, every branch a mask)
+  V roll_slip = zero, roll_rel = zero, m_out = m_row;
+  if constexpr (kRoll) {
+    const M has_roll = gt(roll_mu, zero);
+    const M bonded_now = has_bits(fl_out, kBonded);
+    const M on = band(band(has_roll, has_bits(fl_out, kTouching | kBonded)), bor(roll_all, mnot(bonded_now)));
+    const V rroll = dvd(mul(ri, rj), add(ri, rj));
+    const V kr = mul(mul(mul(roll_k, kn), rroll), rroll);
+    const M spring = band(on, gt(kr, zero));
+    const V domega = sub(wj, wi);
+    const V m0 = m_row;
+    const V m1 = add(m0, mul(mul(kr, domega), splat(a.dt)));
+    const V hold = add(fn_el, sel(bonded_now, mul(an, rmin), zero));
+    const V limit = mul(mul(roll_mu, rroll), sel(lt(hold, zero), zero, hold));
+    const M over = band(spring, gt(vabs(m1), limit));
+    const M m0_nonzero = mnot(band(le(m0, zero), le(neg(m0), zero)));
+    V m_new = sel(spring, m1, sel(m0_nonzero, zero, m0));
+    if (any(over)) {
+      const V held = mul(sel(lt(m1, zero), mone, one), limit);
+      const V w = dvd(sub(sub(mul(m0, m1), mul(mul(half, m0), m0)), mul(mul(half, held), held)), kr);
+      roll_slip = sel(over, w, zero);
+      m_new = sel(over, held, m_new);
+    }
+    // a spring lost with its contact or its bond's start: released
+    const M lost = andnot(spring, band(has_roll, m0_nonzero));
+    if (any(lost)) {
+      const V rel = add(dvd(mul(mul(half, m0), m0), kr), mul(mul(m0, domega), splat(a.dt)));
+      roll_rel = sel(band(lost, gt(kr, zero)), rel, zero);
+    }
+    m_out = sel(band(live, has_roll), m_new, m_row);
+    ti_l = sel(has_roll, add(ti_l, m_out), ti_l);
+    tj_l = sel(has_roll, sub(tj_l, m_out), tj_l);
+    storeu(a.moment + k, m_out);
+  }
+  const V ti = sel(dead, zero, ti_l);
+  const V tj = sel(dead, zero, tj_l);
   // stores
   storeu(a.fs + k, fs_out);
   storeu(a.fn + k, fn_el);
   store_flags(a.flags + k, fl_out);
   store_forces(a.force + k, fx, fy, ti, tj);
   // the block's sums, in pair order
-  add_lanes(slip, sel(nothing, zero, slip2));
-  if constexpr (kBeta) add_lanes(visc, sel(nothing, zero, vwork));
-  add_lanes(released, rel_out);
+  if constexpr (kRoll) {
+    add_lanes(slip, add(sel(nothing, zero, slip2), roll_slip));
+    if constexpr (kBeta) add_lanes(visc, sel(nothing, zero, vwork));
+    add_lanes(released, add(rel_out, roll_rel));
+  } else {
+    add_lanes(slip, sel(nothing, zero, slip2));
+    if constexpr (kBeta) add_lanes(visc, sel(nothing, zero, vwork));
+    add_lanes(released, rel_out);
+  }
 }
 
 // Pairs [lo, end) kLanes at a time, end the last multiple of kLanes from lo not past hi;
 // returns end.
-template <bool kOneLaw, bool kBeta>
+template <bool kOneLaw, bool kBeta, bool kRoll>
 CLAYDEM_SIMD_OUTER int64_t pair_groups(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
   OneLaw L1;
   const PairLaw& L0 = a.laws[0];
@@ -183,6 +242,9 @@ CLAYDEM_SIMD_OUTER int64_t pair_groups(const PairArgs& a, int64_t lo, int64_t hi
   L1.beta = splat(L0.beta);
   L1.max_form = mask_of(L0.rule == BondRule::kPfc || L0.rule == BondRule::kLaw2);
   L1.breaks = mask_of(L0.rule == BondRule::kPfc || L0.rule == BondRule::kLaw1);
+  L1.roll_mu = splat(L0.rolling_mu);
+  L1.roll_k = splat(L0.rolling_stiffness);
+  L1.roll_all = mask_of(L0.rolling_on == RollingOn::kAll);
   double slip = s.slip, visc = s.visc, released = s.released;
   int64_t live_n = 0, events = 0;
   int64_t k = lo;
@@ -197,7 +259,13 @@ CLAYDEM_SIMD_OUTER int64_t pair_groups(const PairArgs& a, int64_t lo, int64_t hi
     const V d2 = add(mul(dx, dx), mul(dy, dy)), rsum = add(ri, rj);
     const VI fl = load_flags(a.flags + k);
     const M bonded = has_bits(fl, kBonded);
-    const M live = bor(bonded, lt(d2, mul(rsum, rsum)));
+    M live = bor(bonded, lt(d2, mul(rsum, rsum)));
+    // a rolling spring still loaded keeps its pair live (to be released)
+    V m_row = vzero();
+    if constexpr (kRoll) {
+      m_row = loadu(a.moment + k);
+      live = bor(live, mnot(band(le(m_row, vzero()), le(neg(m_row), vzero()))));
+    }
     if (!any(live)) {  // no live pair: cleared, as the scalar first pass does
       storeu(a.fs + k, vzero());
       storeu(a.fn + k, vzero());
@@ -207,11 +275,11 @@ CLAYDEM_SIMD_OUTER int64_t pair_groups(const PairArgs& a, int64_t lo, int64_t hi
     }
     live_n += count(live);
     if (any(bonded))
-      law_group<true, kOneLaw, kBeta>(a, L1, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded, live,
-                                      slip, visc, released, events);
+      law_group<true, kOneLaw, kBeta, kRoll>(a, L1, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded,
+                                             live, m_row, slip, visc, released, events);
     else
-      law_group<false, kOneLaw, kBeta>(a, L1, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded, live,
-                                       slip, visc, released, events);
+      law_group<false, kOneLaw, kBeta, kRoll>(a, L1, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded,
+                                              live, m_row, slip, visc, released, events);
   }
   s.slip = slip;
   s.visc = visc;

@@ -29,9 +29,19 @@ void LawColumns::assign(const std::vector<PairLaw>& laws) {
   breaks.resize(n);
   any_beta = false;
   any_extended = false;
+  rolling_only = true;
+  rolling_mu.resize(n);
+  rolling_k.resize(n);
+  roll_all.resize(n);
   for (size_t k = 0; k < n; ++k) {
     const PairLaw& L = laws[k];
     any_extended |= L.extended();
+    if (L.extended())
+      rolling_only &= L.rolling_mu > 0.0 && L.fj_elements == 0 && L.bond_range == 0.0 &&
+                      L.bond_radius == 0.0 && !L.bond_sample_diameter;
+    rolling_mu[k] = L.rolling_mu;
+    rolling_k[k] = L.rolling_stiffness;
+    roll_all[k] = L.rolling_on == RollingOn::kAll ? ~uint64_t{0} : 0;
     kn[k] = L.kn;
     ks[k] = L.ks;
     mu[k] = L.mu;
@@ -114,7 +124,7 @@ inline void live_pair(const PairArgs& a, int64_t k, PairSums& s) {
 
 // Pair k of an extended law (extended_law.h): the moment enters the torques.
 inline void extended_pair(const PairArgs& a, int64_t k, const PairLaw& L, double* row,
-                          PairSums& s) {
+                          double& moment, PairSums& s) {
   const int32_t i = a.ci[k], j = a.cj[k];
   const PairGeom g = pair_geometry(a, i, j);
   uint8_t flags = a.flags[k];
@@ -122,7 +132,7 @@ inline void extended_pair(const PairArgs& a, int64_t k, const PairLaw& L, double
   double fs = a.fs[k];
   const ExtResult res = apply_extended(L, g.overlap, g.closing, g.vs, a.omega[j] - a.omega[i],
                                        a.dt, effective_mass(a, L, i, j), std::min(ri, rj),
-                                       ri * rj / (ri + rj), fs, flags, row);
+                                       ri * rj / (ri + rj), fs, flags, row, moment);
   add_sums(res.law, flags, s);
   a.fs[k] = fs;
   a.fn[k] = res.law.fn_elastic;
@@ -184,7 +194,7 @@ void pair_block_extended(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s)
     double* row = a.ext + static_cast<size_t>(k) * stride;
     const bool ext = L.extended();
     const bool live = (flags & kBonded) || d2 < rsum * rsum ||
-                      (ext && (row[kExtMoment] != 0.0 || (ext_mask(row) & kFjActive)));
+                      (ext && (a.moment[k] != 0.0 || (ext_mask(row) & kFjActive)));
     if (!live) {
       a.force[k] = PairForce{};
       a.fs[k] = 0.0;
@@ -194,7 +204,7 @@ void pair_block_extended(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s)
     }
     ++s.live;
     if (ext)
-      extended_pair(a, k, L, row, s);
+      extended_pair(a, k, L, row, a.moment[k], s);
     else
       live_pair(a, k, s);
   }
@@ -469,24 +479,30 @@ bool cpu_has_avx512() {
   return has;
 }
 
-template <int kLanes>
+template <int kLanes, bool kRoll>
 int64_t groups_of(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
   const bool beta = a.columns->any_beta, one = a.nm == 1;
   if constexpr (kLanes == 8) {
-    if (one) return beta ? w8::pair_groups<true, true>(a, lo, hi, s) : w8::pair_groups<true, false>(a, lo, hi, s);
-    return beta ? w8::pair_groups<false, true>(a, lo, hi, s) : w8::pair_groups<false, false>(a, lo, hi, s);
+    if (one) return beta ? w8::pair_groups<true, true, kRoll>(a, lo, hi, s) : w8::pair_groups<true, false, kRoll>(a, lo, hi, s);
+    return beta ? w8::pair_groups<false, true, kRoll>(a, lo, hi, s) : w8::pair_groups<false, false, kRoll>(a, lo, hi, s);
   } else {
-    if (one) return beta ? w4::pair_groups<true, true>(a, lo, hi, s) : w4::pair_groups<true, false>(a, lo, hi, s);
-    return beta ? w4::pair_groups<false, true>(a, lo, hi, s) : w4::pair_groups<false, false>(a, lo, hi, s);
+    if (one) return beta ? w4::pair_groups<true, true, kRoll>(a, lo, hi, s) : w4::pair_groups<true, false, kRoll>(a, lo, hi, s);
+    return beta ? w4::pair_groups<false, true, kRoll>(a, lo, hi, s) : w4::pair_groups<false, false, kRoll>(a, lo, hi, s);
   }
 }
 
 // Pairs [lo, hi): eight at a time where the processor has AVX-512 and lanes allow it, then
 // four at a time, then the rest (fewer than four) by the scalar kernel; in pair order.
+// kRoll: a model whose extended laws are rolling resistance alone (its tail by the
+// scalar extended kernel, the same bits).
+template <bool kRoll>
 void pair_block_vector(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s, int lanes) {
-  if (lanes >= 8) lo = groups_of<8>(a, lo, hi, s);
-  lo = groups_of<4>(a, lo, hi, s);
-  if (lo < hi) pair_block_scalar(a, lo, hi, s);
+  if (lanes >= 8) lo = groups_of<8, kRoll>(a, lo, hi, s);
+  lo = groups_of<4, kRoll>(a, lo, hi, s);
+  if (lo < hi) {
+    if constexpr (kRoll) pair_block_extended(a, lo, hi, s);
+    else pair_block_scalar(a, lo, hi, s);
+  }
 }
 
 }  // namespace
@@ -513,16 +529,22 @@ bool vector_kernels() { return vector_lanes() >= 4; }
 void set_vector_kernels(bool on) { set_vector_lanes(on ? 8 : 0); }
 
 void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
+#if CLAYDEM_PAIR_AVX2
+  if (const int lanes = vector_lanes(); lanes >= 4) {
+    if (!a.columns->any_extended) {
+      pair_block_vector<false>(a, lo, hi, s, lanes);
+      return;
+    }
+    if (a.columns->rolling_only) {
+      pair_block_vector<true>(a, lo, hi, s, lanes);
+      return;
+    }
+  }
+#endif
   if (a.columns->any_extended) {
     pair_block_extended(a, lo, hi, s);
     return;
   }
-#if CLAYDEM_PAIR_AVX2
-  if (const int lanes = vector_lanes(); lanes >= 4) {
-    pair_block_vector(a, lo, hi, s, lanes);
-    return;
-  }
-#endif
   pair_block_scalar(a, lo, hi, s);
 }
 

@@ -32,6 +32,11 @@ struct LawColumns {
   std::vector<uint64_t> breaks;    // all ones: pfc/law1 (the bond is lost in shear)
   bool any_beta = false;           // some law has viscous damping
   bool any_extended = false;       // some law is extended (extended_law.h)
+  // rolling resistance per law (mu_r, rolling_stiffness, all contacts or unbonded only),
+  // and whether every extended law is rolling resistance alone (the vector kernel has it)
+  std::vector<double> rolling_mu, rolling_k;
+  std::vector<uint64_t> roll_all;
+  bool rolling_only = false;
   void assign(const std::vector<PairLaw>& laws);
 };
 
@@ -56,6 +61,7 @@ struct PairArgs {
   // the extended laws' rows (ContactList::ext), where some law is extended
   double* ext = nullptr;
   int32_t ext_stride = 0;
+  double* moment = nullptr;  // ContactList::moment
 };
 
 // Running sums of one block, added to in pair order.

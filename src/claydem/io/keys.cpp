@@ -84,7 +84,7 @@ constexpr KeySpec kKeys[] = {
   {"pair", "damping_ratio", T::kNumber, false, 0, 1, false, false, 0, "0",
    "Viscous normal damping, fraction of critical."},
   {"pair", "rolling_friction", T::kNumber, false, 0, 10, false, false, 0, "0",
-   "Rolling resistance mu_r (docs/contact_models.md): a rolling spring whose moment is held "
+   "Rolling resistance mu_r (docs/contact_laws.md): a rolling spring whose moment is held "
    "at mu_r R_r fn, R_r = ri rj/(ri + rj); 0: none."},
   {"pair", "rolling_stiffness", T::kNumber, false, 0, 1e3, true, false, 1, "1",
    "Rolling stiffness k_r as a multiple of kn R_r^2, with rolling_friction > 0."},
@@ -97,7 +97,7 @@ constexpr KeySpec kKeys[] = {
   {"pair", "bond_model", T::kString, false, 0, 0, false, false, 0, "\"point\"",
    "\"point\": the paper's contact bond; \"flat_joint\": an interface of "
    "flat_joint_elements elements that breaks element by element and carries a moment "
-   "(docs/contact_models.md); needs a bond_rule."},
+   "(docs/contact_laws.md); needs a bond_rule."},
   {"pair", "flat_joint_elements", T::kInteger, false, 1, 16, false, false, 4, "4",
    "Elements of a flat joint, with bond_model = \"flat_joint\"."},
   {"pair", "flat_joint_radius", T::kNumber, false, 0, 2, true, false, 1, "1",

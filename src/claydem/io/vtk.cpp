@@ -165,7 +165,7 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
       if (ext) {
         const double* row = c.ext_row(k);
         const uint32_t mask = contact::ext_mask(row);
-        moment.push_back(row[contact::kExtMoment]);
+        moment.push_back(c.moment[k]);
         elements.push_back((mask & contact::kFjActive)
                                ? std::popcount(mask & ~contact::kFjActive)
                                : -1);

@@ -545,14 +545,17 @@ void Simulation::reorder() {
   permute_by(order, c.fs, c.fn, c.flags);
   if (c.ext_stride > 0) {  // the extended rows, turned where i and j swapped places
     const size_t st = static_cast<size_t>(c.ext_stride);
-    std::vector<double> rows(c.ext.size());
+    std::vector<double> rows(c.ext.size()), moment(nc);
     for (size_t k = 0; k < nc; ++k) {
       double* row = rows.data() + k * st;
       std::copy_n(c.ext.data() + order[k] * st, st, row);
+      moment[k] = c.moment[order[k]];
       if (swapped[order[k]])
-        contact::swap_ext_row(row, law(p.material[c.i[k]], p.material[c.j[k]]).fj_elements);
+        contact::swap_ext_row(row, law(p.material[c.i[k]], p.material[c.j[k]]).fj_elements,
+                              moment[k]);
     }
     c.ext.swap(rows);
+    c.moment.swap(moment);
   }
   c.resize_outputs(nc);
   auto& w = wall_contacts;
@@ -726,7 +729,8 @@ void Simulation::contact_prepare() {
                                  c.flags.data(),    c.force.data(),  laws.data(),
                                  &law_columns_,     static_cast<int32_t>(materials.size()),
                                  settings.dt,       c.law.empty() ? nullptr : c.law.data(),
-                                 c.ext.empty() ? nullptr : c.ext.data(), c.ext_stride};
+                                 c.ext.empty() ? nullptr : c.ext.data(), c.ext_stride,
+                                 c.moment.empty() ? nullptr : c.moment.data()};
   // Shares of equal cost: every contact costs its first pass, a live one its law too
   // (counted on the last step; only the split between the threads depends on it).
   contact_block_live_.resize(std::max<int64_t>(nb, 1), 0);
@@ -1345,7 +1349,7 @@ int64_t Simulation::install_bonds(int32_t ma, int32_t mb, double gap_tolerance, 
         double* row = c.ext_row(k);
         row[contact::kExtRest] = at_rest ? -gap : 0.0;
         if (L.fj_elements > 0) {
-          row[contact::kExtMoment] = 0.0;
+          c.moment[k] = 0.0;
           row[contact::kExtTheta] = 0.0;
           contact::set_ext_mask(row, ((1u << L.fj_elements) - 1u) | contact::kFjActive);
           for (int e = 0; e < L.fj_elements; ++e)
@@ -1442,7 +1446,8 @@ Energies Simulation::energies() const {
         if (L.fj_elements > 0 && (contact::ext_mask(row) & contact::kFjActive)) {
           u = contact::flat_joint_energy(L, std::min(ri, rj), row);
         } else {
-          u = spring(L, c.fn[k], c.fs[k]) + contact::rolling_energy(L, ri * rj / (ri + rj), row);
+          u = spring(L, c.fn[k], c.fs[k]) +
+              contact::rolling_energy(L, ri * rj / (ri + rj), c.moment[k]);
         }
       } else {
         u = spring(L, c.fn[k], c.fs[k]);
@@ -1477,7 +1482,10 @@ uint64_t Simulation::state_hash() const {
   mix(p.id.data(), p.id.size() * sizeof(int32_t));
   mix(contacts.fs.data(), contacts.fs.size() * sizeof(double));
   mix(contacts.flags.data(), contacts.flags.size());
-  if (contacts.ext_stride > 0) mix(contacts.ext.data(), contacts.ext.size() * sizeof(double));
+  if (contacts.ext_stride > 0) {
+    mix(contacts.ext.data(), contacts.ext.size() * sizeof(double));
+    mix(contacts.moment.data(), contacts.moment.size() * sizeof(double));
+  }
   return h;
 }
 

@@ -173,6 +173,7 @@ void Simulation::save_state(core::ByteWriter& w) const {
   w.vec(k.flags);
   w.pod(k.ext_stride);
   w.vec(k.ext);
+  w.vec(k.moment);
   const auto& q = wall_contacts;
   w.vec(q.p);
   w.vec(q.w);
@@ -304,8 +305,10 @@ void Simulation::load_state(core::ByteReader& r) {
   r.vec(k.flags);
   r.pod(k.ext_stride);
   r.vec(k.ext);
+  r.vec(k.moment);
   if (k.ext_stride < 0 || k.ext_stride > contact::ext_stride_for(contact::kMaxFjElements) ||
-      k.ext.size() != k.i.size() * static_cast<size_t>(k.ext_stride))
+      k.ext.size() != k.i.size() * static_cast<size_t>(k.ext_stride) ||
+      k.moment.size() != (k.ext_stride > 0 ? k.i.size() : 0))
     throw core::TruncatedError("inconsistent state: the contacts' extended rows");
   for (const auto* v : {&k.fs, &k.fn, &fcol[0], &fcol[1], &fcol[2], &fcol[3]})
     check_size(*v, k.i.size(), "contacts");
