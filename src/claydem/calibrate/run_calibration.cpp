@@ -392,6 +392,17 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
         << cal.materials[p.b].name << "\"]\nbond_rule = \"" << rules[static_cast<int>(p.rule)]
         << "\"\nan_N_per_m = " << g17(p.an) << "\nas_N_per_m = " << g17(p.as) << "\n";
       if (p.mu) t << "mu = " << g17(*p.mu) << "\n";
+      if (p.damping_ratio > 0.0) t << "damping_ratio = " << g17(p.damping_ratio) << "\n";
+      // the extended terms the pair switches on (contact/extended_law.h)
+      if (p.rolling_friction > 0.0)
+        t << "rolling_friction = " << g17(p.rolling_friction) << "\nrolling_stiffness = "
+          << g17(p.rolling_stiffness) << "\nrolling_contacts = \""
+          << (p.rolling_on == contact::RollingOn::kAll ? "all" : "unbonded") << "\"\n";
+      if (p.bond_range > 0.0) t << "bond_range = " << g17(p.bond_range) << "\n";
+      if (p.flat_joint_elements > 0)
+        t << "bond_model = \"flat_joint\"\nflat_joint_elements = " << p.flat_joint_elements
+          << "\nflat_joint_radius = " << g17(p.flat_joint_radius) << "\n";
+      if (p.bond_sample_diameter) t << "bond_diameter = \"sample\"\n";
     }
     io::write_file_atomic(dir.path("calibrated.toml"), t.str());
   }
