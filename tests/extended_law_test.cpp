@@ -274,6 +274,9 @@ TEST(BondDiameter, SampleReadingUsesTheSmallestDiscOfTheSample) {
     s.particles.add_disc(1.0, 0.0, 0.004, 2000.0, 0);  // the sample's smallest disc, apart
     s.settings.dt = s.estimate_timestep(0.1);
     ASSERT_EQ(s.install_bonds(0, 0, 0.0), 1);
+    // laws installed again after the bonds (as the laboratory does for each test) lose
+    // the radius; the next step finds it again
+    s.law(0, 0).bond_radius = 0.0;
     // pull the pair apart slowly; the force at failure is the strength
     s.particles.vx[0] = -1e-3;
     s.particles.vx[1] = 1e-3;

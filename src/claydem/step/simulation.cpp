@@ -692,6 +692,24 @@ void Simulation::refresh_pair_laws() {
     c.law[k] = static_cast<uint16_t>(p.material[c.i[k]] * nm + p.material[c.j[k]]);
 }
 
+// The paper's reading "C_n = a_n D_min / 2" with the sample's D_min: a law with
+// bond_sample_diameter and no bond radius yet (new, or laws installed again) gets the
+// smallest radius of the particles of its two materials.
+void Simulation::refresh_bond_radius() {
+  const size_t nm = materials.size();
+  const auto& p = particles;
+  for (size_t a = 0; a < nm; ++a)
+    for (size_t b = 0; b < nm; ++b) {
+      contact::PairLaw& L = laws[a * nm + b];
+      if (!L.bond_sample_diameter || L.bond_radius > 0.0) continue;
+      double rmin = 0.0;
+      for (size_t k = 0; k < p.size(); ++k)
+        if (p.material[k] == static_cast<int32_t>(a) || p.material[k] == static_cast<int32_t>(b))
+          rmin = rmin > 0.0 ? std::min(rmin, p.r[k]) : p.r[k];
+      L.bond_radius = rmin;
+    }
+}
+
 // Rows of extended state for every contact where some law is extended (sized to the
 // largest flat joint), none otherwise.
 void Simulation::refresh_ext_rows() {
@@ -719,6 +737,7 @@ void Simulation::contact_prepare() {
   block_a_.resize(std::max<int64_t>(nb, 1));
   block_v_.resize(std::max<int64_t>(nb, 1));
   block_r_.resize(std::max<int64_t>(nb, 1));
+  refresh_bond_radius();      // (before the columns: laws may have been installed again)
   law_columns_.assign(laws);  // (materials.size()^2 entries; laws may have been edited)
   refresh_ext_rows();
   pair_args_ = contact::PairArgs{p.x.data(),        p.y.data(),      p.r.data(),
@@ -1308,20 +1327,7 @@ int64_t Simulation::install_bonds(int32_t ma, int32_t mb, double gap_tolerance, 
     for (size_t b = 0; b < nm; ++b)
       if (match(static_cast<int32_t>(a), static_cast<int32_t>(b)) && laws[a * nm + b].bondable())
         reach = std::max(reach, laws[a * nm + b].bond_range * rmax);
-  // The paper's reading "C_n = a_n D_min / 2" with the sample's D_min: the smallest radius
-  // of the particles of the pair's materials, fixed at the first installation.
-  for (size_t a = 0; a < nm; ++a)
-    for (size_t b = 0; b < nm; ++b) {
-      contact::PairLaw& L = laws[a * nm + b];
-      if (!L.bond_sample_diameter || L.bond_radius > 0.0 ||
-          !match(static_cast<int32_t>(a), static_cast<int32_t>(b)))
-        continue;
-      double rmin = 0.0;
-      for (size_t k = 0; k < p.size(); ++k)
-        if (p.material[k] == static_cast<int32_t>(a) || p.material[k] == static_cast<int32_t>(b))
-          rmin = rmin > 0.0 ? std::min(rmin, p.r[k]) : p.r[k];
-      L.bond_radius = rmin;
-    }
+  refresh_bond_radius();
   const double saved_skin = settings.skin;
   if (reach > settings.skin) settings.skin = reach * 1.01;
   rebuild();

@@ -178,6 +178,7 @@ class Simulation {
   void refresh_cluster_spans();
   void refresh_pair_laws();
   void refresh_ext_rows();
+  void refresh_bond_radius();
   size_t pair_law_nm_ = 0;  // materials.size() when contacts.law was derived
   void move_walls();
   void log_events();
