@@ -8,8 +8,8 @@
 #   rolling_mu1  the same with contact friction mu = 1.0
 #   flat_joint   flat_joint_radius (4 elements)
 #   bond_range   bond_range
-# Writes $OUT/rc_rt_map.csv and $OUT/rc_rt_map.png; about 30 minutes on 2 cores
-# (COUNT=2000 for a quick look: about 3 minutes).
+# Writes $OUT/rc_rt_map.csv and $OUT/rc_rt_map.png. COUNT=2000 (the run in
+# docs/calibration.md) took 6 minutes on 2 cores; the 5000-disc default takes longer.
 #   bash scripts/rc_rt_map.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
