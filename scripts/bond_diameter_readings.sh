@@ -4,7 +4,7 @@
 # "sample" (the sample's smallest disc). Runs Table 3's four rules (unconfined compression
 # and direct tension) and Table 4 (the same, biaxial 20/40/80 kPa, and the Brazilian test)
 # under the "sample" reading, seed 1, and prints both readings side by side (the "pair"
-# runs too, unless PAIR_DIR names a folder that holds them). About 25 minutes on 2 cores.
+# runs too; READINGS=sample runs only the "sample" ones).
 #   bash scripts/bond_diameter_readings.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
