@@ -158,7 +158,6 @@ void ContactList::set_ext_stride(int32_t stride) {
     std::copy_n(ext.data() + k * old, std::min(old, now), rows.data() + k * now);
   ext.swap(rows);
   moment.resize(stride > 0 ? n : 0, 0.0);
-  if (stride == 0) moment.clear();
   ext_stride = stride;
 }
 

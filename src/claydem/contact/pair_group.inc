@@ -42,12 +42,16 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
   const V rvy = add(sub(vyj, vyi), mul(spin, ty));
   const V closing = neg(add(mul(rvx, nx), mul(rvy, ny)));
   const V vs = add(mul(rvx, tx), mul(rvy, ty));
-  // the pair laws, per lane
+  // the pair laws, per lane; the rolling spring's parameters too (kRoll; 0 where a lane's
+  // law has none)
   V kn, ks, mu, an = zero, as = zero, beta;
   M max_form = mask_of(false), breaks = mask_of(false);
+  V roll_mu = zero, roll_k = zero;
+  M roll_all = mask_of(false);
   if constexpr (kOneLaw) {
     kn = L1.kn, ks = L1.ks, mu = L1.mu, an = L1.an, as = L1.as, beta = L1.beta;
     max_form = L1.max_form, breaks = L1.breaks;
+    if constexpr (kRoll) roll_mu = L1.roll_mu, roll_k = L1.roll_k, roll_all = L1.roll_all;
   } else {
     alignas(64) int32_t law[kLanes];
     const LawColumns& col = *a.columns;
@@ -76,17 +80,7 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
         breaks = load_masks(col.breaks.data(), law);
       }
     }
-  }
-  // the rolling spring's parameters, per lane (0 where a lane's law has none)
-  V roll_mu = zero, roll_k = zero;
-  M roll_all = mask_of(false);
-  if constexpr (kRoll) {
-    if constexpr (kOneLaw) {
-      roll_mu = L1.roll_mu, roll_k = L1.roll_k, roll_all = L1.roll_all;
-    } else {
-      alignas(64) int32_t law[kLanes];
-      read_laws(a, k, law);
-      const LawColumns& col = *a.columns;
+    if constexpr (kRoll) {
       roll_mu = loadj(col.rolling_mu.data(), law);
       roll_k = loadj(col.rolling_k.data(), law);
       roll_all = load_masks(col.roll_all.data(), law);
