@@ -70,8 +70,12 @@ if(CLAYDEM_PYTHON AND NOT CLAYDEM_SANITIZE)
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 endif()
 
+# The peers' benchmark problems (../shared/peers beside the checkout): the bench programs and
+# the golden test of their state hashes read them from here.
+set(CLAYDEM_PEERS_DIR "${CMAKE_SOURCE_DIR}/../shared/peers" CACHE PATH
+    "Folder of the peers' benchmark state files (p3_N10000.xyr, ...)")
 enable_testing()
-add_subdirectory(tests)
 if(CLAYDEM_BUILD_BENCH AND NOT CLAYDEM_SANITIZE)
   add_subdirectory(bench)
 endif()
+add_subdirectory(tests)

@@ -1,6 +1,6 @@
 # Benchmarks (built when CLAYDEM_BUILD_BENCH is ON).
 #   claydem_peers_bench: plain program running the peers' problems P1, P2, P3
-#                        (/work/shared/peers/README.md); see bench/run_bench.sh.
+#                        (../shared/peers/README.md beside the checkout); see bench/run_bench.sh.
 #   claydem_bench:       Google Benchmark micro benchmarks (contact force pass, neighbour
 #                        build) on the P3 10k bed.
 find_package(benchmark REQUIRED)
@@ -11,10 +11,9 @@ target_link_libraries(claydem_bench_problems PUBLIC claydem_lib)
 
 add_executable(claydem_peers_bench peers_bench.cpp)
 target_link_libraries(claydem_peers_bench PRIVATE claydem_bench_problems)
+target_compile_definitions(claydem_peers_bench PRIVATE CLAYDEM_PEERS_DIR="${CLAYDEM_PEERS_DIR}")
 
 add_executable(claydem_bench micro_bench.cpp)
 target_link_libraries(claydem_bench PRIVATE claydem_bench_problems claydem_lib
                       benchmark::benchmark)
-set(CLAYDEM_PEERS_DIR "/work/shared/peers" CACHE PATH
-    "Folder of the peers' benchmark state files (p3_N10000.xyr, ...)")
 target_compile_definitions(claydem_bench PRIVATE CLAYDEM_PEERS_DIR="${CLAYDEM_PEERS_DIR}")

@@ -1,12 +1,12 @@
 // claydem_peers_bench -- runs the peers' benchmark problems P1, P2, P3
-// (/work/shared/peers/README.md) with claydem and reports what the peers report.
+// (../shared/peers/README.md beside the checkout) with claydem and reports what the peers report.
 //
 //   claydem_peers_bench --problem p1|p2|p3 [--n N] [--steps S] [--threads T] [--reps R]
 //                       [--json FILE] [--data DIR] [--file XYR] [--damping local|viscous]
 //
 // State files: P1 <data>/p1_N<N>.xyr (make it with 'python3 gen.py p1 N' in a copy of the
 // peers folder), P2 <data>/p2_100x100.xyr, P3 <data>/p3_N<N>.xyr; --file overrides.
-// Defaults: --data /work/shared/peers, steps 20000 (P1) / 10000 (P2, P3), threads 1, reps 1.
+// Defaults: --data the folder CMake's CLAYDEM_PEERS_DIR names (../shared/peers beside the checkout), steps 20000 (P1) / 10000 (P2, P3), threads 1, reps 1.
 // Each repetition builds a fresh Simulation from the file (setup: reading, bonding, and
 // the first neighbour build are NOT timed, as LAMMPS's "Loop time"), then times the
 // step loop only. particle-steps/s = N * steps / loop time.
@@ -75,7 +75,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string problem, json_path, data_dir = "/work/shared/peers", file, damping_name = "local";
+  std::string problem, json_path, data_dir = CLAYDEM_PEERS_DIR, file, damping_name = "local";
   int64_t n = -1, steps = -1;
   int threads = 1, reps = 1;
   for (int a = 1; a < argc; ++a) {

@@ -1,4 +1,4 @@
-// claydem bench: the peers' benchmark problems P1, P2, P3 (/work/shared/peers/README.md).
+// claydem bench: the peers' benchmark problems P1, P2, P3 (../shared/peers/README.md beside the checkout).
 //
 // Loads a peers' .xyr state file (line 1 '# <kind> N <N> W <W> H <H> rho 2000', then one
 // 'x y r' line per particle, particle id = line number) into a Simulation set up with the

@@ -15,6 +15,14 @@ target_link_libraries(claydem_integration_tests PRIVATE nlohmann_json::nlohmann_
 target_compile_definitions(claydem_integration_tests PRIVATE
   CLAYDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLAYDEM_BINARY="$<TARGET_FILE:claydem>")
 add_dependencies(claydem_integration_tests claydem)
+if(TARGET claydem_peers_bench)
+  add_dependencies(claydem_integration_tests claydem_peers_bench)
+  target_compile_definitions(claydem_integration_tests PRIVATE
+    CLAYDEM_PEERS_BENCH="$<TARGET_FILE:claydem_peers_bench>" CLAYDEM_PEERS_DIR="${CLAYDEM_PEERS_DIR}")
+else()
+  target_compile_definitions(claydem_integration_tests PRIVATE
+    CLAYDEM_PEERS_BENCH="" CLAYDEM_PEERS_DIR="")
+endif()
 gtest_discover_tests(claydem_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS integration TIMEOUT 900)
 

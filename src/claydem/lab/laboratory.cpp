@@ -264,6 +264,7 @@ struct Lab {
     j["broken_bonds_shear"] = sim.broken_shear;
     j["bonds_yielded_in_shear"] = sim.bonds_yielded();
     j["stop_reason"] = reason;
+    j["state_hash"] = std::to_string(sim.state_hash());  // the test's final state
   }
 
   void finish_test(const step::Simulation& sim, const std::string& f, const Table& t,
@@ -1020,7 +1021,8 @@ json Laboratory::run_tests(const io::Scenario& laws, io::OutputDir& dir,
                        {"coordination_number", coordination},
                        {"erdf_steps", gen.steps},
                        {"erdf_wall_time_s", gen.wall_seconds},
-                       {"erdf_lowest_mu", gen.lowest_mu}};
+                       {"erdf_lowest_mu", gen.lowest_mu},
+                       {"state_hash", std::to_string(impl_->base.state_hash())}};
   summary["loading"] = {{"strain_rate_per_s", lab.rate},
                         {"inertial_number_target", L.inertial_number},
                         {"sigma_ref_kPa", sigma_ref / 1e3},
