@@ -38,6 +38,7 @@ add_library(claydem_lib STATIC ${CLAYDEM_SOURCES})
 set_property(TARGET claydem_lib PROPERTY POSITION_INDEPENDENT_CODE ON)
 set_target_properties(claydem_lib PROPERTIES OUTPUT_NAME claydem)
 target_include_directories(claydem_lib PUBLIC src)
+target_compile_definitions(claydem_lib PUBLIC CLAYDEM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(claydem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::PNG PkgConfig::NLOPT)
 if(MPI_CXX_FOUND AND NOT CLAYDEM_SANITIZE)

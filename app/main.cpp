@@ -20,12 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "claydem/core/version.h"
 #include "claydem/io/keys.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/calibrate/distributed.h"
 #include "claydem/calibrate/run_calibration.h"
 #include "claydem/lab/figures.h"
-#include "claydem/lab/runner.h"
+#include "claydem/lab/laboratory.h"
+#include "claydem/lab/stage_run.h"
 
 namespace claydem::app {
 extern const char* const kDefaultScenario;
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
   }
   CLI::App app{"claydem: discrete element engine and virtual laboratory for cohesive soils"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "claydem 0.1.0");
+  app.set_version_flag("--version", std::string("claydem ") + claydem::core::kVersion);
 
   std::string scenario_path, out_dir;
   int threads = 0;
@@ -143,7 +145,7 @@ int main(int argc, char** argv) {
       struct StopRanks {
         ~StopRanks() { calibrate::stop_ranks(); }
       } stop_ranks_at_exit;
-      const io::CalibrationSpec spec = io::read_calibration_file(cal_path);
+      const spec::CalibrationSpec spec = io::read_calibration_file(cal_path);
       calibrate::CalibrationOptions co;
       co.out_dir = !cal_out.empty()
                        ? cal_out
@@ -155,7 +157,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*check) {
-      const io::Scenario sc = io::read_scenario_file(check_path, std::nullopt, check_sets);
+      const spec::Scenario sc = io::read_scenario_file(check_path, std::nullopt, check_sets);
       if (sc.lab.enabled)
         std::printf("%s: valid (laboratory: %zu test kinds on one ERDF sample of %lld %s)\n",
                     check_path.c_str(), sc.lab.tests.size(),
@@ -170,12 +172,16 @@ int main(int argc, char** argv) {
     }
     if (!resume_path.empty()) {
       if (!scenario_path.empty())
-        throw io::InputError("--resume " + resume_path + ": give a checkpoint or a scenario, not "
+        throw spec::InputError("--resume " + resume_path + ": give a checkpoint or a scenario, not "
                              "both (the checkpoint carries its scenario)");
       ropt.threads = threads;
       ropt.quiet = quiet;
       ropt.out_dir = out_dir;  // empty: the interrupted run's folder
-      const lab::RunReport rep = lab::resume_scenario(resume_path, ropt);
+      const lab::RunReport rep = lab::resume_stages(
+          resume_path, ropt, [](const lab::SavedScenario& saved) {
+            return io::read_scenario_text(saved.text, saved.file, saved.base_dir, saved.seed,
+                                          saved.overrides);
+          });
       if (!quiet)
         std::fprintf(stderr, "claydem: %lld steps in %.2f s; results in %s\n",
                      static_cast<long long>(rep.steps), rep.wall_seconds,
@@ -184,7 +190,7 @@ int main(int argc, char** argv) {
     }
     std::optional<uint64_t> seed_override;
     if (seed_opt->count() > 0) seed_override = seed;
-    io::Scenario sc = scenario_path.empty()
+    spec::Scenario sc = scenario_path.empty()
                           ? io::read_scenario_text(app::kDefaultScenario, "<built-in cap_cover.toml>",
                                                    ".", seed_override, sets)
                           : io::read_scenario_file(scenario_path, seed_override, sets);
@@ -195,7 +201,8 @@ int main(int argc, char** argv) {
                   : scenario_path.empty()
                       ? "results/cap_cover"
                       : "results/" + std::filesystem::path(scenario_path).stem().string();
-    const lab::RunReport rep = lab::run_scenario(sc, opt);
+    // a [lab] scenario runs the laboratory series; any other its [[stage]] list
+    const lab::RunReport rep = sc.lab.enabled ? lab::run_lab(sc, opt) : lab::run_stages(sc, opt);
     if (!quiet)
       std::fprintf(stderr, "claydem: %lld steps in %.2f s; results in %s\n",
                    static_cast<long long>(rep.steps), rep.wall_seconds,
@@ -204,7 +211,7 @@ int main(int argc, char** argv) {
   } catch (const lab::Interrupted& e) {
     std::fprintf(stderr, "\nclaydem: %s\n", e.what());
     return e.signal() ? 128 + e.signal() : 0;
-  } catch (const io::InputError& e) {
+  } catch (const spec::InputError& e) {
     std::fprintf(stderr, "claydem: error: %s\n", e.what());
     calibrate::abort_ranks(2);
     return 2;

@@ -15,6 +15,8 @@ set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 add_executable(scenario_reader_fuzz
   scenario_reader_fuzz.cpp
   ${SRC}/claydem/io/scenario_reader.cpp
+  ${SRC}/claydem/io/scenario_checks.cpp
+  ${SRC}/claydem/io/calibration_reader.cpp
   ${SRC}/claydem/io/keys.cpp
   ${SRC}/claydem/contact/neighbours.cpp
   ${SRC}/claydem/generate/lattice.cpp

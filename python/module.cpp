@@ -20,10 +20,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "claydem/core/version.h"
 #include "claydem/contact/extended_law.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/build.h"
-#include "claydem/lab/runner.h"
+#include "claydem/lab/laboratory.h"
+#include "claydem/lab/sanity.h"
+#include "claydem/lab/stage_loop.h"
+#include "claydem/lab/stage_run.h"
 
 namespace py = pybind11;
 using namespace claydem;
@@ -69,7 +73,7 @@ std::string toml_text(const py::handle& v) {
     }
     return out + "]";
   }
-  throw io::InputError("override value " + py::repr(v).cast<std::string>() +
+  throw spec::InputError("override value " + py::repr(v).cast<std::string>() +
                        ": give a bool, int, float, str or a list of those");
 }
 
@@ -87,21 +91,22 @@ std::vector<std::string> override_list(const py::object& overrides) {
   return out;
 }
 
-io::Scenario load(const std::string& path, std::optional<uint64_t> seed,
+spec::Scenario load(const std::string& path, std::optional<uint64_t> seed,
                   const py::object& overrides) {
   return io::read_scenario_file(path, seed, override_list(overrides));
 }
 
 class Model {
  public:
-  explicit Model(io::Scenario sc, bool quiet) : sc_(std::move(sc)) {
+  explicit Model(spec::Scenario sc, bool quiet) : sc_(std::move(sc)), quiet_(quiet) {
     if (sc_.lab.enabled)
       throw std::invalid_argument(sc_.file + ": a [lab] scenario runs with claydem.run(), not as a Model");
     sim_ = lab::build_simulation(sc_, quiet);
+    region_ = lab::model_region(sim_);
   }
 
   step::Simulation& sim() { return sim_; }
-  const io::Scenario& scenario() const { return sc_; }
+  const spec::Scenario& scenario() const { return sc_; }
 
   int stage_index(const py::object& stage) const {
     if (py::isinstance<py::int_>(stage)) {
@@ -133,28 +138,41 @@ class Model {
   // Runs the stage to its stop criterion; returns why it stopped. `callback(model, n)`,
   // if given, is called every `every` steps (a custom controller or a recorder).
   std::string run_stage(const py::object& stage, const py::object& callback, int64_t every,
-                        py::object self) {
+                        const py::object& self) {
     start_stage(stage);
-    const io::StageSpec& st = sc_.stages[current_];
-    for (;;) {
-      {
-        py::gil_scoped_release release;
-        sim_.step();
+    const spec::StageSpec& st = sc_.stages[current_];
+    // The Python side of the stage loop: the callback every `every` steps (it stops the
+    // stage by returning True) and Ctrl-C, each with the GIL taken for the call only.
+    struct PythonHooks : lab::StageObserver {
+      const py::object& callback;
+      const py::object& self;
+      int64_t every;
+      PythonHooks(const py::object& c, const py::object& s, int64_t e) : callback(c), self(s), every(e) {}
+      std::string after_step(lab::StageView& v) override {
+        if (callback.is_none() || every <= 0 || v.n % every != 0) return {};
+        py::gil_scoped_acquire gil;
+        const py::object r = callback(self, v.n);
+        return !r.is_none() && r.cast<bool>() ? "callback" : "";
       }
-      const int64_t n = sim_.step_count - step0_;
-      if (!callback.is_none() && every > 0 && n % every == 0) {
-        const py::object r = callback(self, n);
-        if (!r.is_none() && r.cast<bool>()) return "callback";
+      void going_on(lab::StageView& v) override {
+        if ((v.n & 15) != 0) return;
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
       }
-      const std::string reason = lab::stage_stop(st, sim_, n, t0_);
-      if (!reason.empty()) return reason;
-      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    }
+    } hooks(callback, self, every);
+    lab::SanityWatch sanity(sc_.file, region_, sim_.estimate_timestep(1.0), st.history_every,
+                            st.check_every);
+    lab::StageLoop loop(sim_, st.name, sc_.file, quiet_);
+    loop.observe(sanity).observe(hooks).stop_when(lab::stage_stop_rule(st, t0_));
+    py::gil_scoped_release release;
+    return loop.run().stop_reason;
   }
 
  private:
-  io::Scenario sc_;
+  spec::Scenario sc_;
+  bool quiet_ = true;
   step::Simulation sim_;
+  lab::Region region_{};
   int current_ = -1;
   int64_t step0_ = 0;
   double t0_ = 0.0;
@@ -206,25 +224,25 @@ py::dict read_csv(const std::string& path) {
 
 PYBIND11_MODULE(claydem, m) {
   m.doc() = "claydem: discrete element engine and virtual laboratory for cohesive soils";
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = core::kVersion;
 
-  py::register_exception<io::InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<spec::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<lab::RunError>(m, "RunError", PyExc_RuntimeError);
 
-  py::class_<io::Scenario>(m, "Scenario", "A validated scenario (claydem.read_scenario).")
-      .def_readonly("file", &io::Scenario::file)
-      .def_readonly("title", &io::Scenario::title)
-      .def_readonly("seed", &io::Scenario::seed)
-      .def_readonly("timestep_safety", &io::Scenario::timestep_safety)
-      .def_readonly("overrides", &io::Scenario::overrides)
-      .def_property_readonly("is_lab", [](const io::Scenario& s) { return s.lab.enabled; })
+  py::class_<spec::Scenario>(m, "Scenario", "A validated scenario (claydem.read_scenario).")
+      .def_readonly("file", &spec::Scenario::file)
+      .def_readonly("title", &spec::Scenario::title)
+      .def_readonly("seed", &spec::Scenario::seed)
+      .def_readonly("timestep_safety", &spec::Scenario::timestep_safety)
+      .def_readonly("overrides", &spec::Scenario::overrides)
+      .def_property_readonly("is_lab", [](const spec::Scenario& s) { return s.lab.enabled; })
       .def_property_readonly("stages",
-                             [](const io::Scenario& s) {
+                             [](const spec::Scenario& s) {
                                std::vector<std::string> n;
                                for (const auto& st : s.stages) n.push_back(st.name);
                                return n;
                              })
-      .def_property_readonly("materials", [](const io::Scenario& s) {
+      .def_property_readonly("materials", [](const spec::Scenario& s) {
         std::vector<std::string> n;
         for (const auto& mt : s.materials) n.push_back(mt.name);
         return n;
@@ -248,7 +266,7 @@ PYBIND11_MODULE(claydem, m) {
 
   m.def(
       "run",
-      [](const io::Scenario& sc, const std::string& out, int threads, bool quiet,
+      [](const spec::Scenario& sc, const std::string& out, int threads, bool quiet,
          int64_t vtk_every) {
         lab::RunOptions opt;
         opt.out_dir = out;
@@ -258,7 +276,7 @@ PYBIND11_MODULE(claydem, m) {
         lab::RunReport rep;
         {
           py::gil_scoped_release release;
-          rep = lab::run_scenario(sc, opt);
+          rep = sc.lab.enabled ? lab::run_lab(sc, opt) : lab::run_stages(sc, opt);
         }
         std::ifstream in(rep.summary_path);
         return json_to_py(nlohmann::json::parse(in));
@@ -276,7 +294,7 @@ PYBIND11_MODULE(claydem, m) {
 
   py::class_<Model>(m, "Model",
                     "A built model (particles generated, walls placed) to step and inspect.")
-      .def(py::init<io::Scenario, bool>(), py::arg("scenario"), py::arg("quiet") = true)
+      .def(py::init<spec::Scenario, bool>(), py::arg("scenario"), py::arg("quiet") = true)
       .def_property_readonly("scenario", &Model::scenario)
       .def_property_readonly("time", [](Model& s) { return s.sim().time; })
       .def_property_readonly("step_count", [](Model& s) { return s.sim().step_count; })

@@ -41,7 +41,7 @@ TEST_P(CalibrationReaderBad, NamesFileLineKeyAndValue) {
   try {
     claydem::io::read_calibration_file(path);
     FAIL() << b.file << " was accepted";
-  } catch (const claydem::io::InputError& e) {
+  } catch (const claydem::spec::InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(path + ":"), std::string::npos) << m;
     EXPECT_NE(m.find(b.key), std::string::npos) << m;

@@ -41,7 +41,7 @@ gravity_m_per_s2 = [0.0, 0.0]  # no wall holds the discs: no gravity either
 std::string override_error(const std::vector<std::string>& sets) {
   try {
     io::read_scenario_text(kBase, "t.toml", ".", std::nullopt, sets);
-  } catch (const io::InputError& e) {
+  } catch (const spec::InputError& e) {
     return e.what();
   }
   return "";
@@ -188,7 +188,7 @@ TEST(Reader, BadExtendedPairTermsNameTheLineKeyValueAndRange) {
     std::string e;
     try {
       io::read_scenario_text(text, "t.toml");
-    } catch (const io::InputError& err) {
+    } catch (const spec::InputError& err) {
       e = err.what();
     }
     ASSERT_FALSE(e.empty()) << c.keys;

@@ -1,3 +1,5 @@
+#include "claydem/io/number_text.h"
+#include "claydem/core/version.h"
 #include "claydem/calibrate/run_calibration.h"
 
 #include "claydem/calibrate/distributed.h"
@@ -19,7 +21,6 @@
 #include "claydem/io/plot_png.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/laboratory.h"
-#include "claydem/lab/run_common.h"
 
 namespace claydem::calibrate {
 
@@ -28,9 +29,9 @@ namespace {
 using nlohmann::json;
 
 // The scenario with the candidate parameter values.
-io::Scenario apply(const io::CalibrationSpec& spec, const io::Scenario& base,
+spec::Scenario apply(const spec::CalibrationSpec& spec, const spec::Scenario& base,
                    const std::vector<double>& x) {
-  io::Scenario s = base;
+  spec::Scenario s = base;
   core::Material& m = s.materials[spec.material];
   const core::Material& m0 = spec.scenario.materials[spec.material];
   bool ks_free = false;
@@ -63,9 +64,9 @@ io::Scenario apply(const io::CalibrationSpec& spec, const io::Scenario& base,
   return s;
 }
 
-double start_value(const io::CalibrationSpec& spec, const std::string& p) {
+double start_value(const spec::CalibrationSpec& spec, const std::string& p) {
   const core::Material& m = spec.scenario.materials[spec.material];
-  const io::PairSpec* pr = spec.pair >= 0 ? &spec.scenario.pairs[spec.pair] : nullptr;
+  const spec::PairSpec* pr = spec.pair >= 0 ? &spec.scenario.pairs[spec.pair] : nullptr;
   if (p == "kn") return m.kn;
   if (p == "ks") return m.ks;
   if (p == "mu") return pr && pr->mu ? *pr->mu : m.mu;
@@ -95,11 +96,11 @@ std::string csv_header(const std::vector<FreeParameter>& free, const std::vector
 std::vector<Evaluation> read_log(const std::string& path, const std::vector<FreeParameter>& free,
                                  const std::vector<Target>& targets) {
   std::ifstream in(path);
-  if (!in) throw io::InputError(path + ": cannot open the evaluation log to resume from");
+  if (!in) throw spec::InputError(path + ": cannot open the evaluation log to resume from");
   std::string line;
   std::getline(in, line);
   if (line != csv_header(free, targets))
-    throw io::InputError(path + ":1: not the evaluation log of this calibration (header '" +
+    throw spec::InputError(path + ":1: not the evaluation log of this calibration (header '" +
                          line + "', expected '" + csv_header(free, targets) + "')");
   std::vector<Evaluation> out;
   int ln = 1;
@@ -110,7 +111,7 @@ std::vector<Evaluation> read_log(const std::string& path, const std::vector<Free
     std::string c;
     while (std::getline(ss, c, ',')) cells.push_back(c);
     if (cells.size() != 3 + free.size() + targets.size())
-      throw io::InputError(path + ":" + std::to_string(ln) + ": expected " +
+      throw spec::InputError(path + ":" + std::to_string(ln) + ": expected " +
                            std::to_string(3 + free.size() + targets.size()) + " fields");
     Evaluation e;
     e.index = std::stoi(cells[0]);
@@ -132,7 +133,7 @@ std::string g17(double v) {
 
 // The lab summaries of candidate x on the fresh samples of this rank's share (seed k to
 // rank k mod size), in parallel on the rank's threads; the other entries stay null.
-std::vector<json> check_share(const io::CalibrationSpec& spec, const std::vector<double>& x,
+std::vector<json> check_share(const spec::CalibrationSpec& spec, const std::vector<double>& x,
                               const std::string& tag, io::OutputDir& dir,
                               const lab::RunOptions& ro, int rank, int size) {
   const size_t ns = spec.check_seeds.size();
@@ -148,8 +149,8 @@ std::vector<json> check_share(const io::CalibrationSpec& spec, const std::vector
   for (size_t m = 0; m < mine.size(); ++m) {
     const size_t k = mine[m];
     try {
-      const io::Scenario sk = io::read_scenario_file(spec.scenario.file, spec.check_seeds[k]);
-      const io::Scenario lawsk = apply(spec, sk, x);
+      const spec::Scenario sk = io::read_scenario_file(spec.scenario.file, spec.check_seeds[k]);
+      const spec::Scenario lawsk = apply(spec, sk, x);
       const lab::Laboratory lk(lawsk, ro);
       out[k] = lk.run_tests(lawsk, dir, tag + "_seed_" + std::to_string(spec.check_seeds[k]) + "/");
     } catch (...) {
@@ -164,7 +165,7 @@ std::vector<json> check_share(const io::CalibrationSpec& spec, const std::vector
 
 // Ranks > 0: run the share of each check rank 0 sends until it says "done". Their lab
 // folders go to a temporary folder that is removed (rank 0 keeps the summaries).
-lab::RunReport calibration_worker(const io::CalibrationSpec& spec, const CalibrationOptions& opt) {
+lab::RunReport calibration_worker(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   lab::RunOptions ro;
   ro.threads = opt.threads;
@@ -200,7 +201,7 @@ struct ReleaseWorkers {
 
 }  // namespace
 
-lab::RunReport run_calibration(const io::CalibrationSpec& spec, const CalibrationOptions& opt) {
+lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
   if (ranks().rank > 0) return calibration_worker(spec, opt);
   const ReleaseWorkers release;
   const auto t0 = std::chrono::steady_clock::now();
@@ -374,7 +375,7 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
 
   // calibrated.toml
   const bool refined = refinement.is_object() && refinement["adopted"].get<bool>();
-  const io::Scenario cal = apply(spec, spec.scenario, final_params);
+  const spec::Scenario cal = apply(spec, spec.scenario, final_params);
   {
     const core::Material& m = cal.materials[spec.material];
     std::ostringstream t;
@@ -386,7 +387,7 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
       << "\nkn_N_per_m = " << g17(m.kn) << "\nks_N_per_m = " << g17(m.ks) << "\nmu = " << g17(m.mu)
       << "\n";
     if (spec.pair >= 0) {
-      const io::PairSpec& p = cal.pairs[spec.pair];
+      const spec::PairSpec& p = cal.pairs[spec.pair];
       const char* rules[] = {"none", "pfc", "law1", "law2", "law3"};
       t << "\n[[pair]]\nmaterials = [\"" << cal.materials[p.a].name << "\", \""
         << cal.materials[p.b].name << "\"]\nbond_rule = \"" << rules[static_cast<int>(p.rule)]
@@ -423,7 +424,7 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
                         {"lo", free[k].lo}, {"hi", free[k].hi}, {"start", free[k].start}};
     rep << "    " << std::setw(4) << free[k].name << " = " << final_params[k] << "  (bounds "
         << free[k].lo << " - " << free[k].hi << ", start " << free[k].start
-        << (refined ? ", best on the calibration sample " + lab::human(best.params[k]) : "")
+        << (refined ? ", best on the calibration sample " + io::human(best.params[k]) : "")
         << ")\n";
   }
   rep << "\n  targets: target / achieved on the calibration sample / fresh samples mean +- sd\n";
@@ -462,7 +463,7 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep << "\n  calibrated blocks: calibrated.toml; every evaluation: evaluations.csv; " << wall
       << " s\n";
-  json summary = {{"claydem_version", "0.1.0"},
+  json summary = {{"claydem_version", core::kVersion},
                   {"calibration", spec.file},
                   {"scenario", spec.scenario.file},
                   {"evaluations", res.evaluations.size()},
@@ -520,7 +521,7 @@ lab::RunReport run_calibration(const io::CalibrationSpec& spec, const Calibratio
         sk.b = palette[k % 5][2];
         q.series.push_back(sk);
       }
-      q.markers.push_back({"target " + lab::human(t.value), 1.0, t.value, false});
+      q.markers.push_back({"target " + io::human(t.value), 1.0, t.value, false});
       io::plot_png(q, dir.path("sensitivity_" + t.name + ".png"));
     }
   }

@@ -15,8 +15,8 @@
 #pragma once
 #include <string>
 
-#include "claydem/io/scenario.h"
-#include "claydem/lab/runner.h"
+#include "claydem/spec/scenario.h"
+#include "claydem/lab/run_types.h"
 
 namespace claydem::calibrate {
 
@@ -27,6 +27,6 @@ struct CalibrationOptions {
   std::string resume;  // evaluations.csv of an earlier run of the same file
 };
 
-lab::RunReport run_calibration(const io::CalibrationSpec& spec, const CalibrationOptions& opt);
+lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt);
 
 }  // namespace claydem::calibrate

@@ -13,6 +13,7 @@
 //    its motion comes from the body). mass_eff is the mass used for contact damping and
 //    timestep estimates (the disc's mass, or its cluster's mass).
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -46,5 +47,20 @@ struct Particles {
   // storage (views of them stay valid; what index k holds changes).
   void permute(const std::vector<int32_t>& perm);
 };
+
+// The smallest box holding every disc whole (x0 > x1 when there is none), m.
+struct Box {
+  double x0, y0, x1, y1;
+};
+inline Box bounding_box(const Particles& p) {
+  Box b{1e300, 1e300, -1e300, -1e300};
+  for (size_t i = 0; i < p.size(); ++i) {
+    b.x0 = std::min(b.x0, p.x[i] - p.r[i]);
+    b.y0 = std::min(b.y0, p.y[i] - p.r[i]);
+    b.x1 = std::max(b.x1, p.x[i] + p.r[i]);
+    b.y1 = std::max(b.y1, p.y[i] + p.r[i]);
+  }
+  return b;
+}
 
 }  // namespace claydem::core

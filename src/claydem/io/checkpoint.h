@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <string>
 
-#include "claydem/io/scenario_reader.h"
+#include "claydem/spec/input_error.h"
 
 namespace claydem::io {
 
@@ -21,9 +21,9 @@ namespace claydem::io {
 constexpr uint32_t kCheckpointVersion = 3;
 constexpr uint32_t kCheckpointOldestVersion = 3;
 
-class CheckpointError : public InputError {
+class CheckpointError : public spec::InputError {
  public:
-  using InputError::InputError;
+  using spec::InputError::InputError;
 };
 
 uint64_t fnv1a64(const char* data, size_t size);

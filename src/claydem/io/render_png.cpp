@@ -25,13 +25,8 @@ const double kPalette[][3] = {{0.80, 0.62, 0.38}, {0.55, 0.55, 0.60}, {0.45, 0.6
 Picture picture_of(const step::Simulation& sim, const std::string& title, int width_px) {
   const auto& p = sim.particles;
   Picture pic;
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (size_t i = 0; i < p.size(); ++i) {
-    xmin = std::min(xmin, p.x[i] - p.r[i]);
-    xmax = std::max(xmax, p.x[i] + p.r[i]);
-    ymin = std::min(ymin, p.y[i] - p.r[i]);
-    ymax = std::max(ymax, p.y[i] + p.r[i]);
-  }
+  const core::Box box = core::bounding_box(p);
+  double xmin = box.x0, xmax = box.x1, ymin = box.y0, ymax = box.y1;
   for (const auto& w : sim.walls)
     if (w.kind == core::WallKind::kSegment)
       for (const auto& q : {w.p0, w.p1}) {

@@ -12,30 +12,24 @@
 #include <string>
 #include <vector>
 
-#include "claydem/io/scenario.h"
+#include "claydem/spec/scenario.h"
 
 namespace claydem::io {
-
-// Bad input (exit status 2 in the command).
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // `seed`, when given, replaces [simulation].seed (every random draw derives from it).
 // `overrides` are the command line's --set KEY=VALUE, applied in order to the parsed file
 // before it is checked (a key replaced or added; KEY a dotted path, an entry of an array of
 // tables named by its name or index: stage.lift.max_time_s=2), so that they are checked
 // as the file's own keys; messages about them name the --set argument.
-Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> seed = {},
+spec::Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> seed = {},
                             const std::vector<std::string>& overrides = {});
 // `name` is used in messages; relative CSV paths are resolved against `base_dir`.
-Scenario read_scenario_text(const std::string& text, const std::string& name,
+spec::Scenario read_scenario_text(const std::string& text, const std::string& name,
                             const std::string& base_dir = ".",
                             std::optional<uint64_t> seed = {},
                             const std::vector<std::string>& overrides = {});
 
 // A calibration targets file; its scenario is read too (relative to the file).
-CalibrationSpec read_calibration_file(const std::string& path);
+spec::CalibrationSpec read_calibration_file(const std::string& path);
 
 }  // namespace claydem::io

@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <limits>
 
-#include "claydem/io/scenario_reader.h"
+#include "claydem/spec/scenario.h"
 
 namespace claydem::lab {
 
-void install_laws(const io::Scenario& sc, step::Simulation& s) {
+void install_laws(const spec::Scenario& sc, step::Simulation& s) {
   s.materials = sc.materials;
   s.default_laws();
   for (const auto& p : sc.pairs) {
@@ -35,7 +35,7 @@ void install_laws(const io::Scenario& sc, step::Simulation& s) {
   }
 }
 
-step::Simulation build_simulation(const io::Scenario& sc, bool quiet) {
+step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
   step::Simulation s;
   install_laws(sc, s);
   for (const auto& d : sc.discs) {
@@ -68,7 +68,7 @@ step::Simulation build_simulation(const io::Scenario& sc, bool quiet) {
     try {
       r = generate::erdf(spec, mat, s.law(e.material, e.material));
     } catch (const generate::ErdfError& err) {
-      throw io::InputError(e.where + ".porosity = " + std::to_string(spec.porosity) + ": " +
+      throw spec::InputError(e.where + ".porosity = " + std::to_string(spec.porosity) + ": " +
                            err.what());
     }
     if (!quiet)
@@ -97,7 +97,7 @@ step::Simulation build_simulation(const io::Scenario& sc, bool quiet) {
   return s;
 }
 
-double scenario_timestep(const io::Scenario& sc, const step::Simulation& sim) {
+double scenario_timestep(const spec::Scenario& sc, const step::Simulation& sim) {
   return sc.timestep > 0.0 ? sc.timestep : sim.estimate_timestep(sc.timestep_safety);
 }
 

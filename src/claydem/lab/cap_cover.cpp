@@ -29,7 +29,7 @@ struct UnionFind {
 };
 }  // namespace
 
-CapCoverReport::CapCoverReport(const io::CapCoverSpec& spec, const io::OutputDir& dir)
+CapCoverReport::CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputDir& dir)
     : spec_(spec), dir_(dir) {
   if (spec_.frame_every > 0.0) std::filesystem::create_directories(dir_.path("frames"));
 }
@@ -63,7 +63,7 @@ void CapCoverReport::stage_started(const step::Simulation& sim, const std::strin
   next_frame_ = 0.0;
 }
 
-void CapCoverReport::after_step(const step::Simulation& sim) {
+void CapCoverReport::observe(const step::Simulation& sim) {
   const double d = lifting_ ? displacement(sim) : 0.0;
   while (event_disp_.size() < sim.events.size()) event_disp_.push_back(d);
   if (!lifting_) return;

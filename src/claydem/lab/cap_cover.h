@@ -24,25 +24,32 @@
 
 #include "claydem/io/output_dir.h"
 #include "claydem/io/render_png.h"
-#include "claydem/io/scenario.h"
+#include "claydem/lab/run_history.h"
+#include "claydem/lab/stage_loop.h"
+#include "claydem/spec/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::lab {
 
-class CapCoverReport {
+// An observer of the run's stages (the lift stage's start is the reference state; each step
+// samples the load and takes the crack frames) and a source of history.csv columns.
+class CapCoverReport : public StageObserver, public HistoryColumns {
  public:
-  CapCoverReport(const io::CapCoverSpec& spec, const io::OutputDir& dir);
-  void stage_started(const step::Simulation& sim, const std::string& stage);
-  void after_step(const step::Simulation& sim);
-  void history_header(std::ostream& out) const;
-  void history_row(std::ostream& out, const step::Simulation& sim) const;
+  CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputDir& dir);
+  void stage_begins(StageView& v) override { stage_started(v.sim, v.name); }
+  std::string after_step(StageView& v) override {
+    observe(v.sim);
+    return {};
+  }
+  void history_header(std::ostream& out) const override;
+  void history_row(std::ostream& out, const step::Simulation& sim) const override;
   // Analysis, plots, report.txt; returns the figures for summary.json and the text report.
   nlohmann::json finish(const step::Simulation& sim, std::string& text);
   // Checkpoints: the analysis state (curve so far, reference positions, frames). Loading
   // copies the frames already drawn from the folder of the checkpoint (`from_dir`) into
   // this run's folder; a frame that is no longer there is reported in `missing`.
   // Crack frames are taken as pictures (io::Picture) and drawn later, as many at once as
-  // the run has threads: this draws those taken so far. Called by after_step() once as many
+  // the run has threads: this draws those taken so far. Called after a step once as many
   // are taken as the run has threads, and before a checkpoint (whose frames must exist),
   // at a stage's start, by finish() and when a run fails (its last frames).
   void draw_frames();
@@ -57,10 +64,12 @@ class CapCoverReport {
   }
 
  private:
+  void stage_started(const step::Simulation& sim, const std::string& stage);
+  void observe(const step::Simulation& sim);  // after each step
   double load_kPa(const step::Simulation& sim) const;
   double displacement(const step::Simulation& sim) const;
 
-  io::CapCoverSpec spec_;
+  spec::CapCoverSpec spec_;
   const io::OutputDir& dir_;
   bool lifting_ = false, lifted_ = false;
   double y0_plate_ = 0.0;

@@ -9,9 +9,9 @@
 #include "claydem/io/csv.h"
 #include "claydem/io/plot_png.h"
 #include "claydem/io/render_png.h"
-#include "claydem/io/scenario_reader.h"
-#include "claydem/lab/run_common.h"
-#include "claydem/lab/runner.h"
+#include "claydem/spec/scenario.h"
+#include "claydem/io/number_text.h"
+#include "claydem/lab/run_checkpoint.h"
 
 namespace claydem::lab {
 
@@ -74,7 +74,7 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
     io::Plot plot;
     if (kind == "biaxial") {
       const double P = num(test, "confining_pressure_kPa");
-      plot = {"Biaxial test, P = " + human(P) + " kPa", "axial strain (%)", "stress (kPa)", {}, {}};
+      plot = {"Biaxial test, P = " + io::human(P) + " kPa", "axial strain (%)", "stress (kPa)", {}, {}};
       const auto ea = scaled(t.col("axial_strain"), 100);
       plot.series.push_back(series("deviator sigma1 - sigma3 (walls)", ea, t.col("deviator_kPa"), 0));
       plot.series.push_back(series("sigma1 (walls)", ea, t.col("sigma1_kPa"), 1));
@@ -84,19 +84,19 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
     } else if (kind == "unconfined") {
       plot = {"Unconfined compression", "axial strain (%)", "axial stress (kPa)", {}, {}};
       plot.series.push_back(series("axial stress", scaled(t.col("axial_strain"), 100), t.col("stress_kPa"), 0));
-      plot.markers.push_back({"Rc = " + human(num(test, "peak_stress_kPa")) + " kPa",
+      plot.markers.push_back({"Rc = " + io::human(num(test, "peak_stress_kPa")) + " kPa",
                               100 * num(test, "strain_at_peak"), num(test, "peak_stress_kPa"), false});
       ucs = &t;
     } else if (kind == "tension") {
       plot = {"Direct tension", "strain (%)", "tensile stress (kPa)", {}, {}};
       plot.series.push_back(series("tensile stress", scaled(t.col("strain"), 100), t.col("stress_kPa"), 0));
-      plot.markers.push_back({"Rt = " + human(num(test, "tensile_strength_kPa")) + " kPa",
+      plot.markers.push_back({"Rt = " + io::human(num(test, "tensile_strength_kPa")) + " kPa",
                               100 * num(test, "strain_at_peak"), num(test, "tensile_strength_kPa"), false});
       ten = &t;
     } else if (kind == "brazilian") {
       plot = {"Brazilian splitting test", "platen approach / diameter (%)", "2F / (pi D) (kPa)", {}, {}};
       plot.series.push_back(series("2F / (pi D)", scaled(t.col("strain"), 100), t.col("stress_kPa"), 0));
-      plot.markers.push_back({"Rt = " + human(num(test, "tensile_strength_kPa")) + " kPa (first crack)",
+      plot.markers.push_back({"Rt = " + io::human(num(test, "tensile_strength_kPa")) + " kPa (first crack)",
                               100 * num(test, "strain_at_peak"), num(test, "tensile_strength_kPa"), false});
     } else {
       continue;
@@ -114,7 +114,7 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
     double smax = 0.0;
     int k = 0;
     for (const auto& b : biax) {
-      const std::string label = "P = " + human(b.pressure) + " kPa";
+      const std::string label = "P = " + io::human(b.pressure) + " kPa";
       const auto ea = scaled(b.t.col("axial_strain"), 100);
       q.series.push_back(series(label, ea, b.t.col("deviator_kPa"), k));
       v.series.push_back(series(label, ea, scaled(b.t.col("volumetric_strain"), 100), k));
@@ -132,7 +132,7 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
     const double phi = num(summary, "friction_angle_deg"), c = num(summary, "cohesion_kPa");
     if (std::isfinite(phi) && std::isfinite(c)) {
       const double t = std::tan(phi * std::numbers::pi / 180.0);
-      m.series.push_back(series("tau = " + human(c) + " kPa + sigma tan " + human(phi) + " deg",
+      m.series.push_back(series("tau = " + io::human(c) + " kPa + sigma tan " + io::human(phi) + " deg",
                                 {0.0, smax}, {c, c + t * smax}, 4));
     }
     draw(q, "biaxial_curves.png");
@@ -166,13 +166,13 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
   const double paper_crack = ref.at("paper_dem").at("first_crack_m"),
                paper_load = ref.at("paper_dem").at("final_load_kPa"),
                paper_end = ref.at("paper_dem").at("end_displacement_m");
-  plot.markers.push_back({"field: first crack " + human(100 * field_crack) + " cm", 100 * field_crack, 0, true, 0.1, 0.6, 0.1});
-  plot.markers.push_back({"paper DEM: first crack " + human(100 * paper_crack) + " cm", 100 * paper_crack, 0, true, 0.5, 0.5, 0.5});
+  plot.markers.push_back({"field: first crack " + io::human(100 * field_crack) + " cm", 100 * field_crack, 0, true, 0.1, 0.6, 0.1});
+  plot.markers.push_back({"paper DEM: first crack " + io::human(100 * paper_crack) + " cm", 100 * paper_crack, 0, true, 0.5, 0.5, 0.5});
   const double fc = num(summary, "first_crack_displacement_m");
   if (std::isfinite(fc)) plot.markers.push_back({"claydem: first crack", 100 * fc, 0, true, 0.85, 0.0, 0.0});
-  plot.markers.push_back({"field: " + human(field_load) + " kN/m2 at " + human(100 * field_end) + " cm",
+  plot.markers.push_back({"field: " + io::human(field_load) + " kN/m2 at " + io::human(100 * field_end) + " cm",
                           100 * field_end, field_load, false, 0.1, 0.6, 0.1});
-  plot.markers.push_back({"paper DEM: ~" + human(paper_load) + " kN/m2 at " + human(100 * paper_end) + " cm",
+  plot.markers.push_back({"paper DEM: ~" + io::human(paper_load) + " kN/m2 at " + io::human(100 * paper_end) + " cm",
                           100 * paper_end, paper_load, false, 0.5, 0.5, 0.5});
   io::plot_png(plot, path_in(folder, "load_displacement.png"));
   return {"load_displacement.png"};
@@ -181,12 +181,12 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
 std::vector<std::string> redraw(const std::string& folder) {
   const std::string sp = path_in(folder, "summary.json");
   std::ifstream in(sp);
-  if (!in) throw io::InputError("cannot open " + sp + ": not a claydem results folder");
+  if (!in) throw spec::InputError("cannot open " + sp + ": not a claydem results folder");
   json summary;
   try {
     summary = json::parse(in);
   } catch (const json::exception& e) {
-    throw io::InputError(sp + ": not valid JSON: " + e.what());
+    throw spec::InputError(sp + ": not valid JSON: " + e.what());
   }
   std::vector<std::string> drawn;
   try {
@@ -194,7 +194,7 @@ std::vector<std::string> redraw(const std::string& folder) {
     if (summary.contains("reference") && fs::exists(path_in(folder, "load_curve.csv")))
       drawn = draw_cap_cover_figures(folder, summary);
   } catch (const json::exception& e) {
-    throw io::InputError(sp + ": not a summary claydem wrote (" + e.what() + ")");
+    throw spec::InputError(sp + ": not a summary claydem wrote (" + e.what() + ")");
   }
   const std::string ck = path_in(folder, "checkpoint.bin");
   if (fs::exists(ck)) {
@@ -203,7 +203,7 @@ std::vector<std::string> redraw(const std::string& folder) {
                                   ? summary.value("scenario", std::string())
                                   : summary.value("title", std::string());
     io::render_png(sim, path_in(folder, "final.png"),
-                   title + "  (t = " + human(sim.time) + " s, " +
+                   title + "  (t = " + io::human(sim.time) + " s, " +
                        std::to_string(sim.broken_tensile + sim.broken_shear) + " broken bonds)");
     drawn.push_back("final.png");
   }

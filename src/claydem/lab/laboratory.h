@@ -1,7 +1,7 @@
 // claydem::lab laboratory -- the virtual laboratory: biaxial, unconfined compression,
 // direct tension and Brazilian tests of one ERDF sample, and their macro parameters.
 //
-// A scenario with a [lab] section (io::LabSpec) and exactly one [[erdf]] sample runs:
+// A scenario with a [lab] section (spec::LabSpec) and exactly one [[erdf]] sample runs:
 //   1. preparation: the ERDF sample in its box, four frictionless line walls of the
 //      platen material on the box sides, all servo-controlled to the ERDF stress until
 //      the unbalanced-force ratio is below 1e-3 ("stabilise"); bonds installed on every
@@ -41,8 +41,9 @@
 #include <string>
 
 #include "claydem/io/output_dir.h"
-#include "claydem/io/scenario.h"
-#include "claydem/lab/runner.h"
+#include "claydem/spec/scenario.h"
+#include "claydem/lab/run_types.h"
+#include "claydem/step/simulation.h"
 
 namespace claydem::lab {
 
@@ -50,7 +51,7 @@ namespace claydem::lab {
 // quasi-static regime of dense granular flow).
 inline constexpr double kQuasiStaticInertialNumber = 1e-3;
 
-RunReport run_lab(const io::Scenario& sc, const RunOptions& opt);
+RunReport run_lab(const spec::Scenario& sc, const RunOptions& opt);
 
 // The laboratory as a library: the sample generated and prepared once (construction:
 // ERDF, platens, stabilisation, bonds), then any number of test series on copies of it,
@@ -58,7 +59,7 @@ RunReport run_lab(const io::Scenario& sc, const RunOptions& opt);
 // is the model's, not the packing's).
 class Laboratory {
  public:
-  Laboratory(const io::Scenario& sc, const RunOptions& opt);
+  Laboratory(const spec::Scenario& sc, const RunOptions& opt);
   ~Laboratory();
   Laboratory(const Laboratory&) = delete;
   Laboratory& operator=(const Laboratory&) = delete;
@@ -69,7 +70,7 @@ class Laboratory {
   // (the same scenario with other material / pair values: stiffness, friction,
   // adherences; same particles), writing each test's folder under dir/prefix. Returns the
   // summary (sample, loading, tests, macro keys at the top level, stages, warnings).
-  nlohmann::json run_tests(const io::Scenario& laws, io::OutputDir& dir,
+  nlohmann::json run_tests(const spec::Scenario& laws, io::OutputDir& dir,
                            const std::string& prefix) const;
 
  private:

@@ -161,7 +161,7 @@ void Simulation::save_state(core::ByteWriter& w) const {
   w.vec(k.j);
   w.vec(k.fs);
   w.vec(k.fn);
-  {  // the force outputs as four arrays (the checkpoint format of session 1)
+  {  // the force outputs as four arrays (the checkpoint format's layout since version 1)
     std::vector<double> col(k.force.size());
     for (double contact::PairForce::*m :
          {&contact::PairForce::fx, &contact::PairForce::fy, &contact::PairForce::ti,

@@ -1,7 +1,9 @@
-// claydem::io::Scenario -- a validated scenario, as read from a TOML file.
+// claydem::spec -- the scenario a run works on, as plain data (no parsing here).
 //
-// Plain data, every value already checked against the key table (io/keys.cpp): units as
-// in the key names (SI). Names (materials, walls) are resolved to indices by the reader.
+// io/ reads TOML files into these types (io/scenario_reader.h) and writes results out of
+// them; lab/, calibrate/ and the Python module run them. Every value is already checked
+// against the key table (io/keys.cpp) when it gets here: units as in the key names (SI).
+// Names (materials, walls) are resolved to indices by the reader.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -12,8 +14,9 @@
 #include "claydem/core/material.h"
 #include "claydem/core/walls.h"
 #include "claydem/generate/erdf.h"
+#include "claydem/spec/input_error.h"
 
-namespace claydem::io {
+namespace claydem::spec {
 
 struct PairSpec {
   int32_t a = 0, b = 0;
@@ -158,4 +161,4 @@ struct CalibrationSpec {
   std::vector<CalibrationFreeSpec> free;
 };
 
-}  // namespace claydem::io
+}  // namespace claydem::spec

@@ -1,31 +1,20 @@
-#include "claydem/lab/run_common.h"
+#include "claydem/lab/sanity.h"
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <iomanip>
 #include <sstream>
 
-#include "claydem/lab/runner.h"
+#include "claydem/lab/run_types.h"
 
 namespace claydem::lab {
 
 Region model_region(const step::Simulation& s) {
-  Region r{1e300, 1e300, -1e300, -1e300};
-  const auto& p = s.particles;
-  for (size_t i = 0; i < p.size(); ++i) {
-    r.x0 = std::min(r.x0, p.x[i] - p.r[i]);
-    r.y0 = std::min(r.y0, p.y[i] - p.r[i]);
-    r.x1 = std::max(r.x1, p.x[i] + p.r[i]);
-    r.y1 = std::max(r.y1, p.y[i] + p.r[i]);
-  }
+  const core::Box r = core::bounding_box(s.particles);
   const double L = std::max(r.x1 - r.x0, r.y1 - r.y0);
   return {r.x0 - 10 * L, r.y0 - 10 * L, r.x1 + 10 * L, r.y1 + 10 * L};
 }
 
-void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable_dt,
-                const Region& region, const step::Energies* energies) {
-  const step::Energies e = energies ? *energies : s.energies();
+void check_sane(const step::Simulation& s, const std::string& where, double stable_dt,
+                const Region& region, const step::Energies& e) {
   std::string what;
   bool bad = !std::isfinite(e.kinetic) || !std::isfinite(e.strain);
   for (size_t i = 0; i < s.particles.size() && !bad; ++i)
@@ -79,7 +68,7 @@ void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable
     }
   if (what.empty()) return;
   std::ostringstream m;
-  m << sc.file << ": the run blew up at step " << s.step_count << " (" << what << "). ";
+  m << where << ": the run blew up at step " << s.step_count << " (" << what << "). ";
   if (overlap_case && s.settings.dt <= stable_dt) {
     // a stable timestep and yet discs pass through each other: the springs are too soft
     // for the forces applied (overlap = fn / kn)
@@ -101,60 +90,12 @@ void check_sane(const step::Simulation& s, const io::Scenario& sc, double stable
   throw RunError(m.str());
 }
 
-void write_events(const step::Simulation& s, const std::string& path) {
-  std::ofstream o(path);
-  o << "step,time_s,x_m,y_m,id_i,id_j,material_i,material_j,mode,fn_N,fs_N\n";
-  o << std::setprecision(10);
-  for (const auto& e : s.events)
-    o << e.step << "," << e.time << "," << e.x << "," << e.y << "," << e.id_i << "," << e.id_j
-      << "," << s.materials[e.material_i].name << "," << s.materials[e.material_j].name << ","
-      << (e.mode == step::FailureMode::kTensile ? "tensile" : "shear") << "," << e.fn << "," << e.fs
-      << "\n";
-  o.close();  // flushes: a full disk shows here
-  if (!o) throw std::runtime_error("cannot write " + path + " (disk full?)");
-}
-
-void write_particles(const step::Simulation& s, const std::string& path) {
-  const auto& p = s.particles;
-  std::vector<int32_t> order(p.size());
-  for (size_t i = 0; i < p.size(); ++i) order[p.id[i]] = static_cast<int32_t>(i);
-  std::vector<int> broken(p.size(), 0);
-  for (const auto& e : s.events) {
-    ++broken[e.id_i];
-    ++broken[e.id_j];
+void SanityWatch::check(StageView& v) const {
+  try {
+    check_sane(v.sim, where_, stable_dt_, region_, v.energies());
+  } catch (const RunError& e) {
+    throw RunError(std::string(e.what()) + " (in stage " + v.name + ")");
   }
-  std::ofstream o(path);
-  o << "id,x_m,y_m,r_m,vx_m_per_s,vy_m_per_s,theta_rad,omega_rad_per_s,material,cluster,"
-       "broken_bonds\n";
-  o << std::setprecision(12);
-  for (size_t k = 0; k < p.size(); ++k) {
-    const int32_t i = order[k];
-    o << k << "," << p.x[i] << "," << p.y[i] << "," << p.r[i] << "," << p.vx[i] << "," << p.vy[i]
-      << "," << p.theta[i] << "," << p.omega[i] << "," << s.materials[p.material[i]].name << ","
-      << p.body[i] << "," << broken[k] << "\n";
-  }
-  o.close();  // flushes: a full disk shows here
-  if (!o) throw std::runtime_error("cannot write " + path + " (disk full?)");
-}
-
-std::string human(double v) {
-  std::ostringstream s;
-  s << std::setprecision(3) << v;
-  return s.str();
-}
-
-void progress_line(std::chrono::steady_clock::time_point& last,
-                   std::chrono::steady_clock::time_point stage_start, const std::string& stage,
-                   int64_t n, double t, const step::Simulation& sim) {
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last <= std::chrono::seconds(1)) return;
-  last = now;
-  const double el = std::chrono::duration<double>(now - stage_start).count();
-  std::fprintf(stderr, "\r[%s] step %lld  t = %s s  %s particle-steps/s  broken bonds %lld   ",
-               stage.c_str(), static_cast<long long>(n), human(t).c_str(),
-               human(static_cast<double>(n) * sim.particles.size() / el).c_str(),
-               static_cast<long long>(sim.broken_tensile + sim.broken_shear));
-  std::fflush(stderr);
 }
 
 }  // namespace claydem::lab

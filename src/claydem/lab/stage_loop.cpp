@@ -1,0 +1,137 @@
+#include "claydem/lab/stage_loop.h"
+
+#include <cstdio>
+
+#include "claydem/io/number_text.h"
+#include "claydem/lab/build.h"
+#include "claydem/lab/run_types.h"
+
+namespace claydem::lab {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// The progress line on stderr (overwritten in place), at most once a second: stage, step n
+// of the stage, the stage's simulated time, particle-steps/s of this part, broken bonds.
+void progress_line(Clock::time_point& last, Clock::time_point part_start, const std::string& stage,
+                   int64_t n, int64_t n_part, double t, const step::Simulation& sim) {
+  const auto now = Clock::now();
+  if (now - last <= std::chrono::seconds(1)) return;
+  last = now;
+  const double el = std::chrono::duration<double>(now - part_start).count();
+  std::fprintf(stderr, "\r[%s] step %lld  t = %s s  %s particle-steps/s  broken bonds %lld   ",
+               stage.c_str(), static_cast<long long>(n), io::human(t).c_str(),
+               io::human(static_cast<double>(n_part) * sim.particles.size() / el).c_str(),
+               static_cast<long long>(sim.broken_tensile + sim.broken_shear));
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+nlohmann::json StageRecord::to_json() const {
+  nlohmann::json j = {{"name", name},
+                      {"steps", steps},
+                      {"simulated_time_s", simulated_time_s},
+                      {"wall_time_s", wall_time_s},
+                      {"timestep_s", timestep_s},
+                      {"stop_reason", stop_reason},
+                      {"unbalanced_ratio", unbalanced_ratio}};
+  if (bonds_installed) j["bonds_installed"] = *bonds_installed;
+  return j;
+}
+
+double StageLoop::wall_seconds() const { return wall_before_ + seconds_since(wall0_); }
+
+StageRecord StageLoop::go(int64_t step0, double t0, double wall_before, bool resumed) {
+  wall_before_ = wall_before;
+  wall0_ = Clock::now();
+  auto last_progress = wall0_;
+  StageView v(sim_, name_, step0, t0);
+  v.n = sim_.step_count - step0;
+  const int64_t n_part0 = v.n;
+  if (!resumed)
+    for (StageObserver* o : observers_) o->stage_begins(v);
+  std::string reason;
+  for (;;) {
+    for (StageObserver* o : observers_) o->before_step(v);
+    try {
+      sim_.step();
+    } catch (const step::BlowUpError& e) {
+      throw RunError(where_ + ": the run blew up in stage " + name_ + ": " + e.what());
+    }
+    v.n = sim_.step_count - step0;
+    for (StageObserver* o : observers_) {
+      reason = o->after_step(v);
+      if (!reason.empty()) break;
+    }
+    if (reason.empty() && stop_) reason = stop_(sim_, v.n);
+    if (!reason.empty()) break;
+    if (!quiet_ && (v.n & 255) == 0)
+      progress_line(last_progress, wall0_, name_, v.n, v.n - n_part0, sim_.time - t0, sim_);
+    for (StageObserver* o : observers_) o->going_on(v);
+  }
+  for (StageObserver* o : observers_) o->stage_ends(v, reason);
+  StageRecord rec;
+  rec.name = name_;
+  rec.stop_reason = reason;
+  rec.steps = v.n;
+  rec.simulated_time_s = sim_.time - t0;
+  rec.wall_time_s = wall_seconds();
+  rec.timestep_s = sim_.settings.dt;
+  rec.unbalanced_ratio = sim_.unbalanced_ratio();
+  if (!quiet_)
+    std::fprintf(stderr, "\r[%s] done: %lld steps, %s s simulated, %s s wall (%s)%20s\n",
+                 name_.c_str(), static_cast<long long>(rec.steps),
+                 io::human(rec.simulated_time_s).c_str(), io::human(rec.wall_time_s).c_str(),
+                 reason.c_str(), "");
+  return rec;
+}
+
+int64_t begin_stage(const spec::Scenario& sc, const spec::StageSpec& st, step::Simulation& sim,
+                    double* bond_energy) {
+  sim.settings.local_damping = st.local_damping;
+  for (const auto& wc : st.walls) {
+    core::Wall& w = sim.walls[wc.wall];
+    if (wc.servo) {
+      w.control = core::WallControl::kServo;
+      w.servo_target_N = wc.servo_force;
+      w.servo_max_speed = wc.servo_max_speed;
+      w.servo_gain_factor = wc.servo_gain;
+    } else {
+      w.control = core::WallControl::kVelocity;
+      w.ramp_duration = wc.ramp;
+      if (wc.ramp > 0.0) {  // from the current velocity to the new one
+        w.ramp_from = w.velocity;
+        w.ramp_to = wc.velocity;
+        w.ramp_t0 = sim.time;
+      } else {
+        w.velocity = wc.velocity;
+      }
+    }
+  }
+  sim.settings.dt = scenario_timestep(sc, sim);
+  int64_t bonds = 0;
+  for (const auto& b : st.bonds) bonds += sim.install_bonds(b.a, b.b, b.gap_tolerance, bond_energy);
+  return bonds;
+}
+
+std::string stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n, double t0) {
+  if (n % st.check_every == 0 && st.stop_unbalanced_ratio > 0.0 && n >= st.min_steps) {
+    const double ratio = sim.unbalanced_ratio();
+    if (ratio > 0.0 && ratio < st.stop_unbalanced_ratio) return "unbalanced_ratio";
+  }
+  if (st.max_steps > 0 && n >= st.max_steps) return "max_steps";
+  if (st.max_time > 0.0 && sim.time - t0 >= st.max_time * (1.0 - 1e-12)) return "max_time";
+  return "";
+}
+
+StopRule stage_stop_rule(const spec::StageSpec& st, double t0) {
+  return [&st, t0](const step::Simulation& sim, int64_t n) { return stage_stop(st, sim, n, t0); };
+}
+
+}  // namespace claydem::lab
