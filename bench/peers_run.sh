@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Runs ONE peer code (LAMMPS, LIGGGHTS or YADE, the Debian 12 packages) on one of the peers'
-# problems exactly as /work/shared/peers/README.md section 1 does, under /usr/bin/time -v.
+# problems exactly as ../shared/peers/README.md section 1 does, under /usr/bin/time -v.
 # bench/run_bench.sh calls it; it can also be used by hand:
 #
 #   bench/peers_run.sh CODE PROBLEM N STEPS PROCS DATA PREFIX
-#   bench/peers_run.sh lammps p3 10000 10000 2 /tmp/peers /tmp/runs/lmp_p3_t2
+#   bench/peers_run.sh lammps p3 10000 10000 2 PEERS_COPY RUNS/lmp_p3_t2
 #
 #   CODE     lammps | liggghts | yade
 #   PROBLEM  p1 | p2 | p3   (p2: LAMMPS lmp_p2.in = central harmonic bonds; YADE

@@ -2,7 +2,7 @@
 """Merges the runs of bench/run_bench.sh (claydem and the peer codes, measured in the same run on
 this machine) into markdown tables and one JSON file.
 
-   python3 bench/report.py --runs DIR --peers /work/shared/peers/README.md --out FILE.json
+   python3 bench/report.py --runs DIR --peers ../shared/peers/README.md --out FILE.json
                            [--command "how the runs were made"]
    python3 bench/report.py --peer-check PREFIX     # one peer run: clean / CONTENDED / FAILED
 

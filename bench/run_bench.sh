@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs claydem AND the installed peer codes (LAMMPS `lmp`, LIGGGHTS `liggghts`, YADE `yade`:
 # Debian 12 packages, `scripts/setup.sh --peers`) on the peers' benchmark problems P1, P2, P3
-# (/work/shared/peers/README.md), on this machine, in one run, and compares them
-# (bench/report.py): particle-steps/s per code, ratio claydem / peer, peak RSS and bytes per
+# (../shared/peers/README.md beside the checkout), on this machine, in one run, and compares
+# them (bench/report.py): particle-steps/s per code, ratio claydem / peer, peak RSS and bytes per
 # particle, mean contacts per particle z at the end, neighbour rebuilds. The peers' PUBLISHED
 # figures (README section 7, measured on their own machine) are kept as a separate section.
 #
@@ -29,7 +29,8 @@
 # Environment:
 #   BUILD          build dir holding bench/claydem_peers_bench (default <repo>/build-bench when
 #                  it has the program, else <repo>/build)
-#   PEERS          peers folder (read-only; copied to a scratch dir), default /work/shared/peers
+#   PEERS          peers folder (read-only; copied to a scratch dir), default ../shared/peers
+#                  beside the checkout (the folder above this repository's root)
 #   REPS (2), THREADS ("1 2"), PROBLEMS ("p3 p1 p2": the problems to run)
 #   P3_STEPS (10000), P1_STEPS (20000), P2_STEPS (10000): steps of the timed loop, every code
 #   P3_100K (1: also P3 at N = 100000), P3_100K_STEPS (default P3_STEPS)
@@ -57,7 +58,7 @@ if [ -z "${BUILD:-}" ]; then
   BUILD=$repo/build-bench
   [ -x "$BUILD/bench/claydem_peers_bench" ] || BUILD=$repo/build
 fi
-PEERS=${PEERS:-/work/shared/peers}
+PEERS=${PEERS:-$(cd "$repo/.." && pwd)/shared/peers}
 REPS=${REPS:-2}
 THREADS=${THREADS:-"1 2"}
 PROBLEMS=${PROBLEMS:-"p3 p1 p2"}

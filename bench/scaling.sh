@@ -7,16 +7,17 @@
 #   REPS=5 THREADS=1 bench/scaling.sh
 #
 # Environment: BUILD (build dir with bench/claydem_peers_bench, default <repo>/build),
-#   PEERS (peers folder, copied), REPS (3), THREADS ("1 2"), OUT (JSON, default
-#   bench/results/scaling_<date>.json). Steps per N: 10k 3000, 50k 1000, 100k 500, 400k 300
-#   (each run 1.5-12 s: the rate, not the end state, is measured; the 100k bed does not
-#   rebuild its neighbour list in these steps). The best (shortest) run of each
-#   configuration is reported: on a shared machine the others were slowed by other work.
+#   PEERS (peers folder, copied; default ../shared/peers beside the checkout), REPS (3),
+#   THREADS ("1 2"), OUT (JSON, default bench/results/scaling_<date>.json). Steps per N:
+#   10k 3000, 50k 1000, 100k 500, 400k 300 (each run 1.5-12 s: the rate, not the end state,
+#   is measured; the 100k bed does not rebuild its neighbour list in these steps). The best
+#   (shortest) run of each configuration is reported: on a shared machine the others were
+#   slowed by other work.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/.." && pwd)
 BUILD=${BUILD:-$repo/build}
-PEERS=${PEERS:-/work/shared/peers}
+PEERS=${PEERS:-$(cd "$repo/.." && pwd)/shared/peers}
 REPS=${REPS:-3}
 THREADS=${THREADS:-"1 2"}
 OUT=${OUT:-$here/results/scaling_$(date +%Y%m%d_%H%M%S).json}

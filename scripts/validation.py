@@ -433,9 +433,9 @@ w("Every figure below from `results/cap_cover_seeds/seed<N>/summary.json` "
   "(`bash scripts/cap_cover_seeds.sh results/cap_cover_seeds $(seq 1 16)`) and "
   "`results/cap_cover_clay09_seeds/seed<N>/summary.json` "
   "(`SCENARIO=scenarios/cap_cover_clay09.toml bash scripts/cap_cover_seeds.sh "
-  "results/cap_cover_clay09_seeds $(seq 1 6)`), at the scenarios' `timestep_safety = 0.3` (docs/performance.md, "
-  "\"The timestep, session 11\") and with the walls and generation of session 13 (docs/cap_cover.md, "
-  "\"Wall stiffness\"). The paper gives no layer thickness; docs/cap_cover.md "
+  "results/cap_cover_clay09_seeds $(seq 1 6)`), at the scenarios' `timestep_safety = 0.3` (docs/cap_cover.md, "
+  "\"Timestep\") and with the walls and generation of docs/cap_cover.md, \"The model\" and "
+  "\"Wall stiffness\". The paper gives no layer thickness; docs/cap_cover.md "
   "explains the two geometries (0.5 m of clay, the default; 0.9 m, the thickness at which the "
   "end load meets the field's, so the end load there is a fit and the first crack the check).")
 w("")
