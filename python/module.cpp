@@ -23,6 +23,7 @@
 #include "claydem/core/version.h"
 #include "claydem/contact/extended_law.h"
 #include "claydem/io/scenario_reader.h"
+#include "claydem/io/table.h"
 #include "claydem/lab/build.h"
 #include "claydem/lab/laboratory.h"
 #include "claydem/lab/sanity.h"
@@ -178,44 +179,15 @@ class Model {
   double t0_ = 0.0;
 };
 
+// A results CSV as {column: numpy array} (a column of words: a list of str).
 py::dict read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) names.push_back(f);
-  }
-  std::vector<std::vector<std::string>> cols(names.size());
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream ss(line);
-    std::string f;
-    for (size_t k = 0; k < names.size(); ++k) {
-      if (!std::getline(ss, f, ',')) f.clear();
-      cols[k].push_back(f);
-    }
-  }
+  const io::Table t = io::read_csv(path);
   py::dict out;
-  for (size_t k = 0; k < names.size(); ++k) {
-    std::vector<double> num;
-    bool numeric = true;
-    for (const auto& s : cols[k]) {
-      char* end = nullptr;
-      const double v = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end != '\0') {
-        numeric = false;
-        break;
-      }
-      num.push_back(v);
-    }
-    if (numeric)
-      out[py::str(names[k])] = copy(num);
+  for (size_t k = 0; k < t.names.size(); ++k) {
+    if (t.numeric[k])
+      out[py::str(t.names[k])] = copy(t.cols[k]);
     else
-      out[py::str(names[k])] = py::cast(cols[k]);
+      out[py::str(t.names[k])] = py::cast(t.text[k]);
   }
   return out;
 }

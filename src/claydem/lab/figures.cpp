@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "claydem/io/csv.h"
+#include "claydem/io/table.h"
 #include "claydem/io/plot_png.h"
 #include "claydem/io/render_png.h"
 #include "claydem/spec/scenario.h"
@@ -35,11 +35,7 @@ io::Series series(std::string label, std::vector<double> x, std::vector<double> 
   return s;
 }
 
-std::vector<double> scaled(const std::vector<double>& v, double f) {
-  std::vector<double> out(v.size());
-  for (size_t k = 0; k < v.size(); ++k) out[k] = f * v[k];
-  return out;
-}
+using io::scaled;
 
 double num(const json& j, const char* key) {
   if (!j.contains(key) || !j[key].is_number()) return std::nan("");
@@ -60,17 +56,17 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
   };
   struct Biax {
     double pressure, s1, s3;
-    io::CsvColumns t;
+    io::Table t;
   };
   std::vector<Biax> biax;
-  const io::CsvColumns* ucs = nullptr;
-  const io::CsvColumns* ten = nullptr;
-  std::vector<io::CsvColumns> tables;
+  const io::Table* ucs = nullptr;
+  const io::Table* ten = nullptr;
+  std::vector<io::Table> tables;
   tables.reserve(summary.at("tests").size());
   for (const auto& test : summary.at("tests")) {
     const std::string f = test.at("folder"), kind = test.at("test");
     tables.push_back(io::read_csv(path_in(folder, f + "/history.csv")));
-    const io::CsvColumns& t = tables.back();
+    const io::Table& t = tables.back();
     io::Plot plot;
     if (kind == "biaxial") {
       const double P = num(test, "confining_pressure_kPa");
@@ -152,7 +148,7 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
 }
 
 std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const json& summary) {
-  const io::CsvColumns t = io::read_csv(path_in(folder, "load_curve.csv"));
+  const io::Table t = io::read_csv(path_in(folder, "load_curve.csv"));
   io::Plot plot;
   plot.title = "Cap-cover bursting test: plate load against plate displacement";
   plot.xlabel = "plate displacement (cm)";

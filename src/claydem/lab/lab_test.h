@@ -17,6 +17,7 @@
 #include "claydem/io/output_dir.h"
 #include "claydem/io/render_png.h"
 #include "claydem/io/results_csv.h"
+#include "claydem/io/table.h"
 #include "claydem/lab/run_types.h"
 #include "claydem/lab/sanity.h"
 #include "claydem/lab/stage_loop.h"
@@ -59,39 +60,9 @@ inline void set_velocity_ramped(core::Wall& w, Vec2 v, double t0, double ramp) {
 }
 
 // A test's recorded curve: named columns of numbers, one row per record.
-struct Table {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> cols;
-  explicit Table(std::vector<std::string> n) : names(std::move(n)), cols(names.size()) {}
-  void add(std::initializer_list<double> row) {
-    size_t k = 0;
-    for (double v : row) cols[k++].push_back(v);
-  }
-  const std::vector<double>& col(const std::string& n) const {
-    for (size_t k = 0; k < names.size(); ++k)
-      if (names[k] == n) return cols[k];
-    throw std::logic_error("no column " + n);
-  }
-  size_t rows() const { return cols.empty() ? 0 : cols[0].size(); }
-  void write(const std::string& path) const {
-    std::ofstream o(path);
-    o << std::setprecision(10);
-    for (size_t k = 0; k < names.size(); ++k) o << (k ? "," : "") << names[k];
-    o << "\n";
-    for (size_t r = 0; r < rows(); ++r) {
-      for (size_t k = 0; k < names.size(); ++k) o << (k ? "," : "") << cols[k][r];
-      o << "\n";
-    }
-    o.close();
-    if (!o) throw std::runtime_error("cannot write " + path + " (disk full?)");
-  }
-};
+using Table = io::Table;
 
-inline std::vector<double> scaled(const std::vector<double>& v, double f) {
-  std::vector<double> out(v.size());
-  for (size_t k = 0; k < v.size(); ++k) out[k] = f * v[k];
-  return out;
-}
+using io::scaled;
 
 // Thrown by a test stopped because another test of its series failed.
 struct Cancelled {};
