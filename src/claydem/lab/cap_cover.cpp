@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <sstream>
 
+#include "claydem/analysis/cracks.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/lab/figures.h"
 #include "claydem/io/render_png.h"
@@ -19,14 +20,6 @@ namespace {
 // The paper's figures (section "Application to a real case") and the field test (Camp 2008).
 constexpr double kFieldFirstCrack_m = 0.02, kFieldFinalLoad_kPa = 42.0, kFieldEnd_m = 0.25;
 constexpr double kPaperFirstCrack_m = 0.017, kPaperFinalLoad_kPa = 40.0, kPaperEnd_m = 0.19;
-
-struct UnionFind {
-  std::vector<int> parent;
-  int find(int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-};
 }  // namespace
 
 CapCoverReport::CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputDir& dir)
@@ -194,14 +187,10 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     dsum += 2 * p.r[i];
     ++nclay;
   }
-  const double dmean = nclay ? dsum / nclay : 0.0, thick = top - bottom;
+  const double dmean = nclay ? dsum / nclay : 0.0;
   const double link = spec_.crack_link_diameters * dmean;
   // clay-clay failures in time order, at reference positions
-  struct F {
-    double x, y, disp;
-    bool tensile;
-  };
-  std::vector<F> f;
+  std::vector<analysis::Failure> f;
   int64_t tensile = 0, shear = 0, in_sand = 0;
   for (size_t k = 0; k < sim.events.size(); ++k) {
     const auto& e = sim.events[k];
@@ -212,61 +201,24 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     f.push_back({0.5 * (ref_x_[e.id_i] + ref_x_[e.id_j]), 0.5 * (ref_y_[e.id_i] + ref_y_[e.id_j]),
                  k < event_disp_.size() ? event_disp_[k] : 0.0, t});
   }
-  UnionFind uf;
-  uf.parent.resize(f.size());
-  std::vector<int> count(f.size(), 1), first(f.size());
-  std::vector<double> ymin(f.size()), ymax(f.size());
-  int crack_root_first = -1;
-  double crack_confirmed = -1.0, through = -1.0;
-  for (size_t k = 0; k < f.size(); ++k) {
-    uf.parent[k] = static_cast<int>(k);
-    first[k] = static_cast<int>(k);
-    ymin[k] = ymax[k] = f[k].y;
-    for (size_t m = 0; m < k; ++m) {
-      if (std::hypot(f[k].x - f[m].x, f[k].y - f[m].y) >= link) continue;
-      int a = uf.find(static_cast<int>(k)), b = uf.find(static_cast<int>(m));
-      if (a == b) continue;
-      if (a < b) std::swap(a, b);
-      uf.parent[a] = b;
-      count[b] += count[a];
-      first[b] = std::min(first[b], first[a]);
-      ymin[b] = std::min(ymin[b], ymin[a]);
-      ymax[b] = std::max(ymax[b], ymax[a]);
-    }
-    const int root = uf.find(static_cast<int>(k));
-    if (crack_root_first < 0 && count[root] >= spec_.crack_min_bonds) {
-      crack_root_first = first[root];
-      crack_confirmed = f[k].disp;
-    }
-    if (through < 0.0 && count[root] >= spec_.crack_min_bonds && ymin[root] - bottom < dmean &&
-        top - ymax[root] < dmean)
-      through = f[k].disp;
-  }
+  const analysis::Cracks cr = analysis::find_cracks(f, link, spec_.crack_min_bonds, bottom, top, dmean);
   {  // every clay failure with its reference position and crack (-1: isolated)
     std::ostringstream c;
     c << "index,x_ref_m,y_ref_m,plate_displacement_m,mode,crack\n";
     c.precision(8);
-    for (size_t k = 0; k < f.size(); ++k) {
-      const int root = uf.find(static_cast<int>(k));
+    for (size_t k = 0; k < f.size(); ++k)
       c << k << "," << f[k].x << "," << f[k].y << "," << f[k].disp << ","
-        << (f[k].tensile ? "tensile" : "shear") << ","
-        << (count[root] >= spec_.crack_min_bonds ? root : -1) << "\n";
-    }
+        << (f[k].tensile ? "tensile" : "shear") << "," << cr.crack_of[k] << "\n";
     io::write_file_atomic(dir_.path("cracks.csv"), c.str());
   }
-  double depth = 0.0;
-  int ncracks = 0;
-  for (size_t k = 0; k < f.size(); ++k)
-    if (uf.find(static_cast<int>(k)) == static_cast<int>(k) && count[k] >= spec_.crack_min_bonds) {
-      ++ncracks;
-      depth = std::max(depth, std::min(1.0, (ymax[k] - ymin[k] + dmean) / thick));
-    }
+  const double crack_confirmed = cr.first_confirmed, through = cr.through, depth = cr.depth_ratio;
+  const int ncracks = cr.count;
   // load curve figures
   size_t imax = 0;
   for (size_t k = 0; k < curve_load_.size(); ++k)
     if (curve_load_[k] > curve_load_[imax]) imax = k;
   const double final_load = curve_load_.back(), final_disp = curve_d_.back();
-  const F* fc = crack_root_first >= 0 ? &f[crack_root_first] : nullptr;
+  const analysis::Failure* fc = cr.first >= 0 ? &f[cr.first] : nullptr;
   out = {{"first_crack_displacement_m", fc ? json(fc->disp) : json(nullptr)},
          {"first_crack_confirmed_at_m", crack_confirmed >= 0 ? json(crack_confirmed) : json(nullptr)},
          {"first_crack_mode", fc ? json(fc->tensile ? "tensile" : "shear") : json(nullptr)},
