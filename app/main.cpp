@@ -10,21 +10,21 @@
 // Exit status: 0 success (or stopped by --stop-after with a checkpoint), 2 bad input
 // (a damaged checkpoint included) or a run that blew up, 130 / 143 interrupted by SIGINT /
 // SIGTERM after writing a checkpoint, 1 other failures.
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
-#include <unistd.h>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "claydem/calibrate/distributed.h"
+#include "claydem/calibrate/run_calibration.h"
 #include "claydem/core/version.h"
 #include "claydem/io/keys.h"
 #include "claydem/io/scenario_reader.h"
-#include "claydem/calibrate/distributed.h"
-#include "claydem/calibrate/run_calibration.h"
 #include "claydem/lab/figures.h"
 #include "claydem/lab/laboratory.h"
 #include "claydem/lab/stage_run.h"
@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
   std::string scenario_path, out_dir;
   int threads = 0;
   bool quiet = false;
-  CLI::App* run = app.add_subcommand("run", "run a scenario (default: the built-in cap-cover bursting test)");
+  CLI::App* run =
+      app.add_subcommand("run", "run a scenario (default: the built-in cap-cover bursting test)");
   run->add_option("scenario", scenario_path, "scenario TOML file (omit for the built-in one)");
   run->add_option("--out", out_dir, "results folder (default results/<scenario name>)");
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
@@ -67,9 +68,8 @@ int main(int argc, char** argv) {
       "name or index from 0); VALUE is TOML (a string in quotes); checked as the file's own "
       "keys; repeatable";
   // (one value per --set: a vector option would otherwise take the scenario file too)
-  CLI::Option* set_opt = run->add_option("--set", sets, set_help)
-                             ->type_name("KEY=VALUE")
-                             ->allow_extra_args(false);
+  CLI::Option* set_opt =
+      run->add_option("--set", sets, set_help)->type_name("KEY=VALUE")->allow_extra_args(false);
   std::string resume_path;
   lab::RunOptions ropt;
   run->add_option("--resume", resume_path,
@@ -96,16 +96,15 @@ int main(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "validate a scenario file and exit");
   check->add_option("scenario", check_path, "scenario TOML file")->required();
   std::vector<std::string> check_sets;
-  check->add_option("--set", check_sets, set_help)
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  check->add_option("--set", check_sets, set_help)->type_name("KEY=VALUE")->allow_extra_args(false);
 
   CLI::App* keys = app.add_subcommand("keys", "print the scenario reference (Markdown)");
 
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand(
-      "plot", "redraw the standard figures of a results folder from its files (summary.json, CSV, "
-              "checkpoint.bin)");
+      "plot",
+      "redraw the standard figures of a results folder from its files (summary.json, CSV, "
+      "checkpoint.bin)");
   plot->add_option("dir", plot_dir, "results folder")->required();
 
   std::string cal_path, cal_out, cal_resume;
@@ -147,9 +146,8 @@ int main(int argc, char** argv) {
       } stop_ranks_at_exit;
       const spec::CalibrationSpec spec = io::read_calibration_file(cal_path);
       calibrate::CalibrationOptions co;
-      co.out_dir = !cal_out.empty()
-                       ? cal_out
-                       : "results/" + std::filesystem::path(cal_path).stem().string();
+      co.out_dir =
+          !cal_out.empty() ? cal_out : "results/" + std::filesystem::path(cal_path).stem().string();
       co.threads = cal_threads;
       co.quiet = cal_quiet || rk.rank > 0;
       co.resume = cal_resume;
@@ -164,21 +162,23 @@ int main(int argc, char** argv) {
                     static_cast<long long>(sc.erdf[0].spec.count),
                     sc.erdf[0].spec.clusters ? "clusters" : "discs");
       else
-        std::printf("%s: valid (%zu discs, %zu clusters, %zu ERDF samples, %zu walls, %zu "
-                    "stages)\n",
-                    check_path.c_str(), sc.discs.size(), sc.clusters.size(), sc.erdf.size(),
-                    sc.walls.size(), sc.stages.size());
+        std::printf(
+            "%s: valid (%zu discs, %zu clusters, %zu ERDF samples, %zu walls, %zu "
+            "stages)\n",
+            check_path.c_str(), sc.discs.size(), sc.clusters.size(), sc.erdf.size(),
+            sc.walls.size(), sc.stages.size());
       return 0;
     }
     if (!resume_path.empty()) {
       if (!scenario_path.empty())
-        throw spec::InputError("--resume " + resume_path + ": give a checkpoint or a scenario, not "
-                             "both (the checkpoint carries its scenario)");
+        throw spec::InputError("--resume " + resume_path +
+                               ": give a checkpoint or a scenario, not "
+                               "both (the checkpoint carries its scenario)");
       ropt.threads = threads;
       ropt.quiet = quiet;
       ropt.out_dir = out_dir;  // empty: the interrupted run's folder
-      const lab::RunReport rep = lab::resume_stages(
-          resume_path, ropt, [](const lab::SavedScenario& saved) {
+      const lab::RunReport rep =
+          lab::resume_stages(resume_path, ropt, [](const lab::SavedScenario& saved) {
             return io::read_scenario_text(saved.text, saved.file, saved.base_dir, saved.seed,
                                           saved.overrides);
           });
@@ -190,10 +190,11 @@ int main(int argc, char** argv) {
     }
     std::optional<uint64_t> seed_override;
     if (seed_opt->count() > 0) seed_override = seed;
-    spec::Scenario sc = scenario_path.empty()
-                          ? io::read_scenario_text(app::kDefaultScenario, "<built-in cap_cover.toml>",
-                                                   ".", seed_override, sets)
-                          : io::read_scenario_file(scenario_path, seed_override, sets);
+    spec::Scenario sc =
+        scenario_path.empty()
+            ? io::read_scenario_text(app::kDefaultScenario, "<built-in cap_cover.toml>", ".",
+                                     seed_override, sets)
+            : io::read_scenario_file(scenario_path, seed_override, sets);
     lab::RunOptions opt = ropt;
     opt.threads = threads;
     opt.quiet = quiet;

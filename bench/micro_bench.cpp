@@ -164,13 +164,28 @@ void prepare(step::Simulation& s, KernelArgs& k) {
   auto& p = s.particles;
   auto& c = s.contacts;
   k.columns.assign(s.laws);
-  k.args = contact::PairArgs{p.x.data(), p.y.data(), p.r.data(), p.vx.data(), p.vy.data(),
-                             p.omega.data(), p.mass_eff.data(), p.material.data(),
-                             static_cast<int64_t>(p.size()), c.i.data(), c.j.data(),
-                             c.fs.data(), c.fn.data(), c.flags.data(), c.force.data(),
-                             s.laws.data(), &k.columns, static_cast<int32_t>(s.materials.size()),
-                             s.settings.dt, c.law.empty() ? nullptr : c.law.data(),
-                             c.ext.empty() ? nullptr : c.ext.data(), c.ext_stride,
+  k.args = contact::PairArgs{p.x.data(),
+                             p.y.data(),
+                             p.r.data(),
+                             p.vx.data(),
+                             p.vy.data(),
+                             p.omega.data(),
+                             p.mass_eff.data(),
+                             p.material.data(),
+                             static_cast<int64_t>(p.size()),
+                             c.i.data(),
+                             c.j.data(),
+                             c.fs.data(),
+                             c.fn.data(),
+                             c.flags.data(),
+                             c.force.data(),
+                             s.laws.data(),
+                             &k.columns,
+                             static_cast<int32_t>(s.materials.size()),
+                             s.settings.dt,
+                             c.law.empty() ? nullptr : c.law.data(),
+                             c.ext.empty() ? nullptr : c.ext.data(),
+                             c.ext_stride,
                              c.moment.empty() ? nullptr : c.moment.data()};
 }
 
@@ -201,9 +216,9 @@ void BM_PairKernel(benchmark::State& st) {
   contact::set_vector_lanes(8);
   st.counters["contacts"] = static_cast<double>(nc);
   st.counters["live"] = static_cast<double>(s.contacts_touching());
-  st.counters["s_per_contact"] = benchmark::Counter(
-      static_cast<double>(nc) * st.iterations(),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  st.counters["s_per_contact"] =
+      benchmark::Counter(static_cast<double>(nc) * st.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace

@@ -6,10 +6,11 @@
 //
 // State files: P1 <data>/p1_N<N>.xyr (make it with 'python3 gen.py p1 N' in a copy of the
 // peers folder), P2 <data>/p2_100x100.xyr, P3 <data>/p3_N<N>.xyr; --file overrides.
-// Defaults: --data the folder CMake's CLAYDEM_PEERS_DIR names (../shared/peers beside the checkout), steps 20000 (P1) / 10000 (P2, P3), threads 1, reps 1.
-// Each repetition builds a fresh Simulation from the file (setup: reading, bonding, and
-// the first neighbour build are NOT timed, as LAMMPS's "Loop time"), then times the
-// step loop only. particle-steps/s = N * steps / loop time.
+// Defaults: --data the folder CMake's CLAYDEM_PEERS_DIR names (../shared/peers beside the
+// checkout), steps 20000 (P1) / 10000 (P2, P3), threads 1, reps 1. Each repetition builds a fresh
+// Simulation from the file (setup: reading, bonding, and the first neighbour build are NOT timed,
+// as LAMMPS's "Loop time"), then times the step loop only. particle-steps/s = N * steps / loop
+// time.
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -47,15 +48,15 @@ long long proc_status_bytes(const char* key) {
 }
 
 struct Usage {
-  double cpu_s;     // user + system CPU time of the process
-  long nivcsw;      // involuntary context switches (preempted: the machine was busy)
+  double cpu_s;  // user + system CPU time of the process
+  long nivcsw;   // involuntary context switches (preempted: the machine was busy)
 };
 Usage usage_now() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return {u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec +
-              1e-6 * u.ru_stime.tv_usec,
-          u.ru_nivcsw};
+  return {
+      u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec,
+      u.ru_nivcsw};
 }
 
 // 1-minute load average of the machine (others' work included).
@@ -84,17 +85,28 @@ int main(int argc, char** argv) {
       if (a + 1 >= argc) usage("missing value after " + k);
       return argv[++a];
     };
-    if (k == "--problem") problem = val();
-    else if (k == "--n") n = std::stoll(val());
-    else if (k == "--steps") steps = std::stoll(val());
-    else if (k == "--threads") threads = std::stoi(val());
-    else if (k == "--reps") reps = std::stoi(val());
-    else if (k == "--json") json_path = val();
-    else if (k == "--data") data_dir = val();
-    else if (k == "--file") file = val();
-    else if (k == "--damping") damping_name = val();
-    else if (k == "-h" || k == "--help") usage("help");
-    else usage("unknown argument " + k);
+    if (k == "--problem")
+      problem = val();
+    else if (k == "--n")
+      n = std::stoll(val());
+    else if (k == "--steps")
+      steps = std::stoll(val());
+    else if (k == "--threads")
+      threads = std::stoi(val());
+    else if (k == "--reps")
+      reps = std::stoi(val());
+    else if (k == "--json")
+      json_path = val();
+    else if (k == "--data")
+      data_dir = val();
+    else if (k == "--file")
+      file = val();
+    else if (k == "--damping")
+      damping_name = val();
+    else if (k == "-h" || k == "--help")
+      usage("help");
+    else
+      usage("unknown argument " + k);
   }
   if (problem != "p1" && problem != "p2" && problem != "p3") usage("--problem p1|p2|p3");
   if (damping_name != "local" && damping_name != "viscous") usage("--damping local|viscous");
@@ -165,11 +177,12 @@ int main(int argc, char** argv) {
     std::printf(
         "%s N=%lld steps=%lld threads=%d rep %d/%d: loop %.3f s  %.4g s/step  %.4g particle-steps/s"
         "  z0=%.4f z=%.4f rebuilds=%lld KE=%.3g J hash=%s cpu/wall=%.2f nivcsw=%ld load=%.2f%s\n",
-        problem.c_str(), static_cast<long long>(N), static_cast<long long>(steps), threads,
-        rep + 1, reps, loop, loop / steps, static_cast<double>(N) * steps / loop,
-        r["z0"].get<double>(), r["z"].get<double>(),
-        static_cast<long long>(r["rebuilds"].get<int64_t>()), r["kinetic_J"].get<double>(),
-        hash, (u1.cpu_s - u0.cpu_s) / loop, u1.nivcsw - u0.nivcsw, load0, problem == "p2" ? (" bonds=" + std::to_string(s.bonds_intact()) + "/" +
+        problem.c_str(), static_cast<long long>(N), static_cast<long long>(steps), threads, rep + 1,
+        reps, loop, loop / steps, static_cast<double>(N) * steps / loop, r["z0"].get<double>(),
+        r["z"].get<double>(), static_cast<long long>(r["rebuilds"].get<int64_t>()),
+        r["kinetic_J"].get<double>(), hash, (u1.cpu_s - u0.cpu_s) / loop, u1.nivcsw - u0.nivcsw,
+        load0,
+        problem == "p2" ? (" bonds=" + std::to_string(s.bonds_intact()) + "/" +
                            std::to_string(pb.bonds_installed))
                               .c_str()
                         : "");

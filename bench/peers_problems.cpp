@@ -50,10 +50,14 @@ XyrFile read_xyr(const std::string& path) {
     if (hash != "#") throw std::runtime_error(path + ": header must start with '#'");
     double v;
     while (h >> key >> v) {
-      if (key == "N") f.n = static_cast<int64_t>(v);
-      else if (key == "W") f.W = v;
-      else if (key == "H") f.H = v;
-      else if (key == "rho") f.rho = v;
+      if (key == "N")
+        f.n = static_cast<int64_t>(v);
+      else if (key == "W")
+        f.W = v;
+      else if (key == "H")
+        f.H = v;
+      else if (key == "rho")
+        f.rho = v;
     }
   }
   if (f.n <= 0 || !(f.W > 0.0)) throw std::runtime_error(path + ": bad header: " + line);
@@ -151,7 +155,8 @@ size_t public_state_bytes(const step::Simulation& s) {
     b += cap(*v);
   b += cap(p.material) + cap(p.body) + cap(p.fixity) + cap(p.id);
   const auto& c = s.contacts;
-  b += cap(c.i) + cap(c.j) + cap(c.fs) + cap(c.fn) + cap(c.flags) + cap(c.force) + cap(c.start) + cap(c.jstart) + cap(c.jlist);
+  b += cap(c.i) + cap(c.j) + cap(c.fs) + cap(c.fn) + cap(c.flags) + cap(c.force) + cap(c.start) +
+       cap(c.jstart) + cap(c.jlist);
   const auto& w = s.wall_contacts;
   b += cap(w.p) + cap(w.w) + cap(w.fs) + cap(w.fn) + cap(w.flags) + cap(w.fx) + cap(w.fy) +
        cap(w.tq) + cap(w.start);

@@ -1,4 +1,5 @@
-// claydem bench: the peers' benchmark problems P1, P2, P3 (../shared/peers/README.md beside the checkout).
+// claydem bench: the peers' benchmark problems P1, P2, P3 (../shared/peers/README.md beside the
+// checkout).
 //
 // Loads a peers' .xyr state file (line 1 '# <kind> N <N> W <W> H <H> rho 2000', then one
 // 'x y r' line per particle, particle id = line number) into a Simulation set up with the
@@ -42,8 +43,8 @@ constexpr double kSkin = 0.005;
 constexpr double kLocalDamping = 0.2;
 constexpr double kViscousBeta = 0.18;
 // P2
-constexpr double kPlatenSpeed = 0.05;        // m/s, top platen moving down
-constexpr double kBondStrengthPa = 1e8;      // strength x pi r^2 = 31.4 kN per bond
+constexpr double kPlatenSpeed = 0.05;    // m/s, top platen moving down
+constexpr double kBondStrengthPa = 1e8;  // strength x pi r^2 = 31.4 kN per bond
 
 struct Problem {
   step::Simulation sim;

@@ -8,10 +8,10 @@
 // rows may change after a step (reordering by cell): `id` gives each row's identity.
 // Contacts, events and walls are returned as copies (their arrays are rebuilt as contacts
 // come and go).
-#include <bit>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <bit>
 
 #include <omp.h>
 
@@ -20,8 +20,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "claydem/core/version.h"
 #include "claydem/contact/extended_law.h"
+#include "claydem/core/version.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/table.h"
 #include "claydem/lab/build.h"
@@ -75,7 +75,7 @@ std::string toml_text(const py::handle& v) {
     return out + "]";
   }
   throw spec::InputError("override value " + py::repr(v).cast<std::string>() +
-                       ": give a bool, int, float, str or a list of those");
+                         ": give a bool, int, float, str or a list of those");
 }
 
 // `overrides`: None, a dict {"simulation.timestep_safety": 0.3, ...} or a list of
@@ -93,7 +93,7 @@ std::vector<std::string> override_list(const py::object& overrides) {
 }
 
 spec::Scenario load(const std::string& path, std::optional<uint64_t> seed,
-                  const py::object& overrides) {
+                    const py::object& overrides) {
   return io::read_scenario_file(path, seed, override_list(overrides));
 }
 
@@ -101,7 +101,8 @@ class Model {
  public:
   explicit Model(spec::Scenario sc, bool quiet) : sc_(std::move(sc)), quiet_(quiet) {
     if (sc_.lab.enabled)
-      throw std::invalid_argument(sc_.file + ": a [lab] scenario runs with claydem.run(), not as a Model");
+      throw std::invalid_argument(sc_.file +
+                                  ": a [lab] scenario runs with claydem.run(), not as a Model");
     sim_ = lab::build_simulation(sc_, quiet);
     region_ = lab::model_region(sim_);
   }
@@ -113,7 +114,8 @@ class Model {
     if (py::isinstance<py::int_>(stage)) {
       const int k = stage.cast<int>();
       if (k < 0 || static_cast<size_t>(k) >= sc_.stages.size())
-        throw py::index_error("stage " + std::to_string(k) + " of " + std::to_string(sc_.stages.size()));
+        throw py::index_error("stage " + std::to_string(k) + " of " +
+                              std::to_string(sc_.stages.size()));
       return k;
     }
     const std::string name = stage.cast<std::string>();
@@ -148,7 +150,8 @@ class Model {
       const py::object& callback;
       const py::object& self;
       int64_t every;
-      PythonHooks(const py::object& c, const py::object& s, int64_t e) : callback(c), self(s), every(e) {}
+      PythonHooks(const py::object& c, const py::object& s, int64_t e)
+          : callback(c), self(s), every(e) {}
       std::string after_step(lab::StageView& v) override {
         if (callback.is_none() || every <= 0 || v.n % every != 0) return {};
         py::gil_scoped_acquire gil;
@@ -261,8 +264,9 @@ PYBIND11_MODULE(claydem, m) {
   m.def("read_csv", &read_csv, py::arg("path"),
         "A CSV file of a results folder (history.csv, events.csv, ...) as a dict of columns: "
         "numpy arrays for numeric columns, lists of strings otherwise.");
-  m.def("set_threads", [](int n) { omp_set_num_threads(n); }, py::arg("n"),
-        "OpenMP threads for the following runs and steps.");
+  m.def(
+      "set_threads", [](int n) { omp_set_num_threads(n); }, py::arg("n"),
+      "OpenMP threads for the following runs and steps.");
 
   py::class_<Model>(m, "Model",
                     "A built model (particles generated, walls placed) to step and inspect.")
@@ -270,11 +274,12 @@ PYBIND11_MODULE(claydem, m) {
       .def_property_readonly("scenario", &Model::scenario)
       .def_property_readonly("time", [](Model& s) { return s.sim().time; })
       .def_property_readonly("step_count", [](Model& s) { return s.sim().step_count; })
-      .def_property("dt", [](Model& s) { return s.sim().settings.dt; },
-                    [](Model& s, double dt) {
-                      if (!(dt > 0.0)) throw py::value_error("dt must be > 0");
-                      s.sim().settings.dt = dt;
-                    })
+      .def_property(
+          "dt", [](Model& s) { return s.sim().settings.dt; },
+          [](Model& s, double dt) {
+            if (!(dt > 0.0)) throw py::value_error("dt must be > 0");
+            s.sim().settings.dt = dt;
+          })
       .def_property_readonly("stable_dt", [](Model& s) { return s.sim().estimate_timestep(1.0); })
       .def("start_stage", &Model::start_stage, py::arg("stage"),
            "Applies a stage's start (damping, wall controls, timestep, bonds); returns the bonds "
@@ -348,7 +353,8 @@ PYBIND11_MODULE(claydem, m) {
                 const double* row = c.ext_row(k);
                 const uint32_t mask = contact::ext_mask(row);
                 moment[k] = c.moment[k];
-                if (mask & contact::kFjActive) elements[k] = std::popcount(mask & ~contact::kFjActive);
+                if (mask & contact::kFjActive)
+                  elements[k] = std::popcount(mask & ~contact::kFjActive);
               }
             d["moment"] = copy(moment);
             d["bonded_elements"] = copy(elements);
@@ -387,22 +393,23 @@ PYBIND11_MODULE(claydem, m) {
             return d;
           },
           "Every bond failure so far (as events.csv).")
-      .def("walls",
-           [](Model& s) {
-             py::list out;
-             for (const auto& w : s.sim().walls) {
-               py::dict d;
-               d["name"] = w.name;
-               d["force"] = py::make_tuple(w.force.x, w.force.y);
-               d["displacement"] = py::make_tuple(w.displacement.x, w.displacement.y);
-               d["velocity"] = py::make_tuple(w.velocity.x, w.velocity.y);
-               d["contacts"] = w.contacts;
-               out.append(d);
-             }
-             return out;
-           },
-           "Every wall: name, force the particles exert on it (N/m), displacement, velocity, "
-           "contacts.")
+      .def(
+          "walls",
+          [](Model& s) {
+            py::list out;
+            for (const auto& w : s.sim().walls) {
+              py::dict d;
+              d["name"] = w.name;
+              d["force"] = py::make_tuple(w.force.x, w.force.y);
+              d["displacement"] = py::make_tuple(w.displacement.x, w.displacement.y);
+              d["velocity"] = py::make_tuple(w.velocity.x, w.velocity.y);
+              d["contacts"] = w.contacts;
+              out.append(d);
+            }
+            return out;
+          },
+          "Every wall: name, force the particles exert on it (N/m), displacement, velocity, "
+          "contacts.")
       .def(
           "set_wall_velocity",
           [](Model& s, const std::string& name, double vx, double vy) {

@@ -27,7 +27,8 @@ std::vector<int64_t> bounds(Balancer& bal, int nt) {
     int64_t b0, b1;
     bal.share(t, nt, b0, b1);
     if (t == 0) out.push_back(b0);
-    EXPECT_EQ(b0, out.back()) << "share " << t << " of " << nt << " does not start where the last ended";
+    EXPECT_EQ(b0, out.back()) << "share " << t << " of " << nt
+                              << " does not start where the last ended";
     out.push_back(b1);
   }
   return out;

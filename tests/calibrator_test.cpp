@@ -14,26 +14,29 @@ using namespace claydem::calibrate;
 // the targets, from bounds an order of magnitude wide.
 Figures clay_like(const std::vector<double>& x) {
   const double kn = x[0], an = x[1], as = x[2];
-  return {{"E", 0.38e-6 * kn},                 // MPa, kn in N/m
-          {"Rt", 0.18e-3 * an},                // kPa
+  return {{"E", 0.38e-6 * kn},                  // MPa, kn in N/m
+          {"Rt", 0.18e-3 * an},                 // kPa
           {"Rc", 0.5e-3 * an + 0.12e-3 * as}};  // kPa
 }
 
 TEST(Calibrator, RecoversKnownParametersOfASyntheticModel) {
   const std::vector<double> truth{7.9e6, 5.5e4, 9.0e5};
   const Figures t = clay_like(truth);
-  const std::vector<FreeParameter> free{{"kn", 1e6, 1e8, 1e7}, {"an", 1e4, 1e6, 1e5},
-                                        {"as", 1e5, 1e7, 4e5}};
+  const std::vector<FreeParameter> free{
+      {"kn", 1e6, 1e8, 1e7}, {"an", 1e4, 1e6, 1e5}, {"as", 1e5, 1e7, 4e5}};
   const std::vector<Target> targets{{"E", t.at("E"), 1.0, 0.01, "kn"},
                                     {"Rt", t.at("Rt"), 1.0, 0.01, "an"},
                                     {"Rc", t.at("Rc"), 1.0, 0.01, ""}};
   Options opt;
   opt.max_evaluations = 80;
   int calls = 0;
-  const Result r = calibrate(free, targets, [&](const std::vector<double>& x) {
-    ++calls;
-    return clay_like(x);
-  }, opt);
+  const Result r = calibrate(
+      free, targets,
+      [&](const std::vector<double>& x) {
+        ++calls;
+        return clay_like(x);
+      },
+      opt);
   ASSERT_TRUE(r.all_met) << r.stop_reason;
   const auto& b = r.evaluations[r.best];
   for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(b.params[k], truth[k], 0.03 * truth[k]) << k;
@@ -53,9 +56,8 @@ TEST(Calibrator, IncompatibleTargetsAreReportedNotSilentlyMissed) {
     return Figures{{"E", 0.38e-6 * x[0]}, {"Rt", 0.18e-3 * x[1]}, {"Rc", 0.72e-3 * x[1]}};
   };
   const std::vector<FreeParameter> free{{"kn", 1e6, 1e8, 1e7}, {"an", 1e4, 1e6, 1e5}};
-  const std::vector<Target> targets{{"E", 3.0, 1.0, 0.05, "kn"},
-                                    {"Rt", 10.0, 1.0, 0.05, "an"},
-                                    {"Rc", 170.0, 1.0, 0.05, ""}};
+  const std::vector<Target> targets{
+      {"E", 3.0, 1.0, 0.05, "kn"}, {"Rt", 10.0, 1.0, 0.05, "an"}, {"Rc", 170.0, 1.0, 0.05, ""}};
   Options opt;
   opt.max_evaluations = 40;
   const Result r = calibrate(free, targets, model, opt);
@@ -75,7 +77,8 @@ TEST(Calibrator, IncompatibleTargetsAreReportedNotSilentlyMissed) {
     for (size_t b = a + 1; b < r.evaluations.size(); ++b) {
       bool same = true;
       for (size_t k = 0; k < 2; ++k)
-        same = same && std::abs(r.evaluations[a].params[k] / r.evaluations[b].params[k] - 1.0) < 1e-12;
+        same =
+            same && std::abs(r.evaluations[a].params[k] / r.evaluations[b].params[k] - 1.0) < 1e-12;
       EXPECT_FALSE(same) << "evaluations " << a << " and " << b << " repeat a point";
     }
   // the compromise lies between the two single-target optima (a_n = 5.6e4 for Rt,
@@ -186,7 +189,8 @@ TEST(Calibrator, FrictionAngleStructureScalesMuByTheTangents) {
   EXPECT_EQ(structure_factor(e, -1.0), 0.0);
   Options opt;
   opt.max_evaluations = 30;
-  const Result r = calibrate({{"kn", 1e7, 2e8, 2e7}, {"mu", 0.15, 1.5, 0.25}}, {e, phi}, model, opt);
+  const Result r =
+      calibrate({{"kn", 1e7, 2e8, 2e7}, {"mu", 0.15, 1.5, 0.25}}, {e, phi}, model, opt);
   ASSERT_TRUE(r.all_met) << r.stop_reason;
   // the start is 7 deg short; the structure rounds alone bring phi within 0.3 deg
   ASSERT_GE(r.evaluations.size(), 4u);
@@ -198,11 +202,14 @@ TEST(Calibrator, FrictionAngleStructureScalesMuByTheTangents) {
 
 TEST(Calibrator, BadInput) {
   auto model = [](const std::vector<double>&) { return Figures{{"E", 1.0}}; };
-  EXPECT_THROW(calibrate({{"kn", 0.0, 1.0, 0.5}}, {{"E", 1.0, 1.0, 0.05, ""}}, model, {}), std::invalid_argument);
-  EXPECT_THROW(calibrate({{"kn", 1.0, 2.0, 1.5}}, {{"E", 0.0, 1.0, 0.05, ""}}, model, {}), std::invalid_argument);
+  EXPECT_THROW(calibrate({{"kn", 0.0, 1.0, 0.5}}, {{"E", 1.0, 1.0, 0.05, ""}}, model, {}),
+               std::invalid_argument);
+  EXPECT_THROW(calibrate({{"kn", 1.0, 2.0, 1.5}}, {{"E", 0.0, 1.0, 0.05, ""}}, model, {}),
+               std::invalid_argument);
   EXPECT_THROW(calibrate({{"kn", 1.0, 2.0, 1.5}}, {{"E", 1.0, 1.0, 0.05, "an"}}, model, {}),
                std::invalid_argument);
-  EXPECT_THROW(calibrate({{"kn", 1.0, 2.0, 1.5}}, {{"Rt", 1.0, 1.0, 0.05, ""}}, model, {}), std::invalid_argument);
+  EXPECT_THROW(calibrate({{"kn", 1.0, 2.0, 1.5}}, {{"Rt", 1.0, 1.0, 0.05, ""}}, model, {}),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -111,8 +111,8 @@ TEST(Checkpoint, EveryTruncationOfTheStateIsRefused) {
 
 class CheckpointFile : public ::testing::Test {
  protected:
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("claydem_ckpt_" + std::to_string(::getpid()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("claydem_ckpt_" + std::to_string(::getpid()));
   void SetUp() override { std::filesystem::create_directories(dir); }
   void TearDown() override { std::filesystem::remove_all(dir); }
   std::string path(const char* name) const { return (dir / name).string(); }
@@ -175,7 +175,8 @@ TEST_F(CheckpointFile, RoundTripAndRefusals) {
   version[20] = static_cast<char>(io::kCheckpointVersion + 1);
   spit(path("version.bin"), version);
   const std::string mv = refusal(path("version.bin"));
-  EXPECT_NE(mv.find("version " + std::to_string(io::kCheckpointVersion + 1)), std::string::npos) << mv;
+  EXPECT_NE(mv.find("version " + std::to_string(io::kCheckpointVersion + 1)), std::string::npos)
+      << mv;
 
   spit(path("scenario.bin"), "[simulation]\nseed = 1\n");
   EXPECT_NE(refusal(path("scenario.bin")).find("not a claydem checkpoint"), std::string::npos);

@@ -11,9 +11,9 @@
 // of `claydem keys`.
 #include <gtest/gtest.h>
 
-#include "claydem/io/output_dir.h"
 #include <sys/wait.h>
 #include <unistd.h>
+#include "claydem/io/output_dir.h"
 
 #include <algorithm>
 #include <atomic>
@@ -76,8 +76,8 @@ struct Result {
 // Runs `claydem ARGS` with stdout and stderr captured into files of `tmp`.
 Result claydem(const std::string& args, const TempDir& tmp) {
   const fs::path out = tmp.path() / "stdout.txt", err = tmp.path() / "stderr.txt";
-  const std::string cmd = quote(CLAYDEM_BINARY) + " " + args + " >" + quote(out.string()) +
-                          " 2>" + quote(err.string()) + " </dev/null";
+  const std::string cmd = quote(CLAYDEM_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" +
+                          quote(err.string()) + " </dev/null";
   const int rc = std::system(cmd.c_str());
   Result r;
   r.status = (rc != -1 && WIFEXITED(rc)) ? WEXITSTATUS(rc) : -1;
@@ -123,13 +123,13 @@ std::vector<std::string> output_leftovers(const fs::path& out) {
 // The bad-input corpus.
 
 struct BadCase {
-  const char* file;      // under tests/data/bad/
-  const char* key;       // key (or section) the message must name; nullptr: none applies
-  bool range;            // a range error: the message must say "allowed ..."
+  const char* file;                 // under tests/data/bad/
+  const char* key;                  // key (or section) the message must name; nullptr: none applies
+  bool range;                       // a range error: the message must say "allowed ..."
   std::vector<std::string> expect;  // further substrings ("a|b": either)
   const char* csv = nullptr;        // the CSV file the error is in, if any
-  bool has_line = true;  // false only where no line exists (the file does not exist)
-  bool by_check = true;  // false: found only when the model is built (claydem run), not
+  bool has_line = true;             // false only where no line exists (the file does not exist)
+  bool by_check = true;             // false: found only when the model is built (claydem run), not
                          // by claydem check (which reads and validates, generating nothing)
 };
 
@@ -237,12 +237,14 @@ const std::vector<BadCase> kBadCases = {
 // clang-format on
 
 // Files of tests/data/bad/ that are not bad-input cases of the table.
-const std::set<std::string> kNotInputCases = {
-    "blowup_tiny_density.toml", "blowup_large_timestep.toml", "blowup_soft_contact.toml",
-    "blowup_thrown_out.toml"};
+const std::set<std::string> kNotInputCases = {"blowup_tiny_density.toml",
+                                              "blowup_large_timestep.toml",
+                                              "blowup_soft_contact.toml", "blowup_thrown_out.toml"};
 
 // Test names show the file, not the bytes of the struct.
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.file; }
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << c.file;
+}
 
 class CliBadInput : public ::testing::TestWithParam<BadCase> {};
 
@@ -254,9 +256,8 @@ TEST_P(CliBadInput, RunExits2WithFileLineKeyAndLeavesNoOutput) {
   }
   TempDir tmp;
   const fs::path out = tmp.path() / "results";
-  const Result r = claydem("run " + quote(scenario.string()) + " --out " + quote(out.string()) +
-                               " --quiet",
-                           tmp);
+  const Result r = claydem(
+      "run " + quote(scenario.string()) + " --out " + quote(out.string()) + " --quiet", tmp);
   const std::string& m = r.err;
   SCOPED_TRACE("stderr: " + m);
   EXPECT_EQ(r.status, 2);
@@ -322,8 +323,8 @@ TEST(CliBadInputOutDir, ExistingOutputFolderIsLeftAlone) {
   const fs::path out = tmp.path() / "results";
   fs::create_directories(out);
   std::ofstream(out / "summary.json") << "{\"old\": true}\n";
-  const Result r = claydem("run " + quote((kBad / "negative_density.toml").string()) +
-                               " --out " + quote(out.string()) + " --quiet",
+  const Result r = claydem("run " + quote((kBad / "negative_density.toml").string()) + " --out " +
+                               quote(out.string()) + " --quiet",
                            tmp);
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_EQ(slurp(out / "summary.json"), "{\"old\": true}\n");
@@ -331,8 +332,7 @@ TEST(CliBadInputOutDir, ExistingOutputFolderIsLeftAlone) {
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++n;
   EXPECT_EQ(n, 1u);
   for (const auto& e : fs::directory_iterator(tmp.path())) {
-    EXPECT_EQ(e.path().filename().string().rfind("results.", 0), std::string::npos)
-        << e.path();
+    EXPECT_EQ(e.path().filename().string().rfind("results.", 0), std::string::npos) << e.path();
   }
 }
 
@@ -403,13 +403,15 @@ TEST(CliBlowUp, TheLikelyCauseFollowsTheSymptom) {
              {"too large for the stiffness"}}}) {
     TempDir tmp;
     const fs::path out = tmp.path() / "results";
-    const Result r = claydem("run " + quote((kBad / c.file).string()) + " --out " +
-                                 quote(out.string()) + " --quiet",
-                             tmp);
+    const Result r = claydem(
+        "run " + quote((kBad / c.file).string()) + " --out " + quote(out.string()) + " --quiet",
+        tmp);
     EXPECT_EQ(r.status, 2) << c.file << ": " << r.err;
     EXPECT_NE(r.err.find(c.file), std::string::npos) << r.err;
-    for (const auto& e : c.expect) EXPECT_NE(r.err.find(e), std::string::npos) << e << " in " << r.err;
-    for (const auto& e : c.not_expect) EXPECT_EQ(r.err.find(e), std::string::npos) << e << " in " << r.err;
+    for (const auto& e : c.expect)
+      EXPECT_NE(r.err.find(e), std::string::npos) << e << " in " << r.err;
+    for (const auto& e : c.not_expect)
+      EXPECT_EQ(r.err.find(e), std::string::npos) << e << " in " << r.err;
     EXPECT_FALSE(fs::exists(out));
     expect_no_non_finite_output(tmp.path());
   }
@@ -422,8 +424,9 @@ TEST(CliFullDisk, WriteFailureIsAnErrorAndNoResultsFolderAppears) {
   TempDir tmp;
   const fs::path out = tmp.path() / "results";
   const fs::path err = tmp.path() / "stderr.txt";
-  const std::string cmd = "sh -c 'ulimit -f 20; trap \"\" XFSZ; exec " + std::string(CLAYDEM_BINARY) +
-                          " run " + (fs::path(CLAYDEM_SOURCE_DIR) / "scenarios" / "demo.toml").string() +
+  const std::string cmd = "sh -c 'ulimit -f 20; trap \"\" XFSZ; exec " +
+                          std::string(CLAYDEM_BINARY) + " run " +
+                          (fs::path(CLAYDEM_SOURCE_DIR) / "scenarios" / "demo.toml").string() +
                           " --quiet --out " + out.string() + "' 2> " + err.string();
   const int rc = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(rc));
@@ -484,10 +487,9 @@ nlohmann::json read_json(const fs::path& p) {
 TEST(CliRun, DemoWritesAllResultsAndEventsMatchSummary) {
   TempDir tmp;
   const fs::path out = tmp.path() / "demo";
-  const Result r = claydem(
-      "run " + quote((kSource / "scenarios" / "demo.toml").string()) + " --out " +
-          quote(out.string()) + " --quiet",
-      tmp);
+  const Result r = claydem("run " + quote((kSource / "scenarios" / "demo.toml").string()) +
+                               " --out " + quote(out.string()) + " --quiet",
+                           tmp);
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f :
        {"summary.json", "history.csv", "events.csv", "particles_final.csv", "final.png"}) {
@@ -516,10 +518,10 @@ TEST(CliRun, StateHashDoesNotDependOnThreads) {
     std::string name = "threads";
     name += std::to_string(t);
     const fs::path out = tmp.path() / name;
-    const Result r = claydem("run " + quote((kSource / "scenarios" / "demo.toml").string()) +
-                                 " --out " + quote(out.string()) + " --threads " +
-                                 std::to_string(t) + " --quiet",
-                             tmp);
+    const Result r =
+        claydem("run " + quote((kSource / "scenarios" / "demo.toml").string()) + " --out " +
+                    quote(out.string()) + " --threads " + std::to_string(t) + " --quiet",
+                tmp);
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json s = read_json(out / "summary.json");
     EXPECT_EQ(s.at("threads").get<int>(), t);
@@ -534,7 +536,8 @@ TEST(CliRun, StateHashDoesNotDependOnThreads) {
 TEST(CliSet, OverridesTakeOneValueEachAndABadOneIsBadInput) {
   TempDir tmp;
   const std::string demo = quote((kSource / "scenarios" / "demo.toml").string());
-  Result r = claydem("check --set simulation.seed=4 " + demo + " --set simulation.timestep_safety=0.3", tmp);
+  Result r = claydem(
+      "check --set simulation.seed=4 " + demo + " --set simulation.timestep_safety=0.3", tmp);
   EXPECT_EQ(r.status, 0) << r.err;
   const fs::path out = tmp.path() / "bad_set";
   r = claydem("run --set simulation.timestep_safety=2 " + demo + " --out " + quote(out.string()) +
@@ -542,7 +545,8 @@ TEST(CliSet, OverridesTakeOneValueEachAndABadOneIsBadInput) {
               tmp);
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("--set simulation.timestep_safety=2: key 'simulation.timestep_safety' = 2"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("allowed (0, 1]"), std::string::npos) << r.err;
   for (const auto& e : fs::directory_iterator(tmp.path()))
     EXPECT_NE(e.path().filename().string().rfind("bad_set", 0), 0u) << e.path();

@@ -74,8 +74,8 @@ TEST(ClusterMass, TouchingPairIsParallelAxisSum) {
   const auto p = core::union_of_discs(d);
   const double a1 = kPi * r1 * r1, a2 = kPi * r2 * r2, A = a1 + a2;
   const double cx = a2 * (r1 + r2) / A;
-  const double J = 0.5 * a1 * r1 * r1 + a1 * cx * cx + 0.5 * a2 * r2 * r2 +
-                   a2 * (r1 + r2 - cx) * (r1 + r2 - cx);
+  const double J =
+      0.5 * a1 * r1 * r1 + a1 * cx * cx + 0.5 * a2 * r2 * r2 + a2 * (r1 + r2 - cx) * (r1 + r2 - cx);
   EXPECT_NEAR(p.area / A, 1.0, 1e-13);
   EXPECT_NEAR(p.centroid.x, cx, 1e-15);
   EXPECT_NEAR(p.polar_moment / J, 1.0, 1e-12);
@@ -103,8 +103,8 @@ TEST(ClusterMotion, FallingSpinningClusterKeepsItsShape) {
   EXPECT_NEAR(s.clusters.y[b], y0 - 0.5 * 9.81 * t * t, 9.81 * t * s.settings.dt);
   for (int k = 0; k < 30000; ++k) {
     s.step();
-    const double d = std::hypot(s.particles.x[1] - s.particles.x[0],
-                                s.particles.y[1] - s.particles.y[0]);
+    const double d =
+        std::hypot(s.particles.x[1] - s.particles.x[0], s.particles.y[1] - s.particles.y[0]);
     worst = std::max(worst, std::abs(d - d0) / d0);
   }
   EXPECT_LT(worst, 1e-12);
@@ -176,8 +176,8 @@ TEST(ClusterOrder, SortedByMembersWithBodiesAndMotionKept) {
     s.settings.dt = s.estimate_timestep(0.2);
     return s;
   };
-  auto sorted = make(1);      // reorders (particles by cell, then clusters) at every rebuild
-  auto unsorted = make(0);    // never reorders
+  auto sorted = make(1);    // reorders (particles by cell, then clusters) at every rebuild
+  auto unsorted = make(0);  // never reorders
   for (int k = 0; k < 3000; ++k) {
     sorted.step();
     unsorted.step();

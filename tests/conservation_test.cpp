@@ -104,7 +104,7 @@ step::Simulation falling_packing(double mu, double beta, double alpha) {
   s.settings.gravity = {0.0, -9.81};
   s.settings.local_damping = alpha;
   s.laws[0].beta = beta;
-  s.walls[1].p0.y += 0.05;  // lid lifted: the packing falls
+  s.walls[1].p0.y += 0.05;             // lid lifted: the packing falls
   s.walls[3].velocity = {-0.05, 0.0};  // the right wall pushes in
   return s;
 }
@@ -120,7 +120,8 @@ TEST(Energy, GravityAndMovingWallBalanceUndamped) {
 }
 
 TEST(Energy, ViscousAndLocalDampingAreCountedInTheBalance) {
-  for (const auto& [beta, alpha] : {std::pair{0.3, 0.0}, std::pair{0.0, 0.5}, std::pair{0.2, 0.7}}) {
+  for (const auto& [beta, alpha] :
+       {std::pair{0.3, 0.0}, std::pair{0.0, 0.5}, std::pair{0.2, 0.7}}) {
     auto s = falling_packing(0.3, beta, alpha);
     Balance b;
     b.follow(s, 100, 500);
@@ -161,7 +162,8 @@ TEST(Energy, BrokenBondsReleaseTheirSpringEnergy) {
   for (int k = 0; k < 40; ++k) {
     s.run(100);
     const auto e = s.energies();
-    worst = std::max(worst, std::abs(e.kinetic + e.strain + e.friction + e.bond_released - E0) / E0);
+    worst =
+        std::max(worst, std::abs(e.kinetic + e.strain + e.friction + e.bond_released - E0) / E0);
     worst_without = std::max(worst_without, std::abs(e.kinetic + e.strain + e.friction - E0) / E0);
   }
   // measured: 1701 bonds broken, 1.7 J of 99 released; error 0.12 % with the term, 1.9 %
@@ -228,7 +230,8 @@ step::Simulation clusters_bed(uint64_t seed, bool three_disc = false) {
     if (k % 3 == 0) {
       s.particles.add_disc(x, y, 0.45 * D, 2000.0, 0);
     } else {
-      std::vector<core::DiscShape> discs = {{{x - 0.2 * D, y}, 0.3 * D}, {{x + 0.2 * D, y}, 0.25 * D}};
+      std::vector<core::DiscShape> discs = {{{x - 0.2 * D, y}, 0.3 * D},
+                                            {{x + 0.2 * D, y}, 0.25 * D}};
       if (three_disc && k % 3 == 2) discs.push_back({{x + 0.2 * D, y + 0.3 * D}, 0.12 * D});
       s.add_cluster(discs, 2000.0, 0);
       s.clusters.vx.back() = g(rng);
@@ -252,9 +255,9 @@ TEST(Determinism, ClustersSameHashForOneAndTwoThreads) {
   };
   const auto one = run(1), two = run(2);
   omp_set_num_threads(omp_get_num_procs());
-  ASSERT_GT(std::get<1>(one), 3);              // reordered several times
-  EXPECT_EQ(std::get<2>(one), 0);              // one thread: every cluster in its share
-  EXPECT_GT(std::get<2>(two), 0);              // two: some across the boundary
+  ASSERT_GT(std::get<1>(one), 3);  // reordered several times
+  EXPECT_EQ(std::get<2>(one), 0);  // one thread: every cluster in its share
+  EXPECT_GT(std::get<2>(two), 0);  // two: some across the boundary
   EXPECT_EQ(std::get<0>(one), std::get<0>(two));
   EXPECT_EQ(std::get<1>(one), std::get<1>(two));
 }

@@ -6,7 +6,9 @@
 namespace claydem {
 namespace {
 
-core::Material clay() { return {"clay", 2000.0, 1e7, 1e7, 0.2}; }
+core::Material clay() {
+  return {"clay", 2000.0, 1e7, 1e7, 0.2};
+}
 contact::PairLaw clay_law() {
   contact::PairLaw L;
   L.kn = 5e6;
@@ -75,7 +77,7 @@ TEST(Erdf, StabilisationBudgetAndPorosityTolerance) {
   generate::ErdfSpec sp = box_of_discs(300, 0.18, 2);
   sp.stabilise_steps = 0;
   const auto none = generate::erdf(sp, clay(), clay_law());
-  EXPECT_LE(none.porosity, 0.18);  // measured where the growth stopped: at the target
+  EXPECT_LE(none.porosity, 0.18);         // measured where the growth stopped: at the target
   EXPECT_GT(none.unbalanced_ratio, 0.0);  // that of the last growth cycle, not a stand-in
   EXPECT_LT(none.unbalanced_ratio, 1.0);
   sp.stabilise_steps = 250;  // not a multiple of the 100-step checks

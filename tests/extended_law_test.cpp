@@ -42,8 +42,8 @@ TEST(RollingResistance, ElasticThenHeldAtTheLimit) {
   uint8_t flags = 0;
   bool reached = false;
   for (int k = 1; k <= 4000; ++k) {
-    const contact::ExtResult res =
-        contact::apply_extended(L, fn / L.kn, 0.0, 0.0, domega, dt, 1.0, r, rroll, fs, flags, row, mom);
+    const contact::ExtResult res = contact::apply_extended(L, fn / L.kn, 0.0, 0.0, domega, dt, 1.0,
+                                                           r, rroll, fs, flags, row, mom);
     slip += res.law.slip_work;
     const double theta = domega * dt * k;
     if (kr * theta <= limit) {
@@ -54,14 +54,15 @@ TEST(RollingResistance, ElasticThenHeldAtTheLimit) {
       // past the limit: the moment times the rotation past it (to within one step's
       // increment, the spring's energy above the limit at each step)
       const double inc = kr * domega * dt;
-      EXPECT_NEAR(slip, limit * (theta - limit / kr), 0.5 * inc * (theta - limit / kr) + 1e-9 * limit * theta);
+      EXPECT_NEAR(slip, limit * (theta - limit / kr),
+                  0.5 * inc * (theta - limit / kr) + 1e-9 * limit * theta);
     }
   }
   EXPECT_TRUE(reached);
   EXPECT_DOUBLE_EQ(fs, 0.0);
   // turned back: the spring unloads elastically from the limit
-  const contact::ExtResult back =
-      contact::apply_extended(L, fn / L.kn, 0.0, 0.0, -domega, dt, 1.0, r, rroll, fs, flags, row, mom);
+  const contact::ExtResult back = contact::apply_extended(L, fn / L.kn, 0.0, 0.0, -domega, dt, 1.0,
+                                                          r, rroll, fs, flags, row, mom);
   EXPECT_NEAR(back.moment, limit - kr * domega * dt, 1e-12 * limit);
 }
 
@@ -78,15 +79,15 @@ TEST(RollingResistance, UnbondedContactsOnlyStartsWhenTheBondBreaks) {
   uint8_t flags = contact::kBonded | contact::kWasBonded;
   int k = 0;
   for (; k < 100000 && (flags & contact::kBonded); ++k) {
-    const contact::ExtResult res =
-        contact::apply_extended(L, fn / L.kn, 0.0, 1.0, domega, dt, 1.0, r, rroll, fs, flags, row, mom);
+    const contact::ExtResult res = contact::apply_extended(L, fn / L.kn, 0.0, 1.0, domega, dt, 1.0,
+                                                           r, rroll, fs, flags, row, mom);
     if (flags & contact::kBonded) {
       EXPECT_EQ(res.moment, 0.0);
     }
   }
   ASSERT_FALSE(flags & contact::kBonded);
-  const contact::ExtResult res =
-      contact::apply_extended(L, fn / L.kn, 0.0, 1.0, domega, dt, 1.0, r, rroll, fs, flags, row, mom);
+  const contact::ExtResult res = contact::apply_extended(L, fn / L.kn, 0.0, 1.0, domega, dt, 1.0, r,
+                                                         rroll, fs, flags, row, mom);
   EXPECT_NEAR(res.moment, 2.0 * L.kn * rroll * rroll * domega * dt, 1e-15);
 }
 
@@ -180,7 +181,8 @@ TEST(FlatJoint, UniformTensionBreaksLikeThePointBond) {
   double fs = 0.0, mom = 0.0;
   uint8_t flags = contact::kBonded | contact::kWasBonded;
   const double below = -0.999 * cn / L.kn, above = -1.001 * cn / L.kn;
-  contact::ExtResult res = contact::flat_joint(L, below, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row, mom);
+  contact::ExtResult res =
+      contact::flat_joint(L, below, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row, mom);
   EXPECT_NEAR(res.law.fn_elastic, -0.999 * cn, 1e-9 * cn);
   EXPECT_TRUE(flags & contact::kBonded);
   res = contact::flat_joint(L, above, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row, mom);
@@ -254,7 +256,8 @@ TEST(BondRange, BondsOnAHexLatticeAgainstTheRange) {
     // at rest: a still lattice stays still, every bond without force
     s.run(1);
     double fmax = 0.0;
-    for (size_t k = 0; k < s.contacts.size(); ++k) fmax = std::max(fmax, std::abs(s.contacts.fn[k]));
+    for (size_t k = 0; k < s.contacts.size(); ++k)
+      fmax = std::max(fmax, std::abs(s.contacts.fn[k]));
     EXPECT_LT(fmax, 1e-6) << range;
   }
 }

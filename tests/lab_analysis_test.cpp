@@ -108,8 +108,8 @@ TEST(AverageStress, SquareLatticeMatchesContactForcesAndWalls) {
   const double f = 5e6 * delta;  // series contact stiffness 1e7 / 2
   const double expected = f / a;
   // interior window: two discs from every wall
-  const auto s = claydem::analysis::window_stress(sim, {1.5 * a, 1.5 * a},
-                                                  {(n - 2.5) * a, (n - 2.5) * a});
+  const auto s =
+      claydem::analysis::window_stress(sim, {1.5 * a, 1.5 * a}, {(n - 2.5) * a, (n - 2.5) * a});
   EXPECT_EQ(s.particles, (n - 4) * (n - 4));
   // the window holds (n-4)^2 discs in a (n-4)^2 a^2 area: exact
   EXPECT_NEAR(s.xx, expected, 1e-6 * expected);

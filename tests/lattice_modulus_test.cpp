@@ -16,7 +16,7 @@ namespace {
 
 TEST(LatticeModulus, HexBlockGivesSqrt3Kn) {
   const double kn = 1e7, r = 0.01;  // particle stiffness: contact Kn = kn / 2
-  const int nx = 60, ny = 21;  // wide: the free edge columns soften the block by ~1/nx
+  const int nx = 60, ny = 21;       // wide: the free edge columns soften the block by ~1/nx
   auto s = test::make_sim(kn, kn, 10.0);
   s.materials.push_back({"wall", 1.0, 1e13, 1e13, 0.0});  // stiff, frictionless walls
   s.default_laws();
@@ -29,8 +29,8 @@ TEST(LatticeModulus, HexBlockGivesSqrt3Kn) {
   s.walls.push_back(test::line_wall({0, 0}, {1, 0}, 1));
   s.walls.push_back(test::line_wall({W, 0}, {-1, 0}, 1));
   const double Kn = 0.5 * kn, E = std::sqrt(3.0) * Kn;
-  const double sigma = E * 2e-4;            // strain ~ 2e-4
-  const double F = sigma * 2 * r * nx;      // per lattice period 2R
+  const double sigma = E * 2e-4;        // strain ~ 2e-4
+  const double F = sigma * 2 * r * nx;  // per lattice period 2R
   s.walls[1].control = core::WallControl::kServo;
   s.walls[1].servo_target_N = F;
   s.walls[1].servo_max_speed = 0.01;

@@ -57,7 +57,7 @@ TEST(Neighbours, InPlaceMergeMatchesAFreshMerge) {
       return s;
     };
     const auto old_set = mode == 3 ? std::set<std::pair<int32_t, int32_t>>{} : draw(0.3);
-    const auto new_set = mode == 2 ? std::set<std::pair<int32_t, int32_t>>{}
+    const auto new_set = mode == 2   ? std::set<std::pair<int32_t, int32_t>>{}
                          : mode == 4 ? old_set
                                      : draw(0.3);
     contact::ContactList list;

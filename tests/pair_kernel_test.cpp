@@ -91,11 +91,13 @@ std::vector<contact::PairLaw> make_laws(int nm, uint32_t seed) {
 
 contact::PairArgs args_of(State& s, const std::vector<contact::PairLaw>& laws,
                           const contact::LawColumns& cols, int nm) {
-  return {s.x.data(),  s.y.data(),  s.r.data(),   s.vx.data(),    s.vy.data(),
-          s.om.data(), s.me.data(), s.mat.data(), static_cast<int64_t>(s.x.size()),
-          s.ci.data(), s.cj.data(),
-          s.fs.data(), s.fn.data(), s.flags.data(), s.force.data(), laws.data(),
-          &cols,       nm,          1e-4};
+  return {s.x.data(),  s.y.data(),     s.r.data(),
+          s.vx.data(), s.vy.data(),    s.om.data(),
+          s.me.data(), s.mat.data(),   static_cast<int64_t>(s.x.size()),
+          s.ci.data(), s.cj.data(),    s.fs.data(),
+          s.fn.data(), s.flags.data(), s.force.data(),
+          laws.data(), &cols,          nm,
+          1e-4};
 }
 
 bool same_bits(double a, double b) {
@@ -245,8 +247,8 @@ uint64_t run_block(bool vector, int lanes = 8) {
   std::mt19937_64 g(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int q = 0; q < 900; ++q)
-    s.particles.add_disc((q % 30) * 0.0199, (q / 30) * 0.0199, 0.01 * (1.0 + 0.05 * u(g)),
-                         2000.0, static_cast<int32_t>(q % 2));
+    s.particles.add_disc((q % 30) * 0.0199, (q / 30) * 0.0199, 0.01 * (1.0 + 0.05 * u(g)), 2000.0,
+                         static_cast<int32_t>(q % 2));
   s.settings.dt = 2e-6;
   s.settings.gravity = {0.0, -9.81};
   s.rebuild();

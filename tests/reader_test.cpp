@@ -61,9 +61,9 @@ TEST(Reader, OverridesReplaceAddAndPickEntriesByNameOrIndex) {
   // the last of two overrides of one key wins; a missing table is made
   const std::string base = kBase, no_sim = base.substr(0, base.find("[simulation]"));
   ASSERT_EQ(no_sim.find("simulation"), std::string::npos);
-  const auto sc2 = io::read_scenario_text(no_sim, "u.toml", ".", std::nullopt,
-                                          {"simulation.seed=5", "simulation.seed=9",
-                                           "simulation.gravity_m_per_s2=[0.0, 0.0]"});
+  const auto sc2 = io::read_scenario_text(
+      no_sim, "u.toml", ".", std::nullopt,
+      {"simulation.seed=5", "simulation.seed=9", "simulation.gravity_m_per_s2=[0.0, 0.0]"});
   EXPECT_EQ(sc2.seed, 9u);
   // the text a checkpoint carries is the file's, the overrides apart
   EXPECT_EQ(sc2.source_text, no_sim);
@@ -85,7 +85,8 @@ TEST(Reader, BadOverridesNameTheArgumentTheKeyAndTheRange) {
       {"title=plain", {"is not a TOML value", "a string needs quotes"}},
       {"simulation=1", {"'simulation' is a section, not a value"}},
       {"material.mu=0.1", {"name one entry"}},
-      {"simulation.gravity_m_per_s2.x=1", {"'simulation.gravity_m_per_s2' is a value, not a table"}},
+      {"simulation.gravity_m_per_s2.x=1",
+       {"'simulation.gravity_m_per_s2' is a value, not a table"}},
       // a table made by an override, then found wanting: the message says so (no line)
       {"simulation.seed.x=1", {"t.toml: (made by a --set override): key 'simulation.seed'"}},
       {"no_equals_sign", {"expected KEY=VALUE"}},
@@ -100,7 +101,7 @@ TEST(Reader, BadOverridesNameTheArgumentTheKeyAndTheRange) {
 TEST(Reader, DefaultPairLawIsSeriesStiffnessAndSmallerFriction) {
   const auto sc = io::read_scenario_text(kBase, "t.toml");
   const auto sim = lab::build_simulation(sc);
-  EXPECT_DOUBLE_EQ(sim.law(0, 0).kn, 1.0e7);            // 2e7 in series with 2e7
+  EXPECT_DOUBLE_EQ(sim.law(0, 0).kn, 1.0e7);  // 2e7 in series with 2e7
   EXPECT_DOUBLE_EQ(sim.law(0, 1).kn, 2.0e7 * 6.0e7 / 8.0e7);
   EXPECT_DOUBLE_EQ(sim.law(1, 0).ks, 1.0e7 * 3.0e7 / 4.0e7);
   EXPECT_DOUBLE_EQ(sim.law(0, 1).mu, 0.2);
@@ -170,21 +171,30 @@ TEST(Reader, BadExtendedPairTermsNameTheLineKeyValueAndRange) {
     std::vector<const char*> says;
   };
   const std::vector<Case> cases = {
-      {"bond_rule = \"law2\"\nrolling_friction = -0.1", {"t.toml:", "pair[0].rolling_friction", "-0.1", "[0, 10]"}},
-      {"bond_rule = \"law2\"\nrolling_friction = 11", {"pair[0].rolling_friction", "11", "[0, 10]"}},
+      {"bond_rule = \"law2\"\nrolling_friction = -0.1",
+       {"t.toml:", "pair[0].rolling_friction", "-0.1", "[0, 10]"}},
+      {"bond_rule = \"law2\"\nrolling_friction = 11",
+       {"pair[0].rolling_friction", "11", "[0, 10]"}},
       {"rolling_stiffness = 2.0", {"pair[0].rolling_stiffness", "only with rolling_friction > 0"}},
-      {"rolling_friction = 0.1\nrolling_contacts = \"some\"", {"pair[0].rolling_contacts", "\"all\", \"unbonded\""}},
+      {"rolling_friction = 0.1\nrolling_contacts = \"some\"",
+       {"pair[0].rolling_contacts", "\"all\", \"unbonded\""}},
       {"bond_range = 0.5", {"t.toml:26", "pair[0].bond_range", "0.5", "needs a bond_rule"}},
       {"bond_rule = \"pfc\"\nbond_range = 6", {"pair[0].bond_range", "6", "[0, 5]"}},
-      {"bond_rule = \"pfc\"\nbond_model = \"beam\"", {"pair[0].bond_model", "\"point\", \"flat_joint\""}},
+      {"bond_rule = \"pfc\"\nbond_model = \"beam\"",
+       {"pair[0].bond_model", "\"point\", \"flat_joint\""}},
       {"bond_model = \"flat_joint\"", {"pair[0].bond_model", "needs a bond_rule"}},
-      {"bond_rule = \"pfc\"\nbond_model = \"flat_joint\"\nflat_joint_elements = 17", {"pair[0].flat_joint_elements", "17", "[1, 16]"}},
-      {"bond_rule = \"pfc\"\nbond_model = \"flat_joint\"\nflat_joint_radius = 0", {"pair[0].flat_joint_radius", "(0, 2]"}},
-      {"bond_rule = \"pfc\"\nflat_joint_elements = 4", {"pair[0].flat_joint_elements", "only with bond_model"}},
-      {"bond_rule = \"pfc\"\nbond_diameter = \"mean\"", {"pair[0].bond_diameter", "\"pair\", \"sample\""}},
+      {"bond_rule = \"pfc\"\nbond_model = \"flat_joint\"\nflat_joint_elements = 17",
+       {"pair[0].flat_joint_elements", "17", "[1, 16]"}},
+      {"bond_rule = \"pfc\"\nbond_model = \"flat_joint\"\nflat_joint_radius = 0",
+       {"pair[0].flat_joint_radius", "(0, 2]"}},
+      {"bond_rule = \"pfc\"\nflat_joint_elements = 4",
+       {"pair[0].flat_joint_elements", "only with bond_model"}},
+      {"bond_rule = \"pfc\"\nbond_diameter = \"mean\"",
+       {"pair[0].bond_diameter", "\"pair\", \"sample\""}},
   };
   for (const auto& c : cases) {
-    const std::string text = std::string(kBase) + "[[pair]]\nmaterials = [\"a\", \"a\"]\n" + c.keys + "\n";
+    const std::string text =
+        std::string(kBase) + "[[pair]]\nmaterials = [\"a\", \"a\"]\n" + c.keys + "\n";
     std::string e;
     try {
       io::read_scenario_text(text, "t.toml");

@@ -15,7 +15,8 @@ namespace fs = std::filesystem;
 
 TEST(ScenarioFiles, EveryShippedFileIsValid) {
   int scenarios = 0, calibrations = 0;
-  for (const auto& e : fs::recursive_directory_iterator(fs::path(CLAYDEM_SOURCE_DIR) / "scenarios")) {
+  for (const auto& e :
+       fs::recursive_directory_iterator(fs::path(CLAYDEM_SOURCE_DIR) / "scenarios")) {
     if (e.path().extension() != ".toml") continue;
     std::ifstream in(e.path());
     std::stringstream ss;

@@ -12,7 +12,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-core::Wall segment(core::Vec2 a, core::Vec2 b) { return core::segment_wall("s", a, b, 0); }
+core::Wall segment(core::Vec2 a, core::Vec2 b) {
+  return core::segment_wall("s", a, b, 0);
+}
 
 TEST(Walls, SegmentCollectsWeightAndMoment) {
   const double r = 0.01, rho = 2000.0, g = 9.81, a = 0.3;

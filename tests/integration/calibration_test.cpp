@@ -4,8 +4,8 @@
 // same parameters, and targets the model cannot meet together are reported as such.
 #include <gtest/gtest.h>
 
-#include "command_run.h"
 #include <unistd.h>
+#include "command_run.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -25,8 +25,8 @@ using claydem_test::slurp;
 using CalRun = claydem_test::CommandRun;
 
 CalRun calibrate(const fs::path& targets, const std::string& tag, const std::string& extra = "") {
-  return claydem_test::run_claydem(
-      "calibrate " + targets.string() + " --threads 2 " + extra, "cal_" + tag);
+  return claydem_test::run_claydem("calibrate " + targets.string() + " --threads 2 " + extra,
+                                   "cal_" + tag);
 }
 
 TEST(Calibration, ReducedClayEAndRtFromKnAndAn) {
@@ -103,13 +103,17 @@ TEST(Calibration, MpiRanksGiveTheSameResult) {
     ASSERT_NE(k, std::string::npos) << a;
     text.replace(k, a.size(), b);
   };
-  replace("scenario = \"clay_small_lab.toml\"", "scenario = \"" + (kCal / "clay_small_lab.toml").string() + "\"");
+  replace("scenario = \"clay_small_lab.toml\"",
+          "scenario = \"" + (kCal / "clay_small_lab.toml").string() + "\"");
   replace("check_seeds = [2]", "check_seeds = [2, 4]");
-  const fs::path f = fs::temp_directory_path() / ("claydem_cal_mpi_" + std::to_string(::getpid()) + ".toml");
+  const fs::path f =
+      fs::temp_directory_path() / ("claydem_cal_mpi_" + std::to_string(::getpid()) + ".toml");
   std::ofstream(f) << text;
-  const CalRun plain = claydem_test::run_claydem("calibrate " + f.string() + " --threads 1 --quiet", "cal_plain");
+  const CalRun plain =
+      claydem_test::run_claydem("calibrate " + f.string() + " --threads 1 --quiet", "cal_plain");
   ASSERT_EQ(plain.status, 0) << plain.err;
-  const fs::path out = fs::temp_directory_path() / ("claydem_cal_mpi_out_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("claydem_cal_mpi_out_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const std::string cmd =
       "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 --oversubscribe " +

@@ -52,7 +52,8 @@ std::vector<Case> read_table() {
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#' || line.rfind("case,", 0) == 0) continue;
     const auto f = split(line);
-    if (f.size() != 4) throw std::runtime_error(kTable.string() + ": a row without 4 fields: " + line);
+    if (f.size() != 4)
+      throw std::runtime_error(kTable.string() + ": a row without 4 fields: " + line);
     Case* c = nullptr;
     for (auto& k : cases)
       if (k.name == f[0]) c = &k;
@@ -78,8 +79,8 @@ json run_case(const Case& c, int threads, std::string& skip) {
       skip = "the peers' problems are not in " + data + " (CMake's CLAYDEM_PEERS_DIR)";
       return {};
     }
-    const fs::path out = fs::temp_directory_path() / ("claydem_" + tag + "_" +
-                                                      std::to_string(::getpid()) + ".json");
+    const fs::path out =
+        fs::temp_directory_path() / ("claydem_" + tag + "_" + std::to_string(::getpid()) + ".json");
     const std::string cmd = std::string(CLAYDEM_PEERS_BENCH) + " --problem " + problem +
                             " --steps " + steps + " --threads " + std::to_string(threads) +
                             " --data " + data + " --json " + out.string() + " > /dev/null";
@@ -93,7 +94,8 @@ json run_case(const Case& c, int threads, std::string& skip) {
   std::string args = c.command;
   const size_t sp = args.find(' ');
   args = args.substr(0, sp + 1) + std::string(CLAYDEM_SOURCE_DIR) + "/" + args.substr(sp + 1);
-  const auto r = claydem_test::run_claydem(args + " --quiet --threads " + std::to_string(threads), tag);
+  const auto r =
+      claydem_test::run_claydem(args + " --quiet --threads " + std::to_string(threads), tag);
   EXPECT_EQ(r.status, 0) << c.command << ": " << r.err;
   fs::remove_all(r.dir);
   return r.summary;
@@ -146,7 +148,9 @@ TEST_P(Golden, SameStateHashForOneAndTwoThreads) {
   }
 }
 
-std::string case_name(const ::testing::TestParamInfo<Case>& info) { return info.param.name; }
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  return info.param.name;
+}
 
 INSTANTIATE_TEST_SUITE_P(Shipped, Golden, ::testing::ValuesIn(read_table()), case_name);
 

@@ -5,9 +5,9 @@
 // change of the physics, and say why in the commit).
 #include <gtest/gtest.h>
 
-#include "command_run.h"
 #include <sys/wait.h>
 #include <unistd.h>
+#include "command_run.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -56,11 +56,11 @@ TEST(LabSmall, ClaySeriesUnconfinedTensionBiaxial) {
   const LabRun r = run(kLab / "clay_small.toml", 2, "clay");
   ASSERT_EQ(r.status, 0) << r.err;
   const json& s = r.summary;
-  for (const char* f : {"summary.json", "sample.png", "mohr.png", "biaxial_curves.png",
-                        "biaxial_volumetric.png", "compression_tension.png",
-                        "unconfined/history.csv", "unconfined/stress_strain.png",
-                        "tension/history.csv", "tension/events.csv", "tension/final.png",
-                        "biaxial_P50kPa/history.csv", "biaxial_P200kPa/stress_strain.png"})
+  for (const char* f :
+       {"summary.json", "sample.png", "mohr.png", "biaxial_curves.png", "biaxial_volumetric.png",
+        "compression_tension.png", "unconfined/history.csv", "unconfined/stress_strain.png",
+        "tension/history.csv", "tension/events.csv", "tension/final.png",
+        "biaxial_P50kPa/history.csv", "biaxial_P200kPa/stress_strain.png"})
     EXPECT_TRUE(fs::exists(r.dir / f)) << f;
   claydem_test::expect_plot_redraws(
       r.dir, {"mohr.png", "biaxial_curves.png", "biaxial_volumetric.png", "compression_tension.png",
@@ -140,10 +140,8 @@ TEST(LabSmall, BrazilianSameBitsForOneAndTwoThreads) {
               1e-9 * t["tensile_strength_kPa"].get<double>() * 1e3);
   expect_reference("clay_small_brazilian", s);
   // determinism: the same curve, bit for bit, whatever the thread count
-  EXPECT_EQ(slurp(a.dir / "brazilian" / "history.csv"),
-            slurp(b.dir / "brazilian" / "history.csv"));
-  EXPECT_EQ(slurp(a.dir / "brazilian" / "events.csv"),
-            slurp(b.dir / "brazilian" / "events.csv"));
+  EXPECT_EQ(slurp(a.dir / "brazilian" / "history.csv"), slurp(b.dir / "brazilian" / "history.csv"));
+  EXPECT_EQ(slurp(a.dir / "brazilian" / "events.csv"), slurp(b.dir / "brazilian" / "events.csv"));
   fs::remove_all(a.dir);
   fs::remove_all(b.dir);
 }

@@ -34,10 +34,11 @@ fs::path partial_of(const fs::path& dir) {
 int run_and_signal(const std::string& args, const fs::path& out, double delay, const char* sig,
                    std::string& err, const std::string& wait_for = "history.csv") {
   const fs::path errf = out.string() + ".err";
-  const std::string cmd = "sh -c '" + kBin + " " + args + " --out " + out.string() + " > /dev/null 2> " +
-                          errf.string() + " & p=$!; k=0; while [ $k -lt 600 ] && ! ls " + out.string() +
-                          ".partial-*/" + wait_for + " > /dev/null 2>&1; do sleep 0.1; k=$((k+1)); done; sleep " +
-                          std::to_string(delay) + "; kill -" + sig + " $p; wait $p; exit $?'";
+  const std::string cmd =
+      "sh -c '" + kBin + " " + args + " --out " + out.string() + " > /dev/null 2> " +
+      errf.string() + " & p=$!; k=0; while [ $k -lt 600 ] && ! ls " + out.string() + ".partial-*/" +
+      wait_for + " > /dev/null 2>&1; do sleep 0.1; k=$((k+1)); done; sleep " +
+      std::to_string(delay) + "; kill -" + sig + " $p; wait $p; exit $?'";
   const int st = std::system(cmd.c_str());
   err = slurp(errf);
   fs::remove(errf);
@@ -52,11 +53,12 @@ void expect_same_file(const fs::path& a, const fs::path& b) {
 
 TEST(Restart, StopAfterMidStageThenResumeWithOtherThreadsIsBitwiseIdentical) {
   const std::string sc = kSrc + "/scenarios/demo.toml";
-  const auto full = run_claydem("run " + sc + " --quiet --threads 1 --vtk-every 5000", "restart_full");
+  const auto full =
+      run_claydem("run " + sc + " --quiet --threads 1 --vtk-every 5000", "restart_full");
   ASSERT_EQ(full.status, 0) << full.err;
   // 30000 steps: inside the lift stage, after the first bond failures
-  const auto part = run_claydem("run " + sc + " --quiet --threads 1 --stop-after 30000 --vtk-every 5000",
-                                "restart_part");
+  const auto part = run_claydem(
+      "run " + sc + " --quiet --threads 1 --stop-after 30000 --vtk-every 5000", "restart_part");
   ASSERT_EQ(WEXITSTATUS(part.status), 0) << part.err;
   EXPECT_NE(part.err.find("--resume"), std::string::npos) << part.err;
   EXPECT_FALSE(fs::exists(part.dir)) << "a stopped run must not present its folder as complete";
@@ -66,7 +68,8 @@ TEST(Restart, StopAfterMidStageThenResumeWithOtherThreadsIsBitwiseIdentical) {
     EXPECT_TRUE(fs::exists(staging / f)) << f;
   // a second batch slot: --stop-after counts the steps of this invocation
   const auto slot2 = run_claydem(
-      "run --resume " + (staging / "checkpoint.bin").string() + " --quiet --stop-after 5000", "restart_part");
+      "run --resume " + (staging / "checkpoint.bin").string() + " --quiet --stop-after 5000",
+      "restart_part");
   ASSERT_EQ(WEXITSTATUS(slot2.status), 0) << slot2.err;
   EXPECT_NE(slot2.err.find("at step 35000"), std::string::npos) << slot2.err;
   const fs::path staging2 = partial_of(part.dir);
@@ -76,7 +79,8 @@ TEST(Restart, StopAfterMidStageThenResumeWithOtherThreadsIsBitwiseIdentical) {
       run_claydem("run --resume " + (staging2 / "checkpoint.bin").string() + " --quiet --threads 2",
                   "restart_part");
   ASSERT_EQ(resumed.status, 0) << resumed.err;
-  EXPECT_FALSE(fs::exists(staging2)) << "the partial folder is removed once the resumed run committed";
+  EXPECT_FALSE(fs::exists(staging2))
+      << "the partial folder is removed once the resumed run committed";
   for (const char* f : {"history.csv", "events.csv", "particles_final.csv", "particles.pvd"})
     expect_same_file(full.dir / f, resumed.dir / f);
   // the ParaView frames, those drawn before the stop (carried over) and after
@@ -93,8 +97,8 @@ TEST(Restart, StopAfterMidStageThenResumeWithOtherThreadsIsBitwiseIdentical) {
   EXPECT_EQ(full.summary["energies_J"], resumed.summary["energies_J"]);
 
   // A completed run's final checkpoint resumes to the same results (nothing left to run).
-  const auto again =
-      run_claydem("run --resume " + (full.dir / "checkpoint.bin").string() + " --quiet", "restart_again");
+  const auto again = run_claydem(
+      "run --resume " + (full.dir / "checkpoint.bin").string() + " --quiet", "restart_again");
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(again.summary["state_hash"], full.summary["state_hash"]);
   expect_same_file(full.dir / "history.csv", again.dir / "history.csv");
@@ -115,17 +119,20 @@ TEST(Restart, SetOverridesAreCarriedThroughACheckpoint) {
   ASSERT_NE(text.find(from2), std::string::npos);
   text.replace(text.find(from), from.size(), to);
   text.replace(text.find(from2), from2.size(), to2);
-  const fs::path edited = fs::temp_directory_path() / ("claydem_set_" + std::to_string(::getpid()) + ".toml");
+  const fs::path edited =
+      fs::temp_directory_path() / ("claydem_set_" + std::to_string(::getpid()) + ".toml");
   std::ofstream(edited) << text;
   const auto ref = run_claydem("run " + edited.string() + " --quiet --threads 1", "set_ref");
   ASSERT_EQ(ref.status, 0) << ref.err;
   const std::string sets = " --set simulation.timestep_safety=0.3 --set stage.lift.max_time_s=0.5";
-  const auto part = run_claydem("run " + sc + sets + " --quiet --threads 2 --stop-after 12000", "set_part");
+  const auto part =
+      run_claydem("run " + sc + sets + " --quiet --threads 2 --stop-after 12000", "set_part");
   ASSERT_EQ(WEXITSTATUS(part.status), 0) << part.err;
   const fs::path staging = partial_of(part.dir);
   ASSERT_FALSE(staging.empty());
   const std::string ck = (staging / "checkpoint.bin").string();
-  const auto refused = run_claydem("run --resume " + ck + " --set simulation.seed=2 --quiet", "set_refused");
+  const auto refused =
+      run_claydem("run --resume " + ck + " --set simulation.seed=2 --quiet", "set_refused");
   EXPECT_NE(WEXITSTATUS(refused.status), 0);
   const auto resumed = run_claydem("run --resume " + ck + " --quiet --threads 1", "set_part");
   ASSERT_EQ(resumed.status, 0) << resumed.err;
@@ -144,14 +151,15 @@ TEST(Restart, SigintWritesACheckpointAndTheResumedCapCoverMatches) {
   const std::string sc = kSrc + "/scenarios/cap_cover_small.toml";
   const auto full = run_claydem("run " + sc + " --quiet --threads 2", "restart_cc_full");
   ASSERT_EQ(full.status, 0) << full.err;
-  const fs::path out = fs::temp_directory_path() / ("claydem_restart_cc_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("claydem_restart_cc_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::string err;
   // Signalled once the lift's second frame is drawn (2 of its 8 cm): mid-lift, with frames
   // to carry over, and not at a fixed delay, which a fast machine outran (the reduced model
   // takes about 7 s on one thread, 2.7 s of it after history.csv appears).
-  const int st =
-      run_and_signal("run " + sc + " --quiet --threads 1", out, 0.0, "INT", err, "frames/frame_002.png");
+  const int st = run_and_signal("run " + sc + " --quiet --threads 1", out, 0.0, "INT", err,
+                                "frames/frame_002.png");
   ASSERT_EQ(st, 130) << err;
   EXPECT_NE(err.find("interrupted by SIGINT"), std::string::npos) << err;
   const fs::path staging = partial_of(out);
@@ -161,8 +169,9 @@ TEST(Restart, SigintWritesACheckpointAndTheResumedCapCoverMatches) {
   const std::string h = slurp(staging / "history.csv");
   ASSERT_FALSE(h.empty());
   EXPECT_EQ(h.back(), '\n');
-  const auto resumed = run_claydem(
-      "run --resume " + (staging / "checkpoint.bin").string() + " --quiet --threads 2", "restart_cc");
+  const auto resumed =
+      run_claydem("run --resume " + (staging / "checkpoint.bin").string() + " --quiet --threads 2",
+                  "restart_cc");
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   for (const char* f : {"history.csv", "events.csv", "cracks.csv", "particles_final.csv"})
     expect_same_file(full.dir / f, resumed.dir / f);
@@ -183,7 +192,8 @@ TEST(Restart, SigintWritesACheckpointAndTheResumedCapCoverMatches) {
 
 TEST(Restart, SigtermStopsWithExitStatus143AndACheckpoint) {
   const std::string sc = kSrc + "/scenarios/cap_cover_small.toml";
-  const fs::path out = fs::temp_directory_path() / ("claydem_restart_term_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("claydem_restart_term_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::string err;
   ASSERT_EQ(run_and_signal("run " + sc + " --quiet", out, 0.5, "TERM", err), 143) << err;
@@ -206,8 +216,9 @@ TEST(Restart, DamagedCheckpointsAreRefusedWithExitStatus2) {
   };
   std::string flipped = good;
   flipped[good.size() / 2] ^= 1;
-  for (const Case& c : {Case{good.substr(0, good.size() / 2), "truncated"},
-                        Case{flipped, "corrupted"}, Case{"[simulation]\n", "not a claydem checkpoint"}}) {
+  for (const Case& c :
+       {Case{good.substr(0, good.size() / 2), "truncated"}, Case{flipped, "corrupted"},
+        Case{"[simulation]\n", "not a claydem checkpoint"}}) {
     std::ofstream(bad, std::ios::binary) << c.bytes;
     const auto r = run_claydem("run --resume " + bad.string() + " --quiet", "restart_dmg_run");
     EXPECT_EQ(WEXITSTATUS(r.status), 2) << c.expect;

@@ -54,7 +54,8 @@ Cracks find_cracks(const std::vector<Failure>& f, double link, int64_t min_bonds
     out.crack_of[k] = count[root] >= min_bonds ? root : -1;
     if (root == static_cast<int>(k) && count[k] >= min_bonds) {
       ++out.count;
-      out.depth_ratio = std::max(out.depth_ratio, std::min(1.0, (ymax[k] - ymin[k] + dmean) / thick));
+      out.depth_ratio =
+          std::max(out.depth_ratio, std::min(1.0, (ymax[k] - ymin[k] + dmean) / thick));
     }
   }
   return out;

@@ -46,8 +46,8 @@ CurveFigures analyse_curve(const std::vector<double>& strain, const std::vector<
     throw std::invalid_argument("analyse_curve: need at least 3 points of equal-sized series");
   CurveFigures f;
   f.start_stress = stress[0];
-  const size_t ip = static_cast<size_t>(std::max_element(stress.begin(), stress.end()) -
-                                        stress.begin());
+  const size_t ip =
+      static_cast<size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
   f.peak = stress[ip];
   f.strain_at_peak = strain[ip];
   f.end_strain = strain.back();

@@ -28,13 +28,13 @@
 namespace claydem::analysis {
 
 struct CurveFigures {
-  double peak = 0.0;            // largest stress, Pa
+  double peak = 0.0;  // largest stress, Pa
   double strain_at_peak = 0.0;
   bool has_peak = false;
-  double start_stress = 0.0;    // stress at the first point, Pa
-  double modulus = 0.0;         // initial tangent, Pa
-  double poisson = 0.0;         // 0 when no lateral strain is given
-  int fit_points = 0;           // points used for the modulus
+  double start_stress = 0.0;  // stress at the first point, Pa
+  double modulus = 0.0;       // initial tangent, Pa
+  double poisson = 0.0;       // 0 when no lateral strain is given
+  int fit_points = 0;         // points used for the modulus
   double end_strain = 0.0, end_stress = 0.0;
   double first_peak = 0.0, strain_at_first_peak = 0.0;
   // mean stress over the last 20% of the strain range: peak / residual near 1 is a
@@ -44,9 +44,8 @@ struct CurveFigures {
 
 // Throws std::invalid_argument for fewer than 3 points or sizes that differ.
 CurveFigures analyse_curve(const std::vector<double>& strain, const std::vector<double>& stress,
-                           const std::vector<double>* lateral = nullptr,
-                           double fit_fraction = 0.3, double peak_drop = 0.05,
-                           double first_drop = 0.1,
+                           const std::vector<double>* lateral = nullptr, double fit_fraction = 0.3,
+                           double peak_drop = 0.05, double first_drop = 0.1,
                            const std::vector<double>* failures = nullptr);
 
 // Linear interpolation of y(x) at x (x increasing or not: the first crossing); the end

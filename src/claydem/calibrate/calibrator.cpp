@@ -101,8 +101,7 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
   if (targets.empty()) throw std::invalid_argument("calibrate: no target");
   for (const auto& p : free)
     if (!(p.lo > 0.0 && p.hi > p.lo))
-      throw std::invalid_argument("calibrate: parameter '" + p.name +
-                                  "' needs bounds 0 < lo < hi");
+      throw std::invalid_argument("calibrate: parameter '" + p.name + "' needs bounds 0 < lo < hi");
   std::vector<int> prop(targets.size(), -1);
   for (size_t t = 0; t < targets.size(); ++t) {
     if (targets[t].value == 0.0)
@@ -141,9 +140,7 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
   // scaling under-corrects; a secant that is not rising, or a step beyond x3 / /3, falls
   // back to the scaling.
   const double deg = std::acos(-1.0) / 180.0;
-  auto transformed = [&](size_t t, double v) {
-    return targets[t].tangent ? std::tan(v * deg) : v;
-  };
+  auto transformed = [&](size_t t, double v) { return targets[t].tangent ? std::tan(v * deg) : v; };
   std::vector<double> prev_p(targets.size(), std::nan("")), prev_g(targets.size(), std::nan(""));
   for (int round = 0; round < opt.structure_rounds && run.budget_left(); ++round) {
     if (run.all_met(f)) break;
@@ -232,7 +229,7 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
     double jy = 0.0;
     try {
       const nlopt::result r = o.optimize(y, jy);
-      res.stop_reason = r == nlopt::XTOL_REACHED   ? "converged (parameter tolerance)"
+      res.stop_reason = r == nlopt::XTOL_REACHED      ? "converged (parameter tolerance)"
                         : r == nlopt::MAXEVAL_REACHED ? "max_evaluations"
                                                       : "converged";
     } catch (const nlopt::forced_stop&) {

@@ -33,8 +33,8 @@ struct FreeParameter {
 };
 
 struct Target {
-  std::string name;         // a figure the model returns
-  double value = 0.0;       // != 0
+  std::string name;    // a figure the model returns
+  double value = 0.0;  // != 0
   double weight = 1.0;
   double tolerance = 0.05;  // relative
   // the free parameter this figure is proportional to (structure phase), or "" for none

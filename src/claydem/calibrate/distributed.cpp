@@ -14,12 +14,14 @@ Ranks g_ranks;
 bool g_started = false;
 }  // namespace
 
-const Ranks& ranks() { return g_ranks; }
+const Ranks& ranks() {
+  return g_ranks;
+}
 
 Ranks start_ranks(int* argc, char*** argv) {
 #ifdef CLAYDEM_HAVE_MPI
-  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") ||
-                        std::getenv("PMIX_RANK");
+  const bool launched =
+      std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
   if (launched && !g_started) {
     MPI_Init(argc, argv);
     g_started = true;

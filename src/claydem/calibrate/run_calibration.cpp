@@ -1,6 +1,6 @@
-#include "claydem/io/number_text.h"
-#include "claydem/core/version.h"
 #include "claydem/calibrate/run_calibration.h"
+#include "claydem/core/version.h"
+#include "claydem/io/number_text.h"
 
 #include "claydem/calibrate/distributed.h"
 
@@ -30,7 +30,7 @@ using nlohmann::json;
 
 // The scenario with the candidate parameter values.
 spec::Scenario apply(const spec::CalibrationSpec& spec, const spec::Scenario& base,
-                   const std::vector<double>& x) {
+                     const std::vector<double>& x) {
   spec::Scenario s = base;
   core::Material& m = s.materials[spec.material];
   const core::Material& m0 = spec.scenario.materials[spec.material];
@@ -101,7 +101,7 @@ std::vector<Evaluation> read_log(const std::string& path, const std::vector<Free
   std::getline(in, line);
   if (line != csv_header(free, targets))
     throw spec::InputError(path + ":1: not the evaluation log of this calibration (header '" +
-                         line + "', expected '" + csv_header(free, targets) + "')");
+                           line + "', expected '" + csv_header(free, targets) + "')");
   std::vector<Evaluation> out;
   int ln = 1;
   while (std::getline(in, line)) {
@@ -112,7 +112,7 @@ std::vector<Evaluation> read_log(const std::string& path, const std::vector<Free
     while (std::getline(ss, c, ',')) cells.push_back(c);
     if (cells.size() != 3 + free.size() + targets.size())
       throw spec::InputError(path + ":" + std::to_string(ln) + ": expected " +
-                           std::to_string(3 + free.size() + targets.size()) + " fields");
+                             std::to_string(3 + free.size() + targets.size()) + " fields");
     Evaluation e;
     e.index = std::stoi(cells[0]);
     e.phase = cells[1];
@@ -134,15 +134,16 @@ std::string g17(double v) {
 // The lab summaries of candidate x on the fresh samples of this rank's share (seed k to
 // rank k mod size), in parallel on the rank's threads; the other entries stay null.
 std::vector<json> check_share(const spec::CalibrationSpec& spec, const std::vector<double>& x,
-                              const std::string& tag, io::OutputDir& dir,
-                              const lab::RunOptions& ro, int rank, int size) {
+                              const std::string& tag, io::OutputDir& dir, const lab::RunOptions& ro,
+                              int rank, int size) {
   const size_t ns = spec.check_seeds.size();
   std::vector<size_t> mine;
   for (size_t k = 0; k < ns; ++k)
     if (static_cast<int>(k % size) == rank) mine.push_back(k);
   std::vector<json> out(ns);
   std::vector<std::exception_ptr> errors(mine.size());
-  const int outer = std::max(1, std::min<int>(static_cast<int>(mine.size()), omp_get_max_threads()));
+  const int outer =
+      std::max(1, std::min<int>(static_cast<int>(mine.size()), omp_get_max_threads()));
   const int levels = omp_get_max_active_levels();
   omp_set_max_active_levels(1);  // each check runs its engine on one thread
 #pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
@@ -165,7 +166,8 @@ std::vector<json> check_share(const spec::CalibrationSpec& spec, const std::vect
 
 // Ranks > 0: run the share of each check rank 0 sends until it says "done". Their lab
 // folders go to a temporary folder that is removed (rank 0 keeps the summaries).
-lab::RunReport calibration_worker(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
+lab::RunReport calibration_worker(const spec::CalibrationSpec& spec,
+                                  const CalibrationOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   lab::RunOptions ro;
   ro.threads = opt.threads;
@@ -207,7 +209,8 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   std::vector<FreeParameter> free;
-  for (const auto& f : spec.free) free.push_back({f.parameter, f.lo, f.hi, start_value(spec, f.parameter)});
+  for (const auto& f : spec.free)
+    free.push_back({f.parameter, f.lo, f.hi, start_value(spec, f.parameter)});
   bool ks_free = false;
   for (const auto& f : free) ks_free = ks_free || f.name == "ks";
   auto is_free = [&](const std::string& n) {
@@ -236,8 +239,9 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   ro.out_dir = opt.out_dir;
   ro.threads = opt.threads;
   ro.quiet = true;  // one progress line per evaluation instead of per stage
-  if (!opt.quiet) std::fprintf(stderr, "claydem calibrate: preparing the sample of %s\n",
-                               spec.scenario.file.c_str());
+  if (!opt.quiet)
+    std::fprintf(stderr, "claydem calibrate: preparing the sample of %s\n",
+                 spec.scenario.file.c_str());
   const lab::Laboratory laboratory(spec.scenario, ro);
   io::OutputDir dir(opt.out_dir);
   std::ofstream log(dir.path("evaluations.csv"));
@@ -260,8 +264,10 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
                      t.value);
       std::fprintf(stderr, "\n");
       if (!e.failure.empty())
-        std::fprintf(stderr, "[calibrate] evaluation %d FAILED, counted as infeasible and "
-                     "searched away from: %s\n", e.index, e.failure.c_str());
+        std::fprintf(stderr,
+                     "[calibrate] evaluation %d FAILED, counted as infeasible and "
+                     "searched away from: %s\n",
+                     e.index, e.failure.c_str());
     }
   };
   int count = 0;
@@ -302,8 +308,9 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
       std::fprintf(stderr, "[calibrate] checking on %zu fresh samples (seeds", ns);
       for (uint64_t s : spec.check_seeds)
         std::fprintf(stderr, " %llu", static_cast<unsigned long long>(s));
-      std::fprintf(stderr, ")%s\n",
-                   ranks().size > 1 ? (" on " + std::to_string(ranks().size) + " MPI ranks").c_str() : "");
+      std::fprintf(
+          stderr, ")%s\n",
+          ranks().size > 1 ? (" on " + std::to_string(ranks().size) + " MPI ranks").c_str() : "");
     }
     if (ranks().size > 1) share(json{{"cmd", "check"}, {"x", x}, {"tag", tag}}.dump());
     std::vector<json> out = check_share(spec, x, tag, dir, ro, 0, ranks().size);
@@ -312,7 +319,8 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
       for (size_t r = 1; r < msgs.size(); ++r) {
         const json m = json::parse(msgs[r]);
         if (!m["error"].get<std::string>().empty())
-          throw lab::RunError("MPI rank " + std::to_string(r) + ": " + m["error"].get<std::string>());
+          throw lab::RunError("MPI rank " + std::to_string(r) + ": " +
+                              m["error"].get<std::string>());
         for (const auto& item : m["results"]) out[item[0].get<size_t>()] = item[1];
       }
     }
@@ -356,8 +364,9 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     }
     if (scaled) {
       if (!opt.quiet)
-        std::fprintf(stderr, "[calibrate] refining the proportional parameters on the fresh "
-                             "samples' mean\n");
+        std::fprintf(stderr,
+                     "[calibrate] refining the proportional parameters on the fresh "
+                     "samples' mean\n");
       std::vector<json> again = check(y, "refined");
       const double j0 = fresh_objective(checks), j1 = fresh_objective(again);
       json py = json::object();
@@ -381,8 +390,7 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     std::ostringstream t;
     t << "# Calibrated by claydem calibrate " << spec.file << " (evaluation " << best.index
       << ", misfit " << best.objective
-      << (refined ? "; proportional parameters refined on the fresh samples' mean" : "")
-      << ")\n"
+      << (refined ? "; proportional parameters refined on the fresh samples' mean" : "") << ")\n"
       << "[[material]]\nname = \"" << m.name << "\"\ndensity_kg_per_m3 = " << g17(m.density)
       << "\nkn_N_per_m = " << g17(m.kn) << "\nks_N_per_m = " << g17(m.ks) << "\nmu = " << g17(m.mu)
       << "\n";
@@ -396,8 +404,8 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
       if (p.damping_ratio > 0.0) t << "damping_ratio = " << g17(p.damping_ratio) << "\n";
       // the extended terms the pair switches on (contact/extended_law.h)
       if (p.rolling_friction > 0.0)
-        t << "rolling_friction = " << g17(p.rolling_friction) << "\nrolling_stiffness = "
-          << g17(p.rolling_stiffness) << "\nrolling_contacts = \""
+        t << "rolling_friction = " << g17(p.rolling_friction)
+          << "\nrolling_stiffness = " << g17(p.rolling_stiffness) << "\nrolling_contacts = \""
           << (p.rolling_on == contact::RollingOn::kAll ? "all" : "unbonded") << "\"\n";
       if (p.bond_range > 0.0) t << "bond_range = " << g17(p.bond_range) << "\n";
       if (p.flat_joint_elements > 0)
@@ -420,8 +428,11 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
       << (refined ? "; refined on the fresh samples' mean" : "") << "):\n";
   json jp = json::object();
   for (size_t k = 0; k < free.size(); ++k) {
-    jp[free[k].name] = {{"value", final_params[k]}, {"calibration_sample_best", best.params[k]},
-                        {"lo", free[k].lo}, {"hi", free[k].hi}, {"start", free[k].start}};
+    jp[free[k].name] = {{"value", final_params[k]},
+                        {"calibration_sample_best", best.params[k]},
+                        {"lo", free[k].lo},
+                        {"hi", free[k].hi},
+                        {"start", free[k].start}};
     rep << "    " << std::setw(4) << free[k].name << " = " << final_params[k] << "  (bounds "
         << free[k].lo << " - " << free[k].hi << ", start " << free[k].start
         << (refined ? ", best on the calibration sample " + io::human(best.params[k]) : "")
@@ -438,7 +449,8 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     for (double x : v) mean += x / v.size();
     for (double x : v) sd += (x - mean) * (x - mean) / std::max<size_t>(1, v.size() - 1);
     sd = std::sqrt(sd);
-    const bool fresh_met = !v.empty() && std::abs(mean - o.target) <= o.tolerance * std::abs(o.target);
+    const bool fresh_met =
+        !v.empty() && std::abs(mean - o.target) <= o.tolerance * std::abs(o.target);
     jt.push_back({{"quantity", o.name},
                   {"target", o.target},
                   {"achieved", o.achieved},
@@ -454,13 +466,13 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
         << o.achieved << " (" << std::showpos << std::setprecision(3) << 100 * o.relative_error
         << std::noshowpos << " %) / " << mean << " +- " << sd << std::setprecision(6)
         << (o.met ? "  met" : "  NOT MET: " + o.why)
-        << (v.empty() ? "" : fresh_met ? "; fresh mean within tolerance"
-                                       : "; fresh mean OUTSIDE tolerance")
+        << (v.empty()   ? ""
+            : fresh_met ? "; fresh mean within tolerance"
+                        : "; fresh mean OUTSIDE tolerance")
         << "\n";
     all_fresh = all_fresh && fresh_met;
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep << "\n  calibrated blocks: calibrated.toml; every evaluation: evaluations.csv; " << wall
       << " s\n";
   json summary = {{"claydem_version", core::kVersion},
@@ -504,10 +516,13 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     p.series = {s, b};
     io::plot_png(p, dir.path("convergence.png"));
     for (const auto& t : targets) {
-      io::Plot q{"Sensitivity: " + t.name + " against each free parameter", "parameter / best value",
-                 t.name, {}, {}};
-      const double palette[][3] = {{0.1, 0.3, 0.8}, {0.85, 0.35, 0.1}, {0.1, 0.6, 0.2},
-                                   {0.6, 0.1, 0.6}, {0.2, 0.2, 0.2}};
+      io::Plot q{"Sensitivity: " + t.name + " against each free parameter",
+                 "parameter / best value",
+                 t.name,
+                 {},
+                 {}};
+      const double palette[][3] = {
+          {0.1, 0.3, 0.8}, {0.85, 0.35, 0.1}, {0.1, 0.6, 0.2}, {0.6, 0.1, 0.6}, {0.2, 0.2, 0.2}};
       for (size_t k = 0; k < free.size(); ++k) {
         io::Series sk{free[k].name, {}, {}};
         for (const auto& e : res.evaluations) {

@@ -15,8 +15,8 @@
 #pragma once
 #include <string>
 
-#include "claydem/spec/scenario.h"
 #include "claydem/lab/run_types.h"
+#include "claydem/spec/scenario.h"
 
 namespace claydem::calibrate {
 

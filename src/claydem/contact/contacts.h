@@ -120,8 +120,7 @@ struct WallContactList {
 // pairs present in both, and keeping old bonded pairs that are absent from the new list.
 // In place (no second copy of the list's arrays). The force outputs are resized, not
 // carried (the next force pass writes every one of them).
-void merge_pairs(ContactList& list, const std::vector<int32_t>& ni,
-                 const std::vector<int32_t>& nj);
+void merge_pairs(ContactList& list, const std::vector<int32_t>& ni, const std::vector<int32_t>& nj);
 void merge_pairs(WallContactList& list, const std::vector<int32_t>& np,
                  const std::vector<int32_t>& nw);
 

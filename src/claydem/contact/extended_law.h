@@ -50,16 +50,24 @@ enum ExtSlot : int {
 constexpr uint32_t kFjActive = 1u << 30;  // the interface exists (bonded once, touching)
 constexpr int kMaxFjElements = 16;
 
-inline int ext_stride_for(int max_fj_elements) { return kExtElements + max_fj_elements; }
-inline uint32_t ext_mask(const double* row) { return static_cast<uint32_t>(row[kExtMask]); }
-inline void set_ext_mask(double* row, uint32_t m) { row[kExtMask] = static_cast<double>(m); }
+inline int ext_stride_for(int max_fj_elements) {
+  return kExtElements + max_fj_elements;
+}
+inline uint32_t ext_mask(const double* row) {
+  return static_cast<uint32_t>(row[kExtMask]);
+}
+inline void set_ext_mask(double* row, uint32_t m) {
+  row[kExtMask] = static_cast<double>(m);
+}
 
 // Position of element e of n along the tangent, h the half-width.
-inline double fj_position(double h, int n, int e) { return -h + (e + 0.5) * (2.0 * h / n); }
+inline double fj_position(double h, int n, int e) {
+  return -h + (e + 0.5) * (2.0 * h / n);
+}
 
 struct ExtResult {
-  LawResult law;         // as apply_law's (fn applied, fn elastic, slip, viscous, released)
-  double moment = 0.0;   // on i (j gets -moment)
+  LawResult law;        // as apply_law's (fn applied, fn elastic, slip, viscous, released)
+  double moment = 0.0;  // on i (j gets -moment)
 };
 
 // Rolling spring energy of a contact's moment m (J/m).
@@ -179,8 +187,10 @@ inline ExtResult flat_joint(const PairLaw& L, double overlap, double closing, do
     if (bonded_bits == 0 && ftot < 0.0) ftot = 0.0;
     visc = (ftot - fn_sum) * closing * dt;
   }
-  if (touching) flags |= kTouching;
-  else flags &= static_cast<uint8_t>(~kTouching);
+  if (touching)
+    flags |= kTouching;
+  else
+    flags &= static_cast<uint8_t>(~kTouching);
   return {{ftot, fn_sum, slip, visc, released}, moment};
 }
 
@@ -189,9 +199,8 @@ inline ExtResult flat_joint(const PairLaw& L, double overlap, double closing, do
 // radius, and the rolling spring where the law has one. rmin = min(ri, rj), rroll =
 // ri rj / (ri + rj), domega = omega_j - omega_i.
 inline ExtResult apply_extended(const PairLaw& L, double overlap, double closing, double vs,
-                                double domega, double dt, double m_eff, double rmin,
-                                double rroll, double& fs, uint8_t& flags, double* row,
-                                double& moment) {
+                                double domega, double dt, double m_eff, double rmin, double rroll,
+                                double& fs, uint8_t& flags, double* row, double& moment) {
   const double rbond = L.bond_radius > 0.0 ? L.bond_radius : rmin;
   if (L.fj_elements > 0 && (ext_mask(row) & kFjActive))
     return flat_joint(L, overlap, closing, vs, domega, dt, m_eff, rmin, rbond, fs, flags, row,
@@ -204,8 +213,8 @@ inline ExtResult apply_extended(const PairLaw& L, double overlap, double closing
   double m = moment;
   if (L.rolling_mu > 0.0) {
     const bool bonded_now = flags & kBonded;
-    const bool on = (flags & (kTouching | kBonded)) &&
-                    (L.rolling_on == RollingOn::kAll || !bonded_now);
+    const bool on =
+        (flags & (kTouching | kBonded)) && (L.rolling_on == RollingOn::kAll || !bonded_now);
     const double kr = L.rolling_stiffness * L.kn * rroll * rroll;
     if (on && kr > 0.0) {
       const double m0 = m;

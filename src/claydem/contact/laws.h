@@ -41,9 +41,9 @@ enum class BondRule : uint8_t { kNone, kPfc, kLaw1, kLaw2, kLaw3 };
 enum class RollingOn : uint8_t { kAll, kUnbonded };
 
 struct PairLaw {
-  double kn = 0.0;    // contact normal stiffness, N/m (per metre of thickness)
-  double ks = 0.0;    // contact shear stiffness, N/m
-  double mu = 0.0;    // Coulomb friction coefficient
+  double kn = 0.0;  // contact normal stiffness, N/m (per metre of thickness)
+  double ks = 0.0;  // contact shear stiffness, N/m
+  double mu = 0.0;  // Coulomb friction coefficient
   BondRule rule = BondRule::kNone;
   double an = 0.0;    // normal adherence, N/m  (Cn = an * Dmin/2)
   double as = 0.0;    // shear adherence, N/m   (Cs = as * Dmin/2)
@@ -53,11 +53,11 @@ struct PairLaw {
   double rolling_mu = 0.0;         // rolling friction mu_r: |M| <= mu_r R_r fn (0: off)
   double rolling_stiffness = 1.0;  // k_r = rolling_stiffness kn R_r^2, R_r = ri rj/(ri+rj)
   RollingOn rolling_on = RollingOn::kAll;
-  double bond_range = 0.0;      // bonds also across gaps < bond_range (ri + rj)/2, at rest
-  int32_t fj_elements = 0;      // flat joint: the bond an interface of N elements (0: point)
-  double fj_radius = 1.0;       // the interface's half-width, times the smaller radius
+  double bond_range = 0.0;            // bonds also across gaps < bond_range (ri + rj)/2, at rest
+  int32_t fj_elements = 0;            // flat joint: the bond an interface of N elements (0: point)
+  double fj_radius = 1.0;             // the interface's half-width, times the smaller radius
   bool bond_sample_diameter = false;  // Cn, Cs from the sample's D_min (bond_radius)
-  double bond_radius = 0.0;     // > 0: the radius in Cn = an R, Cs = as R, else min(ri, rj)
+  double bond_radius = 0.0;           // > 0: the radius in Cn = an R, Cs = as R, else min(ri, rj)
   bool bondable() const { return rule != BondRule::kNone; }
   bool extended() const {
     return rolling_mu > 0.0 || bond_range > 0.0 || fj_elements > 0 || bond_radius > 0.0 ||
@@ -77,20 +77,21 @@ enum ContactFlag : uint8_t {
 };
 
 struct LawResult {
-  double fn;          // normal force applied (damping included), compression > 0
-  double fn_elastic;  // Kn * overlap (may be < 0 for a bonded contact in tension)
-  double slip_work;   // energy dissipated by friction slip this step, J/m
+  double fn;               // normal force applied (damping included), compression > 0
+  double fn_elastic;       // Kn * overlap (may be < 0 for a bonded contact in tension)
+  double slip_work;        // energy dissipated by friction slip this step, J/m
   double visc_work = 0.0;  // energy dissipated by the viscous normal damping this step, J/m
   double released = 0.0;   // elastic energy of a bond's springs lost as it breaks, J/m
 };
 
-inline double sign_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
+inline double sign_of(double v) {
+  return v < 0.0 ? -1.0 : 1.0;
+}
 
 // overlap m, closing speed m/s (>0 approaching), vs m/s, dt s, m_eff kg/m, rmin m.
 // fs and flags are the contact's history, updated in place.
-inline LawResult apply_law(const PairLaw& L, double overlap, double closing, double vs,
-                           double dt, double m_eff, double rmin, double& fs,
-                           uint8_t& flags) {
+inline LawResult apply_law(const PairLaw& L, double overlap, double closing, double vs, double dt,
+                           double m_eff, double rmin, double& fs, uint8_t& flags) {
   const bool bonded = flags & kBonded;
   if (!bonded && overlap <= 0.0) {
     fs = 0.0;
@@ -126,8 +127,8 @@ inline LawResult apply_law(const PairLaw& L, double overlap, double closing, dou
   }
   if (!now_bonded) {
     if (fn <= 0.0) {  // a bond just lost in shear across a gap: free separation
-      const double released = (L.kn > 0.0 ? 0.5 * fn * fn / L.kn : 0.0) +
-                              (L.ks > 0.0 ? 0.5 * fs * fs / L.ks : 0.0);
+      const double released =
+          (L.kn > 0.0 ? 0.5 * fn * fn / L.kn : 0.0) + (L.ks > 0.0 ? 0.5 * fs * fs / L.ks : 0.0);
       fs = 0.0;
       flags &= static_cast<uint8_t>(~kTouching);
       return {0.0, fn, 0.0, 0.0, released};

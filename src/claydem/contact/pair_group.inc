@@ -22,9 +22,8 @@ struct OneLaw {
 // force records. kBonds: some lane is bonded (else every bond branch is left out);
 // kOneLaw: the model has one material; kBeta: some law has viscous damping.
 template <bool kBonds, bool kOneLaw, bool kBeta, bool kRoll>
-CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, const First& fi,
-                            V dx, V dy, V d2, V rsum, V ri, V rj, VI fl, M bonded, M live,
-                            V m_row,
+CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, const First& fi, V dx,
+                            V dy, V d2, V rsum, V ri, V rj, VI fl, M bonded, M live, V m_row,
                             double& slip, double& visc, double& released, int64_t& events) {
   const V zero = splat(0.0), half = splat(0.5), one = splat(1.0), mone = splat(-1.0);
   const int32_t* jk = a.cj + k;
@@ -124,10 +123,9 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
   V rel_out = zero;
   if (any(bor(m_tensile, m_free))) {
     const V half_fn2_kn = dvd(mul(mul(half, fn), fn), kn);
-    const V rel_tensile =
-        add(half_fn2_kn, sel(ks_pos, dvd(mul(mul(half, fs1), fs1), ks), zero));
-    const V rel_free = add(sel(kn_pos, half_fn2_kn, zero),
-                           sel(ks_pos, dvd(mul(mul(half, fs2), fs2), ks), zero));
+    const V rel_tensile = add(half_fn2_kn, sel(ks_pos, dvd(mul(mul(half, fs1), fs1), ks), zero));
+    const V rel_free =
+        add(sel(kn_pos, half_fn2_kn, zero), sel(ks_pos, dvd(mul(mul(half, fs2), fs2), ks), zero));
     rel_out = sel(m_tensile, rel_tensile, sel(m_free, rel_free, zero));
   }
   const V flim = mufn;
@@ -174,7 +172,8 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
   if constexpr (kRoll) {
     const M has_roll = gt(roll_mu, zero);
     const M bonded_now = has_bits(fl_out, kBonded);
-    const M on = band(band(has_roll, has_bits(fl_out, kTouching | kBonded)), bor(roll_all, mnot(bonded_now)));
+    const M on = band(band(has_roll, has_bits(fl_out, kTouching | kBonded)),
+                      bor(roll_all, mnot(bonded_now)));
     const V rroll = dvd(mul(ri, rj), add(ri, rj));
     const V kr = mul(mul(mul(roll_k, kn), rroll), rroll);
     const M spring = band(on, gt(kr, zero));
@@ -188,7 +187,8 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
     V m_new = sel(spring, m1, sel(m0_nonzero, zero, m0));
     if (any(over)) {
       const V held = mul(sel(lt(m1, zero), mone, one), limit);
-      const V w = dvd(sub(sub(mul(m0, m1), mul(mul(half, m0), m0)), mul(mul(half, held), held)), kr);
+      const V w =
+          dvd(sub(sub(mul(m0, m1), mul(mul(half, m0), m0)), mul(mul(half, held), held)), kr);
       roll_slip = sel(over, w, zero);
       m_new = sel(over, held, m_new);
     }

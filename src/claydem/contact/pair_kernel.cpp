@@ -58,7 +58,7 @@ namespace {
 
 // The geometry and kinematics of pair k at the contact point.
 struct PairGeom {
-  double nx, ny, tx, ty;  // normal from i to j, tangent
+  double nx, ny, tx, ty;   // normal from i to j, tangent
   double overlap, li, lj;  // overlap; lever arms of i and j
   double closing, vs;      // approach speed; tangential velocity of j relative to i
 };
@@ -113,8 +113,8 @@ inline void live_pair(const PairArgs& a, int64_t k, PairSums& s) {
   const PairLaw& L = law_of(a, i, j);
   const double meff = effective_mass(a, L, i, j);
   double fs = a.fs[k];
-  const LawResult res = apply_law(L, g.overlap, g.closing, g.vs, a.dt, meff,
-                                  std::min(a.r[i], a.r[j]), fs, flags);
+  const LawResult res =
+      apply_law(L, g.overlap, g.closing, g.vs, a.dt, meff, std::min(a.r[i], a.r[j]), fs, flags);
   add_sums(res, flags, s);
   a.fs[k] = fs;
   a.fn[k] = res.fn_elastic;
@@ -130,8 +130,8 @@ inline void extended_pair(const PairArgs& a, int64_t k, const PairLaw& L, double
   uint8_t flags = a.flags[k];
   const double ri = a.r[i], rj = a.r[j];
   double fs = a.fs[k];
-  const ExtResult res = apply_extended(L, g.overlap, g.closing, g.vs, a.omega[j] - a.omega[i],
-                                       a.dt, effective_mass(a, L, i, j), std::min(ri, rj),
+  const ExtResult res = apply_extended(L, g.overlap, g.closing, g.vs, a.omega[j] - a.omega[i], a.dt,
+                                       effective_mass(a, L, i, j), std::min(ri, rj),
                                        ri * rj / (ri + rj), fs, flags, row, moment);
   add_sums(res.law, flags, s);
   a.fs[k] = fs;
@@ -227,31 +227,79 @@ using V = __m256d;
 using M = __m256d;
 using VI = __m256i;
 
-CLAYDEM_SIMD V add(V a, V b) { return _mm256_add_pd(a, b); }
-CLAYDEM_SIMD V sub(V a, V b) { return _mm256_sub_pd(a, b); }
-CLAYDEM_SIMD V mul(V a, V b) { return _mm256_mul_pd(a, b); }
-CLAYDEM_SIMD V dvd(V a, V b) { return _mm256_div_pd(a, b); }
-CLAYDEM_SIMD V vsqrt(V a) { return _mm256_sqrt_pd(a); }
-CLAYDEM_SIMD V vmin(V a, V b) { return _mm256_min_pd(a, b); }  // a < b ? a : b
-CLAYDEM_SIMD V vmax(V a, V b) { return _mm256_max_pd(a, b); }  // a > b ? a : b
+CLAYDEM_SIMD V add(V a, V b) {
+  return _mm256_add_pd(a, b);
+}
+CLAYDEM_SIMD V sub(V a, V b) {
+  return _mm256_sub_pd(a, b);
+}
+CLAYDEM_SIMD V mul(V a, V b) {
+  return _mm256_mul_pd(a, b);
+}
+CLAYDEM_SIMD V dvd(V a, V b) {
+  return _mm256_div_pd(a, b);
+}
+CLAYDEM_SIMD V vsqrt(V a) {
+  return _mm256_sqrt_pd(a);
+}
+CLAYDEM_SIMD V vmin(V a, V b) {
+  return _mm256_min_pd(a, b);
+}  // a < b ? a : b
+CLAYDEM_SIMD V vmax(V a, V b) {
+  return _mm256_max_pd(a, b);
+}  // a > b ? a : b
 // -x and |x| flip or clear the sign bit, as the scalar code compiles them
-CLAYDEM_SIMD V neg(V x) { return _mm256_xor_pd(x, _mm256_set1_pd(-0.0)); }
-CLAYDEM_SIMD V vabs(V x) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x); }
-CLAYDEM_SIMD V splat(double v) { return _mm256_set1_pd(v); }
-CLAYDEM_SIMD V vzero() { return _mm256_setzero_pd(); }
-CLAYDEM_SIMD V loadu(const double* p) { return _mm256_loadu_pd(p); }
-CLAYDEM_SIMD void storeu(double* p, V v) { _mm256_storeu_pd(p, v); }
-CLAYDEM_SIMD M band(M a, M b) { return _mm256_and_pd(a, b); }
-CLAYDEM_SIMD M bor(M a, M b) { return _mm256_or_pd(a, b); }
-CLAYDEM_SIMD M andnot(M a, M b) { return _mm256_andnot_pd(a, b); }  // ~a & b
-CLAYDEM_SIMD M mnot(M a) { return _mm256_xor_pd(a, _mm256_castsi256_pd(_mm256_set1_epi64x(-1))); }
-CLAYDEM_SIMD M lt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
-CLAYDEM_SIMD M le(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LE_OQ); }
-CLAYDEM_SIMD M gt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
-CLAYDEM_SIMD V sel(M m, V a, V b) { return _mm256_blendv_pd(b, a, m); }  // m ? a : b
-CLAYDEM_SIMD bool any(M m) { return _mm256_movemask_pd(m) != 0; }
-CLAYDEM_SIMD int count(M m) { return std::popcount(static_cast<unsigned>(_mm256_movemask_pd(m))); }
-CLAYDEM_SIMD M mask_of(bool b) { return _mm256_castsi256_pd(_mm256_set1_epi64x(b ? -1 : 0)); }
+CLAYDEM_SIMD V neg(V x) {
+  return _mm256_xor_pd(x, _mm256_set1_pd(-0.0));
+}
+CLAYDEM_SIMD V vabs(V x) {
+  return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
+}
+CLAYDEM_SIMD V splat(double v) {
+  return _mm256_set1_pd(v);
+}
+CLAYDEM_SIMD V vzero() {
+  return _mm256_setzero_pd();
+}
+CLAYDEM_SIMD V loadu(const double* p) {
+  return _mm256_loadu_pd(p);
+}
+CLAYDEM_SIMD void storeu(double* p, V v) {
+  _mm256_storeu_pd(p, v);
+}
+CLAYDEM_SIMD M band(M a, M b) {
+  return _mm256_and_pd(a, b);
+}
+CLAYDEM_SIMD M bor(M a, M b) {
+  return _mm256_or_pd(a, b);
+}
+CLAYDEM_SIMD M andnot(M a, M b) {
+  return _mm256_andnot_pd(a, b);
+}  // ~a & b
+CLAYDEM_SIMD M mnot(M a) {
+  return _mm256_xor_pd(a, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
+}
+CLAYDEM_SIMD M lt(V a, V b) {
+  return _mm256_cmp_pd(a, b, _CMP_LT_OQ);
+}
+CLAYDEM_SIMD M le(V a, V b) {
+  return _mm256_cmp_pd(a, b, _CMP_LE_OQ);
+}
+CLAYDEM_SIMD M gt(V a, V b) {
+  return _mm256_cmp_pd(a, b, _CMP_GT_OQ);
+}
+CLAYDEM_SIMD V sel(M m, V a, V b) {
+  return _mm256_blendv_pd(b, a, m);
+}  // m ? a : b
+CLAYDEM_SIMD bool any(M m) {
+  return _mm256_movemask_pd(m) != 0;
+}
+CLAYDEM_SIMD int count(M m) {
+  return std::popcount(static_cast<unsigned>(_mm256_movemask_pd(m)));
+}
+CLAYDEM_SIMD M mask_of(bool b) {
+  return _mm256_castsi256_pd(_mm256_set1_epi64x(b ? -1 : 0));
+}
 // the flags, one byte per pair, widened to a 64-bit lane each
 CLAYDEM_SIMD VI load_flags(const uint8_t* p) {
   uint32_t f;
@@ -267,20 +315,27 @@ CLAYDEM_SIMD void store_flags(uint8_t* p, VI v) {
 }
 CLAYDEM_SIMD M has_bits(VI v, int64_t bits) {  // (v & bits) != 0
   const VI b = _mm256_set1_epi64x(bits);
-  return mnot(_mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(v, b), _mm256_setzero_si256())));
+  return mnot(
+      _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(v, b), _mm256_setzero_si256())));
 }
-CLAYDEM_SIMD VI seli(M m, VI a, VI b) { return _mm256_blendv_epi8(b, a, _mm256_castpd_si256(m)); }
-CLAYDEM_SIMD VI ior(VI v, int64_t bits) { return _mm256_or_si256(v, _mm256_set1_epi64x(bits)); }
-CLAYDEM_SIMD VI iand(VI v, int64_t bits) { return _mm256_and_si256(v, _mm256_set1_epi64x(bits)); }
+CLAYDEM_SIMD VI seli(M m, VI a, VI b) {
+  return _mm256_blendv_epi8(b, a, _mm256_castpd_si256(m));
+}
+CLAYDEM_SIMD VI ior(VI v, int64_t bits) {
+  return _mm256_or_si256(v, _mm256_set1_epi64x(bits));
+}
+CLAYDEM_SIMD VI iand(VI v, int64_t bits) {
+  return _mm256_and_si256(v, _mm256_set1_epi64x(bits));
+}
 // Four loads and inserts, not the vgatherdpd instruction: measured slower (on processors
 // with the gather-data-sampling fix, several times slower).
 CLAYDEM_SIMD V loadj(const double* base, const int32_t* id) {
   return _mm256_setr_pd(base[id[0]], base[id[1]], base[id[2]], base[id[3]]);
 }
 CLAYDEM_SIMD M load_masks(const uint64_t* base, const int32_t* id) {
-  return _mm256_castsi256_pd(_mm256_setr_epi64x(
-      static_cast<int64_t>(base[id[0]]), static_cast<int64_t>(base[id[1]]),
-      static_cast<int64_t>(base[id[2]]), static_cast<int64_t>(base[id[3]])));
+  return _mm256_castsi256_pd(
+      _mm256_setr_epi64x(static_cast<int64_t>(base[id[0]]), static_cast<int64_t>(base[id[1]]),
+                         static_cast<int64_t>(base[id[2]]), static_cast<int64_t>(base[id[3]])));
 }
 // The first members of four consecutive pairs (sorted: i0 <= i1 <= i2 <= i3): where they
 // lie within four entries of i0, one load of base[i0 .. i0 + 3] and a lane permutation
@@ -297,8 +352,8 @@ CLAYDEM_SIMD First first_members(const int32_t* id, int64_t n) {
   f.id = id;
   f.i0 = id[0];
   f.near = id[3] - id[0] <= 3 && id[0] + 4 <= n;
-  const __m128i d = _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(id)),
-                                  _mm_set1_epi32(id[0]));
+  const __m128i d =
+      _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(id)), _mm_set1_epi32(id[0]));
   const __m256i d2 = _mm256_slli_epi32(_mm256_cvtepu32_epi64(d), 1);  // 2 d in each 64-bit lane
   f.perm = _mm256_or_si256(d2, _mm256_slli_epi64(_mm256_add_epi32(d2, _mm256_set1_epi32(1)), 32));
   return f;
@@ -312,7 +367,8 @@ CLAYDEM_SIMD V load_first(const double* base, const First& f) {
 // whether all four are the same law.
 CLAYDEM_SIMD bool read_laws(const PairArgs& a, int64_t k, int32_t* law) {
   if (!a.pair_law) {
-    for (int q = 0; q < kLanes; ++q) law[q] = a.material[a.ci[k + q]] * a.nm + a.material[a.cj[k + q]];
+    for (int q = 0; q < kLanes; ++q)
+      law[q] = a.material[a.ci[k + q]] * a.nm + a.material[a.cj[k + q]];
     return law[0] == law[1] && law[0] == law[2] && law[0] == law[3];
   }
   uint64_t l4;
@@ -357,40 +413,96 @@ using V = __m512d;
 using M = __mmask8;
 using VI = __m512i;
 
-CLAYDEM_SIMD V add(V a, V b) { return _mm512_add_pd(a, b); }
-CLAYDEM_SIMD V sub(V a, V b) { return _mm512_sub_pd(a, b); }
-CLAYDEM_SIMD V mul(V a, V b) { return _mm512_mul_pd(a, b); }
-CLAYDEM_SIMD V dvd(V a, V b) { return _mm512_div_pd(a, b); }
-CLAYDEM_SIMD V vsqrt(V a) { return _mm512_sqrt_pd(a); }
-CLAYDEM_SIMD V vmin(V a, V b) { return _mm512_min_pd(a, b); }  // a < b ? a : b
-CLAYDEM_SIMD V vmax(V a, V b) { return _mm512_max_pd(a, b); }  // a > b ? a : b
-CLAYDEM_SIMD V neg(V x) { return _mm512_xor_pd(x, _mm512_set1_pd(-0.0)); }
-CLAYDEM_SIMD V vabs(V x) { return _mm512_andnot_pd(_mm512_set1_pd(-0.0), x); }
-CLAYDEM_SIMD V splat(double v) { return _mm512_set1_pd(v); }
-CLAYDEM_SIMD V vzero() { return _mm512_setzero_pd(); }
-CLAYDEM_SIMD V loadu(const double* p) { return _mm512_loadu_pd(p); }
-CLAYDEM_SIMD void storeu(double* p, V v) { _mm512_storeu_pd(p, v); }
-CLAYDEM_SIMD M band(M a, M b) { return static_cast<M>(a & b); }
-CLAYDEM_SIMD M bor(M a, M b) { return static_cast<M>(a | b); }
-CLAYDEM_SIMD M andnot(M a, M b) { return static_cast<M>(~a & b); }
-CLAYDEM_SIMD M mnot(M a) { return static_cast<M>(~a); }
-CLAYDEM_SIMD M lt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
-CLAYDEM_SIMD M le(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
-CLAYDEM_SIMD M gt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
-CLAYDEM_SIMD V sel(M m, V a, V b) { return _mm512_mask_blend_pd(m, b, a); }  // m ? a : b
-CLAYDEM_SIMD bool any(M m) { return m != 0; }
-CLAYDEM_SIMD int count(M m) { return std::popcount(static_cast<unsigned>(m)); }
-CLAYDEM_SIMD M mask_of(bool b) { return b ? M{0xFF} : M{0}; }
+CLAYDEM_SIMD V add(V a, V b) {
+  return _mm512_add_pd(a, b);
+}
+CLAYDEM_SIMD V sub(V a, V b) {
+  return _mm512_sub_pd(a, b);
+}
+CLAYDEM_SIMD V mul(V a, V b) {
+  return _mm512_mul_pd(a, b);
+}
+CLAYDEM_SIMD V dvd(V a, V b) {
+  return _mm512_div_pd(a, b);
+}
+CLAYDEM_SIMD V vsqrt(V a) {
+  return _mm512_sqrt_pd(a);
+}
+CLAYDEM_SIMD V vmin(V a, V b) {
+  return _mm512_min_pd(a, b);
+}  // a < b ? a : b
+CLAYDEM_SIMD V vmax(V a, V b) {
+  return _mm512_max_pd(a, b);
+}  // a > b ? a : b
+CLAYDEM_SIMD V neg(V x) {
+  return _mm512_xor_pd(x, _mm512_set1_pd(-0.0));
+}
+CLAYDEM_SIMD V vabs(V x) {
+  return _mm512_andnot_pd(_mm512_set1_pd(-0.0), x);
+}
+CLAYDEM_SIMD V splat(double v) {
+  return _mm512_set1_pd(v);
+}
+CLAYDEM_SIMD V vzero() {
+  return _mm512_setzero_pd();
+}
+CLAYDEM_SIMD V loadu(const double* p) {
+  return _mm512_loadu_pd(p);
+}
+CLAYDEM_SIMD void storeu(double* p, V v) {
+  _mm512_storeu_pd(p, v);
+}
+CLAYDEM_SIMD M band(M a, M b) {
+  return static_cast<M>(a & b);
+}
+CLAYDEM_SIMD M bor(M a, M b) {
+  return static_cast<M>(a | b);
+}
+CLAYDEM_SIMD M andnot(M a, M b) {
+  return static_cast<M>(~a & b);
+}
+CLAYDEM_SIMD M mnot(M a) {
+  return static_cast<M>(~a);
+}
+CLAYDEM_SIMD M lt(V a, V b) {
+  return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ);
+}
+CLAYDEM_SIMD M le(V a, V b) {
+  return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ);
+}
+CLAYDEM_SIMD M gt(V a, V b) {
+  return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ);
+}
+CLAYDEM_SIMD V sel(M m, V a, V b) {
+  return _mm512_mask_blend_pd(m, b, a);
+}  // m ? a : b
+CLAYDEM_SIMD bool any(M m) {
+  return m != 0;
+}
+CLAYDEM_SIMD int count(M m) {
+  return std::popcount(static_cast<unsigned>(m));
+}
+CLAYDEM_SIMD M mask_of(bool b) {
+  return b ? M{0xFF} : M{0};
+}
 CLAYDEM_SIMD VI load_flags(const uint8_t* p) {
   return _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
 }
 CLAYDEM_SIMD void store_flags(uint8_t* p, VI v) {
   _mm_storel_epi64(reinterpret_cast<__m128i*>(p), _mm512_cvtepi64_epi8(v));
 }
-CLAYDEM_SIMD M has_bits(VI v, int64_t bits) { return _mm512_test_epi64_mask(v, _mm512_set1_epi64(bits)); }
-CLAYDEM_SIMD VI seli(M m, VI a, VI b) { return _mm512_mask_blend_epi64(m, b, a); }
-CLAYDEM_SIMD VI ior(VI v, int64_t bits) { return _mm512_or_si512(v, _mm512_set1_epi64(bits)); }
-CLAYDEM_SIMD VI iand(VI v, int64_t bits) { return _mm512_and_si512(v, _mm512_set1_epi64(bits)); }
+CLAYDEM_SIMD M has_bits(VI v, int64_t bits) {
+  return _mm512_test_epi64_mask(v, _mm512_set1_epi64(bits));
+}
+CLAYDEM_SIMD VI seli(M m, VI a, VI b) {
+  return _mm512_mask_blend_epi64(m, b, a);
+}
+CLAYDEM_SIMD VI ior(VI v, int64_t bits) {
+  return _mm512_or_si512(v, _mm512_set1_epi64(bits));
+}
+CLAYDEM_SIMD VI iand(VI v, int64_t bits) {
+  return _mm512_and_si512(v, _mm512_set1_epi64(bits));
+}
 // Eight loads and inserts: the vgatherdpd instruction was slower here too (P3 10k, 1
 // thread: 3.3e7 against 3.9e7 particle-steps/s).
 CLAYDEM_SIMD V loadj(const double* base, const int32_t* id) {
@@ -437,8 +549,8 @@ CLAYDEM_SIMD bool read_laws(const PairArgs& a, int64_t k, int32_t* law) {
   }
   const __m128i l8 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a.pair_law + k));
   _mm256_store_si256(reinterpret_cast<__m256i*>(law), _mm256_cvtepu16_epi32(l8));
-  return _mm_movemask_epi8(_mm_cmpeq_epi16(l8, _mm_set1_epi16(static_cast<int16_t>(a.pair_law[k])))) ==
-         0xFFFF;
+  return _mm_movemask_epi8(
+             _mm_cmpeq_epi16(l8, _mm_set1_epi16(static_cast<int16_t>(a.pair_law[k])))) == 0xFFFF;
 }
 // The eight records (fx, fy, ti, tj): pairs 2q and 2q + 1 in each 512-bit store.
 CLAYDEM_SIMD void store_forces(PairForce* out, V fx, V fy, V ti, V tj) {
@@ -483,11 +595,17 @@ template <int kLanes, bool kRoll>
 int64_t groups_of(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
   const bool beta = a.columns->any_beta, one = a.nm == 1;
   if constexpr (kLanes == 8) {
-    if (one) return beta ? w8::pair_groups<true, true, kRoll>(a, lo, hi, s) : w8::pair_groups<true, false, kRoll>(a, lo, hi, s);
-    return beta ? w8::pair_groups<false, true, kRoll>(a, lo, hi, s) : w8::pair_groups<false, false, kRoll>(a, lo, hi, s);
+    if (one)
+      return beta ? w8::pair_groups<true, true, kRoll>(a, lo, hi, s)
+                  : w8::pair_groups<true, false, kRoll>(a, lo, hi, s);
+    return beta ? w8::pair_groups<false, true, kRoll>(a, lo, hi, s)
+                : w8::pair_groups<false, false, kRoll>(a, lo, hi, s);
   } else {
-    if (one) return beta ? w4::pair_groups<true, true, kRoll>(a, lo, hi, s) : w4::pair_groups<true, false, kRoll>(a, lo, hi, s);
-    return beta ? w4::pair_groups<false, true, kRoll>(a, lo, hi, s) : w4::pair_groups<false, false, kRoll>(a, lo, hi, s);
+    if (one)
+      return beta ? w4::pair_groups<true, true, kRoll>(a, lo, hi, s)
+                  : w4::pair_groups<true, false, kRoll>(a, lo, hi, s);
+    return beta ? w4::pair_groups<false, true, kRoll>(a, lo, hi, s)
+                : w4::pair_groups<false, false, kRoll>(a, lo, hi, s);
   }
 }
 
@@ -500,8 +618,10 @@ void pair_block_vector(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s, i
   if (lanes >= 8) lo = groups_of<8, kRoll>(a, lo, hi, s);
   lo = groups_of<4, kRoll>(a, lo, hi, s);
   if (lo < hi) {
-    if constexpr (kRoll) pair_block_extended(a, lo, hi, s);
-    else pair_block_scalar(a, lo, hi, s);
+    if constexpr (kRoll)
+      pair_block_extended(a, lo, hi, s);
+    else
+      pair_block_scalar(a, lo, hi, s);
   }
 }
 
@@ -522,11 +642,17 @@ int vector_lanes() {
   return 0;
 }
 
-void set_vector_lanes(int max_lanes) { g_max_lanes.store(max_lanes, std::memory_order_relaxed); }
+void set_vector_lanes(int max_lanes) {
+  g_max_lanes.store(max_lanes, std::memory_order_relaxed);
+}
 
-bool vector_kernels() { return vector_lanes() >= 4; }
+bool vector_kernels() {
+  return vector_lanes() >= 4;
+}
 
-void set_vector_kernels(bool on) { set_vector_lanes(on ? 8 : 0); }
+void set_vector_kernels(bool on) {
+  set_vector_lanes(on ? 8 : 0);
+}
 
 void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
 #if CLAYDEM_PAIR_AVX2

@@ -67,8 +67,8 @@ struct PairArgs {
 // Running sums of one block, added to in pair order.
 struct PairSums {
   double slip = 0.0, visc = 0.0, released = 0.0;
-  int32_t live = 0;     // pairs that were live (bonded or overlapping) at the start
-  int64_t events = 0;   // bonds broken this step
+  int32_t live = 0;    // pairs that were live (bonded or overlapping) at the start
+  int64_t events = 0;  // bonds broken this step
 };
 
 // Pairs [lo, hi), hi - lo <= kPairBlockMax.

@@ -95,8 +95,8 @@ class ByteReader {
   void tag(const char* name) {
     const std::string got = str();
     if (got != name)
-      throw TruncatedError(std::string("section \"") + name + "\" expected, \"" + got.substr(0, 40) +
-                           "\" found");
+      throw TruncatedError(std::string("section \"") + name + "\" expected, \"" +
+                           got.substr(0, 40) + "\" found");
   }
   bool done() const { return p_ == end_; }
 

@@ -54,7 +54,7 @@ AreaProps union_of_discs(const std::vector<DiscShape>& discs) {
       ++overlaps[j];
       const Vec2 u = (1.0 / d) * (cj - ci);
       const double ai = (d * d + Ri * Ri - Rj * Rj) / (2.0 * d);  // chord from ci along u
-      const double aj = d - ai;                                    // chord from cj along -u
+      const double aj = d - ai;                                   // chord from cj along -u
       // Lens = part of disc i beyond the chord + part of disc j beyond it (other side).
       for (int side = 0; side < 2; ++side) {
         const double R = side == 0 ? Ri : Rj;

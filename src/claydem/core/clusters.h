@@ -44,13 +44,13 @@ SegmentProps disc_segment(double R, double a);
 
 struct Clusters {
   // body state
-  std::vector<double> x, y, theta;        // centroid m, angle rad
-  std::vector<double> vx, vy, omega;      // m/s, rad/s
-  std::vector<double> fx, fy, tq;         // total load of the last step
-  std::vector<double> mass, inertia;      // kg/m, kg m^2/m (about the centroid)
-  std::vector<int32_t> first, count;      // member range in members_*
+  std::vector<double> x, y, theta;    // centroid m, angle rad
+  std::vector<double> vx, vy, omega;  // m/s, rad/s
+  std::vector<double> fx, fy, tq;     // total load of the last step
+  std::vector<double> mass, inertia;  // kg/m, kg m^2/m (about the centroid)
+  std::vector<int32_t> first, count;  // member range in members_*
   // members (body frame offsets of the member discs' centres from the centroid)
-  std::vector<int32_t> member_particle;   // index into Particles (remapped on reorder)
+  std::vector<int32_t> member_particle;  // index into Particles (remapped on reorder)
   std::vector<double> member_dx, member_dy;
 
   size_t size() const { return x.size(); }

@@ -24,8 +24,8 @@ size_t Particles::add_disc(double px, double py, double radius, double density, 
 }
 
 void Particles::resize(size_t n) {
-  for (auto* v : {&x, &y, &vx, &vy, &theta, &omega, &fx, &fy, &tq, &r, &inv_mass, &inv_inertia,
-                  &mass_eff})
+  for (auto* v :
+       {&x, &y, &vx, &vy, &theta, &omega, &fx, &fy, &tq, &r, &inv_mass, &inv_inertia, &mass_eff})
     v->resize(n, 0.0);
   material.resize(n, 0);
   body.resize(n, -1);
@@ -46,8 +46,8 @@ void apply(std::vector<T>& v, const std::vector<int32_t>& perm, std::vector<T>& 
 
 void Particles::permute(const std::vector<int32_t>& perm) {
   std::vector<double> sd;
-  for (auto* v : {&x, &y, &vx, &vy, &theta, &omega, &fx, &fy, &tq, &r, &inv_mass, &inv_inertia,
-                  &mass_eff})
+  for (auto* v :
+       {&x, &y, &vx, &vy, &theta, &omega, &fx, &fy, &tq, &r, &inv_mass, &inv_inertia, &mass_eff})
     apply(*v, perm, sd);
   std::vector<int32_t> si;
   apply(material, perm, si);

@@ -25,18 +25,18 @@ enum Fixity : uint8_t { kFixVx = 1, kFixVy = 2, kFixSpin = 4 };
 
 struct Particles {
   // hot state
-  std::vector<double> x, y;          // position, m
-  std::vector<double> vx, vy;        // velocity, m/s (leapfrog: at t - dt/2 before a step)
-  std::vector<double> theta, omega;  // rotation, rad; spin, rad/s
-  std::vector<double> fx, fy, tq;    // total force N/m and torque N.m/m of the last step
-  std::vector<double> r;             // radius, m
+  std::vector<double> x, y;                   // position, m
+  std::vector<double> vx, vy;                 // velocity, m/s (leapfrog: at t - dt/2 before a step)
+  std::vector<double> theta, omega;           // rotation, rad; spin, rad/s
+  std::vector<double> fx, fy, tq;             // total force N/m and torque N.m/m of the last step
+  std::vector<double> r;                      // radius, m
   std::vector<double> inv_mass, inv_inertia;  // 1/kg, 1/(kg m^2); 0 for cluster members
-  std::vector<double> mass_eff;      // kg, see above
-  std::vector<int32_t> material;     // index into the model's materials
-  std::vector<int32_t> body;         // -1 free disc, else cluster index
-  std::vector<uint8_t> fixity;       // Fixity bits
+  std::vector<double> mass_eff;               // kg, see above
+  std::vector<int32_t> material;              // index into the model's materials
+  std::vector<int32_t> body;                  // -1 free disc, else cluster index
+  std::vector<uint8_t> fixity;                // Fixity bits
   // cold data
-  std::vector<int32_t> id;           // stable identity (definition order)
+  std::vector<int32_t> id;  // stable identity (definition order)
 
   size_t size() const { return x.size(); }
 

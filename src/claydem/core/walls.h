@@ -23,11 +23,11 @@ enum class WallControl : uint8_t { kVelocity, kServo };
 struct Wall {
   std::string name;
   WallKind kind = WallKind::kSegment;
-  Vec2 p0, p1;       // segment end points (segment) | p0 = point on the line (line)
-  Vec2 normal;       // unit normal (line); left normal of p0->p1 (segment, derived)
+  Vec2 p0, p1;  // segment end points (segment) | p0 = point on the line (line)
+  Vec2 normal;  // unit normal (line); left normal of p0->p1 (segment, derived)
   int32_t material = 0;
   WallControl control = WallControl::kVelocity;
-  Vec2 velocity;     // m/s, prescribed (velocity control) or current (servo)
+  Vec2 velocity;  // m/s, prescribed (velocity control) or current (servo)
   // velocity control with a ramp: the velocity grows linearly from ramp_from to
   // ramp_to between times ramp_t0 and ramp_t0 + ramp_duration (s)
   Vec2 ramp_from, ramp_to;
@@ -35,15 +35,15 @@ struct Wall {
   // servo: drive the wall along `normal` so that the normal force the particles exert
   // on it (positive when they push against it) approaches servo_target_N.
   double servo_target_N = 0.0;
-  double servo_max_speed = 0.0;   // m/s cap
-  double servo_gain_factor = 0.5; // fraction of the stable gain, in (0, 1]
+  double servo_max_speed = 0.0;    // m/s cap
+  double servo_gain_factor = 0.5;  // fraction of the stable gain, in (0, 1]
   // measurements of the last step
-  Vec2 force;        // N/m exerted by the particles on the wall
+  Vec2 force;  // N/m exerted by the particles on the wall
   double moment = 0.0;
   double stiffness_sum = 0.0;  // sum of normal contact stiffnesses (servo gain)
   int32_t contacts = 0;
-  Vec2 displacement; // total displacement since the start, m
-  double work = 0.0; // work done by the wall on the particles, J/m
+  Vec2 displacement;  // total displacement since the start, m
+  double work = 0.0;  // work done by the wall on the particles, J/m
 
   Vec2 reference() const { return kind == WallKind::kSegment ? 0.5 * (p0 + p1) : p0; }
 };

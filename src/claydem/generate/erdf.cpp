@@ -1,11 +1,11 @@
 #include "claydem/generate/erdf.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <numeric>
 #include <random>
-#include <chrono>
 #include <sstream>
 
 #include "claydem/step/simulation.h"
@@ -114,7 +114,9 @@ bool place(const std::vector<Shape>& shapes, double s, Vec2 lo, Vec2 hi, std::mt
 
 double wall_pressure(const step::Simulation& sim, double W, double H) {
   // walls 0..3: bottom, top, left, right (normals inward)
-  auto fn = [&](int k) { return std::max(0.0, -core::dot(sim.walls[k].force, sim.walls[k].normal)); };
+  auto fn = [&](int k) {
+    return std::max(0.0, -core::dot(sim.walls[k].force, sim.walls[k].normal));
+  };
   const double sy = 0.5 * (fn(0) + fn(1)) / W, sx = 0.5 * (fn(2) + fn(3)) / H;
   return 0.5 * (sx + sy);
 }
@@ -275,8 +277,9 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
     } else if (++jammed_at_min > 200) {
       throw ErdfError("ERDF: target porosity " + num(sp.porosity) +
                       " is not reachable with this size distribution: the packing jams at "
-                      "porosity " + num(n_now) + " under " + num(sp.stress_Pa) +
-                      " Pa even with friction " + num(mu) +
+                      "porosity " +
+                      num(n_now) + " under " + num(sp.stress_Pa) + " Pa even with friction " +
+                      num(mu) +
                       " (raise the porosity, widen the size distribution or raise stress_Pa)");
     }
   }

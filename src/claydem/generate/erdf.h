@@ -41,21 +41,21 @@
 namespace claydem::generate {
 
 struct ErdfSpec {
-  core::Vec2 lo, hi;              // box corners, m
-  int64_t count = 0;              // discs, or clusters when `clusters`
-  double diameter_ratio = 3.0;    // D_max / D_min of the uniform diameter distribution
+  core::Vec2 lo, hi;            // box corners, m
+  int64_t count = 0;            // discs, or clusters when `clusters`
+  double diameter_ratio = 3.0;  // D_max / D_min of the uniform diameter distribution
   bool clusters = false;
-  double cluster_ratio = 0.9;     // second disc diameter / first (the paper: 0.9)
+  double cluster_ratio = 0.9;       // second disc diameter / first (the paper: 0.9)
   double cluster_size_ratio = 2.0;  // big clusters / small clusters (the paper: 2, 50% each)
-  double porosity = 0.2;          // target, in (0, 1)
+  double porosity = 0.2;            // target, in (0, 1)
   double porosity_tolerance = 0.0;  // reached at porosity <= target + this (see erdf.cpp)
-  double timestep_safety = 0.2;   // of the sqrt(m/k) estimate, as simulation.timestep_safety
-  double stress_Pa = 5e3;         // small isotropic stress of the growth phase
+  double timestep_safety = 0.2;     // of the sqrt(m/k) estimate, as simulation.timestep_safety
+  double stress_Pa = 5e3;           // small isotropic stress of the growth phase
   double growth_per_cycle = 0.004;  // largest relative radius growth in one cycle
   int64_t steps_per_cycle = 50;
   double friction_decrease = 0.05;  // relative friction decrease per jammed cycle
   double mu_min = 1e-4;
-  double stable_ratio = 1e-3;     // unbalanced-force ratio of the final stabilisation
+  double stable_ratio = 1e-3;       // unbalanced-force ratio of the final stabilisation
   int64_t stabilise_steps = 20000;  // at most, for the final stabilisation
   int64_t max_steps = 2'000'000;
   uint64_t seed = 1;
@@ -66,10 +66,10 @@ struct ErdfSpec {
 struct ErdfResult {
   std::vector<core::DiscShape> discs;                  // free discs
   std::vector<std::vector<core::DiscShape>> clusters;  // member discs of each cluster
-  double porosity = 0.0;       // reached, measured away from the walls (see above)
+  double porosity = 0.0;            // reached, measured away from the walls (see above)
   double porosity_whole_box = 0.0;  // solid area / box area, wall bands included
   double final_stress_Pa = 0.0;
-  double lowest_mu = 0.0;      // friction reached during growth
+  double lowest_mu = 0.0;           // friction reached during growth
   double d_min = 0.0, d_max = 0.0;  // actual diameters (discs) or cluster big-disc diameters
   int64_t steps = 0;
   double unbalanced_ratio = 0.0;

@@ -5,8 +5,8 @@
 
 namespace claydem::generate {
 
-std::vector<core::DiscShape> hex_block(core::Vec2 origin, int nx, int ny, double r,
-                                       double jitter, uint64_t seed) {
+std::vector<core::DiscShape> hex_block(core::Vec2 origin, int nx, int ny, double r, double jitter,
+                                       uint64_t seed) {
   std::vector<core::DiscShape> out;
   out.reserve(static_cast<size_t>(nx) * ny);
   std::mt19937_64 rng(seed);

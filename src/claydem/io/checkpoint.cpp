@@ -59,11 +59,10 @@ std::string read_checkpoint(const std::string& path, uint32_t* version_out) {
                           " bytes, shorter than its header)");
   const uint32_t version = get<uint32_t>(s, sizeof kMagic);
   if (version < kCheckpointOldestVersion || version > kCheckpointVersion)
-    throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
-                          ", this claydem reads versions " +
-                          std::to_string(kCheckpointOldestVersion) + " to " +
-                          std::to_string(kCheckpointVersion) +
-                          " only: resume it with the claydem that wrote it");
+    throw CheckpointError(
+        path + ": checkpoint format version " + std::to_string(version) +
+        ", this claydem reads versions " + std::to_string(kCheckpointOldestVersion) + " to " +
+        std::to_string(kCheckpointVersion) + " only: resume it with the claydem that wrote it");
   if (version_out) *version_out = version;
   if (get<uint32_t>(s, sizeof kMagic + 4) != kByteOrder)
     throw CheckpointError(path + ": checkpoint written on a machine of another byte order");

@@ -315,23 +315,37 @@ std::string num(double v) {
 
 std::string_view type_name(KeyType t) {
   switch (t) {
-    case T::kNumber: return "number";
-    case T::kInteger: return "integer";
-    case T::kString: return "string";
-    case T::kBool: return "boolean";
-    case T::kVec2: return "[x, y]";
-    case T::kStringList: return "[name, name]";
-    case T::kTriples: return "[[x, y, r], ...]";
-    case T::kNameList: return "[name, ...]";
-    case T::kNumberList: return "[number, ...]";
-    case T::kIntegerList: return "[integer, ...]";
+    case T::kNumber:
+      return "number";
+    case T::kInteger:
+      return "integer";
+    case T::kString:
+      return "string";
+    case T::kBool:
+      return "boolean";
+    case T::kVec2:
+      return "[x, y]";
+    case T::kStringList:
+      return "[name, name]";
+    case T::kTriples:
+      return "[[x, y, r], ...]";
+    case T::kNameList:
+      return "[name, ...]";
+    case T::kNumberList:
+      return "[number, ...]";
+    case T::kIntegerList:
+      return "[integer, ...]";
   }
   return "?";
 }
 }  // namespace
 
-std::span<const KeySpec> key_table() { return kKeys; }
-std::span<const SectionSpec> section_table() { return kSections; }
+std::span<const KeySpec> key_table() {
+  return kKeys;
+}
+std::span<const SectionSpec> section_table() {
+  return kSections;
+}
 
 const KeySpec* find_key(std::string_view section, std::string_view key) {
   for (const auto& k : kKeys)
@@ -352,16 +366,16 @@ std::string key_reference_markdown() {
        "(src/claydem/io/keys.cpp); do not edit by hand.\n"
        "Units are SI and part of the key names. Any key not listed is an error.\n";
   for (const auto& s : kSections) {
-    o << "\n## " << (s.name.empty() ? "top level" : (s.array ? "[[" : "[") + std::string(s.name) +
-                                                         (s.array ? "]]" : "]"))
+    o << "\n## "
+      << (s.name.empty() ? "top level"
+                         : (s.array ? "[[" : "[") + std::string(s.name) + (s.array ? "]]" : "]"))
       << (s.required ? " (required)" : "") << "\n\n"
       << s.doc << "\n\n| key | type | required | range | default | meaning |\n"
       << "|---|---|---|---|---|---|\n";
     for (const auto& k : kKeys) {
       if (k.section != s.name) continue;
-      const bool numeric =
-          k.type == T::kNumber || k.type == T::kInteger || k.type == T::kNumberList ||
-          k.type == T::kIntegerList;
+      const bool numeric = k.type == T::kNumber || k.type == T::kInteger ||
+                           k.type == T::kNumberList || k.type == T::kIntegerList;
       o << "| `" << k.key << "` | " << type_name(k.type) << " | " << (k.required ? "yes" : "no")
         << " | " << (numeric ? range_text(k) : "") << " | " << k.def_text << " | " << k.doc
         << " |\n";

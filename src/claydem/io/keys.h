@@ -11,24 +11,34 @@
 
 namespace claydem::io {
 
-enum class KeyType { kNumber, kInteger, kString, kBool, kVec2, kStringList, kTriples, kNameList,
-                     kNumberList, kIntegerList };
+enum class KeyType {
+  kNumber,
+  kInteger,
+  kString,
+  kBool,
+  kVec2,
+  kStringList,
+  kTriples,
+  kNameList,
+  kNumberList,
+  kIntegerList
+};
 
 struct KeySpec {
   std::string_view section;  // "simulation", "material", "stage.wall", ...
   std::string_view key;
   KeyType type;
   bool required;
-  double lo, hi;             // allowed range for numbers / integers
-  bool lo_open, hi_open;     // exclusive bounds
-  double def;                // default for numbers (when not required)
-  std::string_view def_text; // default as written in the reference ("" = none)
+  double lo, hi;              // allowed range for numbers / integers
+  bool lo_open, hi_open;      // exclusive bounds
+  double def;                 // default for numbers (when not required)
+  std::string_view def_text;  // default as written in the reference ("" = none)
   std::string_view doc;
 };
 
 struct SectionSpec {
   std::string_view name;
-  bool array;      // [[name]] (array of tables) or [name]
+  bool array;  // [[name]] (array of tables) or [name]
   bool required;
   std::string_view doc;
 };

@@ -57,13 +57,13 @@ void write_png(cairo_surface_t* surface, const std::string& path, int level) {
     throw std::runtime_error("cannot write " + path + ": not an RGB24 or ARGB32 image");
   const std::string tmp = path + ".tmp";
   FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw std::runtime_error("cannot write " + path + " (cannot create " + tmp + ")");
+  if (f == nullptr)
+    throw std::runtime_error("cannot write " + path + " (cannot create " + tmp + ")");
   // (ARGB32 is premultiplied: exact for the opaque pictures claydem draws)
-  const bool ok = write_rows(f, cairo_image_surface_get_data(surface),
-                             cairo_image_surface_get_width(surface),
-                             cairo_image_surface_get_height(surface),
-                             cairo_image_surface_get_stride(surface), fmt == CAIRO_FORMAT_ARGB32,
-                             level);
+  const bool ok =
+      write_rows(f, cairo_image_surface_get_data(surface), cairo_image_surface_get_width(surface),
+                 cairo_image_surface_get_height(surface), cairo_image_surface_get_stride(surface),
+                 fmt == CAIRO_FORMAT_ARGB32, level);
   const bool closed = std::fclose(f) == 0;
   if (!ok || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());

@@ -68,7 +68,9 @@ Picture picture_of(const step::Simulation& sim, const std::string& title, int wi
   for (size_t i = 0; i < p.size(); ++i)
     pic.discs[i] = {X(p.x[i]), Y(p.y[i]), std::max(0.5, p.r[i] * scale),
                     static_cast<uint8_t>(p.material[i] % 6),
-                    static_cast<uint8_t>(broken[i] > 0 ? 1 : yielded[i] ? 2 : 0)};
+                    static_cast<uint8_t>(broken[i] > 0 ? 1
+                                         : yielded[i]  ? 2
+                                                       : 0)};
   pic.marks.reserve(sim.events.size());
   for (const auto& e : sim.events)
     pic.marks.push_back({X(e.x), Y(e.y), e.mode == step::FailureMode::kTensile});

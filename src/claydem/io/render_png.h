@@ -20,8 +20,8 @@ struct Picture {
   int width = 0, height = 0;  // pixels; 0: nothing to draw (no extent), no file written
   std::string title;
   struct Disc {
-    double x, y, r;  // pixels
-    uint8_t colour;  // palette entry (material)
+    double x, y, r;   // pixels
+    uint8_t colour;   // palette entry (material)
     uint8_t outline;  // 0 plain, 1 lost a bond (red), 2 holds a yielded bond (orange)
   };
   std::vector<Disc> discs;
@@ -29,7 +29,7 @@ struct Picture {
     double x, y;
     bool tensile;  // red dot; else an orange cross (shear)
   };
-  std::vector<Mark> marks;  // bond failures
+  std::vector<Mark> marks;    // bond failures
   std::vector<double> lines;  // walls: x0, y0, x1, y1 per segment, pixels
 };
 

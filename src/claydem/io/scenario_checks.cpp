@@ -22,8 +22,8 @@ void check_overlaps(const spec::Scenario& sc) {
   }
   for (size_t c = 0; c < sc.clusters.size(); ++c)
     for (size_t k = 0; k < sc.clusters[c].r.size(); ++k) {
-      const size_t i = p.add_disc(sc.clusters[c].x[k], sc.clusters[c].y[k], sc.clusters[c].r[k],
-                                  1.0, 0);
+      const size_t i =
+          p.add_disc(sc.clusters[c].x[k], sc.clusters[c].y[k], sc.clusters[c].r[k], 1.0, 0);
       p.body[i] = static_cast<int32_t>(c);
       origin.push_back(sc.file + ": cluster[" + std::to_string(c) + "]");
     }
@@ -37,8 +37,8 @@ void check_overlaps(const spec::Scenario& sc) {
     const double allowed = 0.5 * std::min(p.r[i], p.r[j]);
     if (ov > allowed * (1.0 + 1e-9))
       throw InputError(origin[j] + " at (" + fmt(p.x[j]) + ", " + fmt(p.y[j]) + "), r " +
-                       fmt(p.r[j]) + " m, overlaps " + origin[i] + " at (" + fmt(p.x[i]) +
-                       ", " + fmt(p.y[i]) + "), r " + fmt(p.r[i]) + " m, by " + fmt(ov) +
+                       fmt(p.r[j]) + " m, overlaps " + origin[i] + " at (" + fmt(p.x[i]) + ", " +
+                       fmt(p.y[i]) + "), r " + fmt(p.r[i]) + " m, by " + fmt(ov) +
                        " m; allowed overlap: up to half the smaller radius, " + fmt(allowed) +
                        " m (duplicate definition?)");
   }
@@ -85,8 +85,9 @@ void check_supported(const spec::Scenario& sc) {
   if (g == 0.0 || sc.lab.enabled) return;
   const core::Vec2 u{sc.gravity.x / g, sc.gravity.y / g};
   const std::string gravity = "[" + fmt(sc.gravity.x) + ", " + fmt(sc.gravity.y) + "]";
-  const std::string advice = "; add a [[wall]] under it, or set [simulation] gravity_m_per_s2 = "
-                             "[0, 0] (walls that do not close the sample)";
+  const std::string advice =
+      "; add a [[wall]] under it, or set [simulation] gravity_m_per_s2 = "
+      "[0, 0] (walls that do not close the sample)";
   for (const auto& d : sc.discs)
     if (!held_by_a_wall(sc.walls, {d.x, d.y}, d.r, u))
       throw InputError(d.origin + " at (" + fmt(d.x) + ", " + fmt(d.y) +
@@ -94,7 +95,8 @@ void check_supported(const spec::Scenario& sc) {
                        advice);
   for (size_t c = 0; c < sc.clusters.size(); ++c)
     for (size_t k = 0; k < sc.clusters[c].r.size(); ++k)
-      if (!held_by_a_wall(sc.walls, {sc.clusters[c].x[k], sc.clusters[c].y[k]}, sc.clusters[c].r[k], u))
+      if (!held_by_a_wall(sc.walls, {sc.clusters[c].x[k], sc.clusters[c].y[k]}, sc.clusters[c].r[k],
+                          u))
         throw InputError(sc.file + ": cluster[" + std::to_string(c) + "] at (" +
                          fmt(sc.clusters[c].x[k]) + ", " + fmt(sc.clusters[c].y[k]) +
                          ") m meets no wall when it falls along gravity_m_per_s2 = " + gravity +
@@ -108,8 +110,10 @@ void check_supported(const spec::Scenario& sc) {
         const core::Vec2 q = a + (k / 64.0) * (b - a);
         if (!held_by_a_wall(sc.walls, q, 0.0, u))
           throw InputError(e.where + ": the particles generated in its box, at (" + fmt(q.x) +
-                           ", " + fmt(q.y) + ") m, meet no wall when they fall along "
-                           "gravity_m_per_s2 = " + gravity + advice);
+                           ", " + fmt(q.y) +
+                           ") m, meet no wall when they fall along "
+                           "gravity_m_per_s2 = " +
+                           gravity + advice);
       }
   }
 }

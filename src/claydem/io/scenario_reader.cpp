@@ -1,5 +1,6 @@
 #include "claydem/io/scenario_reader.h"
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,7 +9,6 @@
 #include <set>
 #include <sstream>
 #include <type_traits>
-#include <toml++/toml.h>
 
 #include "claydem/contact/neighbours.h"
 #include "claydem/generate/lattice.h"
@@ -29,7 +29,8 @@ void read_extended_terms(Section& s, PairSpec& p) {
   p.rolling_friction = s.number("rolling_friction");
   p.rolling_stiffness = s.number("rolling_stiffness");
   const std::string on = s.string("rolling_contacts", "all");
-  if (on != "all" && on != "unbonded") s.fail("rolling_contacts", "allowed values: \"all\", \"unbonded\"");
+  if (on != "all" && on != "unbonded")
+    s.fail("rolling_contacts", "allowed values: \"all\", \"unbonded\"");
   p.rolling_on = on == "all" ? contact::RollingOn::kAll : contact::RollingOn::kUnbonded;
   for (const char* k : {"rolling_stiffness", "rolling_contacts"})
     if (s.has(k) && !(p.rolling_friction > 0.0)) s.fail(k, "only with rolling_friction > 0");
@@ -47,7 +48,8 @@ void read_extended_terms(Section& s, PairSpec& p) {
       if (s.has(k)) s.fail(k, "only with bond_model = \"flat_joint\"");
   }
   const std::string dmin = s.string("bond_diameter", "pair");
-  if (dmin != "pair" && dmin != "sample") s.fail("bond_diameter", "allowed values: \"pair\", \"sample\"");
+  if (dmin != "pair" && dmin != "sample")
+    s.fail("bond_diameter", "allowed values: \"pair\", \"sample\"");
   p.bond_sample_diameter = dmin == "sample";
 }
 
@@ -69,8 +71,8 @@ void read_csv(Scenario& sc, Section& s, const std::string& rel, const std::strin
   int ln = 0;
   const std::string name = p.string();
   auto bad = [&](const std::string& msg) {
-    throw InputError(name + ":" + std::to_string(ln) + ": " + msg + " (referenced by " +
-                     s.file() + ", " + s.path("file") + ")");
+    throw InputError(name + ":" + std::to_string(ln) + ": " + msg + " (referenced by " + s.file() +
+                     ", " + s.path("file") + ")");
   };
   if (!std::getline(in, line)) {
     ln = 1;
@@ -103,7 +105,8 @@ void read_csv(Scenario& sc, Section& s, const std::string& rel, const std::strin
     }
     for (int k = 0; k < 2; ++k)
       if (std::abs(v[k]) > 1e9)
-        bad(std::string("field ") + "xy"[k] + " = " + f[k] + " m out of range; allowed [-1e9, 1e9]");
+        bad(std::string("field ") + "xy"[k] + " = " + f[k] +
+            " m out of range; allowed [-1e9, 1e9]");
     if (!(v[2] > 0.0) || v[2] > 1e6)
       bad("radius r = " + f[2] + " m out of range; allowed (0, 1e6]");
     std::string mat = f[3];
@@ -113,8 +116,8 @@ void read_csv(Scenario& sc, Section& s, const std::string& rel, const std::strin
       if (sc.materials[k].name == mat) m = static_cast<int32_t>(k);
     if (m < 0) bad("unknown material '" + mat + "'");
     DiscSpec d{v[0], v[1], v[2], m, 0.0, 0.0, 0.0, {}};
-    d.origin = name + ":" + std::to_string(ln) + ": row of " + s.path("file") + " (" + s.file() +
-               ")";
+    d.origin =
+        name + ":" + std::to_string(ln) + ": row of " + s.path("file") + " (" + s.file() + ")";
     sc.discs.push_back(d);
   }
 }
@@ -125,12 +128,17 @@ void read_lab(Scenario& sc, Section& s) {
   sc.gravity = {0.0, 0.0};
   for (const auto& t : s.name_list("tests")) {
     LabTest k;
-    if (t == "biaxial") k = LabTest::kBiaxial;
-    else if (t == "unconfined") k = LabTest::kUnconfined;
-    else if (t == "tension") k = LabTest::kTension;
-    else if (t == "brazilian") k = LabTest::kBrazilian;
-    else s.fail("tests", "unknown test \"" + t +
-                             "\"; allowed: \"biaxial\", \"unconfined\", \"tension\", \"brazilian\"");
+    if (t == "biaxial")
+      k = LabTest::kBiaxial;
+    else if (t == "unconfined")
+      k = LabTest::kUnconfined;
+    else if (t == "tension")
+      k = LabTest::kTension;
+    else if (t == "brazilian")
+      k = LabTest::kBrazilian;
+    else
+      s.fail("tests", "unknown test \"" + t +
+                          "\"; allowed: \"biaxial\", \"unconfined\", \"tension\", \"brazilian\"");
     if (std::find(L.tests.begin(), L.tests.end(), k) != L.tests.end())
       s.fail("tests", "test \"" + t + "\" listed twice");
     L.tests.push_back(k);
@@ -158,16 +166,18 @@ void read_lab(Scenario& sc, Section& s) {
   L.rows = s.integer("rows");
   L.max_prepare_steps = s.integer("max_prepare_steps");
   if (sc.erdf.size() != 1 || !sc.discs.empty() || !sc.clusters.empty())
-    s.fail_at(s.table_line(), "[lab] tests one sample: exactly one [[erdf]] and no other "
-                              "particles (found " + std::to_string(sc.erdf.size()) +
-                              " [[erdf]], " + std::to_string(sc.discs.size() + sc.clusters.size()) +
-                              " other particles)");
+    s.fail_at(s.table_line(),
+              "[lab] tests one sample: exactly one [[erdf]] and no other "
+              "particles (found " +
+                  std::to_string(sc.erdf.size()) + " [[erdf]], " +
+                  std::to_string(sc.discs.size() + sc.clusters.size()) + " other particles)");
   const bool needs_discs =
       std::find(L.tests.begin(), L.tests.end(), LabTest::kTension) != L.tests.end() ||
       std::find(L.tests.begin(), L.tests.end(), LabTest::kBrazilian) != L.tests.end();
   if (needs_discs && sc.erdf[0].spec.clusters)
-    s.fail("tests", "\"tension\" and \"brazilian\" need a sample of discs (a cohesive "
-                    "material); the [[erdf]] sample is of clusters");
+    s.fail("tests",
+           "\"tension\" and \"brazilian\" need a sample of discs (a cohesive "
+           "material); the [[erdf]] sample is of clusters");
   const auto& g = sc.erdf[0].spec;
   if (std::find(L.tests.begin(), L.tests.end(), LabTest::kBrazilian) != L.tests.end() &&
       std::abs((g.hi.x - g.lo.x) - (g.hi.y - g.lo.y)) > 1e-9 * (g.hi.x - g.lo.x))
@@ -193,8 +203,9 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     if (auto g = s.vec2("gravity_m_per_s2")) {
       sc.gravity = *g;
       if (root.get("lab") && (g->x != 0.0 || g->y != 0.0))
-        s.fail("gravity_m_per_s2", "a [lab] test runs without gravity (an element test of the "
-                                   "material): remove the key or give [0, 0]");
+        s.fail("gravity_m_per_s2",
+               "a [lab] test runs without gravity (an element test of the "
+               "material): remove the key or give [0, 0]");
     }
     sc.reorder_every = static_cast<int>(s.integer("reorder_every"));
     s.finish();
@@ -246,27 +257,32 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     sc.pairs.push_back(p);
   });
   each_table(top, root, "disc", "disc", [&](Section& s, const toml::table& t, size_t) {
-    DiscSpec d{s.number("x_m"), s.number("y_m"), s.number("r_m"),
-               material_index(sc, s, "material", s.string("material")), 0.0, 0.0, 0.0, {}};
+    DiscSpec d{s.number("x_m"),
+               s.number("y_m"),
+               s.number("r_m"),
+               material_index(sc, s, "material", s.string("material")),
+               0.0,
+               0.0,
+               0.0,
+               {}};
     d.origin = file + ":" + std::to_string(t.source().begin.line) + ": " + s.where();
     d.vx = s.number("vx_m_per_s");
     d.vy = s.number("vy_m_per_s");
     d.omega = s.number("omega_rad_per_s");
     sc.discs.push_back(d);
   });
-  each_table(top, root, "particles_csv", "particles_csv",
-             [&](Section& s, const toml::table&, size_t) {
-               read_csv(sc, s, s.string("file"), base_dir);
-             });
+  each_table(
+      top, root, "particles_csv", "particles_csv",
+      [&](Section& s, const toml::table&, size_t) { read_csv(sc, s, s.string("file"), base_dir); });
   each_table(top, root, "hex_block", "hex_block", [&](Section& s, const toml::table&, size_t k) {
     const int32_t m = material_index(sc, s, "material", s.string("material"));
     const core::Vec2 o = s.vec2("origin_m").value_or(core::Vec2{});
     const auto nx = s.integer("nx"), ny = s.integer("ny");
     if (nx * ny > 50'000'000) s.fail("ny", "nx * ny above 5e7 discs");
     const std::string where = file + ":" + std::to_string(s.table_line()) + ": " + s.where();
-    for (const auto& d : generate::hex_block(o, static_cast<int>(nx), static_cast<int>(ny),
-                                             s.number("r_m"), s.number("jitter"),
-                                             sc.seed * 1000003ull + k)) {
+    for (const auto& d :
+         generate::hex_block(o, static_cast<int>(nx), static_cast<int>(ny), s.number("r_m"),
+                             s.number("jitter"), sc.seed * 1000003ull + k)) {
       sc.discs.push_back({d.centre.x, d.centre.y, d.r, m, 0.0, 0.0, 0.0, where});
     }
   });
@@ -349,60 +365,60 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     top.fail_at(static_cast<int>(root.get("wall")->source().begin.line),
                 "[[wall]] with [lab]: the laboratory places its own platens on the [[erdf]] box "
                 "(remove [[wall]])");
-  each_table(
-      top, root, "stage", "stage",
-      [&](Section& s, const toml::table& t, size_t) {
-        StageSpec st;
-        st.name = s.string("name");
-        st.local_damping = s.number("local_damping");
-        st.max_steps = s.integer("max_steps");
-        st.max_time = s.number("max_time_s");
-        if (st.max_steps == 0 && st.max_time == 0.0)
-          s.fail_at(s.table_line(), "stage '" + st.name + "' (" + s.where() +
-                                        ") needs max_steps or max_time_s: it would never end");
-        st.min_steps = s.integer("min_steps");
-        st.stop_unbalanced_ratio = s.number("stop_unbalanced_ratio");
-        st.check_every = s.integer("check_every");
-        st.history_every = s.integer("history_every");
-        each_table(s, t, "bond", "stage.bond", [&](Section& b, const toml::table&, size_t) {
-          BondSpec bs;
-          const auto names = b.string_list("materials", 2);
-          if (!names.empty()) {
-            bs.a = material_index(sc, b, "materials", names[0]);
-            bs.b = material_index(sc, b, "materials", names[1]);
-          }
-          bs.gap_tolerance = b.number("gap_tolerance_m");
-          st.bonds.push_back(bs);
-        });
-        each_table(s, t, "wall", "stage.wall", [&](Section& w, const toml::table&, size_t) {
-          WallControlSpec wc;
-          const std::string name = w.string("name");
-          wc.wall = -1;
-          for (size_t k = 0; k < sc.walls.size(); ++k)
-            if (sc.walls[k].name == name) wc.wall = static_cast<int32_t>(k);
-          if (wc.wall < 0) w.fail("name", "no wall of that name");
-          const auto v = w.vec2("velocity_m_per_s");
-          const auto f = w.opt_number("servo_force_N");
-          if (v.has_value() == f.has_value())
-            w.fail_at(w.table_line(), w.where() +
-                                          ": give exactly one of velocity_m_per_s and "
-                                          "servo_force_N");
-          if (v) wc.velocity = *v;
-          wc.ramp = w.number("ramp_s");
-          if (wc.ramp > 0.0 && !v) w.fail("ramp_s", "applies to velocity_m_per_s only");
-          if (f) {
-            wc.servo = true;
-            wc.servo_force = *f;
-            const auto vmax = w.opt_number("servo_max_speed_m_per_s");
-            if (!vmax) w.fail("servo_force_N", "a servo needs servo_max_speed_m_per_s");
-            wc.servo_max_speed = *vmax;
-            wc.servo_gain = w.number("servo_gain");
-          }
-          st.walls.push_back(wc);
-        });
-        sc.stages.push_back(st);
-      },
-      {"bond", "wall"});
+  each_table(top, root, "stage", "stage",
+             [&](Section& s, const toml::table& t, size_t) {
+               StageSpec st;
+               st.name = s.string("name");
+               st.local_damping = s.number("local_damping");
+               st.max_steps = s.integer("max_steps");
+               st.max_time = s.number("max_time_s");
+               if (st.max_steps == 0 && st.max_time == 0.0)
+                 s.fail_at(s.table_line(),
+                           "stage '" + st.name + "' (" + s.where() +
+                               ") needs max_steps or max_time_s: it would never end");
+               st.min_steps = s.integer("min_steps");
+               st.stop_unbalanced_ratio = s.number("stop_unbalanced_ratio");
+               st.check_every = s.integer("check_every");
+               st.history_every = s.integer("history_every");
+               each_table(s, t, "bond", "stage.bond", [&](Section& b, const toml::table&, size_t) {
+                 BondSpec bs;
+                 const auto names = b.string_list("materials", 2);
+                 if (!names.empty()) {
+                   bs.a = material_index(sc, b, "materials", names[0]);
+                   bs.b = material_index(sc, b, "materials", names[1]);
+                 }
+                 bs.gap_tolerance = b.number("gap_tolerance_m");
+                 st.bonds.push_back(bs);
+               });
+               each_table(s, t, "wall", "stage.wall", [&](Section& w, const toml::table&, size_t) {
+                 WallControlSpec wc;
+                 const std::string name = w.string("name");
+                 wc.wall = -1;
+                 for (size_t k = 0; k < sc.walls.size(); ++k)
+                   if (sc.walls[k].name == name) wc.wall = static_cast<int32_t>(k);
+                 if (wc.wall < 0) w.fail("name", "no wall of that name");
+                 const auto v = w.vec2("velocity_m_per_s");
+                 const auto f = w.opt_number("servo_force_N");
+                 if (v.has_value() == f.has_value())
+                   w.fail_at(w.table_line(), w.where() +
+                                                 ": give exactly one of velocity_m_per_s and "
+                                                 "servo_force_N");
+                 if (v) wc.velocity = *v;
+                 wc.ramp = w.number("ramp_s");
+                 if (wc.ramp > 0.0 && !v) w.fail("ramp_s", "applies to velocity_m_per_s only");
+                 if (f) {
+                   wc.servo = true;
+                   wc.servo_force = *f;
+                   const auto vmax = w.opt_number("servo_max_speed_m_per_s");
+                   if (!vmax) w.fail("servo_force_N", "a servo needs servo_max_speed_m_per_s");
+                   wc.servo_max_speed = *vmax;
+                   wc.servo_gain = w.number("servo_gain");
+                 }
+                 st.walls.push_back(wc);
+               });
+               sc.stages.push_back(st);
+             },
+             {"bond", "wall"});
   if (const toml::node* n = root.get("cap_cover")) {
     if (!n->is_table()) top.fail("cap_cover", "must be a table [cap_cover]");
     Section s(file, *n->as_table(), "cap_cover", "cap_cover");
@@ -433,8 +449,9 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
   }
   top.finish();
   if (sc.discs.empty() && sc.clusters.empty() && sc.erdf.empty())
-    throw InputError(file + ":1: no particles: give [[disc]], [[particles_csv]], [[hex_block]], "
-                            "[[cluster]] or [[erdf]]");
+    throw InputError(file +
+                     ":1: no particles: give [[disc]], [[particles_csv]], [[hex_block]], "
+                     "[[cluster]] or [[erdf]]");
   check_overlaps(sc);
   check_supported(sc);
   return sc;

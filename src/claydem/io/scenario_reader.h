@@ -22,12 +22,12 @@ namespace claydem::io {
 // tables named by its name or index: stage.lift.max_time_s=2), so that they are checked
 // as the file's own keys; messages about them name the --set argument.
 spec::Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> seed = {},
-                            const std::vector<std::string>& overrides = {});
+                                  const std::vector<std::string>& overrides = {});
 // `name` is used in messages; relative CSV paths are resolved against `base_dir`.
 spec::Scenario read_scenario_text(const std::string& text, const std::string& name,
-                            const std::string& base_dir = ".",
-                            std::optional<uint64_t> seed = {},
-                            const std::vector<std::string>& overrides = {});
+                                  const std::string& base_dir = ".",
+                                  std::optional<uint64_t> seed = {},
+                                  const std::vector<std::string>& overrides = {});
 
 // A calibration targets file; its scenario is read too (relative to the file).
 spec::CalibrationSpec read_calibration_file(const std::string& path);

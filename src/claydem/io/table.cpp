@@ -18,7 +18,8 @@ bool Table::has(const std::string& name) const {
 const std::vector<double>& Table::col(const std::string& name) const {
   for (size_t k = 0; k < names.size(); ++k)
     if (names[k] == name) return cols[k];
-  throw std::runtime_error((file.empty() ? std::string("table") : file) + ": no column '" + name + "'");
+  throw std::runtime_error((file.empty() ? std::string("table") : file) + ": no column '" + name +
+                           "'");
 }
 
 void Table::write(const std::string& path) const {

@@ -4,13 +4,13 @@
 // the iteration over arrays of tables, the formatting of values in messages, and the names
 // of materials resolved to indices. Internal to io/.
 #pragma once
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
-#include <toml++/toml.h>
 #include <type_traits>
 #include <vector>
 
@@ -40,8 +40,7 @@ inline std::string node_text(const toml::node& n) {
     const toml::array& a = *n.as_array();
     for (size_t k = 0; k < a.size(); ++k) s << (k ? ", " : "") << node_text(a[k]);
     s << "]";
-  }
-  else if (n.is_integer())
+  } else if (n.is_integer())
     s << n.value<int64_t>().value();
   else if (n.is_floating_point())
     s << fmt(n.value<double>().value());
@@ -73,7 +72,10 @@ class Section {
  public:
   Section(const std::string& file, const toml::table& t, std::string section, std::string where,
           std::vector<std::string> subsections = {})
-      : file_(file), t_(t), sec_(std::move(section)), where_(std::move(where)),
+      : file_(file),
+        t_(t),
+        sec_(std::move(section)),
+        where_(std::move(where)),
         subs_(std::move(subsections)) {}
 
   [[noreturn]] void fail_at(int line, const std::string& msg) const {
@@ -175,9 +177,12 @@ class Section {
     if (!n) return out;
     const toml::array* a = n->as_array();
     auto fits = [](const toml::node& e) {
-      if constexpr (std::is_same_v<T, std::string>) return e.is_string();
-      else if constexpr (std::is_same_v<T, int64_t>) return e.is_integer();
-      else return e.is_number();
+      if constexpr (std::is_same_v<T, std::string>)
+        return e.is_string();
+      else if constexpr (std::is_same_v<T, int64_t>)
+        return e.is_integer();
+      else
+        return e.is_number();
     };
     bool ok = a && !a->empty();
     if (ok)
@@ -187,7 +192,8 @@ class Section {
       const T v = e.value<T>().value();
       if constexpr (!std::is_same_v<T, std::string>) {
         const double d = static_cast<double>(v);
-        if (!in_range(s, d)) fail(key, "member " + fmt(d) + " out of range; allowed " + range_text(s));
+        if (!in_range(s, d))
+          fail(key, "member " + fmt(d) + " out of range; allowed " + range_text(s));
       }
       out.push_back(v);
     }
@@ -246,8 +252,8 @@ class Section {
     seen_.insert(std::string(key));
     const toml::node* n = t_.get(key);
     if (!n && s.required)
-      fail_at(table_line(), "missing required key '" + path(key) + "' (" + std::string(s.doc) +
-                                ")");
+      fail_at(table_line(),
+              "missing required key '" + path(key) + "' (" + std::string(s.doc) + ")");
     return n;
   }
   static bool in_range(const KeySpec& s, double v) {
@@ -285,7 +291,7 @@ void each_table(const Section& parent, const toml::table& t, const std::string& 
 }
 
 inline int32_t material_index(const Scenario& sc, Section& s, std::string_view key,
-                       const std::string& name) {
+                              const std::string& name) {
   for (size_t m = 0; m < sc.materials.size(); ++m)
     if (sc.materials[m].name == name) return static_cast<int32_t>(m);
   std::string known;

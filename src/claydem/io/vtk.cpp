@@ -43,7 +43,8 @@ class Xml {
   // or given explicitly.
   void cells(const char* kind, const std::vector<int64_t>& conn, int per_cell) {
     std::vector<int64_t> off;
-    for (size_t k = per_cell; k <= conn.size(); k += per_cell) off.push_back(static_cast<int64_t>(k));
+    for (size_t k = per_cell; k <= conn.size(); k += per_cell)
+      off.push_back(static_cast<int64_t>(k));
     s_ << "<" << kind << ">\n";
     array("Int64", "connectivity", 1, conn);
     array("Int64", "offsets", 1, off);
@@ -166,9 +167,8 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
         const double* row = c.ext_row(k);
         const uint32_t mask = contact::ext_mask(row);
         moment.push_back(c.moment[k]);
-        elements.push_back((mask & contact::kFjActive)
-                               ? std::popcount(mask & ~contact::kFjActive)
-                               : -1);
+        elements.push_back((mask & contact::kFjActive) ? std::popcount(mask & ~contact::kFjActive)
+                                                       : -1);
       }
     }
     // every failed bond, whether its discs still touch or not (the cracks)

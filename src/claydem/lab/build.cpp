@@ -39,8 +39,8 @@ step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
   step::Simulation s;
   install_laws(sc, s);
   for (const auto& d : sc.discs) {
-    const size_t k = s.particles.add_disc(d.x, d.y, d.r, sc.materials[d.material].density,
-                                          d.material);
+    const size_t k =
+        s.particles.add_disc(d.x, d.y, d.r, sc.materials[d.material].density, d.material);
     s.particles.vx[k] = d.vx;
     s.particles.vy[k] = d.vy;
     s.particles.omega[k] = d.omega;
@@ -69,7 +69,7 @@ step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
       r = generate::erdf(spec, mat, s.law(e.material, e.material));
     } catch (const generate::ErdfError& err) {
       throw spec::InputError(e.where + ".porosity = " + std::to_string(spec.porosity) + ": " +
-                           err.what());
+                             err.what());
     }
     if (!quiet)
       std::fprintf(stderr,
@@ -78,15 +78,13 @@ step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
                    e.where.c_str(), mat.name.c_str(), static_cast<long long>(spec.count),
                    r.porosity, spec.porosity, r.d_min, r.d_max, static_cast<long long>(r.steps),
                    r.lowest_mu);
-    for (const auto& d : r.discs) s.particles.add_disc(d.centre.x, d.centre.y, d.r, mat.density,
-                                                       e.material);
+    for (const auto& d : r.discs)
+      s.particles.add_disc(d.centre.x, d.centre.y, d.r, mat.density, e.material);
     for (const auto& c : r.clusters) s.add_cluster(c, mat.density, e.material);
-    s.generation_reports.push_back({e.where, mat.name, r.porosity, spec.porosity, r.d_min,
-                                    r.d_max, r.steps, r.lowest_mu,
-                                    static_cast<int64_t>(r.discs.size() + r.clusters.size()),
-                                    std::chrono::duration<double>(
-                                        std::chrono::steady_clock::now() - t0)
-                                        .count()});
+    s.generation_reports.push_back(
+        {e.where, mat.name, r.porosity, spec.porosity, r.d_min, r.d_max, r.steps, r.lowest_mu,
+         static_cast<int64_t>(r.discs.size() + r.clusters.size()),
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
   }
   s.walls = sc.walls;
   s.settings.gravity = sc.gravity;

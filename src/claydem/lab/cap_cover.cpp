@@ -1,18 +1,18 @@
 #include "claydem/lab/cap_cover.h"
 
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
-#include <omp.h>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 
 #include "claydem/analysis/cracks.h"
 #include "claydem/io/output_dir.h"
-#include "claydem/lab/figures.h"
 #include "claydem/io/render_png.h"
+#include "claydem/lab/figures.h"
 
 namespace claydem::lab {
 
@@ -73,9 +73,9 @@ void CapCoverReport::observe(const step::Simulation& sim) {
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%03d.png", frame_++);
     char title[160];
-    std::snprintf(title, sizeof title, "plate displacement %.1f cm, load %.1f kN/m2, %lld broken bonds",
-                  100 * d, load_kPa(sim),
-                  static_cast<long long>(sim.broken_tensile + sim.broken_shear));
+    std::snprintf(title, sizeof title,
+                  "plate displacement %.1f cm, load %.1f kN/m2, %lld broken bonds", 100 * d,
+                  load_kPa(sim), static_cast<long long>(sim.broken_tensile + sim.broken_shear));
     pending_.emplace_back(io::picture_of(sim, title), name);
     frames_.push_back({d, name});
     next_frame_ += spec_.frame_every;
@@ -201,7 +201,8 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     f.push_back({0.5 * (ref_x_[e.id_i] + ref_x_[e.id_j]), 0.5 * (ref_y_[e.id_i] + ref_y_[e.id_j]),
                  k < event_disp_.size() ? event_disp_[k] : 0.0, t});
   }
-  const analysis::Cracks cr = analysis::find_cracks(f, link, spec_.crack_min_bonds, bottom, top, dmean);
+  const analysis::Cracks cr =
+      analysis::find_cracks(f, link, spec_.crack_min_bonds, bottom, top, dmean);
   {  // every clay failure with its reference position and crack (-1: isolated)
     std::ostringstream c;
     c << "index,x_ref_m,y_ref_m,plate_displacement_m,mode,crack\n";
@@ -219,33 +220,36 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     if (curve_load_[k] > curve_load_[imax]) imax = k;
   const double final_load = curve_load_.back(), final_disp = curve_d_.back();
   const analysis::Failure* fc = cr.first >= 0 ? &f[cr.first] : nullptr;
-  out = {{"first_crack_displacement_m", fc ? json(fc->disp) : json(nullptr)},
-         {"first_crack_confirmed_at_m", crack_confirmed >= 0 ? json(crack_confirmed) : json(nullptr)},
-         {"first_crack_mode", fc ? json(fc->tensile ? "tensile" : "shear") : json(nullptr)},
-         {"first_crack_x_m", fc ? json(fc->x) : json(nullptr)},
-         {"first_failure_displacement_m", f.empty() ? json(nullptr) : json(f[0].disp)},
-         {"weight_load_kPa", weight_kPa_},
-         {"final_load_kPa", final_load},
-         {"final_displacement_m", final_disp},
-         {"max_load_kPa", curve_load_[imax]},
-         {"displacement_at_max_load_m", curve_d_[imax]},
-         {"broken_bonds_tensile", tensile},
-         {"broken_bonds_shear", shear},
-         {"broken_bonds_in_sand", in_sand},
-         {"bonds_yielded_in_shear", sim.bonds_yielded()},
-         {"cracks", ncracks},
-         {"crack_depth_ratio", depth},
-         {"through_crack_displacement_m", through >= 0 ? json(through) : json(nullptr)},
-         {"clay_layer_m", {bottom, top}},
-         {"clay_mean_diameter_m", dmean},
-         {"crack_link_distance_m", link},
-         {"reference",
-          {{"field", {{"first_crack_m", kFieldFirstCrack_m},
-                      {"final_load_kPa", kFieldFinalLoad_kPa},
-                      {"end_displacement_m", kFieldEnd_m}}},
-           {"paper_dem", {{"first_crack_m", kPaperFirstCrack_m},
-                          {"final_load_kPa", kPaperFinalLoad_kPa},
-                          {"end_displacement_m", kPaperEnd_m}}}}}};
+  out = {
+      {"first_crack_displacement_m", fc ? json(fc->disp) : json(nullptr)},
+      {"first_crack_confirmed_at_m", crack_confirmed >= 0 ? json(crack_confirmed) : json(nullptr)},
+      {"first_crack_mode", fc ? json(fc->tensile ? "tensile" : "shear") : json(nullptr)},
+      {"first_crack_x_m", fc ? json(fc->x) : json(nullptr)},
+      {"first_failure_displacement_m", f.empty() ? json(nullptr) : json(f[0].disp)},
+      {"weight_load_kPa", weight_kPa_},
+      {"final_load_kPa", final_load},
+      {"final_displacement_m", final_disp},
+      {"max_load_kPa", curve_load_[imax]},
+      {"displacement_at_max_load_m", curve_d_[imax]},
+      {"broken_bonds_tensile", tensile},
+      {"broken_bonds_shear", shear},
+      {"broken_bonds_in_sand", in_sand},
+      {"bonds_yielded_in_shear", sim.bonds_yielded()},
+      {"cracks", ncracks},
+      {"crack_depth_ratio", depth},
+      {"through_crack_displacement_m", through >= 0 ? json(through) : json(nullptr)},
+      {"clay_layer_m", {bottom, top}},
+      {"clay_mean_diameter_m", dmean},
+      {"crack_link_distance_m", link},
+      {"reference",
+       {{"field",
+         {{"first_crack_m", kFieldFirstCrack_m},
+          {"final_load_kPa", kFieldFinalLoad_kPa},
+          {"end_displacement_m", kFieldEnd_m}}},
+        {"paper_dem",
+         {{"first_crack_m", kPaperFirstCrack_m},
+          {"final_load_kPa", kPaperFinalLoad_kPa},
+          {"end_displacement_m", kPaperEnd_m}}}}}};
   // the load curve (per millimetre of lift) and its plot, the paper's Figure 7, drawn from
   // the file as `claydem plot` redraws it
   {
@@ -271,37 +275,49 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   auto cm = [](double m) { return 100.0 * m; };
   t << "claydem cap-cover bursting test                 claydem     paper (DEM)    field\n";
   if (fc)
-    std::snprintf(line, sizeof line, "first crack at plate displacement          %7.2f cm     %5.1f cm     %5.1f cm\n",
+    std::snprintf(line, sizeof line,
+                  "first crack at plate displacement          %7.2f cm     %5.1f cm     %5.1f cm\n",
                   cm(fc->disp), cm(kPaperFirstCrack_m), cm(kFieldFirstCrack_m));
   else
-    std::snprintf(line, sizeof line, "first crack at plate displacement             none     %5.1f cm     %5.1f cm\n",
+    std::snprintf(line, sizeof line,
+                  "first crack at plate displacement             none     %5.1f cm     %5.1f cm\n",
                   cm(kPaperFirstCrack_m), cm(kFieldFirstCrack_m));
   t << line;
-  std::snprintf(line, sizeof line, "load at the end (%5.1f cm)                 %7.1f kPa   ~%4.0f kPa     %4.0f kPa\n",
+  std::snprintf(line, sizeof line,
+                "load at the end (%5.1f cm)                 %7.1f kPa   ~%4.0f kPa     %4.0f kPa\n",
                 cm(final_disp), final_load, kPaperFinalLoad_kPa, kFieldFinalLoad_kPa);
   t << line;
-  std::snprintf(line, sizeof line, "                                                        (at %2.0f cm)    (at %2.0f cm)\n",
-                cm(kPaperEnd_m), cm(kFieldEnd_m));
+  std::snprintf(
+      line, sizeof line,
+      "                                                        (at %2.0f cm)    (at %2.0f cm)\n",
+      cm(kPaperEnd_m), cm(kFieldEnd_m));
   t << line;
-  std::snprintf(line, sizeof line, "max load                                   %7.1f kPa at %.1f cm\n",
+  std::snprintf(line, sizeof line,
+                "max load                                   %7.1f kPa at %.1f cm\n",
                 curve_load_[imax], cm(curve_d_[imax]));
   t << line;
-  std::snprintf(line, sizeof line, "weight of the layers on the plate          %7.1f kPa\n", weight_kPa_);
+  std::snprintf(line, sizeof line, "weight of the layers on the plate          %7.1f kPa\n",
+                weight_kPa_);
   t << line;
-  std::snprintf(line, sizeof line, "first crack: %s at x = %.2f m; %d crack(s), deepest %.0f%% of the clay\n",
-                fc ? (fc->tensile ? "tensile" : "shear") : "-", fc ? fc->x : 0.0, ncracks, 100 * depth);
+  std::snprintf(
+      line, sizeof line, "first crack: %s at x = %.2f m; %d crack(s), deepest %.0f%% of the clay\n",
+      fc ? (fc->tensile ? "tensile" : "shear") : "-", fc ? fc->x : 0.0, ncracks, 100 * depth);
   t << line;
   if (through >= 0)
-    std::snprintf(line, sizeof line, "a crack crosses the whole clay layer at   %7.2f cm: the barrier is no longer tight\n",
-                  cm(through));
+    std::snprintf(
+        line, sizeof line,
+        "a crack crosses the whole clay layer at   %7.2f cm: the barrier is no longer tight\n",
+        cm(through));
   else
     std::snprintf(line, sizeof line, "no crack crosses the whole clay layer\n");
   t << line;
-  std::snprintf(line, sizeof line, "broken bonds in the clay: %lld tensile, %lld shear; in the sand: %lld\n",
+  std::snprintf(line, sizeof line,
+                "broken bonds in the clay: %lld tensile, %lld shear; in the sand: %lld\n",
                 static_cast<long long>(tensile), static_cast<long long>(shear),
                 static_cast<long long>(in_sand));
   t << line;
-  std::snprintf(line, sizeof line, "bonds kept but sliding at their shear limit (shear damage): %lld\n",
+  std::snprintf(line, sizeof line,
+                "bonds kept but sliding at their shear limit (shear damage): %lld\n",
                 static_cast<long long>(sim.bonds_yielded()));
   t << line;
   text = t.str();

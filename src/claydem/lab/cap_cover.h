@@ -82,7 +82,7 @@ class CapCoverReport : public StageObserver, public HistoryColumns {
   double next_sample_ = 0.0;
   double next_frame_ = 0.0;
   int frame_ = 0;
-  std::vector<std::pair<double, std::string>> frames_;  // displacement, file
+  std::vector<std::pair<double, std::string>> frames_;        // displacement, file
   std::vector<std::pair<io::Picture, std::string>> pending_;  // taken, not drawn: file
 };
 

@@ -6,12 +6,12 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "claydem/io/table.h"
+#include "claydem/io/number_text.h"
 #include "claydem/io/plot_png.h"
 #include "claydem/io/render_png.h"
-#include "claydem/spec/scenario.h"
-#include "claydem/io/number_text.h"
+#include "claydem/io/table.h"
 #include "claydem/lab/run_checkpoint.h"
+#include "claydem/spec/scenario.h"
 
 namespace claydem::lab {
 
@@ -70,42 +70,65 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
     io::Plot plot;
     if (kind == "biaxial") {
       const double P = num(test, "confining_pressure_kPa");
-      plot = {"Biaxial test, P = " + io::human(P) + " kPa", "axial strain (%)", "stress (kPa)", {}, {}};
+      plot = {
+          "Biaxial test, P = " + io::human(P) + " kPa", "axial strain (%)", "stress (kPa)", {}, {}};
       const auto ea = scaled(t.col("axial_strain"), 100);
-      plot.series.push_back(series("deviator sigma1 - sigma3 (walls)", ea, t.col("deviator_kPa"), 0));
+      plot.series.push_back(
+          series("deviator sigma1 - sigma3 (walls)", ea, t.col("deviator_kPa"), 0));
       plot.series.push_back(series("sigma1 (walls)", ea, t.col("sigma1_kPa"), 1));
-      plot.series.push_back(series("sigma_yy (Love-Weber, interior)", ea, t.col("love_weber_syy_kPa"), 2));
+      plot.series.push_back(
+          series("sigma_yy (Love-Weber, interior)", ea, t.col("love_weber_syy_kPa"), 2));
       plot.series.push_back(series("sigma3 (walls)", ea, t.col("sigma3_kPa"), 3));
-      biax.push_back({P, num(test, "sigma1_at_failure_kPa"), num(test, "sigma3_at_failure_kPa"), t});
+      biax.push_back(
+          {P, num(test, "sigma1_at_failure_kPa"), num(test, "sigma3_at_failure_kPa"), t});
     } else if (kind == "unconfined") {
       plot = {"Unconfined compression", "axial strain (%)", "axial stress (kPa)", {}, {}};
-      plot.series.push_back(series("axial stress", scaled(t.col("axial_strain"), 100), t.col("stress_kPa"), 0));
+      plot.series.push_back(
+          series("axial stress", scaled(t.col("axial_strain"), 100), t.col("stress_kPa"), 0));
       plot.markers.push_back({"Rc = " + io::human(num(test, "peak_stress_kPa")) + " kPa",
-                              100 * num(test, "strain_at_peak"), num(test, "peak_stress_kPa"), false});
+                              100 * num(test, "strain_at_peak"), num(test, "peak_stress_kPa"),
+                              false});
       ucs = &t;
     } else if (kind == "tension") {
       plot = {"Direct tension", "strain (%)", "tensile stress (kPa)", {}, {}};
-      plot.series.push_back(series("tensile stress", scaled(t.col("strain"), 100), t.col("stress_kPa"), 0));
+      plot.series.push_back(
+          series("tensile stress", scaled(t.col("strain"), 100), t.col("stress_kPa"), 0));
       plot.markers.push_back({"Rt = " + io::human(num(test, "tensile_strength_kPa")) + " kPa",
-                              100 * num(test, "strain_at_peak"), num(test, "tensile_strength_kPa"), false});
+                              100 * num(test, "strain_at_peak"), num(test, "tensile_strength_kPa"),
+                              false});
       ten = &t;
     } else if (kind == "brazilian") {
-      plot = {"Brazilian splitting test", "platen approach / diameter (%)", "2F / (pi D) (kPa)", {}, {}};
-      plot.series.push_back(series("2F / (pi D)", scaled(t.col("strain"), 100), t.col("stress_kPa"), 0));
-      plot.markers.push_back({"Rt = " + io::human(num(test, "tensile_strength_kPa")) + " kPa (first crack)",
-                              100 * num(test, "strain_at_peak"), num(test, "tensile_strength_kPa"), false});
+      plot = {"Brazilian splitting test",
+              "platen approach / diameter (%)",
+              "2F / (pi D) (kPa)",
+              {},
+              {}};
+      plot.series.push_back(
+          series("2F / (pi D)", scaled(t.col("strain"), 100), t.col("stress_kPa"), 0));
+      plot.markers.push_back(
+          {"Rt = " + io::human(num(test, "tensile_strength_kPa")) + " kPa (first crack)",
+           100 * num(test, "strain_at_peak"), num(test, "tensile_strength_kPa"), false});
     } else {
       continue;
     }
     draw(plot, f + "/stress_strain.png");
   }
   if (!biax.empty()) {
-    io::Plot q{"Biaxial tests: deviator stress (Figure 4)", "axial strain (%)",
-               "sigma1 - sigma3 (kPa)", {}, {}};
-    io::Plot v{"Biaxial tests: volumetric strain (compression > 0)", "axial strain (%)",
-               "volumetric strain (%)", {}, {}};
+    io::Plot q{"Biaxial tests: deviator stress (Figure 4)",
+               "axial strain (%)",
+               "sigma1 - sigma3 (kPa)",
+               {},
+               {}};
+    io::Plot v{"Biaxial tests: volumetric strain (compression > 0)",
+               "axial strain (%)",
+               "volumetric strain (%)",
+               {},
+               {}};
     io::Plot m{"Mohr circles at failure and Mohr-Coulomb envelope (Figure 5)",
-               "normal stress (kPa)", "shear stress (kPa)", {}, {}};
+               "normal stress (kPa)",
+               "shear stress (kPa)",
+               {},
+               {}};
     m.equal_aspect = true;
     double smax = 0.0;
     int k = 0;
@@ -128,16 +151,20 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
     const double phi = num(summary, "friction_angle_deg"), c = num(summary, "cohesion_kPa");
     if (std::isfinite(phi) && std::isfinite(c)) {
       const double t = std::tan(phi * std::numbers::pi / 180.0);
-      m.series.push_back(series("tau = " + io::human(c) + " kPa + sigma tan " + io::human(phi) + " deg",
-                                {0.0, smax}, {c, c + t * smax}, 4));
+      m.series.push_back(
+          series("tau = " + io::human(c) + " kPa + sigma tan " + io::human(phi) + " deg",
+                 {0.0, smax}, {c, c + t * smax}, 4));
     }
     draw(q, "biaxial_curves.png");
     draw(v, "biaxial_volumetric.png");
     draw(m, "mohr.png");
   }
   if (ucs && ten) {  // the paper's Figure 6: compression and tension on one plot
-    io::Plot p{"Unconfined compression and direct tension (Figure 6)", "strain (%)",
-               "stress (kPa), compression > 0", {}, {}};
+    io::Plot p{"Unconfined compression and direct tension (Figure 6)",
+               "strain (%)",
+               "stress (kPa), compression > 0",
+               {},
+               {}};
     p.series.push_back(series("unconfined compression", scaled(ucs->col("axial_strain"), 100),
                               ucs->col("stress_kPa"), 0));
     p.series.push_back(series("direct tension", scaled(ten->col("strain"), -100),
@@ -153,8 +180,8 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
   plot.title = "Cap-cover bursting test: plate load against plate displacement";
   plot.xlabel = "plate displacement (cm)";
   plot.ylabel = "load on the plate (kN/m2)";
-  plot.series.push_back(series("claydem", scaled(t.col("plate_displacement_m"), 100),
-                               t.col("plate_load_kPa"), 0));
+  plot.series.push_back(
+      series("claydem", scaled(t.col("plate_displacement_m"), 100), t.col("plate_load_kPa"), 0));
   const json& ref = summary.at("reference");
   const double field_crack = ref.at("field").at("first_crack_m"),
                field_load = ref.at("field").at("final_load_kPa"),
@@ -162,14 +189,19 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
   const double paper_crack = ref.at("paper_dem").at("first_crack_m"),
                paper_load = ref.at("paper_dem").at("final_load_kPa"),
                paper_end = ref.at("paper_dem").at("end_displacement_m");
-  plot.markers.push_back({"field: first crack " + io::human(100 * field_crack) + " cm", 100 * field_crack, 0, true, 0.1, 0.6, 0.1});
-  plot.markers.push_back({"paper DEM: first crack " + io::human(100 * paper_crack) + " cm", 100 * paper_crack, 0, true, 0.5, 0.5, 0.5});
+  plot.markers.push_back({"field: first crack " + io::human(100 * field_crack) + " cm",
+                          100 * field_crack, 0, true, 0.1, 0.6, 0.1});
+  plot.markers.push_back({"paper DEM: first crack " + io::human(100 * paper_crack) + " cm",
+                          100 * paper_crack, 0, true, 0.5, 0.5, 0.5});
   const double fc = num(summary, "first_crack_displacement_m");
-  if (std::isfinite(fc)) plot.markers.push_back({"claydem: first crack", 100 * fc, 0, true, 0.85, 0.0, 0.0});
-  plot.markers.push_back({"field: " + io::human(field_load) + " kN/m2 at " + io::human(100 * field_end) + " cm",
-                          100 * field_end, field_load, false, 0.1, 0.6, 0.1});
-  plot.markers.push_back({"paper DEM: ~" + io::human(paper_load) + " kN/m2 at " + io::human(100 * paper_end) + " cm",
-                          100 * paper_end, paper_load, false, 0.5, 0.5, 0.5});
+  if (std::isfinite(fc))
+    plot.markers.push_back({"claydem: first crack", 100 * fc, 0, true, 0.85, 0.0, 0.0});
+  plot.markers.push_back(
+      {"field: " + io::human(field_load) + " kN/m2 at " + io::human(100 * field_end) + " cm",
+       100 * field_end, field_load, false, 0.1, 0.6, 0.1});
+  plot.markers.push_back(
+      {"paper DEM: ~" + io::human(paper_load) + " kN/m2 at " + io::human(100 * paper_end) + " cm",
+       100 * paper_end, paper_load, false, 0.5, 0.5, 0.5});
   io::plot_png(plot, path_in(folder, "load_displacement.png"));
   return {"load_displacement.png"};
 }

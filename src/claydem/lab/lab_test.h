@@ -30,11 +30,12 @@ using Clock = std::chrono::steady_clock;
 using core::Vec2;
 using nlohmann::json;
 
-
 enum WallIndex { kBottom = 0, kTop = 1, kLeft = 2, kRight = 3 };
 
 // Normal force the particles exert on a wall (positive when they push on it), N/m.
-inline double push(const core::Wall& w) { return -dot(w.force, w.normal); }
+inline double push(const core::Wall& w) {
+  return -dot(w.force, w.normal);
+}
 
 inline void set_servo(core::Wall& w, double target_N, double vmax) {
   w.control = core::WallControl::kServo;
@@ -164,8 +165,8 @@ struct Lab {
         peak = stress;
         strain_peak = strain;
       }
-      return fraction > 0.0 && strain > min_strain && strain > 1.2 * strain_peak &&
-             peak > s0 && stress - s0 < fraction * (peak - s0) &&
+      return fraction > 0.0 && strain > min_strain && strain > 1.2 * strain_peak && peak > s0 &&
+             stress - s0 < fraction * (peak - s0) &&
              (!sim || sim->broken_tensile + sim->broken_shear > broken0);
     }
   };
@@ -183,9 +184,9 @@ struct Lab {
                    const std::string& title) {
     t.write(path(f + "/history.csv"));
     io::write_events(sim, path(f + "/events.csv"));
-    io::render_png(sim, path(f + "/final.png"),
-                   title + "  (" + std::to_string(sim.broken_tensile + sim.broken_shear) +
-                       " broken bonds)");
+    io::render_png(
+        sim, path(f + "/final.png"),
+        title + "  (" + std::to_string(sim.broken_tensile + sim.broken_shear) + " broken bonds)");
   }
 };
 

@@ -107,8 +107,8 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
            std::abs(push(W[kLeft]) / height() - P) < tol &&
            std::abs(push(W[kRight]) / height() - P) < tol;
   };
-  const std::string r0 = lab.run_stage(sim, f + ": consolidate", lab.L.max_prepare_steps,
-                                       all_servo, lab.settled(at_pressure));
+  const std::string r0 = lab.run_stage(sim, f + ": consolidate", lab.L.max_prepare_steps, all_servo,
+                                       lab.settled(at_pressure));
   if (r0 == "max_steps")
     lab.warn(f + ": consolidation to P = " + io::human(P / 1e3) + " kPa did not settle within " +
              std::to_string(lab.L.max_prepare_steps) + " steps (max_prepare_steps)");
@@ -138,9 +138,9 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
     const double ea = (H0 - H) / H0, el = (W0 - Wd) / W0, ev = 1.0 - H * Wd / (H0 * W0);
     const double s1 = 0.5 * (push(W[kTop]) + push(W[kBottom])) / Wd;
     const double s3 = 0.5 * (push(W[kLeft]) + push(W[kRight])) / H;
-    const analysis::Stress2 lw = analysis::window_stress(
-        s, {W[kLeft].p0.x + band, W[kBottom].p0.y + band},
-        {W[kRight].p0.x - band, W[kTop].p0.y - band});
+    const analysis::Stress2 lw =
+        analysis::window_stress(s, {W[kLeft].p0.x + band, W[kBottom].p0.y + band},
+                                {W[kRight].p0.x - band, W[kTop].p0.y - band});
     t.add({static_cast<double>(s.step_count), s.time, ea, el, ev, s1 / 1e3, s3 / 1e3,
            (s1 - s3) / 1e3, lw.yy / 1e3, lw.xx / 1e3, lw.xy / 1e3,
            static_cast<double>(s.bonds_intact()), static_cast<double>(s.broken_tensile),
@@ -270,9 +270,9 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   // rest with no residual stress; then the bands are gripped.
   sim.walls.clear();
   sim.rebuild();
-  const std::string r0 = lab.run_stage(sim, f + ": relax", lab.L.max_prepare_steps,
-                                       [](step::Simulation&) {},
-                                       lab.settled([](const step::Simulation&) { return true; }));
+  const std::string r0 = lab.run_stage(
+      sim, f + ": relax", lab.L.max_prepare_steps, [](step::Simulation&) {},
+      lab.settled([](const step::Simulation&) { return true; }));
   if (r0 == "max_steps") lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
   auto& p = sim.particles;
   double y0 = 1e300, y1 = -1e300;
@@ -282,10 +282,10 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   }
   const double band = lab.L.grip_band_diameters * lab.d_mean;
   if (y1 - y0 <= 3.0 * band)
-    throw spec::InputError(lab.sc.file + ": [lab] grip_band_diameters = " +
-                         io::human(lab.L.grip_band_diameters) +
-                         ": the two grips would cover more than 2/3 of the sample height; "
-                         "allowed: grips below a third of the height each");
+    throw spec::InputError(lab.sc.file +
+                           ": [lab] grip_band_diameters = " + io::human(lab.L.grip_band_diameters) +
+                           ": the two grips would cover more than 2/3 of the sample height; "
+                           "allowed: grips below a third of the height each");
   std::vector<int8_t> grip(p.size(), 0);  // by id: 1 top, -1 bottom
   for (size_t i = 0; i < p.size(); ++i) {
     if (p.y[i] > y1 - band) grip[p.id[i]] = 1;
@@ -401,8 +401,8 @@ json brazilian(Lab& lab, const step::Simulation& base) {
       if (cc.flags[k] & contact::kBonded) root[find(cc.i[k])] = find(cc.j[k]);
     std::vector<int32_t> size(p.size(), 0);
     for (size_t i = 0; i < p.size(); ++i) ++size[find(static_cast<int32_t>(i))];
-    const int32_t big = static_cast<int32_t>(std::max_element(size.begin(), size.end()) -
-                                             size.begin());
+    const int32_t big =
+        static_cast<int32_t>(std::max_element(size.begin(), size.end()) - size.begin());
     std::vector<int32_t> body;  // in id order (the new store is in id order)
     std::vector<int32_t> new_by_id(p.size());
     for (size_t i = 0; i < p.size(); ++i) new_by_id[p.id[i]] = static_cast<int32_t>(i);
@@ -411,9 +411,9 @@ json brazilian(Lab& lab, const step::Simulation& base) {
     loose = kept.size() - body.size();
     if (loose > 0) bonds = make(body);
   }
-  const std::string r0 = lab.run_stage(sim, f + ": relax", lab.L.max_prepare_steps,
-                                       [](step::Simulation&) {},
-                                       lab.settled([](const step::Simulation&) { return true; }));
+  const std::string r0 = lab.run_stage(
+      sim, f + ": relax", lab.L.max_prepare_steps, [](step::Simulation&) {},
+      lab.settled([](const step::Simulation&) { return true; }));
   if (r0 == "max_steps") lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
   const auto& p = sim.particles;
   double ymin = 1e300, ymax = -1e300;

@@ -1,5 +1,5 @@
-#include "claydem/core/version.h"
 #include "claydem/lab/laboratory.h"
+#include "claydem/core/version.h"
 
 #include <omp.h>
 
@@ -20,13 +20,13 @@
 #include "claydem/analysis/average_stress.h"
 #include "claydem/analysis/curves.h"
 #include "claydem/analysis/mohr_coulomb.h"
+#include "claydem/io/number_text.h"
 #include "claydem/io/output_dir.h"
-#include "claydem/spec/scenario.h"
 #include "claydem/io/render_png.h"
 #include "claydem/lab/build.h"
 #include "claydem/lab/figures.h"
-#include "claydem/io/number_text.h"
 #include "claydem/lab/lab_test.h"
+#include "claydem/spec/scenario.h"
 
 namespace claydem::lab {
 
@@ -98,13 +98,15 @@ Laboratory::Laboratory(const spec::Scenario& scenario, const RunOptions& options
     sigma_ref = g.stress_Pa;
     sigma_ref_is = "ERDF stress";
   }
-  lab.rate = L.strain_rate > 0.0 ? L.strain_rate
-                                 : L.inertial_number / (lab.d_mean * std::sqrt(lab.rho / sigma_ref));
+  lab.rate = L.strain_rate > 0.0
+                 ? L.strain_rate
+                 : L.inertial_number / (lab.d_mean * std::sqrt(lab.rho / sigma_ref));
   impl_->i_est = lab.inertial(sigma_ref);
   if (impl_->i_est > kQuasiStaticInertialNumber) {
     std::ostringstream m;
-    m << sc.file << ": [lab] strain rate " << lab.rate << " /s gives the inertial number I = "
-      << impl_->i_est << " at sigma_ref = " << sigma_ref / 1e3 << " kPa (" << sigma_ref_is
+    m << sc.file << ": [lab] strain rate " << lab.rate
+      << " /s gives the inertial number I = " << impl_->i_est
+      << " at sigma_ref = " << sigma_ref / 1e3 << " kPa (" << sigma_ref_is
       << "), above the quasi-static bound " << kQuasiStaticInertialNumber
       << ": the results depend on the loading rate (lower strain_rate_per_s)";
     lab.warn(m.str());
@@ -132,13 +134,15 @@ Laboratory::Laboratory(const spec::Scenario& scenario, const RunOptions& options
   impl_->bonds = lab.bonded(base) ? base.install_bonds(lab.mat, lab.mat, 0.0) : 0;
   size_t bodies = base.clusters.size();
   for (int32_t b : base.particles.body) bodies += b < 0;
-  impl_->coordination = 2.0 * static_cast<double>(base.contacts_touching()) /
-                        static_cast<double>(bodies);
+  impl_->coordination =
+      2.0 * static_cast<double>(base.contacts_touching()) / static_cast<double>(bodies);
 }
 
 Laboratory::~Laboratory() = default;
 
-const step::Simulation& Laboratory::sample() const { return impl_->base; }
+const step::Simulation& Laboratory::sample() const {
+  return impl_->base;
+}
 
 json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
                            const std::string& prefix) const {
@@ -197,12 +201,14 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
           break;
         }
         case spec::LabTest::kTension: {
-          Table curve({"step", "time_s", "strain", "lateral_strain", "stress_kPa",
-                       "bonds_intact", "broken_tensile", "broken_shear"});
+          Table curve({"step", "time_s", "strain", "lateral_strain", "stress_kPa", "bonds_intact",
+                       "broken_tensile", "broken_shear"});
           results[k] = tension(lk, base, curve);
           break;
         }
-        case spec::LabTest::kBrazilian: results[k] = brazilian(lk, base); break;
+        case spec::LabTest::kBrazilian:
+          results[k] = brazilian(lk, base);
+          break;
       }
     } catch (const Cancelled&) {
       // stopped for another test's failure, which is the one reported
@@ -215,16 +221,21 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
   // each (the engine's results do not depend on its thread count, so neither do the
   // tests'). Inside an outer parallel region (the calibration's fresh-seed checks) and
   // with one thread they run one after the other, each on all the threads there are.
-  const int outer = omp_in_parallel() ? 1 : std::min<int>(static_cast<int>(nj), omp_get_max_threads());
+  const int outer =
+      omp_in_parallel() ? 1 : std::min<int>(static_cast<int>(nj), omp_get_max_threads());
   if (outer > 1) {
     // Longest first, so that the last test to start is a short one: biaxial tests (the
     // higher the pressure the later the peak), then unconfined, Brazilian, tension.
     auto rank = [&](const Job& j) {
       switch (j.kind) {
-        case spec::LabTest::kBiaxial: return 0;
-        case spec::LabTest::kUnconfined: return 1;
-        case spec::LabTest::kBrazilian: return 2;
-        case spec::LabTest::kTension: return 3;
+        case spec::LabTest::kBiaxial:
+          return 0;
+        case spec::LabTest::kUnconfined:
+          return 1;
+        case spec::LabTest::kBrazilian:
+          return 2;
+        case spec::LabTest::kTension:
+          return 3;
       }
       return 4;
     };
@@ -282,9 +293,11 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
     if (t["test"] == "tension") ten = &t;
     if (t["test"] == "brazilian") bra = &t;
   }
-  const json* stiff = ucs ? ucs : (tests.empty() || tests[0]["test"] != "biaxial" ? nullptr : &tests[0]);
+  const json* stiff =
+      ucs ? ucs : (tests.empty() || tests[0]["test"] != "biaxial" ? nullptr : &tests[0]);
   if (stiff) {
-    for (const char* k : {"young_modulus_MPa", "poisson_ratio", "peak_stress_kPa", "strain_at_peak"})
+    for (const char* k :
+         {"young_modulus_MPa", "poisson_ratio", "peak_stress_kPa", "strain_at_peak"})
       macro[k] = (*stiff)[k];
     macro["stiffness_and_peak_from"] = (*stiff)["folder"];
   }
@@ -330,13 +343,11 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
                        {"erdf_wall_time_s", gen.wall_seconds},
                        {"erdf_lowest_mu", gen.lowest_mu},
                        {"state_hash", std::to_string(impl_->base.state_hash())}};
-  summary["loading"] = {{"strain_rate_per_s", lab.rate},
-                        {"inertial_number_target", L.inertial_number},
-                        {"sigma_ref_kPa", sigma_ref / 1e3},
-                        {"sigma_ref_is", sigma_ref_is},
-                        {"inertial_number_at_sigma_ref", i_est},
-                        {"quasi_static_bound", kQuasiStaticInertialNumber},
-                        {"local_damping", L.local_damping}};
+  summary["loading"] = {
+      {"strain_rate_per_s", lab.rate},         {"inertial_number_target", L.inertial_number},
+      {"sigma_ref_kPa", sigma_ref / 1e3},      {"sigma_ref_is", sigma_ref_is},
+      {"inertial_number_at_sigma_ref", i_est}, {"quasi_static_bound", kQuasiStaticInertialNumber},
+      {"local_damping", L.local_damping}};
   for (auto it = macro.begin(); it != macro.end(); ++it) summary[it.key()] = it.value();
   summary["tests"] = tests;
   summary["stages"] = lab.stages;
@@ -361,9 +372,9 @@ RunReport run_lab(const spec::Scenario& sc, const RunOptions& opt) {
   dir.commit();
   if (!opt.quiet) {
     std::printf("\n%s: %s\n", sc.file.c_str(), sc.title.c_str());
-    for (const char* k : {"young_modulus_MPa", "poisson_ratio", "peak_stress_kPa",
-                          "strain_at_peak", "tensile_strength_kPa",
-                          "brazilian_tensile_strength_kPa", "friction_angle_deg", "cohesion_kPa"})
+    for (const char* k : {"young_modulus_MPa", "poisson_ratio", "peak_stress_kPa", "strain_at_peak",
+                          "tensile_strength_kPa", "brazilian_tensile_strength_kPa",
+                          "friction_angle_deg", "cohesion_kPa"})
       if (summary.contains(k)) std::printf("  %-34s %s\n", k, summary[k].dump().c_str());
     std::printf("  results in %s (%s s)\n", dir.target().string().c_str(), io::human(wall).c_str());
   }

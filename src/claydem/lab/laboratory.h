@@ -41,8 +41,8 @@
 #include <string>
 
 #include "claydem/io/output_dir.h"
-#include "claydem/spec/scenario.h"
 #include "claydem/lab/run_types.h"
+#include "claydem/spec/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::lab {

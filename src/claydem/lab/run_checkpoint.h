@@ -22,13 +22,13 @@ namespace claydem::lab {
 
 // Where a run is.
 struct Progress {
-  uint64_t stage = 0;       // the current stage
-  bool in_stage = false;    // its start actions (controls, timestep, bonds) are done
-  int64_t step0 = 0;        // step count at the stage's start
-  double t0 = 0.0;          // time at the stage's start
-  int64_t bonds = 0;        // bonds installed at the stage's start
-  double stage_wall = 0.0;  // wall seconds of the stage in earlier parts of the run
-  int64_t total_steps = 0;  // stage steps of the finished stages
+  uint64_t stage = 0;        // the current stage
+  bool in_stage = false;     // its start actions (controls, timestep, bonds) are done
+  int64_t step0 = 0;         // step count at the stage's start
+  double t0 = 0.0;           // time at the stage's start
+  int64_t bonds = 0;         // bonds installed at the stage's start
+  double stage_wall = 0.0;   // wall seconds of the stage in earlier parts of the run
+  int64_t total_steps = 0;   // stage steps of the finished stages
   double wall_before = 0.0;  // wall seconds of the earlier parts
   int parts = 1;             // 1 + number of resumes
   Region region{};

@@ -20,8 +20,8 @@ double Balance::relative_error() const {
 }
 
 void Balance::update(const step::Energies& e) {
-  const double total = e.kinetic + e.strain + e.potential + e.damping + e.friction +
-                       e.bond_released - e.wall_work;
+  const double total =
+      e.kinetic + e.strain + e.potential + e.damping + e.friction + e.bond_released - e.wall_work;
   if (!have_e0) {
     e0 = total;
     p0 = e.potential;
@@ -32,7 +32,8 @@ void Balance::update(const step::Energies& e) {
                e.bond_released + std::abs(e.wall_work);
 }
 
-void History::open(const std::string& path, const step::Simulation& sim, const std::string& earlier) {
+void History::open(const std::string& path, const step::Simulation& sim,
+                   const std::string& earlier) {
   path_ = path;
   out_.open(path, std::ios::binary);
   out_ << std::setprecision(10);
@@ -55,12 +56,11 @@ void History::header(const step::Simulation& s) {
 
 void History::row(const step::Simulation& s, const std::string& stage, const step::Energies& e) {
   balance.update(e);
-  out_ << s.step_count << "," << s.time << "," << stage << "," << s.settings.dt << ","
-       << e.kinetic << "," << e.strain << "," << e.potential << "," << e.damping << ","
-       << e.friction << "," << e.wall_work << "," << e.bond_strain << "," << e.bond_released
-       << "," << balance.last_error << "," << s.unbalanced_ratio() << ","
-       << s.contacts_touching() << "," << s.bonds_intact() << "," << s.broken_tensile << ","
-       << s.broken_shear;
+  out_ << s.step_count << "," << s.time << "," << stage << "," << s.settings.dt << "," << e.kinetic
+       << "," << e.strain << "," << e.potential << "," << e.damping << "," << e.friction << ","
+       << e.wall_work << "," << e.bond_strain << "," << e.bond_released << "," << balance.last_error
+       << "," << s.unbalanced_ratio() << "," << s.contacts_touching() << "," << s.bonds_intact()
+       << "," << s.broken_tensile << "," << s.broken_shear;
   for (const auto& w : s.walls)
     out_ << "," << w.force.x << "," << w.force.y << "," << w.displacement.x << ","
          << w.displacement.y;

@@ -18,8 +18,8 @@ struct RunFacts {
   const spec::Scenario& sc;
   const step::Simulation& sim;
   double wall_seconds;
-  int64_t steps;         // stage steps of the whole run
-  int parts;             // 1 + number of resumes
+  int64_t steps;             // stage steps of the whole run
+  int parts;                 // 1 + number of resumes
   std::string resumed_from;  // the checkpoint this part continued ("" for none)
   const Balance& balance;
 };

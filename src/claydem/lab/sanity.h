@@ -30,7 +30,10 @@ class SanityWatch : public StageObserver {
  public:
   SanityWatch(std::string where, const Region& region, double stable_dt, int64_t every,
               int64_t every2)
-      : where_(std::move(where)), region_(region), stable_dt_(stable_dt), every_(every),
+      : where_(std::move(where)),
+        region_(region),
+        stable_dt_(stable_dt),
+        every_(every),
         every2_(every2) {}
   std::string after_step(StageView& v) override {
     if (v.n % every_ == 0 || v.n % every2_ == 0) check(v);

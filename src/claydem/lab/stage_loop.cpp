@@ -45,7 +45,9 @@ nlohmann::json StageRecord::to_json() const {
   return j;
 }
 
-double StageLoop::wall_seconds() const { return wall_before_ + seconds_since(wall0_); }
+double StageLoop::wall_seconds() const {
+  return wall_before_ + seconds_since(wall0_);
+}
 
 StageRecord StageLoop::go(int64_t step0, double t0, double wall_before, bool resumed) {
   wall_before_ = wall_before;
@@ -120,7 +122,8 @@ int64_t begin_stage(const spec::Scenario& sc, const spec::StageSpec& st, step::S
   return bonds;
 }
 
-std::string stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n, double t0) {
+std::string stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n,
+                       double t0) {
   if (n % st.check_every == 0 && st.stop_unbalanced_ratio > 0.0 && n >= st.min_steps) {
     const double ratio = sim.unbalanced_ratio();
     if (ratio > 0.0 && ratio < st.stop_unbalanced_ratio) return "unbalanced_ratio";

@@ -134,7 +134,8 @@ int64_t begin_stage(const spec::Scenario& sc, const spec::StageSpec& st, step::S
                     double* bond_energy = nullptr);
 // ... and its stop criteria as a StopRule: "unbalanced_ratio" (checked every check_every
 // steps after min_steps), "max_steps", "max_time" (from t0, the stage's start).
-std::string stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n, double t0);
+std::string stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n,
+                       double t0);
 StopRule stage_stop_rule(const spec::StageSpec& st, double t0);
 
 }  // namespace claydem::lab

@@ -35,7 +35,9 @@ double seconds_since(Clock::time_point t) {
 // ----------------------------------------------------------------- signals
 
 volatile std::sig_atomic_t g_signal = 0;
-extern "C" void on_signal(int sig) { g_signal = sig; }
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+}
 
 // SIGINT / SIGTERM set a flag that the run reads after each step; the previous handlers
 // come back when the run ends. The handler is installed before the model is built (a
@@ -58,7 +60,8 @@ class SignalGuard {
   }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 std::string signal_name(int sig) {
@@ -78,8 +81,7 @@ struct Saved {
 
 class StageRun {
  public:
-  StageRun(const spec::Scenario& sc, const RunOptions& opt)
-      : sc_(sc), opt_(opt), control_(*this) {}
+  StageRun(const spec::Scenario& sc, const RunOptions& opt) : sc_(sc), opt_(opt), control_(*this) {}
 
   RunReport fresh() {
     sim_ = build_simulation(sc_, opt_.quiet);
@@ -109,7 +111,8 @@ class StageRun {
     r.tag("end");
     if (!r.done()) throw core::TruncatedError("bytes after the end of the state");
     if (!missing.empty() && !opt_.quiet)
-      std::fprintf(stderr, "claydem: warning: frames drawn before the checkpoint are missing from %s: %s\n",
+      std::fprintf(stderr,
+                   "claydem: warning: frames drawn before the checkpoint are missing from %s: %s\n",
                    saved.checkpoint_dir.c_str(), missing.c_str());
     resumed_from_ = checkpoint;
     const std::filesystem::path from = saved.checkpoint_dir;
@@ -152,9 +155,7 @@ class StageRun {
     vtk_.emplace(*dir_, opt_.vtk_every);
   }
 
-  double stage_wall_now() const {
-    return loop_ ? loop_->wall_seconds() : pr_.stage_wall;
-  }
+  double stage_wall_now() const { return loop_ ? loop_->wall_seconds() : pr_.stage_wall; }
 
   // The run's state as a checkpoint payload (history.csv so far included).
   void checkpoint() {
@@ -289,7 +290,8 @@ class StageRun {
     nlohmann::json summary = run_summary(facts, stages_);
     if (vtk_->frames() > 0) {
       summary["vtk_frames"] = vtk_->frames();
-      for (const char* f : {"particles.pvd", "contacts.pvd", "walls.pvd"}) summary["files"].push_back(f);
+      for (const char* f : {"particles.pvd", "contacts.pvd", "walls.pvd"})
+        summary["files"].push_back(f);
     }
     std::string report_text;
     if (cap_) {

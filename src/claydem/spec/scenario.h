@@ -71,8 +71,8 @@ struct WallControlSpec {
 struct StageSpec {
   std::string name;
   double local_damping = 0.7;
-  int64_t max_steps = 0;        // 0 = no limit
-  double max_time = 0.0;        // s, 0 = no limit
+  int64_t max_steps = 0;  // 0 = no limit
+  double max_time = 0.0;  // s, 0 = no limit
   int64_t min_steps = 0;
   double stop_unbalanced_ratio = 0.0;  // 0 = not used
   int64_t check_every = 100;
@@ -85,7 +85,7 @@ struct StageSpec {
 struct CapCoverSpec {
   bool enabled = false;
   int32_t plate_wall = -1;
-  double plate_width = 0.0;   // m
+  double plate_width = 0.0;      // m
   int32_t clay = -1, sand = -1;  // materials (sand -1: none)
   std::string lift_stage;
   int64_t crack_min_bonds = 5;
@@ -108,7 +108,7 @@ struct LabSpec {
   double grip_band_diameters = 2.0;
   double seating_stress_Pa = 1e3;
   double modulus_fit_fraction = 0.3;
-  double failure_strain = 0.0;       // 0 = peak
+  double failure_strain = 0.0;  // 0 = peak
   double brazilian_crack_drop = 0.1;
   double local_damping = 0.7;
   int64_t rows = 1000;
@@ -116,7 +116,7 @@ struct LabSpec {
 };
 
 struct Scenario {
-  std::string file;             // path it was read from ("<built-in>" for the default)
+  std::string file;  // path it was read from ("<built-in>" for the default)
   // What it was read from, so that a checkpoint can carry the scenario and a resumed run
   // parse the very same one: the TOML text, the folder of its relative paths, the --seed
   // and the --set KEY=VALUE overrides.
@@ -126,8 +126,8 @@ struct Scenario {
   std::string title;
   uint64_t seed = 1;
   double timestep_safety = 0.2;
-  double timestep = 0.0;        // > 0: forced
-  double skin = 0.0;            // 0: derived (0.5 * smallest radius)
+  double timestep = 0.0;  // > 0: forced
+  double skin = 0.0;      // 0: derived (0.5 * smallest radius)
   core::Vec2 gravity{0.0, -9.81};
   int reorder_every = 10;
   std::vector<core::Material> materials;
@@ -152,9 +152,9 @@ struct CalibrationFreeSpec {
 };
 struct CalibrationSpec {
   std::string file;
-  Scenario scenario;         // the [lab] scenario
-  int32_t material = -1;     // kn, ks, mu of this material
-  int32_t pair = -1;         // index into scenario.pairs (a_n, a_s, mu), -1: none
+  Scenario scenario;      // the [lab] scenario
+  int32_t material = -1;  // kn, ks, mu of this material
+  int32_t pair = -1;      // index into scenario.pairs (a_n, a_s, mu), -1: none
   int64_t max_evaluations = 30;
   std::vector<uint64_t> check_seeds{2, 3, 4};
   std::vector<CalibrationTargetSpec> targets;

@@ -13,8 +13,9 @@
 //
 // Use: prepare() (serial, before the parallel region) -> share() and finish() by every
 // thread inside it -> update() (serial, once every share is done: after the region, or
-// inside it on one thread after a barrier, as Simulation::step does for the contact pass). Allocates only when the block count
-// changes or the thread count grows. One thread: the clock is not read.
+// inside it on one thread after a barrier, as Simulation::step does for the contact pass).
+// Allocates only when the block count changes or the thread count grows. One thread: the clock is
+// not read.
 
 #include <omp.h>
 
@@ -130,7 +131,9 @@ class TwoEnds {
   // (a copy starts empty: the ends are set by reset() before every pass)
   TwoEnds(const TwoEnds&) {}
   TwoEnds& operator=(const TwoEnds&) { return *this; }
-  void reset(int64_t nb) { ends_.store(static_cast<uint64_t>(nb) << 32, std::memory_order_relaxed); }
+  void reset(int64_t nb) {
+    ends_.store(static_cast<uint64_t>(nb) << 32, std::memory_order_relaxed);
+  }
   // The next blocks [b0, b1) of thread t (0: front, 1: back); false when none are left.
   bool claim(int t, int64_t& b0, int64_t& b1) {
     uint64_t e = ends_.load(std::memory_order_relaxed);
@@ -138,8 +141,9 @@ class TwoEnds {
       const int64_t f = static_cast<int64_t>(e & 0xFFFFFFFFu), b = static_cast<int64_t>(e >> 32);
       if (f >= b) return false;
       const int64_t n = std::max<int64_t>(1, (b - f) / 4);
-      const uint64_t next = t == 0 ? (static_cast<uint64_t>(b) << 32) | static_cast<uint64_t>(f + n)
-                                   : (static_cast<uint64_t>(b - n) << 32) | static_cast<uint64_t>(f);
+      const uint64_t next = t == 0
+                                ? (static_cast<uint64_t>(b) << 32) | static_cast<uint64_t>(f + n)
+                                : (static_cast<uint64_t>(b - n) << 32) | static_cast<uint64_t>(f);
       if (ends_.compare_exchange_weak(e, next, std::memory_order_relaxed)) {
         b0 = t == 0 ? f : b - n;
         b1 = t == 0 ? f + n : b;

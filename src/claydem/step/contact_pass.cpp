@@ -76,8 +76,7 @@ void Simulation::contact_prepare() {
   auto& c = contacts;
   const int64_t nc = static_cast<int64_t>(c.size());
   // (stale after a load, or if materials were added since the last rebuild)
-  if (pair_law_nm_ != materials.size() ||
-      (materials.size() > 1 && c.law.size() != c.size()))
+  if (pair_law_nm_ != materials.size() || (materials.size() > 1 && c.law.size() != c.size()))
     refresh_pair_laws();
   const int64_t nb = (nc + kContactBlock - 1) / kContactBlock;
   block_a_.resize(std::max<int64_t>(nb, 1));
@@ -86,15 +85,28 @@ void Simulation::contact_prepare() {
   refresh_bond_radius();      // (before the columns: laws may have been installed again)
   law_columns_.assign(laws);  // (materials.size()^2 entries; laws may have been edited)
   refresh_ext_rows();
-  pair_args_ = contact::PairArgs{p.x.data(),        p.y.data(),      p.r.data(),
-                                 p.vx.data(),       p.vy.data(),     p.omega.data(),
-                                 p.mass_eff.data(), p.material.data(),
-                                 static_cast<int64_t>(p.size()), c.i.data(),
-                                 c.j.data(),        c.fs.data(),     c.fn.data(),
-                                 c.flags.data(),    c.force.data(),  laws.data(),
-                                 &law_columns_,     static_cast<int32_t>(materials.size()),
-                                 settings.dt,       c.law.empty() ? nullptr : c.law.data(),
-                                 c.ext.empty() ? nullptr : c.ext.data(), c.ext_stride,
+  pair_args_ = contact::PairArgs{p.x.data(),
+                                 p.y.data(),
+                                 p.r.data(),
+                                 p.vx.data(),
+                                 p.vy.data(),
+                                 p.omega.data(),
+                                 p.mass_eff.data(),
+                                 p.material.data(),
+                                 static_cast<int64_t>(p.size()),
+                                 c.i.data(),
+                                 c.j.data(),
+                                 c.fs.data(),
+                                 c.fn.data(),
+                                 c.flags.data(),
+                                 c.force.data(),
+                                 laws.data(),
+                                 &law_columns_,
+                                 static_cast<int32_t>(materials.size()),
+                                 settings.dt,
+                                 c.law.empty() ? nullptr : c.law.data(),
+                                 c.ext.empty() ? nullptr : c.ext.data(),
+                                 c.ext_stride,
                                  c.moment.empty() ? nullptr : c.moment.data()};
   // Shares of equal cost: every contact costs its first pass, a live one its law too
   // (counted on the last step; only the split between the threads depends on it).

@@ -84,8 +84,7 @@ int64_t Simulation::bonds_intact() const {
 
 int64_t Simulation::bonds_yielded() const {
   int64_t n = 0;
-  for (uint8_t f : contacts.flags)
-    n += ((f & contact::kBonded) && (f & contact::kYielded)) ? 1 : 0;
+  for (uint8_t f : contacts.flags) n += ((f & contact::kBonded) && (f & contact::kYielded)) ? 1 : 0;
   return n;
 }
 
@@ -102,8 +101,7 @@ double Simulation::unbalanced_ratio() const {
   double fsum = 0.0;
   int64_t nbody = 0;
   for (size_t i = 0; i < p.size(); ++i) {
-    if (p.body[i] >= 0 || p.fixity[i] == (core::kFixVx | core::kFixVy | core::kFixSpin))
-      continue;
+    if (p.body[i] >= 0 || p.fixity[i] == (core::kFixVx | core::kFixVy | core::kFixSpin)) continue;
     const double m = 1.0 / p.inv_mass[i];
     const double fx = p.fx[i] + m * settings.gravity.x, fy = p.fy[i] + m * settings.gravity.y;
     fsum += std::sqrt(fx * fx + fy * fy);

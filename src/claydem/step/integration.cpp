@@ -35,7 +35,9 @@ using core::Vec2;
 
 namespace {
 // sign(F v) as -1, 0, +1 (0 for NaN), from selects of doubles (vectorisable)
-inline double sgn(double v) { return (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.0); }
+inline double sgn(double v) {
+  return (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.0);
+}
 
 // a where mask is all ones, b where it is zero: a select by bit masks, which the compiler
 // vectorises (a ?: on doubles it keeps as a branch under the default trapping math).
@@ -55,13 +57,13 @@ inline double pick(uint64_t mask, double a, double b) {
 // same order either way (no fused multiply-add: -ffp-contract=off), so the same bits.
 [[gnu::noinline, gnu::target_clones("avx2", "default")]] void leapfrog_block(
     int64_t lo, int64_t hi, double gx, double gy, double alpha, double dt,
-    const int32_t* __restrict pbody, const uint8_t* __restrict pfix,
-    const double* __restrict pim, const double* __restrict pii, const double* __restrict pm,
-    const double* __restrict phi, const double* __restrict pfx, const double* __restrict pfy,
-    const double* __restrict ptq, const double* __restrict xb, const double* __restrict yb,
-    double* __restrict pvx, double* __restrict pvy, double* __restrict pom,
-    double* __restrict px, double* __restrict py, double* __restrict pth,
-    double* __restrict dmp, double* __restrict kin, double* __restrict dsq) {
+    const int32_t* __restrict pbody, const uint8_t* __restrict pfix, const double* __restrict pim,
+    const double* __restrict pii, const double* __restrict pm, const double* __restrict phi,
+    const double* __restrict pfx, const double* __restrict pfy, const double* __restrict ptq,
+    const double* __restrict xb, const double* __restrict yb, double* __restrict pvx,
+    double* __restrict pvy, double* __restrict pom, double* __restrict px, double* __restrict py,
+    double* __restrict pth, double* __restrict dmp, double* __restrict kin,
+    double* __restrict dsq) {
   static_assert(core::kFixVx == 1 && core::kFixVy == 2 && core::kFixSpin == 4);
   // The fixity bits and "free body" (bit 3) first as 64-bit words: with the 1-byte and
   // 4-byte fields in the loop below, GCC took 32 particles per vector iteration (the lanes
@@ -83,38 +85,38 @@ inline double pick(uint64_t mask, double a, double b) {
   // (all_free: every particle of the block free and unfixed, most blocks; the loop is then
   // built a second time with the bits known, its selects folded away: the same bits)
   const auto loop = [&](auto all_free_tag) __attribute__((always_inline)) {
-  for (int64_t i = lo; i < hi; ++i) {
-    const uint64_t fix = decltype(all_free_tag)::value ? uint64_t{8} : bits[i - lo];
-    const uint64_t free_body = 0 - (fix >> 3);
-    const double im = pim[i], ii = pii[i];
-    const double m = pm[i];
-    double Fx = pfx[i] + m * gx, Fy = pfy[i] + m * gy, T = ptq[i];
-    const double vx0 = pvx[i], vy0 = pvy[i], w0 = pom[i];
-    const double dFx = -alpha * Fx * sgn(Fx * vx0);
-    const double dFy = -alpha * Fy * sgn(Fy * vy0);
-    const double dT = -alpha * T * sgn(T * w0);
-    Fx += dFx;
-    Fy += dFy;
-    T += dT;
-    // the fixity bits as masks by shifts (a test of the bits into bool does not vectorise)
-    const double vx1f = vx0 + Fx * im * dt, vy1f = vy0 + Fy * im * dt, w1f = w0 + T * ii * dt;
-    const double vx1 = pick(0 - (fix & 1), vx0, vx1f);
-    const double vy1 = pick(0 - ((fix >> 1) & 1), vy0, vy1f);
-    const double w1 = pick(0 - ((fix >> 2) & 1), w0, w1f);
-    const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
-    dmp[i - lo] = (dFx * vxm + dFy * vym + dT * wm) * dt;
-    kin[i - lo] = 0.5 * m * (vxm * vxm + vym * vym) + phi[i] * wm * wm;
-    const double x0 = px[i], y0 = py[i], th0 = pth[i];
-    const double x1 = x0 + vx1 * dt, y1 = y0 + vy1 * dt, th1 = th0 + w1 * dt;
-    pvx[i] = pick(free_body, vx1, vx0);
-    pvy[i] = pick(free_body, vy1, vy0);
-    pom[i] = pick(free_body, w1, w0);
-    px[i] = pick(free_body, x1, x0);
-    py[i] = pick(free_body, y1, y0);
-    pth[i] = pick(free_body, th1, th0);
-    const double ddx = x1 - xb[i], ddy = y1 - yb[i];
-    dsq[i - lo] = pick(free_body, ddx * ddx + ddy * ddy, 0.0);  // (a member's: its body's)
-  }
+    for (int64_t i = lo; i < hi; ++i) {
+      const uint64_t fix = decltype(all_free_tag)::value ? uint64_t{8} : bits[i - lo];
+      const uint64_t free_body = 0 - (fix >> 3);
+      const double im = pim[i], ii = pii[i];
+      const double m = pm[i];
+      double Fx = pfx[i] + m * gx, Fy = pfy[i] + m * gy, T = ptq[i];
+      const double vx0 = pvx[i], vy0 = pvy[i], w0 = pom[i];
+      const double dFx = -alpha * Fx * sgn(Fx * vx0);
+      const double dFy = -alpha * Fy * sgn(Fy * vy0);
+      const double dT = -alpha * T * sgn(T * w0);
+      Fx += dFx;
+      Fy += dFy;
+      T += dT;
+      // the fixity bits as masks by shifts (a test of the bits into bool does not vectorise)
+      const double vx1f = vx0 + Fx * im * dt, vy1f = vy0 + Fy * im * dt, w1f = w0 + T * ii * dt;
+      const double vx1 = pick(0 - (fix & 1), vx0, vx1f);
+      const double vy1 = pick(0 - ((fix >> 1) & 1), vy0, vy1f);
+      const double w1 = pick(0 - ((fix >> 2) & 1), w0, w1f);
+      const double vxm = 0.5 * (vx0 + vx1), vym = 0.5 * (vy0 + vy1), wm = 0.5 * (w0 + w1);
+      dmp[i - lo] = (dFx * vxm + dFy * vym + dT * wm) * dt;
+      kin[i - lo] = 0.5 * m * (vxm * vxm + vym * vym) + phi[i] * wm * wm;
+      const double x0 = px[i], y0 = py[i], th0 = pth[i];
+      const double x1 = x0 + vx1 * dt, y1 = y0 + vy1 * dt, th1 = th0 + w1 * dt;
+      pvx[i] = pick(free_body, vx1, vx0);
+      pvy[i] = pick(free_body, vy1, vy0);
+      pom[i] = pick(free_body, w1, w0);
+      px[i] = pick(free_body, x1, x0);
+      py[i] = pick(free_body, y1, y0);
+      pth[i] = pick(free_body, th1, th0);
+      const double ddx = x1 - xb[i], ddy = y1 - yb[i];
+      dsq[i - lo] = pick(free_body, ddx * ddx + ddy * ddy, 0.0);  // (a member's: its body's)
+    }
   };
   if (all_free)
     loop(std::true_type{});
@@ -131,11 +133,11 @@ inline double pick(uint64_t mask, double a, double b) {
 // read-modify-writes per contact.
 [[gnu::target("avx2")]] void gather_block_avx2(
     int64_t lo, int64_t hi, const int32_t* __restrict cstart, const int32_t* __restrict jstart,
-    const int32_t* __restrict jlist, const int32_t* __restrict ci,
-    const int32_t* __restrict cj, const contact::PairForce* __restrict cforce,
-    const int32_t* __restrict wstart, const int32_t* __restrict wp,
-    const double* __restrict wfx, const double* __restrict wfy, const double* __restrict wtq,
-    double* __restrict pfx, double* __restrict pfy, double* __restrict ptq) {
+    const int32_t* __restrict jlist, const int32_t* __restrict ci, const int32_t* __restrict cj,
+    const contact::PairForce* __restrict cforce, const int32_t* __restrict wstart,
+    const int32_t* __restrict wp, const double* __restrict wfx, const double* __restrict wfy,
+    const double* __restrict wtq, double* __restrict pfx, double* __restrict pfy,
+    double* __restrict ptq) {
   alignas(32) double acc[kPartBlock][4];
   const int64_t m = hi - lo;
   const __m256d zero = _mm256_setzero_pd();
@@ -201,14 +203,40 @@ ClusterStep cluster_step_of(Simulation& sim, const std::vector<double>& xb,
                             std::vector<double>& ke, std::vector<double>& disp2) {
   auto& cl = sim.clusters;
   auto& p = sim.particles;
-  return ClusterStep{cl.mass.data(), cl.inertia.data(), cl.first.data(), cl.count.data(),
-                     cl.member_particle.data(), cl.member_dx.data(), cl.member_dy.data(),
-                     cl.x.data(), cl.y.data(), cl.theta.data(), cl.vx.data(), cl.vy.data(),
-                     cl.omega.data(), cl.fx.data(), cl.fy.data(), cl.tq.data(), p.fx.data(),
-                     p.fy.data(), p.tq.data(), p.x.data(), p.y.data(), p.theta.data(),
-                     p.vx.data(), p.vy.data(), p.omega.data(), xb.data(), yb.data(),
-                     damp.data(), ke.data(), disp2.data(), sim.settings.gravity.x,
-                     sim.settings.gravity.y, sim.settings.local_damping, sim.settings.dt,
+  return ClusterStep{cl.mass.data(),
+                     cl.inertia.data(),
+                     cl.first.data(),
+                     cl.count.data(),
+                     cl.member_particle.data(),
+                     cl.member_dx.data(),
+                     cl.member_dy.data(),
+                     cl.x.data(),
+                     cl.y.data(),
+                     cl.theta.data(),
+                     cl.vx.data(),
+                     cl.vy.data(),
+                     cl.omega.data(),
+                     cl.fx.data(),
+                     cl.fy.data(),
+                     cl.tq.data(),
+                     p.fx.data(),
+                     p.fy.data(),
+                     p.tq.data(),
+                     p.x.data(),
+                     p.y.data(),
+                     p.theta.data(),
+                     p.vx.data(),
+                     p.vy.data(),
+                     p.omega.data(),
+                     xb.data(),
+                     yb.data(),
+                     damp.data(),
+                     ke.data(),
+                     disp2.data(),
+                     sim.settings.gravity.x,
+                     sim.settings.gravity.y,
+                     sim.settings.local_damping,
+                     sim.settings.dt,
                      contact::vector_lanes() >= 8};
 }
 
@@ -298,14 +326,16 @@ CLAYDEM_AVX512 __m512d sgn8(__m512d v) {
   const V vxm = _mm512_mul_pd(half, _mm512_add_pd(vx0, vx1));
   const V vym = _mm512_mul_pd(half, _mm512_add_pd(vy0, vy1));
   const V wm = _mm512_mul_pd(half, _mm512_add_pd(w0, w1));
-  store8(s.damp, b8,
-         _mm512_mul_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dFx, vxm), _mm512_mul_pd(dFy, vym)),
-                                     _mm512_mul_pd(dT, wm)),
-                       dt));
-  store8(s.ke, b8,
-         _mm512_add_pd(_mm512_mul_pd(_mm512_mul_pd(half, mass),
-                                     _mm512_add_pd(_mm512_mul_pd(vxm, vxm), _mm512_mul_pd(vym, vym))),
-                       _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, inertia), wm), wm)));
+  store8(
+      s.damp, b8,
+      _mm512_mul_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dFx, vxm), _mm512_mul_pd(dFy, vym)),
+                                  _mm512_mul_pd(dT, wm)),
+                    dt));
+  store8(
+      s.ke, b8,
+      _mm512_add_pd(_mm512_mul_pd(_mm512_mul_pd(half, mass),
+                                  _mm512_add_pd(_mm512_mul_pd(vxm, vxm), _mm512_mul_pd(vym, vym))),
+                    _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(half, inertia), wm), wm)));
   store8(s.vx, b8, vx1);
   store8(s.vy, b8, vy1);
   store8(s.om, b8, w1);
@@ -538,8 +568,8 @@ void Simulation::integrate_share(int t, int nt) {
   double* __restrict damp_blocks = part_damp_.data();
   double* __restrict ke_blocks = part_ke_.data();
   double* __restrict disp_blocks = part_disp_.data();
-  const ClusterStep cs = cluster_step_of(*this, x_build_, y_build_, cluster_damp_, cluster_ke_,
-                                         cluster_disp2_);
+  const ClusterStep cs =
+      cluster_step_of(*this, x_build_, y_build_, cluster_damp_, cluster_ke_, cluster_disp2_);
   [[maybe_unused]] const bool vector_gather = contact::vector_kernels();
   int64_t b_first, b_last;
   part_balance_.share(t, nt, b_first, b_last);
@@ -558,42 +588,42 @@ void Simulation::integrate_share(int t, int nt) {
     // deposition's, zeroing and copying out the accumulators costs more than it saves)
     const int64_t entries = (cstart[hi] - cstart[lo]) + (jstart[hi] - jstart[lo]);
     if (vector_gather && entries >= 2 * (hi - lo)) {
-      gather_block_avx2(lo, hi, cstart, jstart, jlist, ci, cj, cforce, wstart, wp, wfx, wfy,
-                        wtq, pfx, pfy, ptq);
+      gather_block_avx2(lo, hi, cstart, jstart, jlist, ci, cj, cforce, wstart, wp, wfx, wfy, wtq,
+                        pfx, pfy, ptq);
     } else
 #endif
     {
-    for (int64_t i = lo; i < hi; ++i) {
-      pfx[i] = 0.0;
-      pfy[i] = 0.0;
-      ptq[i] = 0.0;
-    }
-    for (int32_t k = cstart[lo], ke_ = cstart[hi]; k < ke_; ++k) {
-      const int32_t i = ci[k];
-      pfx[i] += cforce[k].fx;
-      pfy[i] += cforce[k].fy;
-      ptq[i] += cforce[k].ti;
-    }
-    for (int32_t s = jstart[lo], se = jstart[hi]; s < se; ++s) {
-      const int32_t k = jlist[s], j = cj[k];
-      const contact::PairForce& f = cforce[k];
-      pfx[j] -= f.fx;
-      pfy[j] -= f.fy;
-      ptq[j] += f.tj;
-    }
-    for (int32_t k = wstart[lo], we = wstart[hi]; k < we; ++k) {
-      const int32_t i = wp[k];
-      pfx[i] += wfx[k];
-      pfy[i] += wfy[k];
-      ptq[i] += wtq[k];
-    }
+      for (int64_t i = lo; i < hi; ++i) {
+        pfx[i] = 0.0;
+        pfy[i] = 0.0;
+        ptq[i] = 0.0;
+      }
+      for (int32_t k = cstart[lo], ke_ = cstart[hi]; k < ke_; ++k) {
+        const int32_t i = ci[k];
+        pfx[i] += cforce[k].fx;
+        pfy[i] += cforce[k].fy;
+        ptq[i] += cforce[k].ti;
+      }
+      for (int32_t s = jstart[lo], se = jstart[hi]; s < se; ++s) {
+        const int32_t k = jlist[s], j = cj[k];
+        const contact::PairForce& f = cforce[k];
+        pfx[j] -= f.fx;
+        pfy[j] -= f.fy;
+        ptq[j] += f.tj;
+      }
+      for (int32_t k = wstart[lo], we = wstart[hi]; k < we; ++k) {
+        const int32_t i = wp[k];
+        pfx[i] += wfx[k];
+        pfy[i] += wfy[k];
+        ptq[i] += wtq[k];
+      }
     }
     // The leapfrog (leapfrog_block), then its energy terms summed in particle order,
     // skipping cluster members: the same sums, in the same order, as one loop that
     // skipped them.
     double dmp[kPartBlock], kin[kPartBlock], dsq[kPartBlock];
-    leapfrog_block(lo, hi, gx, gy, alpha, dt, pbody, pfix, pim, pii, pm, phi, pfx, pfy, ptq, xb,
-                   yb, pvx, pvy, pom, px, py, pth, dmp, kin, dsq);
+    leapfrog_block(lo, hi, gx, gy, alpha, dt, pbody, pfix, pim, pii, pm, phi, pfx, pfy, ptq, xb, yb,
+                   pvx, pvy, pom, px, py, pth, dmp, kin, dsq);
     for (int64_t i = lo; i < hi; ++i) {
       if (pbody[i] >= 0) continue;  // cluster member: integrated with its body
       damp -= dmp[i - lo];
@@ -647,8 +677,8 @@ void Simulation::integrate_finish(int threads_used) {
   const int64_t n = static_cast<int64_t>(particles.size());
   const int64_t nb = (n + kPartBlock - 1) / kPartBlock;
   const int64_t nbody = static_cast<int64_t>(clusters.size());
-  const ClusterStep cs = cluster_step_of(*this, x_build_, y_build_, cluster_damp_, cluster_ke_,
-                                         cluster_disp2_);
+  const ClusterStep cs =
+      cluster_step_of(*this, x_build_, y_build_, cluster_damp_, cluster_ke_, cluster_disp2_);
   part_balance_.update();
   damping_work_ += sum_blocks(part_damp_, nb);
   kinetic_ = sum_blocks(part_ke_, nb);
@@ -664,8 +694,8 @@ void Simulation::integrate_finish(int threads_used) {
   double damp_sum = 0.0, ke_sum = 0.0;
   for (int64_t blk = 0; blk * kClusterBlock < nbody; ++blk) {
     double damp = 0.0, ke = 0.0;
-    for (int64_t b = blk * kClusterBlock, hi = std::min(nbody, (blk + 1) * kClusterBlock);
-         b < hi; ++b) {
+    for (int64_t b = blk * kClusterBlock, hi = std::min(nbody, (blk + 1) * kClusterBlock); b < hi;
+         ++b) {
       damp -= cluster_damp_[b];
       ke += cluster_ke_[b];
     }
@@ -686,7 +716,7 @@ void Simulation::integrate_finish(int threads_used) {
 void Simulation::integrate() {
   integrate_prepare();
   int threads_used = 1;
-#pragma omp parallel if (static_cast<int64_t>(particles.size()) > kParallelMin)
+#pragma omp parallel if (static_cast <int64_t>(particles.size()) > kParallelMin)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     if (t == 0) threads_used = nt;
@@ -694,7 +724,6 @@ void Simulation::integrate() {
   }
   integrate_finish(threads_used);
 }
-
 
 // Each cluster's lowest and highest member index, and the clusters in order of the lowest:
 // the integration gives a cluster to the thread whose particle share holds all its members

@@ -130,10 +130,10 @@ void Simulation::reorder_clusters() {
     dst.resize(nb);
     for (size_t k = 0; k < nb; ++k) dst[k] = src[order[k]];
   };
-  for (auto f : {&core::Clusters::x, &core::Clusters::y, &core::Clusters::theta,
-                 &core::Clusters::vx, &core::Clusters::vy, &core::Clusters::omega,
-                 &core::Clusters::fx, &core::Clusters::fy, &core::Clusters::tq,
-                 &core::Clusters::mass, &core::Clusters::inertia})
+  for (auto f :
+       {&core::Clusters::x, &core::Clusters::y, &core::Clusters::theta, &core::Clusters::vx,
+        &core::Clusters::vy, &core::Clusters::omega, &core::Clusters::fx, &core::Clusters::fy,
+        &core::Clusters::tq, &core::Clusters::mass, &core::Clusters::inertia})
     take(f);
   out.first.resize(nb);
   out.count.resize(nb);
@@ -157,9 +157,8 @@ void Simulation::rebuild() {
   for (size_t k = 0; k < p.size(); ++k)
     if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]))
       throw BlowUpError("particle " + std::to_string(p.id[k]) +
-                               " has a non-finite position at step " +
-                               std::to_string(step_count) +
-                               " (the run blew up: timestep too large for the stiffness?)");
+                        " has a non-finite position at step " + std::to_string(step_count) +
+                        " (the run blew up: timestep too large for the stiffness?)");
   if (settings.reorder_every > 0 && rebuilds % settings.reorder_every == 0) reorder();
   finder_.build(p, settings.skin, new_i_, new_j_);
   contact::merge_pairs(contacts, new_i_, new_j_);

@@ -31,5 +31,4 @@ inline double sum_blocks(const std::vector<double>& b, int64_t nb) {
   return s;
 }
 
-
 }  // namespace claydem::step

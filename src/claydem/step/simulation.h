@@ -23,8 +23,8 @@
 
 #include "claydem/contact/contacts.h"
 #include "claydem/contact/laws.h"
-#include "claydem/contact/pair_kernel.h"
 #include "claydem/contact/neighbours.h"
+#include "claydem/contact/pair_kernel.h"
 #include "claydem/core/bytes.h"
 #include "claydem/core/clusters.h"
 #include "claydem/core/material.h"
@@ -38,12 +38,12 @@ enum class FailureMode : uint8_t { kTensile, kShear };
 
 struct BondEvent {
   int64_t step;
-  double time;     // s
-  double x, y;     // contact point, m
+  double time;         // s
+  double x, y;         // contact point, m
   int32_t id_i, id_j;  // stable particle ids
   int32_t material_i, material_j;
   FailureMode mode;
-  double fn, fs;   // elastic normal force (tension < 0) and shear force at failure, N/m
+  double fn, fs;  // elastic normal force (tension < 0) and shear force at failure, N/m
 };
 
 // The state became non-physical (non-finite positions): the run cannot go on.
@@ -53,13 +53,13 @@ class BlowUpError : public std::runtime_error {
 };
 
 struct Energies {
-  double kinetic = 0.0;     // translational + rotational, J/m (synchronised velocities)
-  double strain = 0.0;      // contact springs (bonded ones included), J/m
-  double potential = 0.0;   // gravity, relative to y = 0, J/m
-  double damping = 0.0;     // cumulative local + viscous damping dissipation, J/m
-  double friction = 0.0;    // cumulative friction slip dissipation, J/m
-  double wall_work = 0.0;   // cumulative work done by walls on particles, J/m
-  double bond_strain = 0.0;  // the part of `strain` held by intact bonds, J/m
+  double kinetic = 0.0;        // translational + rotational, J/m (synchronised velocities)
+  double strain = 0.0;         // contact springs (bonded ones included), J/m
+  double potential = 0.0;      // gravity, relative to y = 0, J/m
+  double damping = 0.0;        // cumulative local + viscous damping dissipation, J/m
+  double friction = 0.0;       // cumulative friction slip dissipation, J/m
+  double wall_work = 0.0;      // cumulative work done by walls on particles, J/m
+  double bond_strain = 0.0;    // the part of `strain` held by intact bonds, J/m
   double bond_released = 0.0;  // cumulative elastic energy of bonds lost as they broke, J/m
 };
 
@@ -110,8 +110,7 @@ class Simulation {
 
   // Adds a rigid cluster of the given discs (centres in world coordinates); returns its
   // index. Mass and inertia are those of the union of the discs.
-  int32_t add_cluster(const std::vector<core::DiscShape>& discs, double density,
-                      int32_t material);
+  int32_t add_cluster(const std::vector<core::DiscShape>& discs, double density, int32_t material);
 
   // Largest stable timestep estimate times `safety` (see timestep.cpp for the formula).
   double estimate_timestep(double safety) const;
@@ -194,7 +193,7 @@ class Simulation {
   int64_t pending_events_ = 0;
   // fixed-block partial sums: of the contact pass, of the integration
   std::vector<double> block_a_, block_v_, block_r_, part_damp_, part_ke_, part_disp_;
-  contact::PairArgs pair_args_{};       // the contact pass's arguments (contact_prepare)
+  contact::PairArgs pair_args_{};          // the contact pass's arguments (contact_prepare)
   std::vector<int64_t> events_by_thread_;  // bond events of each thread's share
   // Load balance (changes no bits: which thread runs a fixed block does not enter any
   // result): the running cost of the blocks of the contact pass (live contacts of the

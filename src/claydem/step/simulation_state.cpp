@@ -85,8 +85,8 @@ contact::PairLaw load_law(core::ByteReader& r) {
   r.pod(L.rule);
   if (static_cast<uint8_t>(L.rule) > static_cast<uint8_t>(contact::BondRule::kLaw3))
     throw core::TruncatedError("inconsistent state: an unknown bond rule");
-  for (double* d : {&L.rolling_mu, &L.rolling_stiffness, &L.bond_range, &L.fj_radius,
-                    &L.bond_radius})
+  for (double* d :
+       {&L.rolling_mu, &L.rolling_stiffness, &L.bond_range, &L.fj_radius, &L.bond_radius})
     r.pod(*d);
   r.pod(L.rolling_on);
   r.pod(L.fj_elements);
@@ -135,8 +135,8 @@ void Simulation::save_state(core::ByteWriter& w) const {
   w.vec(p.id);
   w.tag("clusters");
   const auto& c = clusters;
-  for (const auto* v : {&c.x, &c.y, &c.theta, &c.vx, &c.vy, &c.omega, &c.fx, &c.fy, &c.tq,
-                        &c.mass, &c.inertia, &c.member_dx, &c.member_dy})
+  for (const auto* v : {&c.x, &c.y, &c.theta, &c.vx, &c.vy, &c.omega, &c.fx, &c.fy, &c.tq, &c.mass,
+                        &c.inertia, &c.member_dx, &c.member_dy})
     w.vec(*v);
   w.vec(c.first);
   w.vec(c.count);
@@ -163,9 +163,8 @@ void Simulation::save_state(core::ByteWriter& w) const {
   w.vec(k.fn);
   {  // the force outputs as four arrays (the checkpoint format's layout since version 1)
     std::vector<double> col(k.force.size());
-    for (double contact::PairForce::*m :
-         {&contact::PairForce::fx, &contact::PairForce::fy, &contact::PairForce::ti,
-          &contact::PairForce::tj}) {
+    for (double contact::PairForce::*m : {&contact::PairForce::fx, &contact::PairForce::fy,
+                                          &contact::PairForce::ti, &contact::PairForce::tj}) {
       for (size_t e = 0; e < col.size(); ++e) col[e] = k.force[e].*m;
       w.vec(col);
     }
@@ -219,24 +218,29 @@ void Simulation::validate_indices() const {
   std::vector<uint8_t> seen(n, 0);
   for (size_t i = 0; i < n; ++i) {
     if (p.id[i] < 0 || static_cast<size_t>(p.id[i]) >= n || seen[p.id[i]]++) bad("particle ids");
-    if (p.body[i] < -1 || (p.body[i] >= 0 && static_cast<size_t>(p.body[i]) >= nc)) bad("particle bodies");
+    if (p.body[i] < -1 || (p.body[i] >= 0 && static_cast<size_t>(p.body[i]) >= nc))
+      bad("particle bodies");
   }
   const auto& c = clusters;
-  for (const auto* v : {&c.y, &c.theta, &c.vx, &c.vy, &c.omega, &c.fx, &c.fy, &c.tq, &c.mass, &c.inertia})
+  for (const auto* v :
+       {&c.y, &c.theta, &c.vx, &c.vy, &c.omega, &c.fx, &c.fy, &c.tq, &c.mass, &c.inertia})
     if (v->size() != nc) bad("cluster arrays");
-  if (c.first.size() != nc || c.count.size() != nc || c.member_dx.size() != c.member_particle.size() ||
+  if (c.first.size() != nc || c.count.size() != nc ||
+      c.member_dx.size() != c.member_particle.size() ||
       c.member_dy.size() != c.member_particle.size())
     bad("cluster members");
   for (size_t b = 0; b < nc; ++b)
     if (c.first[b] < 0 || c.count[b] < 0 ||
-        static_cast<size_t>(c.first[b]) + static_cast<size_t>(c.count[b]) > c.member_particle.size())
+        static_cast<size_t>(c.first[b]) + static_cast<size_t>(c.count[b]) >
+            c.member_particle.size())
       bad("cluster member ranges");
   for (const auto& w : walls)
-    if (w.material < 0 || static_cast<size_t>(w.material) >= nm) bad("a wall of an unknown material");
+    if (w.material < 0 || static_cast<size_t>(w.material) >= nm)
+      bad("a wall of an unknown material");
   for (const auto& e : events)
-    if (e.id_i < 0 || e.id_j < 0 || static_cast<size_t>(e.id_i) >= n || static_cast<size_t>(e.id_j) >= n ||
-        e.material_i < 0 || e.material_j < 0 || static_cast<size_t>(e.material_i) >= nm ||
-        static_cast<size_t>(e.material_j) >= nm)
+    if (e.id_i < 0 || e.id_j < 0 || static_cast<size_t>(e.id_i) >= n ||
+        static_cast<size_t>(e.id_j) >= n || e.material_i < 0 || e.material_j < 0 ||
+        static_cast<size_t>(e.material_i) >= nm || static_cast<size_t>(e.material_j) >= nm)
       bad("bond events");
 }
 
@@ -327,7 +331,8 @@ void Simulation::load_state(core::ByteReader& r) {
   r.vec(q.w);
   for (auto* v : {&q.fs, &q.fn, &q.fx, &q.fy, &q.tq}) r.vec(*v);
   r.vec(q.flags);
-  for (const auto* v : {&q.fs, &q.fn, &q.fx, &q.fy, &q.tq}) check_size(*v, q.p.size(), "wall contacts");
+  for (const auto* v : {&q.fs, &q.fn, &q.fx, &q.fy, &q.tq})
+    check_size(*v, q.p.size(), "wall contacts");
   check_size(q.w, q.p.size(), "wall contacts");
   check_size(q.flags, q.p.size(), "wall contacts");
   for (size_t e = 0; e < q.p.size(); ++e)
@@ -347,8 +352,8 @@ void Simulation::load_state(core::ByteReader& r) {
     GenerationReport g;
     r.str(g.where);
     r.str(g.material);
-    for (double* d : {&g.porosity, &g.target_porosity, &g.d_min, &g.d_max, &g.lowest_mu,
-                      &g.wall_seconds})
+    for (double* d :
+         {&g.porosity, &g.target_porosity, &g.d_min, &g.d_max, &g.lowest_mu, &g.wall_seconds})
       r.pod(*d);
     r.pod(g.steps);
     r.pod(g.count);

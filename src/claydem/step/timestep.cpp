@@ -58,7 +58,8 @@ double Simulation::estimate_timestep(double safety) const {
     const double k = std::max(kmax[m], ksmax[m]);
     if (k > 0.0) dt = std::min(dt, std::sqrt(mass / k));
     if (krot[m] > 0.0)
-      dt = std::min(dt, std::sqrt(inertia / (ksmax[m] * lever * lever + krot[m] * p.r[i] * p.r[i])));
+      dt =
+          std::min(dt, std::sqrt(inertia / (ksmax[m] * lever * lever + krot[m] * p.r[i] * p.r[i])));
     else if (ksmax[m] > 0.0)
       dt = std::min(dt, std::sqrt(inertia / (ksmax[m] * lever * lever)));
   }
