@@ -1,8 +1,8 @@
 # Benchmarks (built when CLAYDEM_BUILD_BENCH is ON).
 #   claydem_peers_bench: plain program running the peers' problems P1, P2, P3
 #                        (../shared/peers/README.md beside the checkout); see bench/run_bench.sh.
-#   claydem_bench:       Google Benchmark micro benchmarks (contact force pass, neighbour
-#                        build) on the P3 10k bed.
+#   claydem_bench:       Google Benchmark micro benchmarks on the P3 10k bed (contact force
+#                        pass, step, neighbour build, rebuild, pair kernel per law, render).
 find_package(benchmark REQUIRED)
 
 add_library(claydem_bench_problems STATIC peers_problems.cpp)

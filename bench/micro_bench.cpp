@@ -4,7 +4,7 @@
 //   BM_ContactForcePass  the particle-particle contact force pass over the flat contact
 //                        array. Simulation::contact_forces() is private, so this is a
 //                        MIRROR of its loop (same arrays, same apply_law, same block
-//                        layout); keep it in step with src/claydem/step/simulation.cpp.
+//                        layout); keep it in step with src/claydem/step/contact_pass.cpp.
 //   BM_Step              one full engine step (Simulation::step) on the warmed bed: the
 //                        real pass + walls + reduction/integration (+ a rare rebuild).
 //   BM_NeighbourBuild    NeighbourFinder::build: cell binning + candidate pairs.

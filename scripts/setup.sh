@@ -10,6 +10,7 @@ PKGS=(g++ cmake ninja-build pkg-config
       libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev python3
       python3-matplotlib python3-numpy
       clang libclang-rt-14-dev libomp-dev   # the libFuzzer target (scripts/fuzz.sh)
+      clang-format                          # scripts/check_format.sh
       libopenmpi-dev openmpi-bin            # mpirun -np N claydem calibrate
       pybind11-dev python3-dev python3-pytest python3-vtk9)  # Python module, its tests, VTK checks
 for arg in "$@"; do

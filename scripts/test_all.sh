@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Every test from a bare machine: install packages, build Release and run all tests,
+# Every test from a bare machine: install packages, check the formatting, build Release and
+# run all tests,
 # then build with address + undefined-behaviour sanitizers and run the unit tests again,
 # then fuzz the scenario reader for 30 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 jobs=$(nproc)
+echo "== Formatting (.clang-format)"
+bash scripts/check_format.sh
 echo "== Release build and tests"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build -j "$jobs"

@@ -1,5 +1,5 @@
 // claydem::lab stage loop -- the one loop every stage of every run goes through: the
-// command's stage runs (lab/stage_run.h), the laboratory's tests (lab/laboratory.h) and the
+// command's stage runs (lab/stage_run.h), the laboratory's tests (lab/lab_test.h) and the
 // Python module's Model.run_stage.
 //
 //   begin:  the caller sets the stage up (begin_stage() for a scenario's [[stage]]: damping,

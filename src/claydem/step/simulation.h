@@ -3,10 +3,12 @@
 // Pipeline of one step (data flows one way):
 //   neighbours (rebuild when the largest displacement since the last build, particles
 //   plus walls, exceeds skin/2) -> particle-particle contact forces (law per material
-//   pair, one pass over the flat contact array) -> particle-wall contact forces ->
-//   per-particle reduction in fixed order + gravity + local damping + leapfrog for free
-//   discs -> rigid clusters (sum of member loads, integrate the body, place members)
-//   -> walls move (prescribed velocity or servo) -> bond-failure events logged.
+//   pair, one pass over the flat contact array) -> bond-failure events logged (in contact
+//   order) -> particle-wall contact forces -> per-particle reduction in fixed order +
+//   gravity + local damping + leapfrog for free discs -> rigid clusters (sum of member
+//   loads, integrate the body, place members) -> walls move (prescribed velocity or servo).
+// The parts: simulation.cpp (set-up, step), neighbour_pass.cpp, contact_pass.cpp,
+// integration.cpp (walls' motion included), diagnostics.cpp, simulation_state.cpp.
 // Leapfrog (central difference, as PFC2D): velocities live at half steps,
 //   v(t+dt/2) = v(t-dt/2) + dt F(t)/m,  x(t+dt) = x(t) + dt v(t+dt/2).
 // Local non-viscous damping per degree of freedom: F_k <- F_k (1 - alpha sign(F_k v_k)),

@@ -1,5 +1,5 @@
 // Simulation::save_state / load_state: the model state as flat bytes (checkpoints).
-// The order below is the format: io/checkpoint.cpp's kVersion changes with it.
+// The order below is the format: io/checkpoint.h's kCheckpointVersion changes with it.
 #include <cmath>
 
 #include "claydem/step/simulation.h"
