@@ -540,7 +540,7 @@ def main():
     out = dict(code="claydem", date=datetime.datetime.now().isoformat(timespec="seconds"),
                command=a.command, git_commit=git_commit(repo), machine=mc,
                peers_measured_in_this_run=peers_measured, peer_packages=peer_versions(),
-               peers_source=os.path.abspath(a.peers) + " section 7 (published figures, peers' machine)",
+               peers_source=os.path.relpath(os.path.abspath(a.peers), repo) + " section 7 (published figures, peers' machine)",
                contention_rule=dict(
                    claydem="loop CPU time / loop time < 0.9 x threads",
                    peers="whole-process user+sys CPU (/usr/bin/time) < 0.9 x procs x loop time"),
