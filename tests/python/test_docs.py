@@ -36,11 +36,9 @@ def test_documented_commands_are_valid(src):
                     path = os.path.join(src, tok)
                     if any(ch in tok for ch in "<>[]") or "RULE" in tok or tok.startswith("my_"):
                         continue
-                    # an absolute path is a scratch file that the doc's own command line
-                    # writes first (e.g. `sed ... > /tmp/t4_2000.toml; claydem run /tmp/...`),
-                    # not a file of the project: it exists only where someone ran that line
-                    if os.path.isabs(tok):
-                        continue
+                    # no absolute machine path in the docs (a scratch file that a doc's
+                    # command line writes first is named without a folder)
+                    assert not os.path.isabs(tok), f"{doc}: 'claydem {sub} {rest}': absolute path {tok}"
                     assert os.path.exists(path), f"{doc}: {tok} does not exist"
                     checked_files.add(tok)
                     if sub in ("run", "check") and "calibration/" not in tok:
