@@ -185,6 +185,227 @@ void read_lab(Scenario& sc, Section& s) {
                         fmt(g.hi.x - g.lo.x) + " x " + fmt(g.hi.y - g.lo.y) + " m");
 }
 
+// One entry of each array of tables, read into the scenario (its materials already read).
+void read_material(Scenario& sc, Section& s) {
+  core::Material m;
+  m.name = s.string("name");
+  for (const auto& o : sc.materials)
+    if (o.name == m.name) s.fail("name", "duplicate material name");
+  m.density = s.number("density_kg_per_m3");
+  m.kn = s.number("kn_N_per_m");
+  m.ks = s.number("ks_N_per_m");
+  m.mu = s.number("mu");
+  sc.materials.push_back(m);
+}
+
+void read_pair(Scenario& sc, Section& s, const toml::table& t) {
+  PairSpec p;
+  p.line = static_cast<int>(t.source().begin.line);
+  const auto names = s.string_list("materials", 2);
+  p.a = material_index(sc, s, "materials", names[0]);
+  p.b = material_index(sc, s, "materials", names[1]);
+  for (const auto& o : sc.pairs)
+    if ((o.a == p.a && o.b == p.b) || (o.a == p.b && o.b == p.a))
+      s.fail("materials", "this pair is already defined at line " + std::to_string(o.line));
+  const std::string stiff = s.string("stiffness", "series");
+  if (stiff != "series" && stiff != "contact")
+    s.fail("stiffness", "allowed values: \"series\", \"contact\"");
+  p.contact_stiffness = stiff == "contact";
+  if (p.contact_stiffness) {
+    if (!s.has("kn_N_per_m") || !s.has("ks_N_per_m"))
+      s.fail("stiffness", "\"contact\" needs kn_N_per_m and ks_N_per_m");
+    p.kn = s.number("kn_N_per_m");
+    p.ks = s.number("ks_N_per_m");
+  } else if (s.has("kn_N_per_m") || s.has("ks_N_per_m")) {
+    s.fail(s.has("kn_N_per_m") ? "kn_N_per_m" : "ks_N_per_m",
+           "only with stiffness = \"contact\" (series stiffness comes from the materials)");
+  }
+  p.mu = s.opt_number("mu");
+  p.rule = parse_rule(s, s.string("bond_rule", "none"));
+  p.an = s.number("an_N_per_m");
+  p.as = s.number("as_N_per_m");
+  if (p.rule == contact::BondRule::kNone && (p.an > 0.0 || p.as > 0.0))
+    s.fail(p.an > 0.0 ? "an_N_per_m" : "as_N_per_m",
+           "bond strengths need a bond_rule (pfc, law1, law2, law3)");
+  p.damping_ratio = s.number("damping_ratio");
+  read_extended_terms(s, p);
+  sc.pairs.push_back(p);
+}
+
+void read_disc(Scenario& sc, Section& s, const toml::table& t, const std::string& file) {
+  DiscSpec d{s.number("x_m"),
+             s.number("y_m"),
+             s.number("r_m"),
+             material_index(sc, s, "material", s.string("material")),
+             0.0,
+             0.0,
+             0.0,
+             {}};
+  d.origin = file + ":" + std::to_string(t.source().begin.line) + ": " + s.where();
+  d.vx = s.number("vx_m_per_s");
+  d.vy = s.number("vy_m_per_s");
+  d.omega = s.number("omega_rad_per_s");
+  sc.discs.push_back(d);
+}
+
+void read_hex_block(Scenario& sc, Section& s, size_t k, const std::string& file) {
+  const int32_t m = material_index(sc, s, "material", s.string("material"));
+  const core::Vec2 o = s.vec2("origin_m").value_or(core::Vec2{});
+  const auto nx = s.integer("nx"), ny = s.integer("ny");
+  if (nx * ny > 50'000'000) s.fail("ny", "nx * ny above 5e7 discs");
+  const std::string where = file + ":" + std::to_string(s.table_line()) + ": " + s.where();
+  for (const auto& d :
+       generate::hex_block(o, static_cast<int>(nx), static_cast<int>(ny), s.number("r_m"),
+                           s.number("jitter"), sc.seed * 1000003ull + k)) {
+    sc.discs.push_back({d.centre.x, d.centre.y, d.r, m, 0.0, 0.0, 0.0, where});
+  }
+}
+
+void read_cluster(Scenario& sc, Section& s) {
+  ClusterSpec c;
+  c.material = material_index(sc, s, "material", s.string("material"));
+  for (const auto& t : s.triples("discs")) {
+    c.x.push_back(t[0]);
+    c.y.push_back(t[1]);
+    c.r.push_back(t[2]);
+  }
+  std::vector<core::DiscShape> shape;
+  for (size_t k = 0; k < c.r.size(); ++k) shape.push_back({{c.x[k], c.y[k]}, c.r[k]});
+  try {
+    core::union_of_discs(shape);
+  } catch (const std::invalid_argument& e) {
+    s.fail("discs", e.what());
+  }
+  c.vx = s.number("vx_m_per_s");
+  c.vy = s.number("vy_m_per_s");
+  c.omega = s.number("omega_rad_per_s");
+  sc.clusters.push_back(c);
+}
+
+void read_erdf(Scenario& sc, Section& s, size_t k, const std::string& file) {
+  ErdfLayerSpec e;
+  e.where = file + ":" + std::to_string(s.table_line()) + ": " + s.where();
+  e.material = material_index(sc, s, "material", s.string("material"));
+  auto& g = e.spec;
+  g.lo = *s.vec2("box_lo_m");
+  g.hi = *s.vec2("box_hi_m");
+  if (!(g.hi.x > g.lo.x && g.hi.y > g.lo.y))
+    s.fail("box_hi_m", "must be above and to the right of box_lo_m");
+  g.count = s.integer("count");
+  g.porosity = s.number("porosity");
+  g.diameter_ratio = s.number("diameter_ratio");
+  g.clusters = s.boolean("clusters");
+  g.cluster_ratio = s.number("cluster_ratio");
+  g.cluster_size_ratio = s.number("cluster_size_ratio");
+  g.stress_Pa = s.number("stress_Pa");
+  g.max_steps = s.integer("max_steps");
+  g.porosity_tolerance = s.number("porosity_tolerance");
+  if (g.porosity_tolerance >= g.porosity)
+    s.fail("porosity_tolerance",
+           "must be below the target porosity (porosity = " + fmt(g.porosity) + ")");
+  g.timestep_safety = s.number("timestep_safety");
+  g.stable_ratio = s.number("stable_ratio");
+  g.stabilise_steps = s.integer("stabilise_steps");
+  g.seed = sc.seed * 1000003ull + 7919ull * (k + 1);
+  sc.erdf.push_back(e);
+}
+
+void read_wall(Scenario& sc, Section& s) {
+  core::Wall w;
+  w.name = s.string("name");
+  for (const auto& o : sc.walls)
+    if (o.name == w.name) s.fail("name", "duplicate wall name");
+  const std::string type = s.string("type");
+  if (type == "segment") {
+    const auto p0 = s.vec2("p0_m"), p1 = s.vec2("p1_m");
+    if (!p0 || !p1) s.fail("type", "a segment needs p0_m and p1_m");
+    if (core::norm(*p1 - *p0) <= 0.0) s.fail("p1_m", "segment of zero length (p1_m = p0_m)");
+    w = core::segment_wall(w.name, *p0, *p1, 0);
+  } else if (type == "line") {
+    const auto pt = s.vec2("point_m"), n = s.vec2("normal");
+    if (!pt || !n) s.fail("type", "a line needs point_m and normal");
+    if (core::norm(*n) <= 0.0) s.fail("normal", "zero normal");
+    w = core::line_wall(w.name, *pt, *n, 0);
+  } else {
+    s.fail("type", "allowed values: \"segment\", \"line\"");
+  }
+  w.material = material_index(sc, s, "material", s.string("material"));
+  w.velocity = s.vec2("velocity_m_per_s").value_or(core::Vec2{});
+  sc.walls.push_back(w);
+}
+
+void read_stage(Scenario& sc, Section& s, const toml::table& t) {
+  StageSpec st;
+  st.name = s.string("name");
+  st.local_damping = s.number("local_damping");
+  st.max_steps = s.integer("max_steps");
+  st.max_time = s.number("max_time_s");
+  if (st.max_steps == 0 && st.max_time == 0.0)
+    s.fail_at(s.table_line(), "stage '" + st.name + "' (" + s.where() +
+                                  ") needs max_steps or max_time_s: it would never end");
+  st.min_steps = s.integer("min_steps");
+  st.stop_unbalanced_ratio = s.number("stop_unbalanced_ratio");
+  st.check_every = s.integer("check_every");
+  st.history_every = s.integer("history_every");
+  each_table(s, t, "bond", "stage.bond", [&](Section& b, const toml::table&, size_t) {
+    BondSpec bs;
+    const auto names = b.string_list("materials", 2);
+    if (!names.empty()) {
+      bs.a = material_index(sc, b, "materials", names[0]);
+      bs.b = material_index(sc, b, "materials", names[1]);
+    }
+    bs.gap_tolerance = b.number("gap_tolerance_m");
+    st.bonds.push_back(bs);
+  });
+  each_table(s, t, "wall", "stage.wall", [&](Section& w, const toml::table&, size_t) {
+    WallControlSpec wc;
+    const std::string name = w.string("name");
+    wc.wall = -1;
+    for (size_t k = 0; k < sc.walls.size(); ++k)
+      if (sc.walls[k].name == name) wc.wall = static_cast<int32_t>(k);
+    if (wc.wall < 0) w.fail("name", "no wall of that name");
+    const auto v = w.vec2("velocity_m_per_s");
+    const auto f = w.opt_number("servo_force_N");
+    if (v.has_value() == f.has_value())
+      w.fail_at(w.table_line(), w.where() +
+                                    ": give exactly one of velocity_m_per_s and "
+                                    "servo_force_N");
+    if (v) wc.velocity = *v;
+    wc.ramp = w.number("ramp_s");
+    if (wc.ramp > 0.0 && !v) w.fail("ramp_s", "applies to velocity_m_per_s only");
+    if (f) {
+      wc.servo = true;
+      wc.servo_force = *f;
+      const auto vmax = w.opt_number("servo_max_speed_m_per_s");
+      if (!vmax) w.fail("servo_force_N", "a servo needs servo_max_speed_m_per_s");
+      wc.servo_max_speed = *vmax;
+      wc.servo_gain = w.number("servo_gain");
+    }
+    st.walls.push_back(wc);
+  });
+  sc.stages.push_back(st);
+}
+
+void read_cap_cover(Scenario& sc, Section& s) {
+  auto& c = sc.cap_cover;
+  c.enabled = true;
+  const std::string plate = s.string("plate_wall");
+  for (size_t k = 0; k < sc.walls.size(); ++k)
+    if (sc.walls[k].name == plate) c.plate_wall = static_cast<int32_t>(k);
+  if (c.plate_wall < 0) s.fail("plate_wall", "no wall of that name");
+  c.plate_width = s.number("plate_width_m");
+  c.clay = material_index(sc, s, "clay_material", s.string("clay_material"));
+  if (s.has("sand_material"))
+    c.sand = material_index(sc, s, "sand_material", s.string("sand_material"));
+  c.lift_stage = s.string("lift_stage");
+  bool found = false;
+  for (const auto& st : sc.stages) found = found || st.name == c.lift_stage;
+  if (!found) s.fail("lift_stage", "no stage of that name");
+  c.crack_min_bonds = s.integer("crack_min_bonds");
+  c.crack_link_diameters = s.number("crack_link_diameters");
+  c.frame_every = s.number("frame_every_m");
+}
+
 Scenario parse(const toml::table& root, const std::string& file, const std::string& base_dir,
                std::optional<uint64_t> seed) {
   Scenario sc;
@@ -212,150 +433,23 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
   }
   if (seed) sc.seed = *seed;
   if (!root.get("material")) top.fail_at(1, "missing required section [[material]]");
-  each_table(top, root, "material", "material", [&](Section& s, const toml::table&, size_t) {
-    core::Material m;
-    m.name = s.string("name");
-    for (const auto& o : sc.materials)
-      if (o.name == m.name) s.fail("name", "duplicate material name");
-    m.density = s.number("density_kg_per_m3");
-    m.kn = s.number("kn_N_per_m");
-    m.ks = s.number("ks_N_per_m");
-    m.mu = s.number("mu");
-    sc.materials.push_back(m);
-  });
-  each_table(top, root, "pair", "pair", [&](Section& s, const toml::table& t, size_t) {
-    PairSpec p;
-    p.line = static_cast<int>(t.source().begin.line);
-    const auto names = s.string_list("materials", 2);
-    p.a = material_index(sc, s, "materials", names[0]);
-    p.b = material_index(sc, s, "materials", names[1]);
-    for (const auto& o : sc.pairs)
-      if ((o.a == p.a && o.b == p.b) || (o.a == p.b && o.b == p.a))
-        s.fail("materials", "this pair is already defined at line " + std::to_string(o.line));
-    const std::string stiff = s.string("stiffness", "series");
-    if (stiff != "series" && stiff != "contact")
-      s.fail("stiffness", "allowed values: \"series\", \"contact\"");
-    p.contact_stiffness = stiff == "contact";
-    if (p.contact_stiffness) {
-      if (!s.has("kn_N_per_m") || !s.has("ks_N_per_m"))
-        s.fail("stiffness", "\"contact\" needs kn_N_per_m and ks_N_per_m");
-      p.kn = s.number("kn_N_per_m");
-      p.ks = s.number("ks_N_per_m");
-    } else if (s.has("kn_N_per_m") || s.has("ks_N_per_m")) {
-      s.fail(s.has("kn_N_per_m") ? "kn_N_per_m" : "ks_N_per_m",
-             "only with stiffness = \"contact\" (series stiffness comes from the materials)");
-    }
-    p.mu = s.opt_number("mu");
-    p.rule = parse_rule(s, s.string("bond_rule", "none"));
-    p.an = s.number("an_N_per_m");
-    p.as = s.number("as_N_per_m");
-    if (p.rule == contact::BondRule::kNone && (p.an > 0.0 || p.as > 0.0))
-      s.fail(p.an > 0.0 ? "an_N_per_m" : "as_N_per_m",
-             "bond strengths need a bond_rule (pfc, law1, law2, law3)");
-    p.damping_ratio = s.number("damping_ratio");
-    read_extended_terms(s, p);
-    sc.pairs.push_back(p);
-  });
-  each_table(top, root, "disc", "disc", [&](Section& s, const toml::table& t, size_t) {
-    DiscSpec d{s.number("x_m"),
-               s.number("y_m"),
-               s.number("r_m"),
-               material_index(sc, s, "material", s.string("material")),
-               0.0,
-               0.0,
-               0.0,
-               {}};
-    d.origin = file + ":" + std::to_string(t.source().begin.line) + ": " + s.where();
-    d.vx = s.number("vx_m_per_s");
-    d.vy = s.number("vy_m_per_s");
-    d.omega = s.number("omega_rad_per_s");
-    sc.discs.push_back(d);
-  });
+  each_table(top, root, "material", "material",
+             [&](Section& s, const toml::table&, size_t) { read_material(sc, s); });
+  each_table(top, root, "pair", "pair",
+             [&](Section& s, const toml::table& t, size_t) { read_pair(sc, s, t); });
+  each_table(top, root, "disc", "disc",
+             [&](Section& s, const toml::table& t, size_t) { read_disc(sc, s, t, file); });
   each_table(
       top, root, "particles_csv", "particles_csv",
       [&](Section& s, const toml::table&, size_t) { read_csv(sc, s, s.string("file"), base_dir); });
-  each_table(top, root, "hex_block", "hex_block", [&](Section& s, const toml::table&, size_t k) {
-    const int32_t m = material_index(sc, s, "material", s.string("material"));
-    const core::Vec2 o = s.vec2("origin_m").value_or(core::Vec2{});
-    const auto nx = s.integer("nx"), ny = s.integer("ny");
-    if (nx * ny > 50'000'000) s.fail("ny", "nx * ny above 5e7 discs");
-    const std::string where = file + ":" + std::to_string(s.table_line()) + ": " + s.where();
-    for (const auto& d :
-         generate::hex_block(o, static_cast<int>(nx), static_cast<int>(ny), s.number("r_m"),
-                             s.number("jitter"), sc.seed * 1000003ull + k)) {
-      sc.discs.push_back({d.centre.x, d.centre.y, d.r, m, 0.0, 0.0, 0.0, where});
-    }
-  });
-  each_table(top, root, "cluster", "cluster", [&](Section& s, const toml::table&, size_t) {
-    ClusterSpec c;
-    c.material = material_index(sc, s, "material", s.string("material"));
-    for (const auto& t : s.triples("discs")) {
-      c.x.push_back(t[0]);
-      c.y.push_back(t[1]);
-      c.r.push_back(t[2]);
-    }
-    std::vector<core::DiscShape> shape;
-    for (size_t k = 0; k < c.r.size(); ++k) shape.push_back({{c.x[k], c.y[k]}, c.r[k]});
-    try {
-      core::union_of_discs(shape);
-    } catch (const std::invalid_argument& e) {
-      s.fail("discs", e.what());
-    }
-    c.vx = s.number("vx_m_per_s");
-    c.vy = s.number("vy_m_per_s");
-    c.omega = s.number("omega_rad_per_s");
-    sc.clusters.push_back(c);
-  });
-  each_table(top, root, "erdf", "erdf", [&](Section& s, const toml::table&, size_t k) {
-    ErdfLayerSpec e;
-    e.where = file + ":" + std::to_string(s.table_line()) + ": " + s.where();
-    e.material = material_index(sc, s, "material", s.string("material"));
-    auto& g = e.spec;
-    g.lo = *s.vec2("box_lo_m");
-    g.hi = *s.vec2("box_hi_m");
-    if (!(g.hi.x > g.lo.x && g.hi.y > g.lo.y))
-      s.fail("box_hi_m", "must be above and to the right of box_lo_m");
-    g.count = s.integer("count");
-    g.porosity = s.number("porosity");
-    g.diameter_ratio = s.number("diameter_ratio");
-    g.clusters = s.boolean("clusters");
-    g.cluster_ratio = s.number("cluster_ratio");
-    g.cluster_size_ratio = s.number("cluster_size_ratio");
-    g.stress_Pa = s.number("stress_Pa");
-    g.max_steps = s.integer("max_steps");
-    g.porosity_tolerance = s.number("porosity_tolerance");
-    if (g.porosity_tolerance >= g.porosity)
-      s.fail("porosity_tolerance",
-             "must be below the target porosity (porosity = " + fmt(g.porosity) + ")");
-    g.timestep_safety = s.number("timestep_safety");
-    g.stable_ratio = s.number("stable_ratio");
-    g.stabilise_steps = s.integer("stabilise_steps");
-    g.seed = sc.seed * 1000003ull + 7919ull * (k + 1);
-    sc.erdf.push_back(e);
-  });
-  each_table(top, root, "wall", "wall", [&](Section& s, const toml::table&, size_t) {
-    core::Wall w;
-    w.name = s.string("name");
-    for (const auto& o : sc.walls)
-      if (o.name == w.name) s.fail("name", "duplicate wall name");
-    const std::string type = s.string("type");
-    if (type == "segment") {
-      const auto p0 = s.vec2("p0_m"), p1 = s.vec2("p1_m");
-      if (!p0 || !p1) s.fail("type", "a segment needs p0_m and p1_m");
-      if (core::norm(*p1 - *p0) <= 0.0) s.fail("p1_m", "segment of zero length (p1_m = p0_m)");
-      w = core::segment_wall(w.name, *p0, *p1, 0);
-    } else if (type == "line") {
-      const auto pt = s.vec2("point_m"), n = s.vec2("normal");
-      if (!pt || !n) s.fail("type", "a line needs point_m and normal");
-      if (core::norm(*n) <= 0.0) s.fail("normal", "zero normal");
-      w = core::line_wall(w.name, *pt, *n, 0);
-    } else {
-      s.fail("type", "allowed values: \"segment\", \"line\"");
-    }
-    w.material = material_index(sc, s, "material", s.string("material"));
-    w.velocity = s.vec2("velocity_m_per_s").value_or(core::Vec2{});
-    sc.walls.push_back(w);
-  });
+  each_table(top, root, "hex_block", "hex_block",
+             [&](Section& s, const toml::table&, size_t k) { read_hex_block(sc, s, k, file); });
+  each_table(top, root, "cluster", "cluster",
+             [&](Section& s, const toml::table&, size_t) { read_cluster(sc, s); });
+  each_table(top, root, "erdf", "erdf",
+             [&](Section& s, const toml::table&, size_t k) { read_erdf(sc, s, k, file); });
+  each_table(top, root, "wall", "wall",
+             [&](Section& s, const toml::table&, size_t) { read_wall(sc, s); });
   const bool lab = root.get("lab") != nullptr;
   if (!root.get("stage") && !lab) top.fail_at(1, "missing required section [[stage]]");
   if (lab && root.get("stage"))
@@ -366,79 +460,12 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
                 "[[wall]] with [lab]: the laboratory places its own platens on the [[erdf]] box "
                 "(remove [[wall]])");
   each_table(top, root, "stage", "stage",
-             [&](Section& s, const toml::table& t, size_t) {
-               StageSpec st;
-               st.name = s.string("name");
-               st.local_damping = s.number("local_damping");
-               st.max_steps = s.integer("max_steps");
-               st.max_time = s.number("max_time_s");
-               if (st.max_steps == 0 && st.max_time == 0.0)
-                 s.fail_at(s.table_line(),
-                           "stage '" + st.name + "' (" + s.where() +
-                               ") needs max_steps or max_time_s: it would never end");
-               st.min_steps = s.integer("min_steps");
-               st.stop_unbalanced_ratio = s.number("stop_unbalanced_ratio");
-               st.check_every = s.integer("check_every");
-               st.history_every = s.integer("history_every");
-               each_table(s, t, "bond", "stage.bond", [&](Section& b, const toml::table&, size_t) {
-                 BondSpec bs;
-                 const auto names = b.string_list("materials", 2);
-                 if (!names.empty()) {
-                   bs.a = material_index(sc, b, "materials", names[0]);
-                   bs.b = material_index(sc, b, "materials", names[1]);
-                 }
-                 bs.gap_tolerance = b.number("gap_tolerance_m");
-                 st.bonds.push_back(bs);
-               });
-               each_table(s, t, "wall", "stage.wall", [&](Section& w, const toml::table&, size_t) {
-                 WallControlSpec wc;
-                 const std::string name = w.string("name");
-                 wc.wall = -1;
-                 for (size_t k = 0; k < sc.walls.size(); ++k)
-                   if (sc.walls[k].name == name) wc.wall = static_cast<int32_t>(k);
-                 if (wc.wall < 0) w.fail("name", "no wall of that name");
-                 const auto v = w.vec2("velocity_m_per_s");
-                 const auto f = w.opt_number("servo_force_N");
-                 if (v.has_value() == f.has_value())
-                   w.fail_at(w.table_line(), w.where() +
-                                                 ": give exactly one of velocity_m_per_s and "
-                                                 "servo_force_N");
-                 if (v) wc.velocity = *v;
-                 wc.ramp = w.number("ramp_s");
-                 if (wc.ramp > 0.0 && !v) w.fail("ramp_s", "applies to velocity_m_per_s only");
-                 if (f) {
-                   wc.servo = true;
-                   wc.servo_force = *f;
-                   const auto vmax = w.opt_number("servo_max_speed_m_per_s");
-                   if (!vmax) w.fail("servo_force_N", "a servo needs servo_max_speed_m_per_s");
-                   wc.servo_max_speed = *vmax;
-                   wc.servo_gain = w.number("servo_gain");
-                 }
-                 st.walls.push_back(wc);
-               });
-               sc.stages.push_back(st);
-             },
+             [&](Section& s, const toml::table& t, size_t) { read_stage(sc, s, t); },
              {"bond", "wall"});
   if (const toml::node* n = root.get("cap_cover")) {
     if (!n->is_table()) top.fail("cap_cover", "must be a table [cap_cover]");
     Section s(file, *n->as_table(), "cap_cover", "cap_cover");
-    auto& c = sc.cap_cover;
-    c.enabled = true;
-    const std::string plate = s.string("plate_wall");
-    for (size_t k = 0; k < sc.walls.size(); ++k)
-      if (sc.walls[k].name == plate) c.plate_wall = static_cast<int32_t>(k);
-    if (c.plate_wall < 0) s.fail("plate_wall", "no wall of that name");
-    c.plate_width = s.number("plate_width_m");
-    c.clay = material_index(sc, s, "clay_material", s.string("clay_material"));
-    if (s.has("sand_material"))
-      c.sand = material_index(sc, s, "sand_material", s.string("sand_material"));
-    c.lift_stage = s.string("lift_stage");
-    bool found = false;
-    for (const auto& st : sc.stages) found = found || st.name == c.lift_stage;
-    if (!found) s.fail("lift_stage", "no stage of that name");
-    c.crack_min_bonds = s.integer("crack_min_bonds");
-    c.crack_link_diameters = s.number("crack_link_diameters");
-    c.frame_every = s.number("frame_every_m");
+    read_cap_cover(sc, s);
     s.finish();
   }
   if (const toml::node* n = root.get("lab")) {
