@@ -511,26 +511,6 @@ TEST(CliRun, DemoWritesAllResultsAndEventsMatchSummary) {
   EXPECT_LT(s.at("energies_J").at("balance_error_relative").get<double>(), 2e-4);
 }
 
-TEST(CliRun, StateHashDoesNotDependOnThreads) {
-  TempDir tmp;
-  std::string hash[2];
-  for (int t = 1; t <= 2; ++t) {
-    std::string name = "threads";
-    name += std::to_string(t);
-    const fs::path out = tmp.path() / name;
-    const Result r =
-        claydem("run " + quote((kSource / "scenarios" / "demo.toml").string()) + " --out " +
-                    quote(out.string()) + " --threads " + std::to_string(t) + " --quiet",
-                tmp);
-    ASSERT_EQ(r.status, 0) << r.err;
-    const nlohmann::json s = read_json(out / "summary.json");
-    EXPECT_EQ(s.at("threads").get<int>(), t);
-    hash[t - 1] = s.at("state_hash").get<std::string>();
-  }
-  EXPECT_FALSE(hash[0].empty());
-  EXPECT_EQ(hash[0], hash[1]);
-}
-
 // --set: one value per occurrence, before or after the scenario file; a bad override is bad
 // input (exit status 2, the argument and the allowed range named, no output folder).
 TEST(CliSet, OverridesTakeOneValueEachAndABadOneIsBadInput) {

@@ -123,11 +123,11 @@ TEST(LabSmall, SandBiaxialSeriesFrictionAngle) {
   fs::remove_all(r.dir);
 }
 
-TEST(LabSmall, BrazilianSameBitsForOneAndTwoThreads) {
-  const LabRun a = run(kLab / "clay_small_brazilian.toml", 1, "bra1");
-  const LabRun b = run(kLab / "clay_small_brazilian.toml", 2, "bra2");
+// The Brazilian test's tensile strength from its peak force (its bits for 1 and 2 threads:
+// tests/golden/state_hashes.csv, lab_clay_small_brazilian).
+TEST(LabSmall, BrazilianTensileStrengthFromThePeakForce) {
+  const LabRun a = run(kLab / "clay_small_brazilian.toml", 2, "bra2");
   ASSERT_EQ(a.status, 0) << a.err;
-  ASSERT_EQ(b.status, 0) << b.err;
   const json& s = a.summary;
   const json& t = test_of(s, "brazilian");
   EXPECT_GT(t["tensile_strength_kPa"].get<double>(), 0.0);
@@ -139,21 +139,16 @@ TEST(LabSmall, BrazilianSameBitsForOneAndTwoThreads) {
                   (3.141592653589793 * t["diameter_m"].get<double>()),
               1e-9 * t["tensile_strength_kPa"].get<double>() * 1e3);
   expect_reference("clay_small_brazilian", s);
-  // determinism: the same curve, bit for bit, whatever the thread count
-  EXPECT_EQ(slurp(a.dir / "brazilian" / "history.csv"), slurp(b.dir / "brazilian" / "history.csv"));
-  EXPECT_EQ(slurp(a.dir / "brazilian" / "events.csv"), slurp(b.dir / "brazilian" / "events.csv"));
   fs::remove_all(a.dir);
-  fs::remove_all(b.dir);
 }
 
 // Determinism on every other lab test (unconfined, direct tension, biaxial at two
-// pressures): bit for bit the same curves and events for 1 and 2 threads, and between two
-// runs with 2 threads.
-TEST(LabSmall, EveryTestSameBitsForThreadCountsAndRepeats) {
+// pressures): bit for bit the same curves and events for 1 and 2 threads (the final states:
+// tests/golden/state_hashes.csv, lab_clay_small), the scenario's order of tests and stages.
+TEST(LabSmall, EveryTestSameBitsForOneAndTwoThreads) {
   const LabRun a = run(kLab / "clay_small.toml", 1, "det1");
   const LabRun b = run(kLab / "clay_small.toml", 2, "det2");
-  const LabRun c = run(kLab / "clay_small.toml", 2, "det2again");
-  for (const LabRun* r : {&a, &b, &c}) ASSERT_EQ(r->status, 0) << r->err;
+  for (const LabRun* r : {&a, &b}) ASSERT_EQ(r->status, 0) << r->err;
   int compared = 0;
   for (const auto& t : a.summary["tests"]) {
     const std::string folder = t["folder"];
@@ -161,7 +156,6 @@ TEST(LabSmall, EveryTestSameBitsForThreadCountsAndRepeats) {
       const std::string ha = slurp(a.dir / folder / f);
       ASSERT_FALSE(ha.empty()) << folder << "/" << f;
       EXPECT_TRUE(ha == slurp(b.dir / folder / f)) << folder << "/" << f << ": 1 vs 2 threads";
-      EXPECT_TRUE(ha == slurp(c.dir / folder / f)) << folder << "/" << f << ": two runs";
       ++compared;
     }
   }
@@ -182,7 +176,7 @@ TEST(LabSmall, EveryTestSameBitsForThreadCountsAndRepeats) {
   for (const char* k : {"young_modulus_MPa", "tensile_strength_kPa", "peak_stress_kPa",
                         "cohesion_kPa", "friction_angle_deg"})
     EXPECT_EQ(a.summary[k], b.summary[k]) << k;
-  for (const LabRun* r : {&a, &b, &c}) fs::remove_all(r->dir);
+  for (const LabRun* r : {&a, &b}) fs::remove_all(r->dir);
 }
 
 // One test of a series blows up (5 MPa of confinement on the soft reduced clay) while
