@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "claydem/analysis/barrier_flow.h"
 #include "claydem/contact/extended_law.h"
 #include "claydem/core/version.h"
 #include "claydem/io/scenario_reader.h"
@@ -261,6 +262,54 @@ PYBIND11_MODULE(claydem, m) {
       "Runs a whole scenario (stages or [lab]) like `claydem run` and returns its summary.json "
       "as a dict; the results folder is `out`; vtk_every > 0 writes ParaView frames.");
 
+  m.def(
+      "barrier_flow",
+      [](py::sequence box, int nx, int ny, double k_clay, const py::dict& cracks,
+         py::sequence window) {
+        // cracks: numpy arrays (or lists) x, y, tx, ty, length, aperture of equal length
+        const auto col = [&](const char* k) { return cracks[k].cast<std::vector<double>>(); };
+        const auto x = col("x"), y = col("y"), tx = col("tx"), ty = col("ty"), len = col("length"),
+                   ap = col("aperture");
+        for (const auto* v : {&y, &tx, &ty, &len, &ap})
+          if (v->size() != x.size())
+            throw std::invalid_argument("cracks: arrays of unequal length");
+        std::vector<analysis::CrackSegment> seg;
+        for (size_t k = 0; k < x.size(); ++k)
+          seg.push_back({x[k], y[k], tx[k], ty[k], len[k], ap[k]});
+        const analysis::FlowGrid g{box[0].cast<double>(),
+                                   box[1].cast<double>(),
+                                   box[2].cast<double>(),
+                                   box[3].cast<double>(),
+                                   nx,
+                                   ny};
+        const double w0 = window[0].cast<double>(), w1 = window[1].cast<double>();
+        analysis::FlowResult r;
+        {
+          py::gil_scoped_release release;  // (no Python object touched inside)
+          r = analysis::solve_barrier_flow(g, k_clay, seg, w0, w1);
+        }
+        py::dict out;
+        out["k_eq"] = r.k_eq;
+        out["q_total"] = r.q_total;
+        out["q_window"] = r.q_window;
+        const std::vector<py::ssize_t> shape{ny, nx};
+        py::array_t<double> head(shape);
+        std::copy(r.head.begin(), r.head.end(), head.mutable_data());
+        out["head"] = head;
+        py::array_t<double> kyy(shape);
+        std::copy(r.kyy.begin(), r.kyy.end(), kyy.mutable_data());
+        out["kyy"] = kyy;
+        return out;
+      },
+      py::arg("box"), py::arg("nx"), py::arg("ny"), py::arg("k_clay"), py::arg("cracks"),
+      py::arg("window") = py::make_tuple(0.0, 0.0),
+      "The barrier flow model (docs/cap_cover.md, \"Barrier tightness\"): the clay layer's box "
+      "(x0, y0, x1, y1) as nx x ny cells of conductivity k_clay (m/s), crack segments as a dict "
+      "of arrays x, y, tx, ty, length, aperture (m); head 1 m on the top face, 0 on the bottom. "
+      "Returns k_eq (m/s), q_total and q_window (m^3/s per m through the bottom face, and "
+      "between window[0] and window[1]), head and kyy per cell (ny x nx arrays).");
+  m.def("cubic_law_transmissivity", &analysis::cubic_law_transmissivity, py::arg("aperture"),
+        "rho_w g a^3 / (12 mu_w) (m^2/s) of a parallel-plate channel of aperture a (m).");
   m.def("read_csv", &read_csv, py::arg("path"),
         "A CSV file of a results folder (history.csv, events.csv, ...) as a dict of columns: "
         "numpy arrays for numeric columns, lists of strings otherwise.");

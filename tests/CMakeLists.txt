@@ -8,23 +8,26 @@ target_compile_definitions(claydem_tests PRIVATE
 add_dependencies(claydem_tests claydem)
 gtest_discover_tests(claydem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT GOMP_SPINCOUNT=20000)
 
-# End-to-end runs of whole scenarios: Release only (too slow under the sanitizers).
-file(GLOB CLAYDEM_INTEGRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
-add_executable(claydem_integration_tests ${CLAYDEM_INTEGRATION_SOURCES})
-target_link_libraries(claydem_integration_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(claydem_integration_tests PRIVATE
-  CLAYDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLAYDEM_BINARY="$<TARGET_FILE:claydem>")
-add_dependencies(claydem_integration_tests claydem)
-if(TARGET claydem_peers_bench)
-  add_dependencies(claydem_integration_tests claydem_peers_bench)
+# End-to-end runs of whole scenarios: not built under the sanitizers (too slow to run there;
+# the test command runs only the unit tests in that build).
+if(NOT CLAYDEM_SANITIZE)
+  file(GLOB CLAYDEM_INTEGRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
+  add_executable(claydem_integration_tests ${CLAYDEM_INTEGRATION_SOURCES})
+  target_link_libraries(claydem_integration_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(claydem_integration_tests PRIVATE
-    CLAYDEM_PEERS_BENCH="$<TARGET_FILE:claydem_peers_bench>" CLAYDEM_PEERS_DIR="${CLAYDEM_PEERS_DIR}")
-else()
-  target_compile_definitions(claydem_integration_tests PRIVATE
-    CLAYDEM_PEERS_BENCH="" CLAYDEM_PEERS_DIR="")
+    CLAYDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLAYDEM_BINARY="$<TARGET_FILE:claydem>")
+  add_dependencies(claydem_integration_tests claydem)
+  if(TARGET claydem_peers_bench)
+    add_dependencies(claydem_integration_tests claydem_peers_bench)
+    target_compile_definitions(claydem_integration_tests PRIVATE
+      CLAYDEM_PEERS_BENCH="$<TARGET_FILE:claydem_peers_bench>" CLAYDEM_PEERS_DIR="${CLAYDEM_PEERS_DIR}")
+  else()
+    target_compile_definitions(claydem_integration_tests PRIVATE
+      CLAYDEM_PEERS_BENCH="" CLAYDEM_PEERS_DIR="")
+  endif()
+  gtest_discover_tests(claydem_integration_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS integration TIMEOUT 900)
 endif()
-gtest_discover_tests(claydem_integration_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS integration TIMEOUT 900)
 
 # The Python module and the examples (pytest from Debian, label python): Release only.
 if(TARGET claydem_python)

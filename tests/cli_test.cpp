@@ -159,6 +159,8 @@ const std::vector<BadCase> kBadCases = {
   {"negative_density.toml", "material[0].density_kg_per_m3", true, {"-2000"}},
   {"jitter_ge_1.toml", "hex_block[0].jitter", true, {"= 1", "[0, 1)"}},
   {"history_every_zero.toml", "stage[0].history_every", true, {"= 0"}},
+  {"cap_cover_negative_conductivity.toml", "cap_cover.clay_conductivity_m_per_s", true, {"-1e-09"}},
+  {"cap_cover_threshold_below_clay.toml", "cap_cover.tightness_threshold_m_per_s", true, {"5e-10", "above clay_conductivity_m_per_s"}},
   {"max_steps_negative.toml", "stage[0].max_steps", true, {"-5"}},
   {"nan_number.toml", "material[0].mu", true, {"nan"}},
   {"inf_number.toml", "material[0].kn_N_per_m", true, {"inf"}},

@@ -60,8 +60,19 @@ TEST(CapCoverSmall, LoadRisesFailuresAreTensileInTheClayNoneInTheSand) {
     }
     EXPECT_TRUE(fs::exists(r.dir / "first_crack.png"));
   }
-  // `claydem plot` redraws Figure 7 from load_curve.csv and final.png from checkpoint.bin
-  claydem_test::expect_plot_redraws(r.dir, {"load_displacement.png", "final.png"});
+  // the barrier: intact clay 1e-9 m/s, the default threshold ten times it; the cracks of the
+  // reduced model (none through the layer) raise k_eq but leave it sealing
+  EXPECT_EQ(s["clay_conductivity_m_per_s"].get<double>(), 1e-9);
+  EXPECT_EQ(s["tightness_threshold_m_per_s"].get<double>(), 1e-8);
+  EXPECT_GE(s["equivalent_conductivity_final_m_per_s"].get<double>(), 1e-9);
+  EXPECT_LT(s["equivalent_conductivity_final_m_per_s"].get<double>(), 1e-8);
+  EXPECT_TRUE(s["tightness_lost_displacement_m"].is_null());
+  EXPECT_GT(s["open_crack_segments"].get<int>(), 0);
+  EXPECT_NEAR(s["leakage_final_m3_per_s_per_m"].get<double>(),
+              s["equivalent_conductivity_final_m_per_s"].get<double>() * 6.0, 1e-10);
+  // `claydem plot` redraws Figure 7 from load_curve.csv, leakage.png from history.csv and
+  // final.png from checkpoint.bin
+  claydem_test::expect_plot_redraws(r.dir, {"load_displacement.png", "leakage.png", "final.png"});
   // the layers' weight is on the plate before the lift: (0.3 m x 1.7 + 0.5 m x 2.0) t/m3 g
   EXPECT_NEAR(s["weight_load_kPa"].get<double>(), 14.8, 3.0);
   // lifting adds load beyond the weight

@@ -35,6 +35,9 @@ struct Case {
   std::string name, command;
   std::vector<Row> rows;
 };
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.name << " (" << c.command << ")";
+}
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;

@@ -176,7 +176,8 @@ TEST(Restart, SigintWritesACheckpointAndTheResumedCapCoverMatches) {
   for (const char* f : {"history.csv", "events.csv", "cracks.csv", "particles_final.csv"})
     expect_same_file(full.dir / f, resumed.dir / f);
   for (const char* k : {"state_hash", "first_crack_displacement_m", "final_load_kPa",
-                        "max_load_kPa", "crack_depth_ratio", "broken_bonds_tensile"})
+                        "max_load_kPa", "crack_depth_ratio", "broken_bonds_tensile",
+                        "equivalent_conductivity_final_m_per_s", "tightness_lost_displacement_m"})
     EXPECT_EQ(full.summary[k], resumed.summary[k]) << k;
   // the frames drawn before the interruption were carried over
   auto frames = [](const fs::path& d) {

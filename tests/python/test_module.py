@@ -147,3 +147,18 @@ def test_callback_steers_and_stops_a_stage(src):
     assert model.run_stage("settle", cb, every=100) == "callback"
     assert seen == [100, 200, 300, 400, 500]
     assert model.step_count == 500
+
+
+def test_barrier_flow_matches_the_cubic_law_for_a_through_crack():
+    import numpy as np
+    import claydem
+
+    a, W, H, k = 1e-4, 6.0, 0.5, 1e-9
+    crack = {"x": np.array([0.01]), "y": np.array([0.55]), "tx": np.array([0.0]),
+             "ty": np.array([1.0]), "length": np.array([H]), "aperture": np.array([a])}
+    r = claydem.barrier_flow((-3.0, 0.3, 3.0, 0.8), 240, 20, k, crack, (-1.0, 1.0))
+    expected = k + claydem.cubic_law_transmissivity(a) / W
+    assert abs(r["k_eq"] - expected) < 0.05 * expected
+    assert r["head"].shape == (20, 240)
+    intact = claydem.barrier_flow((-3.0, 0.3, 3.0, 0.8), 240, 20, k, {k_: np.array([]) for k_ in crack})
+    assert abs(intact["k_eq"] - k) < 0.01 * k

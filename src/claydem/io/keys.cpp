@@ -232,6 +232,15 @@ constexpr KeySpec kKeys[] = {
    "unbonded neighbour pairs that leave no failure event)."},
   {"cap_cover", "frame_every_m", T::kNumber, false, 0, 10, false, false, 0.01, "0.01",
    "Plate displacement between two snapshots in frames/ (0: none)."},
+  {"cap_cover", "clay_conductivity_m_per_s", T::kNumber, false, 0, 1, true, false, 1e-9, "1e-9",
+   "Hydraulic conductivity of the intact clay (m/s): the barrier flow model's porous medium "
+   "(docs/cap_cover.md, \"Barrier tightness\")."},
+  {"cap_cover", "tightness_threshold_m_per_s", T::kNumber, false, 0, 1, false, false, 0,
+   "10 x clay_conductivity_m_per_s",
+   "The barrier stops sealing when the layer's equivalent vertical conductivity passes this "
+   "(m/s; above clay_conductivity_m_per_s; 0: ten times it)."},
+  {"cap_cover", "flow_cell_diameters", T::kNumber, false, 0.5, 10, false, false, 1.0, "1",
+   "Cell size of the flow model's grid over the clay layer, in mean clay diameters."},
   // calibration targets file
   {"calibration", "scenario", T::kString, true, 0, 0, false, false, 0, "",
    "The [lab] scenario (path relative to this file): sample recipe and tests."},

@@ -22,7 +22,18 @@ double nice_step(double range) {
 }
 }  // namespace
 
-void plot_png(const Plot& plot, const std::string& path, int W, int H) {
+void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
+  // a log axis: the same plot of log10 y, its ticks at whole decades
+  Plot logged;
+  if (plot_in.log_y) {
+    logged = plot_in;
+    auto lg = [](double y) { return y > 0.0 ? std::log10(y) : std::nan(""); };
+    for (auto& s : logged.series)
+      for (double& y : s.y) y = lg(y);
+    for (auto& m : logged.markers)
+      if (!m.vertical) m.y = lg(m.y);
+  }
+  const Plot& plot = plot_in.log_y ? logged : plot_in;
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const auto& s : plot.series)
     for (size_t k = 0; k < s.x.size(); ++k) {
@@ -42,9 +53,10 @@ void plot_png(const Plot& plot, const std::string& path, int W, int H) {
   }
   if (!(x1 > x0)) x1 = x0 + 1.0;
   if (!(y1 > y0)) y1 = y0 + 1.0;
-  y0 = std::min(y0, 0.0);
+  if (!plot.log_y) y0 = std::min(y0, 0.0);
   x0 = std::min(x0, 0.0);
-  const double xs = nice_step(x1 - x0), ys = nice_step(y1 - y0);
+  const double xs = nice_step(x1 - x0),
+               ys = plot.log_y ? std::max(1.0, nice_step(y1 - y0)) : nice_step(y1 - y0);
   x0 = std::floor(x0 / xs) * xs;
   x1 = std::ceil(x1 / xs) * xs;
   y0 = std::floor(y0 / ys) * ys;
@@ -87,7 +99,10 @@ void plot_png(const Plot& plot, const std::string& path, int W, int H) {
     cairo_line_to(cr, X(x1), Y(y));
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    std::snprintf(buf, sizeof buf, "%g", y);
+    if (plot.log_y)
+      std::snprintf(buf, sizeof buf, "1e%g", y);
+    else
+      std::snprintf(buf, sizeof buf, "%g", y);
     cairo_text_extents_t te;
     cairo_text_extents(cr, buf, &te);
     cairo_move_to(cr, L - 8 - te.x_advance, Y(y) + 5);  // right-aligned against the axis

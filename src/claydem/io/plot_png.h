@@ -25,6 +25,7 @@ struct Plot {
   std::vector<Series> series;
   std::vector<Marker> markers;
   bool equal_aspect = false;  // the same scale on both axes (circles stay circles)
+  bool log_y = false;         // a logarithmic y axis (decades; values <= 0 are left out)
 };
 
 void plot_png(const Plot& plot, const std::string& path, int width = 1000, int height = 650);

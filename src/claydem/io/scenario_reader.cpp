@@ -404,6 +404,14 @@ void read_cap_cover(Scenario& sc, Section& s) {
   c.crack_min_bonds = s.integer("crack_min_bonds");
   c.crack_link_diameters = s.number("crack_link_diameters");
   c.frame_every = s.number("frame_every_m");
+  c.clay_conductivity = s.number("clay_conductivity_m_per_s");
+  c.tightness_threshold = s.number("tightness_threshold_m_per_s");
+  if (c.tightness_threshold == 0.0) c.tightness_threshold = 10.0 * c.clay_conductivity;
+  if (!(c.tightness_threshold > c.clay_conductivity))
+    s.fail("tightness_threshold_m_per_s",
+           "must be above clay_conductivity_m_per_s = " + fmt(c.clay_conductivity) +
+               " (the intact clay seals; allowed range (" + fmt(c.clay_conductivity) + ", 1])");
+  c.flow_cell_diameters = s.number("flow_cell_diameters");
 }
 
 Scenario parse(const toml::table& root, const std::string& file, const std::string& base_dir,

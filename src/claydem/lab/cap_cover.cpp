@@ -50,6 +50,7 @@ void CapCoverReport::stage_started(const step::Simulation& sim, const std::strin
     ref_x_[p.id[i]] = p.x[i];
     ref_y_[p.id[i]] = p.y[i];
   }
+  flow_.set_reference(sim, ref_x_, ref_y_);
   curve_d_ = {0.0};
   curve_load_ = {weight_kPa_};
   next_sample_ = 0.001;
@@ -161,12 +162,19 @@ void CapCoverReport::load_state(core::ByteReader& r, const std::string& from_dir
   }
 }
 
+double CapCoverReport::barrier_conductivity(const step::Simulation& sim) const {
+  if (!lifted_) return spec_.clay_conductivity;  // no reference state, no cracks counted yet
+  if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
+  return flow_.read(sim).flow.k_eq;
+}
+
 void CapCoverReport::history_header(std::ostream& out) const {
-  out << ",plate_displacement_m,plate_load_kPa";
+  out << ",plate_displacement_m,plate_load_kPa,k_eq_m_per_s";
 }
 
 void CapCoverReport::history_row(std::ostream& out, const step::Simulation& sim) const {
-  out << "," << (lifted_ ? displacement(sim) : 0.0) << "," << load_kPa(sim);
+  out << "," << (lifted_ ? displacement(sim) : 0.0) << "," << load_kPa(sim) << ","
+      << barrier_conductivity(sim);
 }
 
 nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& text) {
@@ -250,6 +258,14 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
          {{"first_crack_m", kPaperFirstCrack_m},
           {"final_load_kPa", kPaperFinalLoad_kPa},
           {"end_displacement_m", kPaperEnd_m}}}}}};
+  // the barrier's tightness at the end, and where it stopped sealing (history.csv's rows)
+  std::string barrier_line;
+  {
+    if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
+    const BarrierTightness::Reading final = flow_.read(sim);
+    const json b = flow_.summary(final, io::read_csv(dir_.path("history.csv")), barrier_line);
+    for (auto it = b.begin(); it != b.end(); ++it) out[it.key()] = it.value();
+  }
   // the load curve (per millimetre of lift) and its plot, the paper's Figure 7, drawn from
   // the file as `claydem plot` redraws it
   {
@@ -304,13 +320,12 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
       fc ? (fc->tensile ? "tensile" : "shear") : "-", fc ? fc->x : 0.0, ncracks, 100 * depth);
   t << line;
   if (through >= 0)
-    std::snprintf(
-        line, sizeof line,
-        "a crack crosses the whole clay layer at   %7.2f cm: the barrier is no longer tight\n",
-        cm(through));
+    std::snprintf(line, sizeof line,
+                  "a crack crosses the whole clay layer (link rule) at %7.2f cm\n", cm(through));
   else
-    std::snprintf(line, sizeof line, "no crack crosses the whole clay layer\n");
+    std::snprintf(line, sizeof line, "no crack crosses the whole clay layer (link rule)\n");
   t << line;
+  t << barrier_line;
   std::snprintf(line, sizeof line,
                 "broken bonds in the clay: %lld tensile, %lld shear; in the sand: %lld\n",
                 static_cast<long long>(tensile), static_cast<long long>(shear),

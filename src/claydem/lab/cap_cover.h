@@ -24,6 +24,7 @@
 
 #include "claydem/io/output_dir.h"
 #include "claydem/io/render_png.h"
+#include "claydem/lab/barrier_tightness.h"
 #include "claydem/lab/run_history.h"
 #include "claydem/lab/stage_loop.h"
 #include "claydem/spec/scenario.h"
@@ -67,10 +68,14 @@ class CapCoverReport : public StageObserver, public HistoryColumns {
   void stage_started(const step::Simulation& sim, const std::string& stage);
   void observe(const step::Simulation& sim);  // after each step
   double load_kPa(const step::Simulation& sim) const;
+  // The clay layer's equivalent vertical conductivity now (m/s; the intact clay's before
+  // the lift).
+  double barrier_conductivity(const step::Simulation& sim) const;
   double displacement(const step::Simulation& sim) const;
 
   spec::CapCoverSpec spec_;
   const io::OutputDir& dir_;
+  mutable BarrierTightness flow_{spec_};  // (its reference is rebuilt after a resume)
   bool lifting_ = false, lifted_ = false;
   double y0_plate_ = 0.0;
   double weight_kPa_ = 0.0;

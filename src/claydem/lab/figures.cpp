@@ -203,7 +203,43 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
       {"paper DEM: ~" + io::human(paper_load) + " kN/m2 at " + io::human(100 * paper_end) + " cm",
        100 * paper_end, paper_load, false, 0.5, 0.5, 0.5});
   io::plot_png(plot, path_in(folder, "load_displacement.png"));
-  return {"load_displacement.png"};
+  std::vector<std::string> drawn = {"load_displacement.png"};
+  // the barrier's equivalent conductivity during the lift (history.csv's rows of the lift)
+  const io::Table h = io::read_csv(path_in(folder, "history.csv"));
+  if (h.has("k_eq_m_per_s") && h.has("stage") && summary.contains("tightness_threshold_m_per_s")) {
+    const auto& stage =
+        h.text[std::find(h.names.begin(), h.names.end(), "stage") - h.names.begin()];
+    const std::string lift = summary.value("lift_stage", stage.empty() ? "" : stage.back());
+    io::Series k = series("k_eq of the clay layer", {}, {}, 0);
+    for (size_t r = 0; r < h.rows(); ++r)
+      if (stage[r] == lift) {
+        k.x.push_back(100 * h.col("plate_displacement_m")[r]);
+        k.y.push_back(h.col("k_eq_m_per_s")[r]);
+      }
+    if (!k.x.empty()) {
+      io::Plot lk;
+      lk.title = "Barrier tightness: equivalent vertical conductivity of the clay layer";
+      lk.xlabel = "plate displacement (cm)";
+      lk.ylabel = "k_eq (m/s), log scale";
+      lk.log_y = true;
+      const double thr = summary.at("tightness_threshold_m_per_s").get<double>(),
+                   clay = num(summary, "clay_conductivity_m_per_s");
+      lk.series.push_back(k);
+      lk.series.push_back(
+          series("threshold " + io::human(thr) + " m/s", {k.x.front(), k.x.back()}, {thr, thr}, 1));
+      if (std::isfinite(clay))
+        lk.series.push_back(series("intact clay " + io::human(clay) + " m/s",
+                                   {k.x.front(), k.x.back()}, {clay, clay}, 2));
+      if (std::isfinite(fc))
+        lk.markers.push_back({"first crack", 100 * fc, 0, true, 0.85, 0.0, 0.0});
+      const double lost = num(summary, "tightness_lost_displacement_m");
+      if (std::isfinite(lost))
+        lk.markers.push_back({"stops sealing", 100 * lost, 0, true, 0.1, 0.1, 0.6});
+      io::plot_png(lk, path_in(folder, "leakage.png"));
+      drawn.push_back("leakage.png");
+    }
+  }
+  return drawn;
 }
 
 std::vector<std::string> redraw(const std::string& folder) {

@@ -90,7 +90,10 @@ struct CapCoverSpec {
   std::string lift_stage;
   int64_t crack_min_bonds = 5;
   double crack_link_diameters = 2.0;
-  double frame_every = 0.01;  // m of plate displacement between snapshots (0: none)
+  double frame_every = 0.01;          // m of plate displacement between snapshots (0: none)
+  double clay_conductivity = 1e-9;    // intact clay, m/s
+  double tightness_threshold = 1e-8;  // k_eq beyond it: the barrier no longer seals, m/s
+  double flow_cell_diameters = 1.0;   // flow grid cell, mean clay diameters
 };
 
 // A virtual laboratory test series ([lab] section, lab/laboratory.h).
