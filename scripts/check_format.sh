@@ -5,7 +5,7 @@
 #   bash scripts/check_format.sh [--fix]     (--fix formats them in place)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mapfile -t files < <(git ls-files '*.cpp' '*.h' '*.inc' | grep -v '^tests/data/')
+mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.cpp' '*.h' '*.inc' | grep -v '^tests/data/')
 if [ "${1:-}" = "--fix" ]; then
   clang-format -i "${files[@]}"
   exit 0

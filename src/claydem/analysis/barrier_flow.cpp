@@ -14,7 +14,9 @@ double cubic_law_transmissivity(double a) {
 }
 
 namespace {
-double harmonic(double a, double b) { return a + b > 0.0 ? 2.0 * a * b / (a + b) : 0.0; }
+double harmonic(double a, double b) {
+  return a + b > 0.0 ? 2.0 * a * b / (a + b) : 0.0;
+}
 }  // namespace
 
 FlowResult solve_barrier_flow(const FlowGrid& g, double k_clay,

@@ -24,7 +24,11 @@ void BarrierTightness::set_reference(const step::Simulation& sim, const std::vec
   if (n == 0) return;
   dmean_ = dsum / static_cast<double>(n);
   const double cell = spec_.flow_cell_diameters * dmean_;
-  grid_ = {x0, y0, x1, y1, std::max(1, static_cast<int>(std::lround((x1 - x0) / cell))),
+  grid_ = {x0,
+           y0,
+           x1,
+           y1,
+           std::max(1, static_cast<int>(std::lround((x1 - x0) / cell))),
            std::max(1, static_cast<int>(std::lround((y1 - y0) / cell)))};
   const core::Wall& plate = sim.walls[spec_.plate_wall];
   plate_x0_ = std::min(plate.p0.x, plate.p1.x);
@@ -73,8 +77,9 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
   if (history.has("k_eq_m_per_s") && history.has("plate_displacement_m") && history.has("stage")) {
     const auto& k = history.col("k_eq_m_per_s");
     const auto& d = history.col("plate_displacement_m");
-    const auto& stage = history.text[std::find(history.names.begin(), history.names.end(), "stage") -
-                                     history.names.begin()];
+    const auto& stage =
+        history.text[std::find(history.names.begin(), history.names.end(), "stage") -
+                     history.names.begin()];
     for (size_t r = 0; r < k.size(); ++r) {
       if (stage[r] != spec_.lift_stage) continue;
       end = d[r];
@@ -93,8 +98,7 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
     std::snprintf(line, sizeof line,
                   "barrier: k_eq %.3g m/s at the end (intact clay %.3g, threshold %.3g): still "
                   "sealing at %.1f cm\n",
-                  final.flow.k_eq, spec_.clay_conductivity, spec_.tightness_threshold,
-                  100.0 * end);
+                  final.flow.k_eq, spec_.clay_conductivity, spec_.tightness_threshold, 100.0 * end);
   report_line = line;
   return {{"lift_stage", spec_.lift_stage},
           {"clay_conductivity_m_per_s", spec_.clay_conductivity},

@@ -32,7 +32,7 @@ class BarrierTightness {
   struct Reading {
     analysis::FlowResult flow;
     std::vector<analysis::CrackSegment> segments;  // every broken clay bond
-    int open = 0;                                   // segments with an aperture > 0
+    int open = 0;                                  // segments with an aperture > 0
     double max_aperture = 0.0, max_aperture_top = 0.0, max_aperture_bottom = 0.0;  // m
   };
   // The current state's cracks and flow (ready() must hold).
