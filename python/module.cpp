@@ -407,10 +407,22 @@ PYBIND11_MODULE(claydem, m) {
               }
             d["moment"] = copy(moment);
             d["bonded_elements"] = copy(elements);
+            // a broken bond's opening between the two disc surfaces (0: intact, never bonded
+            // or touching again)
+            const auto& p = s.sim().particles;
+            std::vector<double> aperture(c.size(), 0.0);
+            for (size_t k = 0; k < c.size(); ++k)
+              if ((c.flags[k] & contact::kWasBonded) && !(c.flags[k] & contact::kBonded)) {
+                const int32_t i = c.i[k], j = c.j[k];
+                aperture[k] =
+                    std::max(0.0, std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]) - p.r[i] - p.r[j]);
+              }
+            d["aperture"] = copy(aperture);
             return d;
           },
           "The candidate contacts (copies): particle ids, elastic normal force fn (compression > "
-          "0), shear force fs, force on i (fx, fy), bonded, touching.")
+          "0), shear force fs, force on i (fx, fy), bonded, touching, moment, bonded_elements, "
+          "aperture (a broken bond's opening between the disc surfaces, m).")
       .def(
           "events",
           [](Model& s) {

@@ -72,7 +72,18 @@ TEST(CapCoverSmall, LoadRisesFailuresAreTensileInTheClayNoneInTheSand) {
               s["equivalent_conductivity_final_m_per_s"].get<double>() * 6.0, 1e-10);
   // `claydem plot` redraws Figure 7 from load_curve.csv, leakage.png from history.csv and
   // final.png from checkpoint.bin
-  claydem_test::expect_plot_redraws(r.dir, {"load_displacement.png", "leakage.png", "final.png"});
+  // the crack list: as many cracks as counted, each with its bonds, the largest aperture at
+  // least the mean, an orientation in [0, 90] degrees
+  ASSERT_EQ(s["crack_list"].size(), s["cracks"].get<size_t>());
+  for (const auto& c : s["crack_list"]) {
+    EXPECT_GE(c["bonds"].get<int>(), 3);  // the reduced scenario's crack_min_bonds
+    EXPECT_GE(c["largest_aperture_m"].get<double>(), c["mean_aperture_m"].get<double>());
+    EXPECT_GE(c["orientation_deg"].get<double>(), 0.0);
+    EXPECT_LE(c["orientation_deg"].get<double>(), 90.0);
+  }
+  EXPECT_TRUE(fs::exists(r.dir / "crack_segments.csv"));
+  claydem_test::expect_plot_redraws(
+      r.dir, {"load_displacement.png", "leakage.png", "barrier_flow.png", "final.png"});
   // the layers' weight is on the plate before the lift: (0.3 m x 1.7 + 0.5 m x 2.0) t/m3 g
   EXPECT_NEAR(s["weight_load_kPa"].get<double>(), 14.8, 3.0);
   // lifting adds load beyond the weight

@@ -75,6 +75,10 @@ def test_vtk_frames_and_series(src, tmp_path):
     fn = cell_array(contacts, "fn")
     assert np.all(np.isfinite(fn)) and np.any(fn > 0)
     assert cell_array(contacts, "force").shape == (len(state), 3)
+    # apertures: 0 on intact and plain contacts, the surfaces' gap on failed bonds (some open)
+    aperture = cell_array(contacts, "aperture")
+    assert aperture.shape == state.shape and np.all(aperture >= 0.0)
+    assert np.all(aperture[state <= 1] == 0.0) and np.any(aperture[state >= 2] > 0.0)
 
     walls = read(str(last).replace("particles_", "walls_"))
     assert walls.GetNumberOfLines() == len(s["walls"])

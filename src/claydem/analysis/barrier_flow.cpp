@@ -78,6 +78,23 @@ FlowResult solve_barrier_flow(const FlowGrid& g, double k_clay,
   const Eigen::VectorXd h = solver.solve(rhs);
   FlowResult r;
   r.head.assign(h.data(), h.data() + n);
+  r.qx.assign(n, 0.0);
+  r.qy.assign(n, 0.0);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int c = j * nx + i;
+      if (i + 1 < nx) {  // the face between c and c + 1
+        const double q = std::abs(harmonic(kxx[c], kxx[c + 1]) * dy / dx * (h[c + 1] - h[c]));
+        r.qx[c] += 0.5 * q;
+        r.qx[c + 1] += 0.5 * q;
+      }
+      const double below =
+          j > 0 ? harmonic(kyy[c], kyy[c - nx]) * dx / dy * (h[c] - h[c - nx]) : g_bottom[i] * h[c];
+      const double above = j + 1 < ny ? harmonic(kyy[c], kyy[c + nx]) * dx / dy * (h[c + nx] - h[c])
+                                      : kyy[c] * dx / (0.5 * dy) * (1.0 - h[c]);
+      r.qy[c] = 0.5 * (std::abs(below) + std::abs(above));
+    }
+  r.kxx = kxx;
   r.kyy = kyy;
   for (int i = 0; i < nx; ++i) {
     const double q = g_bottom[i] * h[i];

@@ -44,11 +44,14 @@ struct FlowGrid {
 };
 
 struct FlowResult {
-  double k_eq = 0.0;         // equivalent vertical conductivity, m/s
-  double q_total = 0.0;      // flow through the bottom face for 1 m of head, m^3/s per m
-  double q_window = 0.0;     // the part of it between window_x0 and window_x1
-  std::vector<double> head;  // per cell (row-major from the bottom-left), m
-  std::vector<double> kyy;   // the cells' vertical conductivity (clay + cracks), m/s
+  double k_eq = 0.0;             // equivalent vertical conductivity, m/s
+  double q_total = 0.0;          // flow through the bottom face for 1 m of head, m^3/s per m
+  double q_window = 0.0;         // the part of it between window_x0 and window_x1
+  std::vector<double> head;      // per cell (row-major from the bottom-left), m
+  std::vector<double> kxx, kyy;  // the cells' conductivities (clay + cracks), m/s
+  // the flow through each cell across and along the layer: the mean of the magnitudes of
+  // the fluxes through its two horizontal (qy) and its two vertical faces (qx), m^3/s per m
+  std::vector<double> qx, qy;
 };
 
 FlowResult solve_barrier_flow(const FlowGrid& grid, double k_clay,

@@ -147,6 +147,7 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
       first = false;
     }
     cairo_stroke(cr);
+    if (s.label.empty()) continue;  // (drawn, not listed)
     cairo_move_to(cr, W - R - 330, ly);
     cairo_line_to(cr, W - R - 300, ly);
     cairo_stroke(cr);

@@ -7,7 +7,7 @@
 namespace claydem::io {
 
 struct Series {
-  std::string label;
+  std::string label;  // "" : drawn but left out of the legend
   std::vector<double> x, y;
   double r = 0.1, g = 0.3, b = 0.8;
   bool points = false;  // markers at the data points instead of a line

@@ -153,7 +153,7 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
   }
   {
     std::vector<int64_t> lines;
-    std::vector<double> fn, fs_, force, moment;
+    std::vector<double> fn, fs_, force, moment, aperture;
     std::vector<int32_t> state, elements;
     const bool ext = c.ext_stride > 0;  // a model with extended laws: their state too
     for (size_t k = 0; k < c.size(); ++k) {
@@ -163,6 +163,7 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
       fs_.push_back(c.fs[k]);
       force.insert(force.end(), {c.force[k].fx, c.force[k].fy, 0.0});
       state.push_back((c.flags[k] & contact::kBonded) ? 1 : 0);
+      aperture.push_back(0.0);
       if (ext) {
         const double* row = c.ext_row(k);
         const uint32_t mask = contact::ext_mask(row);
@@ -178,6 +179,11 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
       fs_.push_back(0.0);
       force.insert(force.end(), {0.0, 0.0, 0.0});
       state.push_back(st);
+      {  // the opening between the two disc surfaces of a failed bond (0 while they touch)
+        const int32_t i = index_of[pair.first], j = index_of[pair.second];
+        const double d = std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]);
+        aperture.push_back(std::max(0.0, d - p.r[i] - p.r[j]));
+      }
       if (ext) {
         moment.push_back(0.0);
         elements.push_back(-1);
@@ -191,6 +197,7 @@ std::vector<std::string> write_vtk_frame(const step::Simulation& sim, const std:
     x.array("Float64", "fs", 1, fs_);
     x.array("Float64", "force", 3, force);
     x.array("Int32", "bond_state", 1, state);
+    x.array("Float64", "aperture", 1, aperture);
     if (ext) {
       x.array("Float64", "moment", 1, moment);
       x.array("Int32", "bonded_elements", 1, elements);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 namespace claydem::lab {
 
@@ -48,13 +49,12 @@ BarrierTightness::Reading BarrierTightness::read(const step::Simulation& sim) co
     const int32_t i = index[e.id_i], j = index[e.id_j];
     const double gap = std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]) - (p.r[i] + p.r[j]);
     const double nx = ref_x_[e.id_j] - ref_x_[e.id_i], ny = ref_y_[e.id_j] - ref_y_[e.id_i];
-    const double len = std::hypot(nx, ny);
-    if (!(len > 0.0)) continue;
+    const double len = std::hypot(nx, ny);  // (> 0 for two discs; 0 leaves t = 0)
     analysis::CrackSegment s;
     s.x = 0.5 * (ref_x_[e.id_i] + ref_x_[e.id_j]);
     s.y = 0.5 * (ref_y_[e.id_i] + ref_y_[e.id_j]);
-    s.tx = -ny / len;
-    s.ty = nx / len;
+    s.tx = len > 0.0 ? -ny / len : 0.0;
+    s.ty = len > 0.0 ? nx / len : 0.0;
     s.length = (p.r[i] + p.r[j]) / std::sqrt(3.0);
     s.aperture = std::max(0.0, gap);
     if (s.aperture > 0.0) ++out.open;
@@ -67,6 +67,81 @@ BarrierTightness::Reading BarrierTightness::read(const step::Simulation& sim) co
   out.flow = analysis::solve_barrier_flow(grid_, spec_.clay_conductivity, out.segments, plate_x0_,
                                           plate_x1_);
   return out;
+}
+
+std::vector<double> BarrierTightness::segment_flows(const Reading& r) const {
+  const int nx = grid_.nx, ny = grid_.ny;
+  const double dx = (grid_.x1 - grid_.x0) / nx, dy = (grid_.y1 - grid_.y0) / ny;
+  const auto& f = r.flow;
+  std::vector<double> q(r.segments.size(), 0.0);
+  for (size_t k = 0; k < r.segments.size(); ++k) {
+    const auto& s = r.segments[k];
+    if (!(s.aperture > 0.0)) continue;
+    const int i = static_cast<int>(std::floor((s.x - grid_.x0) / dx));
+    const int j = static_cast<int>(std::floor((s.y - grid_.y0) / dy));
+    if (i < 0 || i >= nx || j < 0 || j >= ny) continue;
+    const size_t c = static_cast<size_t>(j) * nx + i;
+    // the segment's share of its cell's conductivity in each direction, times the flow the
+    // cell carries that way (bounded by what the cell passes: an isolated crack carries little)
+    const double w = analysis::cubic_law_transmissivity(s.aperture) * s.length / (dx * dy);
+    q[k] = std::min(1.0, w * s.tx * s.tx / f.kxx[c]) * f.qx[c] +
+           std::min(1.0, w * s.ty * s.ty / f.kyy[c]) * f.qy[c];
+  }
+  return q;
+}
+
+nlohmann::json BarrierTightness::crack_list(const Reading& r, const std::vector<int>& crack_of,
+                                            const std::vector<double>& q) const {
+  nlohmann::json out = nlohmann::json::array();
+  std::vector<int> ids;
+  for (int c : crack_of)
+    if (c >= 0 && std::find(ids.begin(), ids.end(), c) == ids.end()) ids.push_back(c);
+  for (int c : ids) {
+    int bonds = 0, open = 0;
+    double length = 0.0, al = 0.0, amax = 0.0, s2 = 0.0, c2 = 0.0, flow = 0.0, x = 0.0;
+    double y0 = 1e300, y1 = -1e300;
+    for (size_t k = 0; k < r.segments.size() && k < crack_of.size(); ++k) {
+      if (crack_of[k] != c) continue;
+      const auto& s = r.segments[k];
+      ++bonds;
+      open += s.aperture > 0.0;
+      length += s.length;
+      al += s.aperture * s.length;
+      amax = std::max(amax, s.aperture);
+      const double phi = std::atan2(s.ty, s.tx);  // an axis: averaged as 2 phi
+      s2 += s.length * std::sin(2.0 * phi);
+      c2 += s.length * std::cos(2.0 * phi);
+      flow += q[k];
+      x += s.x;
+      y0 = std::min(y0, s.y);
+      y1 = std::max(y1, s.y);
+    }
+    const double deg = std::abs(0.5 * std::atan2(s2, c2)) * 180.0 / 3.141592653589793;
+    out.push_back({{"crack", c},
+                   {"bonds", bonds},
+                   {"open_segments", open},
+                   {"length_m", length},
+                   {"mean_aperture_m", length > 0.0 ? al / length : 0.0},
+                   {"largest_aperture_m", amax},
+                   {"orientation_deg", deg},  // 0: along the faces, 90: across the layer
+                   {"x_m", bonds ? x / bonds : 0.0},
+                   {"y_range_m", {y0, y1}},
+                   {"flow_m3_per_s_per_m", flow}});
+  }
+  return out;
+}
+
+std::string BarrierTightness::segments_csv(const Reading& r, const std::vector<int>& crack_of,
+                                           const std::vector<double>& q) const {
+  std::ostringstream c;
+  c.precision(8);
+  c << "x_ref_m,y_ref_m,tx,ty,length_m,aperture_m,flow_m3_per_s_per_m,crack\n";
+  for (size_t k = 0; k < r.segments.size(); ++k) {
+    const auto& s = r.segments[k];
+    c << s.x << "," << s.y << "," << s.tx << "," << s.ty << "," << s.length << "," << s.aperture
+      << "," << q[k] << "," << (k < crack_of.size() ? crack_of[k] : -1) << "\n";
+  }
+  return c.str();
 }
 
 nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& history,
@@ -113,7 +188,8 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
           {"largest_aperture_m", final.max_aperture},
           {"largest_aperture_top_face_m", final.max_aperture_top},
           {"largest_aperture_bottom_face_m", final.max_aperture_bottom},
-          {"flow_grid_cells", {grid_.nx, grid_.ny}}};
+          {"flow_grid_cells", {grid_.nx, grid_.ny}},
+          {"clay_layer_box_m", {grid_.x0, grid_.y0, grid_.x1, grid_.y1}}};
 }
 
 }  // namespace claydem::lab

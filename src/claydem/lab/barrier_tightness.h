@@ -11,6 +11,7 @@
 // tightness_threshold_m_per_s.
 #pragma once
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,17 @@ class BarrierTightness {
   };
   // The current state's cracks and flow (ready() must hold).
   Reading read(const step::Simulation& sim) const;
+  // The flow along each segment for 1 m of head across the layer (m^3/s per m of profile):
+  // its share of its cell's conductivity in each direction times the flow the cell passes.
+  std::vector<double> segment_flows(const Reading& r) const;
+  // Per crack (crack_of: each segment's crack from analysis::find_cracks, -1 none): bonds,
+  // open segments, length, mean (length-weighted) and largest aperture, orientation
+  // (degrees from the faces), mean x, reference y range, flow.
+  nlohmann::json crack_list(const Reading& r, const std::vector<int>& crack_of,
+                            const std::vector<double>& q) const;
+  // crack_segments.csv: every segment with its aperture, flow and crack.
+  std::string segments_csv(const Reading& r, const std::vector<int>& crack_of,
+                           const std::vector<double>& q) const;
   // summary.json's keys of the barrier at the end (`final`), with the displacement at which
   // it stopped sealing from history.csv (`history`: its lift-stage rows), and the report's
   // line.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -228,11 +229,44 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     if (curve_load_[k] > curve_load_[imax]) imax = k;
   const double final_load = curve_load_.back(), final_disp = curve_d_.back();
   const analysis::Failure* fc = cr.first >= 0 ? &f[cr.first] : nullptr;
+  // like for like: the load at the paper DEM's end (19 cm), the load curve's sample there
+  double load_19 = -1.0;
+  for (size_t k = 0; k < curve_d_.size() && load_19 < 0.0; ++k)
+    if (curve_d_[k] >= kPaperEnd_m - 1e-9) load_19 = curve_load_[k];
+  // where a crack lies across the plate: in the axial part (|x| <= a quarter of the plate
+  // width), at an edge (within a quarter of the width of x = +-w/2), or beyond
+  const double w = spec_.plate_width;
+  auto place = [&](double x) {
+    const double ax = std::abs(x);
+    return ax <= 0.25 * w ? "axial" : ax <= 0.75 * w ? "edge" : "beyond";
+  };
+  const double thick = top - bottom;
+  std::map<int, std::pair<double, int>> crack_x;  // crack -> (sum of x, failures)
+  for (size_t k = 0; k < f.size(); ++k)
+    if (cr.crack_of[k] >= 0) {
+      crack_x[cr.crack_of[k]].first += f[k].x;
+      ++crack_x[cr.crack_of[k]].second;
+    }
+  int n_axial = 0, n_edge = 0, n_beyond = 0;
+  for (const auto& [c, sx] : crack_x) {
+    const std::string p = place(sx.first / sx.second);
+    (p == "axial" ? n_axial : p == "edge" ? n_edge : n_beyond)++;
+  }
   out = {
       {"first_crack_displacement_m", fc ? json(fc->disp) : json(nullptr)},
       {"first_crack_confirmed_at_m", crack_confirmed >= 0 ? json(crack_confirmed) : json(nullptr)},
       {"first_crack_mode", fc ? json(fc->tensile ? "tensile" : "shear") : json(nullptr)},
       {"first_crack_x_m", fc ? json(fc->x) : json(nullptr)},
+      {"first_crack_place", fc ? json(place(fc->x)) : json(nullptr)},
+      {"first_crack_y_m", fc ? json(fc->y) : json(nullptr)},
+      // the face of the clay its earliest failure is nearer to, and its depth from the top
+      {"first_crack_face",
+       fc ? json(top - fc->y < fc->y - bottom ? "top" : "bottom") : json(nullptr)},
+      {"first_crack_depth_ratio", fc ? json((top - fc->y) / thick) : json(nullptr)},
+      {"load_at_19_cm_kPa", load_19 >= 0.0 ? json(load_19) : json(nullptr)},
+      {"cracks_axial", n_axial},
+      {"cracks_at_plate_edges", n_edge},
+      {"cracks_beyond_plate", n_beyond},
       {"first_failure_displacement_m", f.empty() ? json(nullptr) : json(f[0].disp)},
       {"weight_load_kPa", weight_kPa_},
       {"final_load_kPa", final_load},
@@ -265,6 +299,10 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     const BarrierTightness::Reading final = flow_.read(sim);
     const json b = flow_.summary(final, io::read_csv(dir_.path("history.csv")), barrier_line);
     for (auto it = b.begin(); it != b.end(); ++it) out[it.key()] = it.value();
+    const std::vector<double> q = flow_.segment_flows(final);
+    out["crack_list"] = flow_.crack_list(final, cr.crack_of, q);
+    io::write_file_atomic(dir_.path("crack_segments.csv"),
+                          flow_.segments_csv(final, cr.crack_of, q));
   }
   // the load curve (per millimetre of lift) and its plot, the paper's Figure 7, drawn from
   // the file as `claydem plot` redraws it
@@ -308,6 +346,12 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
       "                                                        (at %2.0f cm)    (at %2.0f cm)\n",
       cm(kPaperEnd_m), cm(kFieldEnd_m));
   t << line;
+  if (load_19 >= 0.0) {
+    std::snprintf(line, sizeof line,
+                  "load at 19 cm (the paper DEM's end)        %7.1f kPa   ~%4.0f kPa\n", load_19,
+                  kPaperFinalLoad_kPa);
+    t << line;
+  }
   std::snprintf(line, sizeof line,
                 "max load                                   %7.1f kPa at %.1f cm\n",
                 curve_load_[imax], cm(curve_d_[imax]));
@@ -318,6 +362,17 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   std::snprintf(
       line, sizeof line, "first crack: %s at x = %.2f m; %d crack(s), deepest %.0f%% of the clay\n",
       fc ? (fc->tensile ? "tensile" : "shear") : "-", fc ? fc->x : 0.0, ncracks, 100 * depth);
+  t << line;
+  if (fc) {
+    std::snprintf(line, sizeof line,
+                  "first crack in the %s part (plate |x| <= %.2f m is axial), from the %s face; "
+                  "the field's opened in the axial part\n",
+                  place(fc->x), 0.25 * w, top - fc->y < fc->y - bottom ? "top" : "bottom");
+    t << line;
+  }
+  std::snprintf(line, sizeof line,
+                "cracks at the end: %d axial, %d at the plate edges, %d beyond\n", n_axial, n_edge,
+                n_beyond);
   t << line;
   if (through >= 0)
     std::snprintf(line, sizeof line,

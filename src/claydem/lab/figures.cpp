@@ -202,6 +202,10 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
   plot.markers.push_back(
       {"paper DEM: ~" + io::human(paper_load) + " kN/m2 at " + io::human(100 * paper_end) + " cm",
        100 * paper_end, paper_load, false, 0.5, 0.5, 0.5});
+  const double l19 = num(summary, "load_at_19_cm_kPa");
+  if (std::isfinite(l19))
+    plot.markers.push_back(
+        {"claydem: " + io::human(l19) + " kN/m2 at 19 cm", 19.0, l19, false, 0.1, 0.3, 0.8});
   io::plot_png(plot, path_in(folder, "load_displacement.png"));
   std::vector<std::string> drawn = {"load_displacement.png"};
   // the barrier's equivalent conductivity during the lift (history.csv's rows of the lift)
@@ -238,6 +242,59 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
       io::plot_png(lk, path_in(folder, "leakage.png"));
       drawn.push_back("leakage.png");
     }
+  }
+  // the crack segments in the reference layer, coloured by the flow along them
+  if (summary.contains("clay_layer_box_m") &&
+      std::filesystem::exists(path_in(folder, "crack_segments.csv"))) {
+    const io::Table c = io::read_csv(path_in(folder, "crack_segments.csv"));
+    const auto& b = summary.at("clay_layer_box_m");
+    const double bx0 = b[0], by0 = b[1], bx1 = b[2], by1 = b[3];
+    io::Plot fp;
+    fp.title = "Crack segments at the end, in the reference clay layer: colour = flow along them";
+    fp.xlabel = "x (m)";
+    fp.ylabel = "y (m)";
+    fp.equal_aspect = true;
+    io::Series box = series("clay layer", {bx0, bx1, bx1, bx0, bx0}, {by0, by0, by1, by1, by0}, 0);
+    box.r = box.g = box.b = 0.3;
+    fp.series.push_back(box);
+    double qlo = 1e300, qhi = -1e300;
+    for (double q : c.col("flow_m3_per_s_per_m"))
+      if (q > 0.0) {
+        qlo = std::min(qlo, std::log10(q));
+        qhi = std::max(qhi, std::log10(q));
+      }
+    bool closed_listed = false;
+    for (size_t k = 0; k < c.rows(); ++k) {
+      const double x = c.col("x_ref_m")[k], y = c.col("y_ref_m")[k], tx = c.col("tx")[k],
+                   ty = c.col("ty")[k], hl = 0.5 * c.col("length_m")[k],
+                   q = c.col("flow_m3_per_s_per_m")[k];
+      io::Series s{"", {x - hl * tx, x + hl * tx}, {y - hl * ty, y + hl * ty}};
+      if (q > 0.0) {
+        const double u = qhi > qlo ? (std::log10(q) - qlo) / (qhi - qlo) : 1.0;
+        s.r = u;
+        s.g = 0.15;
+        s.b = 1.0 - u;
+      } else {
+        s.r = s.g = s.b = 0.75;
+        if (!closed_listed) s.label = "closed (aperture 0)";
+        closed_listed = true;
+      }
+      fp.series.push_back(s);
+    }
+    if (qhi >= qlo) {
+      io::Series lo{
+          "flow " + io::human(std::pow(10.0, qlo)) + " m3/s per m (blue)", {}, {}, 0.0, 0.15, 1.0};
+      io::Series hi{"to " + io::human(std::pow(10.0, qhi)) + " (red), for 1 m of head",
+                    {},
+                    {},
+                    1.0,
+                    0.15,
+                    0.0};
+      fp.series.push_back(lo);
+      fp.series.push_back(hi);
+    }
+    io::plot_png(fp, path_in(folder, "barrier_flow.png"), 1600, 460);
+    drawn.push_back("barrier_flow.png");
   }
   return drawn;
 }

@@ -297,8 +297,8 @@ class StageRun {
     if (cap_) {
       const nlohmann::json cc = cap_->finish(sim_, report_text);
       for (auto it = cc.begin(); it != cc.end(); ++it) summary[it.key()] = it.value();
-      for (const char* f :
-           {"load_displacement.png", "leakage.png", "report.txt", "cracks.csv", "load_curve.csv"})
+      for (const char* f : {"load_displacement.png", "leakage.png", "barrier_flow.png",
+                            "report.txt", "cracks.csv", "crack_segments.csv", "load_curve.csv"})
         summary["files"].push_back(f);
     }
     io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
