@@ -82,6 +82,13 @@ TEST(CapCoverSmall, LoadRisesFailuresAreTensileInTheClayNoneInTheSand) {
     EXPECT_LE(c["orientation_deg"].get<double>(), 90.0);
   }
   EXPECT_TRUE(fs::exists(r.dir / "crack_segments.csv"));
+  // the barrier at each snapshot: one record a frame, k_eq never below the intact clay's
+  ASSERT_FALSE(s["barrier_at_frames"].empty());
+  for (const auto& b : s["barrier_at_frames"]) {
+    EXPECT_GE(b["k_eq_m_per_s"].get<double>(), 1e-9 * (1 - 1e-9));
+    EXPECT_GE(b["largest_aperture_m"].get<double>(),
+              b["largest_aperture_top_face_m"].get<double>());
+  }
   claydem_test::expect_plot_redraws(
       r.dir, {"load_displacement.png", "leakage.png", "barrier_flow.png", "final.png"});
   // the layers' weight is on the plate before the lift: (0.3 m x 1.7 + 0.5 m x 2.0) t/m3 g

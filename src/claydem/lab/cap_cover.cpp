@@ -163,19 +163,21 @@ void CapCoverReport::load_state(core::ByteReader& r, const std::string& from_dir
   }
 }
 
-double CapCoverReport::barrier_conductivity(const step::Simulation& sim) const {
-  if (!lifted_) return spec_.clay_conductivity;  // no reference state, no cracks counted yet
-  if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
-  return flow_.read(sim).flow.k_eq;
-}
-
 void CapCoverReport::history_header(std::ostream& out) const {
-  out << ",plate_displacement_m,plate_load_kPa,k_eq_m_per_s";
+  out << ",plate_displacement_m,plate_load_kPa,k_eq_m_per_s,open_crack_segments,"
+         "largest_aperture_m,largest_aperture_top_face_m,largest_aperture_bottom_face_m";
 }
 
 void CapCoverReport::history_row(std::ostream& out, const step::Simulation& sim) const {
-  out << "," << (lifted_ ? displacement(sim) : 0.0) << "," << load_kPa(sim) << ","
-      << barrier_conductivity(sim);
+  out << "," << (lifted_ ? displacement(sim) : 0.0) << "," << load_kPa(sim) << ",";
+  if (!lifted_) {  // no reference state, no cracks counted yet: the intact clay
+    out << spec_.clay_conductivity << ",0,0,0,0";
+    return;
+  }
+  if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
+  const BarrierTightness::Reading b = flow_.read(sim);
+  out << b.flow.k_eq << "," << b.open << "," << b.max_aperture << "," << b.max_aperture_top << ","
+      << b.max_aperture_bottom;
 }
 
 nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& text) {
@@ -297,10 +299,33 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   {
     if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
     const BarrierTightness::Reading final = flow_.read(sim);
-    const json b = flow_.summary(final, io::read_csv(dir_.path("history.csv")), barrier_line);
+    const io::Table h = io::read_csv(dir_.path("history.csv"));
+    const json b = flow_.summary(final, h, barrier_line);
     for (auto it = b.begin(); it != b.end(); ++it) out[it.key()] = it.value();
     const std::vector<double> q = flow_.segment_flows(final);
     out["crack_list"] = flow_.crack_list(final, cr.crack_of, q);
+    // the barrier at each snapshot of frames/: the first history row of the lift at or past
+    // the frame's displacement
+    json at_frames = json::array();
+    if (h.has("stage") && h.has("k_eq_m_per_s")) {
+      const auto& stage =
+          h.text[std::find(h.names.begin(), h.names.end(), "stage") - h.names.begin()];
+      const auto& d = h.col("plate_displacement_m");
+      size_t r = 0;
+      for (const auto& [fd, name] : frames_) {
+        while (r < h.rows() && (stage[r] != spec_.lift_stage || d[r] < fd - 1e-12)) ++r;
+        if (r >= h.rows()) break;
+        at_frames.push_back(
+            {{"frame", name},
+             {"plate_displacement_m", d[r]},
+             {"k_eq_m_per_s", h.col("k_eq_m_per_s")[r]},
+             {"open_crack_segments", static_cast<int>(h.col("open_crack_segments")[r])},
+             {"largest_aperture_m", h.col("largest_aperture_m")[r]},
+             {"largest_aperture_top_face_m", h.col("largest_aperture_top_face_m")[r]},
+             {"largest_aperture_bottom_face_m", h.col("largest_aperture_bottom_face_m")[r]}});
+      }
+    }
+    out["barrier_at_frames"] = at_frames;
     io::write_file_atomic(dir_.path("crack_segments.csv"),
                           flow_.segments_csv(final, cr.crack_of, q));
   }

@@ -68,9 +68,6 @@ class CapCoverReport : public StageObserver, public HistoryColumns {
   void stage_started(const step::Simulation& sim, const std::string& stage);
   void observe(const step::Simulation& sim);  // after each step
   double load_kPa(const step::Simulation& sim) const;
-  // The clay layer's equivalent vertical conductivity now (m/s; the intact clay's before
-  // the lift).
-  double barrier_conductivity(const step::Simulation& sim) const;
   double displacement(const step::Simulation& sim) const;
 
   spec::CapCoverSpec spec_;
