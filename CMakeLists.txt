@@ -29,7 +29,10 @@ find_package(MPI COMPONENTS CXX)
 # same bits whatever the vectorisation or chunking chosen for a thread count.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 if(CLAYDEM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 (the level the sanitizers' documentation advises) and line tables only (-g1): reports
+  # still name the file and line, and the sanitizer build compiles in much less time
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
