@@ -22,6 +22,13 @@ const std::vector<double>& Table::col(const std::string& name) const {
                            "'");
 }
 
+const std::vector<std::string>& Table::text_col(const std::string& name) const {
+  for (size_t k = 0; k < names.size() && k < text.size(); ++k)
+    if (names[k] == name) return text[k];
+  throw std::runtime_error((file.empty() ? std::string("table") : file) + ": no column '" + name +
+                           "'");
+}
+
 void Table::write(const std::string& path) const {
   std::ofstream o(path);
   o << std::setprecision(10);

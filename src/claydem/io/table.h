@@ -27,6 +27,8 @@ struct Table {
   bool has(const std::string& name) const;
   // throws std::runtime_error naming the file and the column when it is absent
   const std::vector<double>& col(const std::string& name) const;
+  // the fields of a column as written (a table read from a file), throws like col()
+  const std::vector<std::string>& text_col(const std::string& name) const;
   size_t rows() const { return cols.empty() ? 0 : cols[0].size(); }
   // CSV with a header line, 10 significant digits; throws naming the file when it cannot be
   // written (a full disk).

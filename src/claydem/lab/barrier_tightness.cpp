@@ -152,9 +152,7 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
   if (history.has("k_eq_m_per_s") && history.has("plate_displacement_m") && history.has("stage")) {
     const auto& k = history.col("k_eq_m_per_s");
     const auto& d = history.col("plate_displacement_m");
-    const auto& stage =
-        history.text[std::find(history.names.begin(), history.names.end(), "stage") -
-                     history.names.begin()];
+    const auto& stage = history.text_col("stage");
     for (size_t r = 0; r < k.size(); ++r) {
       if (stage[r] != spec_.lift_stage) continue;
       end = d[r];

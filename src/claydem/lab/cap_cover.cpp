@@ -308,8 +308,7 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     // the frame's displacement
     json at_frames = json::array();
     if (h.has("stage") && h.has("k_eq_m_per_s")) {
-      const auto& stage =
-          h.text[std::find(h.names.begin(), h.names.end(), "stage") - h.names.begin()];
+      const auto& stage = h.text_col("stage");
       const auto& d = h.col("plate_displacement_m");
       size_t r = 0;
       for (const auto& [fd, name] : frames_) {

@@ -211,8 +211,7 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
   // the barrier's equivalent conductivity during the lift (history.csv's rows of the lift)
   const io::Table h = io::read_csv(path_in(folder, "history.csv"));
   if (h.has("k_eq_m_per_s") && h.has("stage") && summary.contains("tightness_threshold_m_per_s")) {
-    const auto& stage =
-        h.text[std::find(h.names.begin(), h.names.end(), "stage") - h.names.begin()];
+    const auto& stage = h.text_col("stage");
     const std::string lift = summary.value("lift_stage", stage.empty() ? "" : stage.back());
     io::Series k = series("k_eq of the clay layer", {}, {}, 0);
     for (size_t r = 0; r < h.rows(); ++r)
