@@ -15,6 +15,7 @@ set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 add_executable(scenario_reader_fuzz
   scenario_reader_fuzz.cpp
   ${SRC}/claydem/io/scenario_reader.cpp
+  ${SRC}/claydem/io/cover_reader.cpp
   ${SRC}/claydem/io/scenario_checks.cpp
   ${SRC}/claydem/io/calibration_reader.cpp
   ${SRC}/claydem/io/keys.cpp

@@ -56,7 +56,10 @@ TEST(Reader, OverridesReplaceAddAndPickEntriesByNameOrIndex) {
   EXPECT_EQ(sc.materials[1].mu, 0.3);
   EXPECT_EQ(sc.materials[0].kn, 3e7);
   EXPECT_EQ(sc.stages[0].max_steps, 7);
-  EXPECT_EQ(sc.title, "renamed");
+  // a varied scenario says what it is: the title names the keys the command line changed
+  EXPECT_EQ(sc.title,
+            "renamed (with simulation.timestep_safety=0.35, material.b.mu=0.3, "
+            "material.0.kn_N_per_m=3e7, stage.s.max_steps=7)");
   EXPECT_EQ(sc.overrides.size(), 5u);
   // the last of two overrides of one key wins; a missing table is made
   const std::string base = kBase, no_sim = base.substr(0, base.find("[simulation]"));

@@ -30,6 +30,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -83,6 +84,20 @@ class ErdfError : public std::runtime_error {
 // `mat` the particle material (density, kn, ks, mu); `law` the particle-particle contact
 // law to use (stiffness, final friction); walls are frictionless with the same stiffness.
 ErdfResult erdf(const ErdfSpec& spec, const core::Material& mat, const contact::PairLaw& law);
+
+// The mean solid area of one particle (a disc, or a cluster's union) of the size
+// distribution of `spec` whose mean diameter is `mean_d` (discs: uniform between D_min and
+// diameter_ratio D_min; clusters: the mean of their first discs, half of them
+// cluster_size_ratio times the others, each with a second disc cluster_ratio times it).
+inline double mean_particle_area(const ErdfSpec& sp, double mean_d) {
+  const double q = std::numbers::pi / 4.0;
+  if (!sp.clusters) {  // D uniform in [a, r a]: E[D^2] = a^2 (1 + r + r^2) / 3
+    const double r = sp.diameter_ratio, a = 2.0 * mean_d / (1.0 + r);
+    return q * a * a * (1.0 + r + r * r) / 3.0;
+  }
+  const double s = sp.cluster_size_ratio, c = sp.cluster_ratio, d = 2.0 * mean_d / (1.0 + s);
+  return q * (1.0 + c * c) * d * d * (1.0 + s * s) / 2.0;  // touching discs: no overlap
+}
 
 // Porosity of a set of discs and clusters in a box (clusters by union area).
 double porosity_in_box(const ErdfResult& r, core::Vec2 lo, core::Vec2 hi);

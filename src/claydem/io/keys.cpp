@@ -29,11 +29,25 @@ constexpr SectionSpec kSections[] = {
   {"stage.wall", true, false, "Wall control from the start of the stage on."},
   {"cap_cover", false, false, "Analysis of the cap-cover bursting test: plate load, first crack, "
    "crack depth, snapshots (docs/cap_cover.md)."},
+  {"cover", false, false, "A cover described as it is built (docs/cover.md): layers stacked "
+   "bottom-up over a base that moves (plate upthrust, trapdoor or settlement trough), side walls, "
+   "an optional surcharge. It generates the [[erdf]] boxes, walls and stages (a scenario with "
+   "[cover] has none of its own) and the [cap_cover] analysis, whose other keys a [cap_cover] "
+   "table may still set."},
+  {"cover.layer", true, true, "A layer of a [cover], listed bottom-up; besides the keys below it "
+   "takes the generation keys of [[erdf]] (diameter_ratio, clusters, cluster_ratio, "
+   "cluster_size_ratio, stress_Pa, max_steps, porosity_tolerance, timestep_safety, stable_ratio, "
+   "stabilise_steps)."},
   {"calibration", false, true, "Calibration targets file (claydem calibrate FILE, "
    "docs/calibration.md), not a scenario: the lab scenario whose micro parameters are "
    "calibrated, and the search settings."},
   {"target", true, true, "Calibration targets file: a macro figure to reach."},
   {"free", true, true, "Calibration targets file: a free micro parameter and its bounds."},
+  {"study", false, true, "Design study file (claydem study FILE, docs/study.md), not a scenario: "
+   "the stage scenario run over the grid of the [[study.axis]] values and over seeds, and the "
+   "summary.json keys collected."},
+  {"study.axis", true, true, "Design study file: one axis of the grid (one to three axes; the "
+   "grid is the product of their values)."},
   {"lab", false, false, "A virtual laboratory test of the [[erdf]] sample (exactly one [[erdf]]; "
    "no [[wall]], no [[stage]], no gravity): the lab places platens on the sample box, builds the "
    "stages and extracts the macro parameters (docs/laboratory.md)."},
@@ -214,16 +228,17 @@ constexpr KeySpec kKeys[] = {
   {"stage.wall", "servo_gain", T::kNumber, false, 0, 1, true, false, 0.5, "0.5",
    "Fraction of the stable gain 1/(sum of wall contact stiffnesses x dt)."},
   // cap_cover
-  {"cap_cover", "plate_wall", T::kString, true, 0, 0, false, false, 0, "",
-   "Name of the wall that is the lifted plate."},
-  {"cap_cover", "plate_width_m", T::kNumber, true, 0, 1e3, true, false, 0, "",
-   "Plate width (m): load = vertical force on the plate / width."},
-  {"cap_cover", "clay_material", T::kString, true, 0, 0, false, false, 0, "",
-   "Material of the clay layer (cracks are looked for in it)."},
+  {"cap_cover", "plate_wall", T::kString, false, 0, 0, false, false, 0, "",
+   "Name of the wall that is the lifted plate (required without [cover], which sets it)."},
+  {"cap_cover", "plate_width_m", T::kNumber, false, 0, 1e3, true, false, 0, "",
+   "Plate width (m): load = vertical force on the plate / width (required without [cover])."},
+  {"cap_cover", "clay_material", T::kString, false, 0, 0, false, false, 0, "",
+   "Material of the clay layer (cracks are looked for in it; required without [cover])."},
   {"cap_cover", "sand_material", T::kString, false, 0, 0, false, false, 0, "none",
    "Material of the sand layer (its failures are counted apart: there should be none)."},
-  {"cap_cover", "lift_stage", T::kString, true, 0, 0, false, false, 0, "",
-   "Stage during which the plate is lifted (reference state = its start)."},
+  {"cap_cover", "lift_stage", T::kString, false, 0, 0, false, false, 0, "",
+   "Stage during which the plate is lifted (reference state = its start; required without "
+   "[cover])."},
   {"cap_cover", "crack_min_bonds", T::kInteger, false, 2, 1e6, false, false, 5, "5",
    "Broken bonds linked together that make a crack (isolated failures do not)."},
   {"cap_cover", "crack_link_diameters", T::kNumber, false, 0, 100, true, false, 2.0, "2",
@@ -241,6 +256,65 @@ constexpr KeySpec kKeys[] = {
    "(m/s; above clay_conductivity_m_per_s; 0: ten times it)."},
   {"cap_cover", "flow_cell_diameters", T::kNumber, false, 0.5, 10, false, false, 1.0, "1",
    "Cell size of the flow model's grid over the clay layer, in mean clay diameters."},
+  // cover
+  {"cover", "width_m", T::kNumber, true, 0, 1e3, true, false, 0, "",
+   "Width of the profile between the two frictionless side walls (m)."},
+  {"cover", "mode", T::kString, false, 0, 0, false, false, 0, "\"plate\"",
+   "How the base moves: \"plate\" (a central plate rises: the bursting test), \"trapdoor\" (a "
+   "central segment goes down) or \"trough\" (short segments follow a settlement trough)."},
+  {"cover", "base_material", T::kString, true, 0, 0, false, false, 0, "",
+   "Material of the base walls (ground, plate or trapdoor or trough segments, skirts)."},
+  {"cover", "side_material", T::kString, false, 0, 0, false, false, 0, "base_material",
+   "Material of the two side walls."},
+  {"cover", "movement_width_m", T::kNumber, true, 0, 1e3, true, false, 0, "",
+   "Width of the plate, the trapdoor or the trough (m), centred on x = 0; below width_m."},
+  {"cover", "movement_m", T::kNumber, true, 0, 10, true, false, 0, "",
+   "Lift of the plate, or the largest settlement (trapdoor, trough centre), at the end (m)."},
+  {"cover", "speed_m_per_s", T::kNumber, false, 0, 10, true, false, 0.05, "0.05",
+   "Speed of the plate, the trapdoor or the trough's centre once ramped up (m/s)."},
+  {"cover", "ramp_s", T::kNumber, false, 0, 100, false, false, 0.2, "0.2",
+   "Time over which the speed grows from 0 (s)."},
+  {"cover", "skirt_m", T::kNumber, false, 0, 100, true, false, 0, "movement_m + 0.05",
+   "Length of the vertical walls under the edges of the plate (rising with it) or of the "
+   "trapdoor's pit (fixed); longer than movement_m."},
+  {"cover", "profile", T::kString, false, 0, 0, false, false, 0, "\"cosine\"",
+   "Trough shape: \"cosine\" (settlement S (1 + cos(2 pi x / w)) / 2) or \"gaussian\" (S "
+   "exp(-x^2 / 2 i^2), i = w / 6, cut at the trough's edges)."},
+  {"cover", "segments", T::kInteger, false, 3, 2001, false, false, 41, "41",
+   "Trough segments (odd: one is centred on the axis); each translates down at the profile's "
+   "rate at its middle."},
+  {"cover", "surcharge_kPa", T::kNumber, false, 0, 1e4, false, false, 0, "0",
+   "Overburden on the top face (kPa), carried by a ballast layer of loose grains (three top-layer "
+   "diameters thick, density set to give this pressure) generated on the top layer."},
+  {"cover", "local_damping", T::kNumber, false, 0, 1, false, true, 0.7, "0.7",
+   "Local damping of both stages."},
+  {"cover", "settle_max_steps", T::kInteger, false, 1, 1e10, false, false, 60000, "60000",
+   "Settle stage (gravity, base fixed): at most this many steps."},
+  {"cover", "settle_min_steps", T::kInteger, false, 0, 1e10, false, false, 2000, "2000",
+   "Settle stage: at least this many steps."},
+  {"cover", "settle_unbalanced_ratio", T::kNumber, false, 0, 1, true, false, 1e-3, "0.001",
+   "Settle stage: ends when the unbalanced-force ratio falls below this."},
+  {"cover", "history_every", T::kInteger, false, 1, 1e10, false, false, 500, "500",
+   "history.csv row every this many steps."},
+  // cover.layer
+  {"cover.layer", "name", T::kString, true, 0, 0, false, false, 0, "",
+   "Layer name (unique; --set cover.layer.<name>.thickness_m=...)."},
+  {"cover.layer", "material", T::kString, true, 0, 0, false, false, 0, "", "Material name."},
+  {"cover.layer", "thickness_m", T::kNumber, true, 0, 100, true, false, 0, "",
+   "Thickness of the layer as generated (m); at least three mean particle diameters."},
+  {"cover.layer", "porosity", T::kNumber, true, 0, 1, true, true, 0, "",
+   "Target 2D porosity of the generated layer."},
+  {"cover.layer", "count", T::kInteger, false, 1, 1e7, false, false, 0, "",
+   "Particles (clusters) in the layer; or give mean_diameter_m (exactly one of the two)."},
+  {"cover.layer", "mean_diameter_m", T::kNumber, false, 0, 10, true, false, 0, "",
+   "Mean particle diameter (m; of the first disc of a cluster): the count follows from the "
+   "layer's area, porosity and size distribution, so a thicker layer gets more particles of the "
+   "same size."},
+  {"cover.layer", "bonded", T::kBool, false, 0, 0, false, false, 0, "false",
+   "Bonds on every touching contact of the layer's material, installed when the base starts "
+   "to move (the material's [[pair]] gives the bond law)."},
+  {"cover.layer", "barrier", T::kBool, false, 0, 0, false, false, 0, "false",
+   "The layer analysed as the barrier (cracks, tightness); default: the one bonded layer."},
   // calibration targets file
   {"calibration", "scenario", T::kString, true, 0, 0, false, false, 0, "",
    "The [lab] scenario (path relative to this file): sample recipe and tests."},
@@ -265,6 +339,22 @@ constexpr KeySpec kKeys[] = {
    "rolling_stiffness, bond_range, flat_joint_radius."},
   {"free", "lo", T::kNumber, true, 0, 1e15, true, false, 0, "", "Lower bound (> 0)."},
   {"free", "hi", T::kNumber, true, 0, 1e15, true, false, 0, "", "Upper bound (> lo)."},
+  // design study file
+  {"study", "scenario", T::kString, true, 0, 0, false, false, 0, "",
+   "The stage scenario (path relative to this file) every run reads."},
+  {"study", "seeds", T::kIntegerList, false, 0, 9.0e15, false, false, 0, "[] (the scenario's)",
+   "Seeds: every grid point is run once per seed (distinct; [] or none: the scenario's own)."},
+  {"study", "outputs", T::kNameList, true, 0, 0, false, false, 0, "",
+   "summary.json keys collected from each run (a dotted path into objects and arrays, e.g. "
+   "walls.1.force_N.1); a missing or non-number value is an empty cell."},
+  {"study", "chart", T::kNameList, false, 0, 0, false, false, 0, "all outputs",
+   "Outputs drawn in the design charts (each one of the outputs)."},
+  {"study.axis", "key", T::kString, true, 0, 0, false, false, 0, "",
+   "A scenario key as --set addresses it (e.g. stage.lift.max_steps, pair.0.an_N_per_m); "
+   "not simulation.seed."},
+  {"study.axis", "values", T::kNumberList, true, -I, I, true, true, 0, "",
+   "Its values (TOML numbers, distinct; an integer stays an integer), each checked by the "
+   "scenario reader before any run starts."},
   // lab
   {"lab", "tests", T::kNameList, true, 0, 0, false, false, 0, "",
    "Tests to run, each on its own copy of the prepared sample: any of \"biaxial\", "

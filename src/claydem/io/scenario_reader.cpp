@@ -12,6 +12,7 @@
 
 #include "claydem/contact/neighbours.h"
 #include "claydem/generate/lattice.h"
+#include "claydem/io/cover_reader.h"
 #include "claydem/io/keys.h"
 #include "claydem/io/scenario_checks.h"
 #include "claydem/io/toml_section.h"
@@ -293,20 +294,8 @@ void read_erdf(Scenario& sc, Section& s, size_t k, const std::string& file) {
     s.fail("box_hi_m", "must be above and to the right of box_lo_m");
   g.count = s.integer("count");
   g.porosity = s.number("porosity");
-  g.diameter_ratio = s.number("diameter_ratio");
-  g.clusters = s.boolean("clusters");
-  g.cluster_ratio = s.number("cluster_ratio");
-  g.cluster_size_ratio = s.number("cluster_size_ratio");
-  g.stress_Pa = s.number("stress_Pa");
-  g.max_steps = s.integer("max_steps");
-  g.porosity_tolerance = s.number("porosity_tolerance");
-  if (g.porosity_tolerance >= g.porosity)
-    s.fail("porosity_tolerance",
-           "must be below the target porosity (porosity = " + fmt(g.porosity) + ")");
-  g.timestep_safety = s.number("timestep_safety");
-  g.stable_ratio = s.number("stable_ratio");
-  g.stabilise_steps = s.integer("stabilise_steps");
-  g.seed = sc.seed * 1000003ull + 7919ull * (k + 1);
+  read_erdf_generation(s, g);
+  g.seed = erdf_seed(sc.seed, k);
   sc.erdf.push_back(e);
 }
 
@@ -389,18 +378,30 @@ void read_stage(Scenario& sc, Section& s, const toml::table& t) {
 void read_cap_cover(Scenario& sc, Section& s) {
   auto& c = sc.cap_cover;
   c.enabled = true;
-  const std::string plate = s.string("plate_wall");
-  for (size_t k = 0; k < sc.walls.size(); ++k)
-    if (sc.walls[k].name == plate) c.plate_wall = static_cast<int32_t>(k);
-  if (c.plate_wall < 0) s.fail("plate_wall", "no wall of that name");
-  c.plate_width = s.number("plate_width_m");
-  c.clay = material_index(sc, s, "clay_material", s.string("clay_material"));
-  if (s.has("sand_material"))
-    c.sand = material_index(sc, s, "sand_material", s.string("sand_material"));
-  c.lift_stage = s.string("lift_stage");
-  bool found = false;
-  for (const auto& st : sc.stages) found = found || st.name == c.lift_stage;
-  if (!found) s.fail("lift_stage", "no stage of that name");
+  if (sc.cover.enabled) {  // the cover set the geometry: only the analysis keys here
+    for (const char* k :
+         {"plate_wall", "plate_width_m", "clay_material", "sand_material", "lift_stage"})
+      if (s.has(k))
+        s.fail(k,
+               "set by [cover] (its moving wall, movement_width_m and barrier layer): remove it");
+  } else {
+    for (const char* k : {"plate_wall", "plate_width_m", "clay_material", "lift_stage"})
+      if (!s.has(k))
+        s.fail_at(s.table_line(), "missing required key 'cap_cover." + std::string(k) +
+                                      "' (a [cap_cover] without [cover] names its geometry)");
+    const std::string plate = s.string("plate_wall");
+    for (size_t k = 0; k < sc.walls.size(); ++k)
+      if (sc.walls[k].name == plate) c.plate_wall = static_cast<int32_t>(k);
+    if (c.plate_wall < 0) s.fail("plate_wall", "no wall of that name");
+    c.plate_width = s.number("plate_width_m");
+    c.clay = material_index(sc, s, "clay_material", s.string("clay_material"));
+    if (s.has("sand_material"))
+      c.sand = material_index(sc, s, "sand_material", s.string("sand_material"));
+    c.lift_stage = s.string("lift_stage");
+    bool found = false;
+    for (const auto& st : sc.stages) found = found || st.name == c.lift_stage;
+    if (!found) s.fail("lift_stage", "no stage of that name");
+  }
   c.crack_min_bonds = s.integer("crack_min_bonds");
   c.crack_link_diameters = s.number("crack_link_diameters");
   c.frame_every = s.number("frame_every_m");
@@ -420,7 +421,7 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
   sc.file = file;
   Section top(file, root, "", "",
               {"simulation", "material", "pair", "disc", "particles_csv", "cluster", "hex_block",
-               "erdf", "wall", "stage", "cap_cover", "lab"});
+               "erdf", "wall", "stage", "cap_cover", "cover", "lab"});
   sc.title = top.string("title");
   if (const toml::node* n = root.get("simulation")) {
     if (!n->is_table()) top.fail("simulation", "must be a table [simulation]");
@@ -459,7 +460,19 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
   each_table(top, root, "wall", "wall",
              [&](Section& s, const toml::table&, size_t) { read_wall(sc, s); });
   const bool lab = root.get("lab") != nullptr;
-  if (!root.get("stage") && !lab) top.fail_at(1, "missing required section [[stage]]");
+  if (const toml::node* n = root.get("cover")) {
+    if (!n->is_table()) top.fail("cover", "must be a table [cover]");
+    for (const char* own : {"erdf", "wall", "stage", "lab"})
+      if (const toml::node* o = root.get(own))
+        top.fail_at(static_cast<int>(o->source().begin.line),
+                    std::string("[[") + own + "]] with [cover]: the cover generates its layers, " +
+                        "walls and stages (remove [[" + own + "]] or [cover])");
+    Section s(file, *n->as_table(), "cover", "cover", {"layer"});
+    read_cover(sc, s, *n->as_table());
+    s.finish();
+  }
+  if (!root.get("stage") && !lab && !sc.cover.enabled)
+    top.fail_at(1, "missing required section [[stage]] (or a [cover])");
   if (lab && root.get("stage"))
     top.fail_at(static_cast<int>(root.get("stage")->source().begin.line),
                 "[[stage]] with [lab]: the laboratory builds its own stages (remove [[stage]])");
@@ -475,6 +488,10 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     Section s(file, *n->as_table(), "cap_cover", "cap_cover");
     read_cap_cover(sc, s);
     s.finish();
+  } else if (sc.cover.enabled) {  // the cover's analysis with its defaults
+    const toml::table none;
+    Section s(file, none, "cap_cover", "cap_cover");
+    read_cap_cover(sc, s);
   }
   if (const toml::node* n = root.get("lab")) {
     if (!n->is_table()) top.fail("lab", "must be a table [lab]");
@@ -582,6 +599,12 @@ Scenario read_scenario_text(const std::string& text, const std::string& name,
   }
   for (const auto& o : overrides) apply_override(root, o, name);
   Scenario sc = parse(root, name, base_dir, seed);
+  // a varied scenario says what it is: its title names the keys the command line changed
+  std::string changed;
+  for (const auto& o : overrides)
+    if (o.rfind("title=", 0) != 0) changed += (changed.empty() ? "" : ", ") + o;
+  if (!changed.empty())
+    sc.title += (sc.title.empty() ? "with " : " (with ") + changed + (sc.title.empty() ? "" : ")");
   sc.source_text = text;
   sc.base_dir = base_dir;
   sc.seed_override = seed;

@@ -101,6 +101,12 @@ class Section {
   const std::string& where() const { return where_; }
   const std::string& file() const { return file_; }
   bool has(std::string_view key) const { return t_.get(key) != nullptr; }
+  // Keys of another section this table accepts too, as written there (a [[cover.layer]]
+  // takes the generation keys of [[erdf]]).
+  void borrow(std::string section, std::vector<std::string> keys) {
+    borrowed_section_ = std::move(section);
+    borrowed_ = std::move(keys);
+  }
 
   bool boolean(std::string_view key) {
     const KeySpec& s = spec(key);
@@ -235,6 +241,7 @@ class Section {
       for (const auto& s : key_table())
         if (s.section == sec_) allowed += (allowed.empty() ? "" : ", ") + std::string(s.key);
       for (const auto& s : subs_) allowed += ", " + s;
+      for (const auto& s : borrowed_) allowed += ", " + s;
       if (find_key(sec_, key))
         fail_node(&v, "key '" + path(key) + "' does not apply here (see the other keys of " +
                           where_ + ")");
@@ -245,6 +252,8 @@ class Section {
  private:
   const KeySpec& spec(std::string_view key) const {
     const KeySpec* s = find_key(sec_, key);
+    if (!s && std::find(borrowed_.begin(), borrowed_.end(), key) != borrowed_.end())
+      s = find_key(borrowed_section_, key);
     if (!s) throw std::logic_error("key table lacks " + sec_ + "." + std::string(key));
     return *s;
   }
@@ -268,6 +277,8 @@ class Section {
   const toml::table& t_;
   std::string sec_, where_;
   std::vector<std::string> subs_;
+  std::string borrowed_section_;
+  std::vector<std::string> borrowed_;
   std::set<std::string> seen_;
 };
 
@@ -297,6 +308,35 @@ inline int32_t material_index(const Scenario& sc, Section& s, std::string_view k
   std::string known;
   for (const auto& m : sc.materials) known += (known.empty() ? "" : ", ") + m.name;
   s.fail(key, "no material of that name; defined: " + known);
+}
+
+// The generation keys of an [[erdf]] sample (all but its box, count and material), read
+// into `g`; a [[cover.layer]] reads them too.
+inline void read_erdf_generation(Section& s, generate::ErdfSpec& g) {
+  g.diameter_ratio = s.number("diameter_ratio");
+  g.clusters = s.boolean("clusters");
+  g.cluster_ratio = s.number("cluster_ratio");
+  g.cluster_size_ratio = s.number("cluster_size_ratio");
+  g.stress_Pa = s.number("stress_Pa");
+  g.max_steps = s.integer("max_steps");
+  g.porosity_tolerance = s.number("porosity_tolerance");
+  if (g.porosity_tolerance >= g.porosity)
+    s.fail("porosity_tolerance",
+           "must be below the target porosity (porosity = " + fmt(g.porosity) + ")");
+  g.timestep_safety = s.number("timestep_safety");
+  g.stable_ratio = s.number("stable_ratio");
+  g.stabilise_steps = s.integer("stabilise_steps");
+}
+inline const std::vector<std::string>& erdf_generation_keys() {
+  static const std::vector<std::string> k = {
+      "diameter_ratio", "clusters",       "cluster_ratio",      "cluster_size_ratio",
+      "stress_Pa",      "max_steps",      "porosity_tolerance", "timestep_safety",
+      "stable_ratio",   "stabilise_steps"};
+  return k;
+}
+// The seed of the k-th generated sample of a scenario of seed `seed`.
+inline uint64_t erdf_seed(uint64_t seed, size_t k) {
+  return seed * 1000003ull + 7919ull * (k + 1);
 }
 
 // The opt-in terms of a [[pair]] (contact/extended_law.h): each checked against the rest.

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "claydem/lab/base_movement.h"
+
 namespace claydem::lab {
 
 void BarrierTightness::set_reference(const step::Simulation& sim, const std::vector<double>& ref_x,
@@ -149,9 +151,10 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
   using nlohmann::json;
   // the first history row of the lift at which k_eq passed the threshold
   double lost = -1.0, end = 0.0;
-  if (history.has("k_eq_m_per_s") && history.has("plate_displacement_m") && history.has("stage")) {
+  const char* column = movement_names(spec_.movement).column;
+  if (history.has("k_eq_m_per_s") && history.has(column) && history.has("stage")) {
     const auto& k = history.col("k_eq_m_per_s");
-    const auto& d = history.col("plate_displacement_m");
+    const auto& d = history.col(column);
     const auto& stage = history.text_col("stage");
     for (size_t r = 0; r < k.size(); ++r) {
       if (stage[r] != spec_.lift_stage) continue;

@@ -13,6 +13,8 @@
 #include "claydem/analysis/cracks.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/render_png.h"
+#include "claydem/lab/base_movement.h"
+#include "claydem/lab/cover_report.h"
 #include "claydem/lab/figures.h"
 
 namespace claydem::lab {
@@ -21,6 +23,9 @@ namespace {
 // The paper's figures (section "Application to a real case") and the field test (Camp 2008).
 constexpr double kFieldFirstCrack_m = 0.02, kFieldFinalLoad_kPa = 42.0, kFieldEnd_m = 0.25;
 constexpr double kPaperFirstCrack_m = 0.017, kPaperFinalLoad_kPa = 40.0, kPaperEnd_m = 0.19;
+// the limiting distortion (settlement / half the trough width) of compacted clay barriers in
+// centrifuge tests (Rajesh & Viswanadham 2010)
+constexpr double kCentrifugeDistortion = 0.07;
 }  // namespace
 
 CapCoverReport::CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputDir& dir)
@@ -29,12 +34,17 @@ CapCoverReport::CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputD
 }
 
 double CapCoverReport::displacement(const step::Simulation& sim) const {
-  return sim.walls[spec_.plate_wall].displacement.y - y0_plate_;
+  const double up = sim.walls[spec_.plate_wall].displacement.y - y0_plate_;
+  return spec_.movement == spec::BaseMovement::kPlate ? up : -up;  // settlement: downwards
 }
 
 double CapCoverReport::load_kPa(const step::Simulation& sim) const {
-  // the particles push the plate down: force.y < 0
-  return -sim.walls[spec_.plate_wall].force.y / spec_.plate_width / 1000.0;
+  // the particles push the base down: force.y < 0
+  if (spec_.moving_walls.empty())
+    return -sim.walls[spec_.plate_wall].force.y / spec_.plate_width / 1000.0;
+  double f = 0.0;
+  for (int32_t w : spec_.moving_walls) f += sim.walls[w].force.y;
+  return -f / spec_.plate_width / 1000.0;
 }
 
 void CapCoverReport::stage_started(const step::Simulation& sim, const std::string& stage) {
@@ -75,9 +85,9 @@ void CapCoverReport::observe(const step::Simulation& sim) {
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%03d.png", frame_++);
     char title[160];
-    std::snprintf(title, sizeof title,
-                  "plate displacement %.1f cm, load %.1f kN/m2, %lld broken bonds", 100 * d,
-                  load_kPa(sim), static_cast<long long>(sim.broken_tensile + sim.broken_shear));
+    std::snprintf(title, sizeof title, "%s %.1f cm, load %.1f kN/m2, %lld broken bonds",
+                  movement_names(spec_.movement).words, 100 * d, load_kPa(sim),
+                  static_cast<long long>(sim.broken_tensile + sim.broken_shear));
     pending_.emplace_back(io::picture_of(sim, title), name);
     frames_.push_back({d, name});
     next_frame_ += spec_.frame_every;
@@ -164,7 +174,9 @@ void CapCoverReport::load_state(core::ByteReader& r, const std::string& from_dir
 }
 
 void CapCoverReport::history_header(std::ostream& out) const {
-  out << ",plate_displacement_m,plate_load_kPa,k_eq_m_per_s,open_crack_segments,"
+  const MovementNames n = movement_names(spec_.movement);
+  out << "," << n.column << "," << n.load_column
+      << ",k_eq_m_per_s,open_crack_segments,"
          "largest_aperture_m,largest_aperture_top_face_m,largest_aperture_bottom_face_m";
 }
 
@@ -186,6 +198,8 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   const auto& p = sim.particles;
   json out;
   if (!lifted_) return out;
+  const MovementNames names = movement_names(spec_.movement);
+  const bool plate = spec_.movement == spec::BaseMovement::kPlate;
   // reference clay layer
   double bottom = 1e300, top = -1e300, dsum = 0.0;
   int64_t nclay = 0;
@@ -216,7 +230,7 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
       analysis::find_cracks(f, link, spec_.crack_min_bonds, bottom, top, dmean);
   {  // every clay failure with its reference position and crack (-1: isolated)
     std::ostringstream c;
-    c << "index,x_ref_m,y_ref_m,plate_displacement_m,mode,crack\n";
+    c << "index,x_ref_m,y_ref_m," << names.column << ",mode,crack\n";
     c.precision(8);
     for (size_t k = 0; k < f.size(); ++k)
       c << k << "," << f[k].x << "," << f[k].y << "," << f[k].disp << ","
@@ -294,6 +308,12 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
          {{"first_crack_m", kPaperFirstCrack_m},
           {"final_load_kPa", kPaperFinalLoad_kPa},
           {"end_displacement_m", kPaperEnd_m}}}}}};
+  out["movement"] = names.mode;
+  out["movement_width_m"] = w;
+  if (!plate) {  // the paper's and the field's figures are the plate test's
+    out.erase("load_at_19_cm_kPa");
+    out["reference"] = {{"centrifuge", {{"limiting_distortion", kCentrifugeDistortion}}}};
+  }
   // the barrier's tightness at the end, and where it stopped sealing (history.csv's rows)
   std::string barrier_line;
   {
@@ -309,14 +329,14 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     json at_frames = json::array();
     if (h.has("stage") && h.has("k_eq_m_per_s")) {
       const auto& stage = h.text_col("stage");
-      const auto& d = h.col("plate_displacement_m");
+      const auto& d = h.col(names.column);
       size_t r = 0;
       for (const auto& [fd, name] : frames_) {
         while (r < h.rows() && (stage[r] != spec_.lift_stage || d[r] < fd - 1e-12)) ++r;
         if (r >= h.rows()) break;
         at_frames.push_back(
             {{"frame", name},
-             {"plate_displacement_m", d[r]},
+             {names.column, d[r]},
              {"k_eq_m_per_s", h.col("k_eq_m_per_s")[r]},
              {"open_crack_segments", static_cast<int>(h.col("open_crack_segments")[r])},
              {"largest_aperture_m", h.col("largest_aperture_m")[r]},
@@ -325,6 +345,17 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
       }
     }
     out["barrier_at_frames"] = at_frames;
+    if (!plate) {  // distortion = settlement / half the width of the settling base
+      auto distortion = [&](const char* key) {
+        return out.contains(key) && out[key].is_number() ? json(out[key].get<double>() / (0.5 * w))
+                                                         : json(nullptr);
+      };
+      out["settlement_at_first_crack_m"] = out["first_crack_displacement_m"];
+      out["distortion_at_first_crack"] = distortion("first_crack_displacement_m");
+      out["distortion_at_through_crack"] = distortion("through_crack_displacement_m");
+      out["distortion_at_loss_of_tightness"] = distortion("tightness_lost_displacement_m");
+      out["final_distortion"] = distortion("final_displacement_m");
+    }
     io::write_file_atomic(dir_.path("crack_segments.csv"),
                           flow_.segments_csv(final, cr.crack_of, q));
   }
@@ -333,7 +364,7 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   {
     std::ostringstream c;
     c.precision(10);
-    c << "plate_displacement_m,plate_load_kPa\n";
+    c << names.column << "," << names.load_column << "\n";
     for (size_t k = 0; k < curve_d_.size(); ++k) c << curve_d_[k] << "," << curve_load_[k] << "\n";
     io::write_file_atomic(dir_.path("load_curve.csv"), c.str());
   }
@@ -347,74 +378,8 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
                                    std::filesystem::copy_options::overwrite_existing, ec);
         if (!ec) break;
       }
-  // one-screen report
-  std::ostringstream t;
-  char line[200];
-  auto cm = [](double m) { return 100.0 * m; };
-  t << "claydem cap-cover bursting test                 claydem     paper (DEM)    field\n";
-  if (fc)
-    std::snprintf(line, sizeof line,
-                  "first crack at plate displacement          %7.2f cm     %5.1f cm     %5.1f cm\n",
-                  cm(fc->disp), cm(kPaperFirstCrack_m), cm(kFieldFirstCrack_m));
-  else
-    std::snprintf(line, sizeof line,
-                  "first crack at plate displacement             none     %5.1f cm     %5.1f cm\n",
-                  cm(kPaperFirstCrack_m), cm(kFieldFirstCrack_m));
-  t << line;
-  std::snprintf(line, sizeof line,
-                "load at the end (%5.1f cm)                 %7.1f kPa   ~%4.0f kPa     %4.0f kPa\n",
-                cm(final_disp), final_load, kPaperFinalLoad_kPa, kFieldFinalLoad_kPa);
-  t << line;
-  std::snprintf(
-      line, sizeof line,
-      "                                                        (at %2.0f cm)    (at %2.0f cm)\n",
-      cm(kPaperEnd_m), cm(kFieldEnd_m));
-  t << line;
-  if (load_19 >= 0.0) {
-    std::snprintf(line, sizeof line,
-                  "load at 19 cm (the paper DEM's end)        %7.1f kPa   ~%4.0f kPa\n", load_19,
-                  kPaperFinalLoad_kPa);
-    t << line;
-  }
-  std::snprintf(line, sizeof line,
-                "max load                                   %7.1f kPa at %.1f cm\n",
-                curve_load_[imax], cm(curve_d_[imax]));
-  t << line;
-  std::snprintf(line, sizeof line, "weight of the layers on the plate          %7.1f kPa\n",
-                weight_kPa_);
-  t << line;
-  std::snprintf(
-      line, sizeof line, "first crack: %s at x = %.2f m; %d crack(s), deepest %.0f%% of the clay\n",
-      fc ? (fc->tensile ? "tensile" : "shear") : "-", fc ? fc->x : 0.0, ncracks, 100 * depth);
-  t << line;
-  if (fc) {
-    std::snprintf(line, sizeof line,
-                  "first crack in the %s part (plate |x| <= %.2f m is axial), from the %s face; "
-                  "the field's opened in the axial part\n",
-                  place(fc->x), 0.25 * w, top - fc->y < fc->y - bottom ? "top" : "bottom");
-    t << line;
-  }
-  std::snprintf(line, sizeof line,
-                "cracks at the end: %d axial, %d at the plate edges, %d beyond\n", n_axial, n_edge,
-                n_beyond);
-  t << line;
-  if (through >= 0)
-    std::snprintf(line, sizeof line,
-                  "a crack crosses the whole clay layer (link rule) at %7.2f cm\n", cm(through));
-  else
-    std::snprintf(line, sizeof line, "no crack crosses the whole clay layer (link rule)\n");
-  t << line;
-  t << barrier_line;
-  std::snprintf(line, sizeof line,
-                "broken bonds in the clay: %lld tensile, %lld shear; in the sand: %lld\n",
-                static_cast<long long>(tensile), static_cast<long long>(shear),
-                static_cast<long long>(in_sand));
-  t << line;
-  std::snprintf(line, sizeof line,
-                "bonds kept but sliding at their shear limit (shear damage): %lld\n",
-                static_cast<long long>(sim.bonds_yielded()));
-  t << line;
-  text = t.str();
+  // one-screen report, from the summary's figures
+  text = cover_report_text(out, barrier_line);
   io::write_file_atomic(dir_.path("report.txt"), text);
   return out;
 }

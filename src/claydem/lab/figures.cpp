@@ -10,6 +10,7 @@
 #include "claydem/io/plot_png.h"
 #include "claydem/io/render_png.h"
 #include "claydem/io/table.h"
+#include "claydem/lab/base_movement.h"
 #include "claydem/lab/run_checkpoint.h"
 #include "claydem/spec/scenario.h"
 
@@ -176,36 +177,52 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
 
 std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const json& summary) {
   const io::Table t = io::read_csv(path_in(folder, "load_curve.csv"));
+  const MovementNames names = movement_names(summary.value("movement", std::string("plate")));
+  const bool plate = std::string(names.mode) == "plate";
   io::Plot plot;
-  plot.title = "Cap-cover bursting test: plate load against plate displacement";
-  plot.xlabel = "plate displacement (cm)";
-  plot.ylabel = "load on the plate (kN/m2)";
+  plot.title = plate ? "Cap-cover bursting test: plate load against plate displacement"
+                     : std::string("Cover over a settling ") + names.mode + ": " +
+                           names.load_words + " against the settlement";
+  plot.xlabel = std::string(names.words) + " (cm)";
+  plot.ylabel = std::string(names.load_words) + " (kN/m2)";
   plot.series.push_back(
-      series("claydem", scaled(t.col("plate_displacement_m"), 100), t.col("plate_load_kPa"), 0));
-  const json& ref = summary.at("reference");
-  const double field_crack = ref.at("field").at("first_crack_m"),
-               field_load = ref.at("field").at("final_load_kPa"),
-               field_end = ref.at("field").at("end_displacement_m");
-  const double paper_crack = ref.at("paper_dem").at("first_crack_m"),
-               paper_load = ref.at("paper_dem").at("final_load_kPa"),
-               paper_end = ref.at("paper_dem").at("end_displacement_m");
-  plot.markers.push_back({"field: first crack " + io::human(100 * field_crack) + " cm",
-                          100 * field_crack, 0, true, 0.1, 0.6, 0.1});
-  plot.markers.push_back({"paper DEM: first crack " + io::human(100 * paper_crack) + " cm",
-                          100 * paper_crack, 0, true, 0.5, 0.5, 0.5});
+      series("claydem", scaled(t.col(names.column), 100), t.col(names.load_column), 0));
   const double fc = num(summary, "first_crack_displacement_m");
-  if (std::isfinite(fc))
-    plot.markers.push_back({"claydem: first crack", 100 * fc, 0, true, 0.85, 0.0, 0.0});
-  plot.markers.push_back(
-      {"field: " + io::human(field_load) + " kN/m2 at " + io::human(100 * field_end) + " cm",
-       100 * field_end, field_load, false, 0.1, 0.6, 0.1});
-  plot.markers.push_back(
-      {"paper DEM: ~" + io::human(paper_load) + " kN/m2 at " + io::human(100 * paper_end) + " cm",
-       100 * paper_end, paper_load, false, 0.5, 0.5, 0.5});
-  const double l19 = num(summary, "load_at_19_cm_kPa");
-  if (std::isfinite(l19))
+  if (!plate) {
+    if (std::isfinite(fc))
+      plot.markers.push_back({"claydem: first crack, distortion " +
+                                  io::human(num(summary, "distortion_at_first_crack")),
+                              100 * fc, 0, true, 0.85, 0.0, 0.0});
+    const double lim = summary.at("reference").at("centrifuge").at("limiting_distortion");
+    const double w = num(summary, "movement_width_m");
+    plot.markers.push_back({"centrifuge: limiting distortion " + io::human(lim),
+                            100 * lim * 0.5 * w, 0, true, 0.1, 0.6, 0.1});
+  }
+  if (plate) {
+    const json& ref = summary.at("reference");
+    const double field_crack = ref.at("field").at("first_crack_m"),
+                 field_load = ref.at("field").at("final_load_kPa"),
+                 field_end = ref.at("field").at("end_displacement_m");
+    const double paper_crack = ref.at("paper_dem").at("first_crack_m"),
+                 paper_load = ref.at("paper_dem").at("final_load_kPa"),
+                 paper_end = ref.at("paper_dem").at("end_displacement_m");
+    plot.markers.push_back({"field: first crack " + io::human(100 * field_crack) + " cm",
+                            100 * field_crack, 0, true, 0.1, 0.6, 0.1});
+    plot.markers.push_back({"paper DEM: first crack " + io::human(100 * paper_crack) + " cm",
+                            100 * paper_crack, 0, true, 0.5, 0.5, 0.5});
+    if (std::isfinite(fc))
+      plot.markers.push_back({"claydem: first crack", 100 * fc, 0, true, 0.85, 0.0, 0.0});
     plot.markers.push_back(
-        {"claydem: " + io::human(l19) + " kN/m2 at 19 cm", 19.0, l19, false, 0.1, 0.3, 0.8});
+        {"field: " + io::human(field_load) + " kN/m2 at " + io::human(100 * field_end) + " cm",
+         100 * field_end, field_load, false, 0.1, 0.6, 0.1});
+    plot.markers.push_back(
+        {"paper DEM: ~" + io::human(paper_load) + " kN/m2 at " + io::human(100 * paper_end) + " cm",
+         100 * paper_end, paper_load, false, 0.5, 0.5, 0.5});
+    const double l19 = num(summary, "load_at_19_cm_kPa");
+    if (std::isfinite(l19))
+      plot.markers.push_back(
+          {"claydem: " + io::human(l19) + " kN/m2 at 19 cm", 19.0, l19, false, 0.1, 0.3, 0.8});
+  }
   io::plot_png(plot, path_in(folder, "load_displacement.png"));
   std::vector<std::string> drawn = {"load_displacement.png"};
   // the barrier's equivalent conductivity during the lift (history.csv's rows of the lift)
@@ -216,13 +233,13 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
     io::Series k = series("k_eq of the clay layer", {}, {}, 0);
     for (size_t r = 0; r < h.rows(); ++r)
       if (stage[r] == lift) {
-        k.x.push_back(100 * h.col("plate_displacement_m")[r]);
+        k.x.push_back(100 * h.col(names.column)[r]);
         k.y.push_back(h.col("k_eq_m_per_s")[r]);
       }
     if (!k.x.empty()) {
       io::Plot lk;
       lk.title = "Barrier tightness: equivalent vertical conductivity of the clay layer";
-      lk.xlabel = "plate displacement (cm)";
+      lk.xlabel = std::string(names.words) + " (cm)";
       lk.ylabel = "k_eq (m/s), log scale";
       lk.log_y = true;
       const double thr = summary.at("tightness_threshold_m_per_s").get<double>(),

@@ -82,8 +82,17 @@ struct StageSpec {
 };
 
 // The cap-cover bursting test's analysis ([cap_cover] section).
+// How the base under a cover moves: the plate of the bursting test rises (upthrust); a
+// trapdoor (a central segment) or a settlement trough (many short segments following a
+// profile) goes down, as waste settles.
+enum class BaseMovement : uint8_t { kPlate, kTrapdoor, kTrough };
+
 struct CapCoverSpec {
   bool enabled = false;
+  BaseMovement movement = BaseMovement::kPlate;
+  // walls whose vertical force is the base load (empty: plate_wall alone); plate_wall is the
+  // one whose displacement is the movement (the plate, the trapdoor, the trough's centre)
+  std::vector<int32_t> moving_walls;
   int32_t plate_wall = -1;
   double plate_width = 0.0;      // m
   int32_t clay = -1, sand = -1;  // materials (sand -1: none)
@@ -118,6 +127,30 @@ struct LabSpec {
   int64_t max_prepare_steps = 200000;
 };
 
+// A cover described as it is built ([cover], io/cover_reader.cpp): the reader expands it
+// into [[erdf]] boxes stacked bottom-up, the base and side walls, the settle and movement
+// stages and the [cap_cover] analysis; this record of it goes into the summary.
+struct CoverLayerSpec {
+  std::string name;
+  int32_t material = 0;
+  double bottom = 0.0, thickness = 0.0;  // m
+  int64_t count = 0;                     // particles (clusters) generated
+  bool bonded = false, barrier = false;
+};
+
+struct CoverSpec {
+  bool enabled = false;
+  double width = 0.0;         // m, the profile between the side walls
+  double surcharge_Pa = 0.0;  // carried by a ballast layer on the top face
+  BaseMovement movement = BaseMovement::kPlate;
+  std::string profile;                 // trough: "cosine" | "gaussian"
+  double movement_width = 0.0;         // m: plate, trapdoor or trough width
+  double movement_end = 0.0;           // m: the lift, or the largest settlement
+  double speed = 0.0;                  // m/s of the plate, trapdoor or trough centre
+  int64_t segments = 0;                // trough segments
+  std::vector<CoverLayerSpec> layers;  // bottom-up (the ballast not included)
+};
+
 struct Scenario {
   std::string file;  // path it was read from ("<built-in>" for the default)
   // What it was read from, so that a checkpoint can carry the scenario and a resumed run
@@ -141,6 +174,7 @@ struct Scenario {
   std::vector<core::Wall> walls;
   std::vector<StageSpec> stages;
   CapCoverSpec cap_cover;
+  CoverSpec cover;
   LabSpec lab;
 };
 
