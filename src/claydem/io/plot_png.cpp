@@ -60,7 +60,8 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
   x0 = std::floor(x0 / xs) * xs;
   x1 = std::ceil(x1 / xs) * xs;
   y0 = std::floor(y0 / ys) * ys;
-  y1 = std::ceil(y1 * 1.05 / ys) * ys;
+  // 5 % headroom above the highest point (a negative top too: y1 * 1.05 would cut it off)
+  y1 = std::ceil((y1 >= 0.0 ? y1 * 1.05 : y1 + 0.05 * (y1 - y0)) / ys) * ys;
   const double L = 105, R = 30, T = 50, B = 70;
   if (plot.equal_aspect) {  // widen the range of the axis with the larger scale
     const double sx = (x1 - x0) / (W - L - R), sy = (y1 - y0) / (H - T - B);
