@@ -7,9 +7,11 @@
 //   claydem plot DIR                 redraw the standard figures of a results folder
 //   claydem keys                     the scenario reference (Markdown)
 //   [mpirun -np N] claydem calibrate TARGETS.toml [--out DIR] [--threads N] [--resume CSV]
+//   [mpirun -np N] claydem study STUDY.toml [--out DIR] [--threads N] [--quiet]
+//                                    a design study: a scenario over a grid of keys and seeds
 // Exit status: 0 success (or stopped by --stop-after with a checkpoint), 2 bad input
 // (a damaged checkpoint included) or a run that blew up, 130 / 143 interrupted by SIGINT /
-// SIGTERM after writing a checkpoint, 1 other failures.
+// SIGTERM after writing a checkpoint, 1 other failures (a study: some of its runs failed).
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -25,9 +27,11 @@
 #include "claydem/core/version.h"
 #include "claydem/io/keys.h"
 #include "claydem/io/scenario_reader.h"
+#include "claydem/io/study_reader.h"
 #include "claydem/lab/figures.h"
 #include "claydem/lab/laboratory.h"
 #include "claydem/lab/stage_run.h"
+#include "claydem/study/study.h"
 
 namespace claydem::app {
 extern const char* const kDefaultScenario;
@@ -121,6 +125,17 @@ int main(int argc, char** argv) {
                   "reused");
   cal->add_flag("--quiet", cal_quiet, "no progress lines");
 
+  std::string study_path, study_out;
+  int study_threads = 0;
+  bool study_quiet = false;
+  CLI::App* stu = app.add_subcommand(
+      "study", "run a stage scenario over a grid of keys and seeds (docs/study.md)");
+  stu->add_option("study", study_path, "study file (TOML)")->required();
+  stu->add_option("--out", study_out, "results folder (default results/<study file name>)");
+  stu->add_option("--threads", study_threads, "OpenMP threads of each rank (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  stu->add_flag("--quiet", study_quiet, "no progress line per run");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -152,6 +167,31 @@ int main(int argc, char** argv) {
       co.quiet = cal_quiet || rk.rank > 0;
       co.resume = cal_resume;
       calibrate::run_calibration(spec, co);
+      return 0;
+    }
+    if (*stu) {
+      // under mpirun: run k on rank k mod N; rank 0 writes the study's files
+      calibrate::start_ranks(&argc, &argv);
+      struct StopRanks {
+        ~StopRanks() { calibrate::stop_ranks(); }
+      } stop_ranks_at_exit;
+      const spec::StudySpec spec = io::read_study_file(study_path);
+      study::StudyOptions so;
+      so.out_dir = !study_out.empty()
+                       ? study_out
+                       : "results/" + std::filesystem::path(study_path).stem().string();
+      so.threads = study_threads;
+      so.quiet = study_quiet;
+      const study::StudyReport rep = study::run_study(spec, so);
+      if (rep.failed > 0) {
+        if (calibrate::ranks().rank == 0)
+          std::fprintf(stderr, "claydem: %zu of %zu runs failed (their messages: %s/study.csv)\n",
+                       rep.failed, rep.runs, rep.out_dir.c_str());
+        return 1;
+      }
+      if (!study_quiet && calibrate::ranks().rank == 0)
+        std::fprintf(stderr, "claydem: %zu runs (%zu ran, %zu reused) in %.2f s; results in %s\n",
+                     rep.runs, rep.ran, rep.reused, rep.wall_seconds, rep.out_dir.c_str());
       return 0;
     }
     if (*check) {

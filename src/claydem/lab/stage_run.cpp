@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -42,26 +43,36 @@ extern "C" void on_signal(int sig) {
 // SIGINT / SIGTERM set a flag that the run reads after each step; the previous handlers
 // come back when the run ends. The handler is installed before the model is built (a
 // signal during sample generation stops the run after its first step, with a checkpoint)
-// and resets itself: a second Ctrl-C ends the program at once.
+// and resets itself: a second Ctrl-C ends the program at once. Runs side by side in one
+// process (claydem study: runs on the threads) share it: the first guard clears the flag
+// and installs the handler, the last puts the previous ones back, so a signal stops every
+// run going on and none is lost.
+std::mutex g_guard_mutex;
+int g_guards = 0;
+struct sigaction g_old_int {
+}, g_old_term{};
+
 class SignalGuard {
  public:
   SignalGuard() {
+    const std::lock_guard<std::mutex> lock(g_guard_mutex);
+    if (g_guards++ > 0) return;
     g_signal = 0;
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sa.sa_flags = SA_RESETHAND;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
+    sigaction(SIGINT, &sa, &g_old_int);
+    sigaction(SIGTERM, &sa, &g_old_term);
   }
   ~SignalGuard() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
+    const std::lock_guard<std::mutex> lock(g_guard_mutex);
+    if (--g_guards > 0) return;
+    sigaction(SIGINT, &g_old_int, nullptr);
+    sigaction(SIGTERM, &g_old_term, nullptr);
   }
-
- private:
-  struct sigaction old_int_ {
-  }, old_term_{};
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
 };
 
 std::string signal_name(int sig) {
