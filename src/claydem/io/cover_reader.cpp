@@ -145,6 +145,7 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
   if (barrier < 0)
     s.fail_at(s.table_line(), "[cover]: mark the barrier layer with barrier = true (" +
                                   std::to_string(bonded_layers) + " bonded layers)");
+  c.layers[barrier].barrier = true;
   // the surcharge: a ballast of loose grains on the top face, three of the top layer's
   // mean diameters thick, its grains dense enough to weigh surcharge_kPa
   if (c.surcharge_Pa > 0.0) {
@@ -167,7 +168,8 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
     e.spec.seed = erdf_seed(sc.seed, sc.erdf.size());
     core::Material m = sc.materials[topl.material];
     m.name = "ballast";
-    m.density = c.surcharge_Pa / (-sc.gravity.y * tb * (1.0 - e.spec.porosity));
+    m.density = c.surcharge_Pa / (-sc.gravity.y * tb * (1.0 - e.spec.porosity));  // estimate
+    e.weight_N_per_m = c.surcharge_Pa * c.width;  // exact: set on the generated grains
     e.material = static_cast<int32_t>(sc.materials.size());
     sc.materials.push_back(m);
     sc.erdf.push_back(e);

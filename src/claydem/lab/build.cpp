@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 
 #include "claydem/spec/scenario.h"
 
@@ -78,9 +79,17 @@ step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
                    e.where.c_str(), mat.name.c_str(), static_cast<long long>(spec.count),
                    r.porosity, spec.porosity, r.d_min, r.d_max, static_cast<long long>(r.steps),
                    r.lowest_mu);
+    double density = mat.density;
+    if (e.weight_N_per_m > 0.0) {  // the density that gives the sample its weight
+      double area = 0.0;
+      for (const auto& d : r.discs) area += std::numbers::pi * d.r * d.r;
+      for (const auto& c : r.clusters) area += core::union_of_discs(c).area;
+      density = e.weight_N_per_m / (core::norm(sc.gravity) * area);
+      s.materials[e.material].density = density;
+    }
     for (const auto& d : r.discs)
-      s.particles.add_disc(d.centre.x, d.centre.y, d.r, mat.density, e.material);
-    for (const auto& c : r.clusters) s.add_cluster(c, mat.density, e.material);
+      s.particles.add_disc(d.centre.x, d.centre.y, d.r, density, e.material);
+    for (const auto& c : r.clusters) s.add_cluster(c, density, e.material);
     s.generation_reports.push_back(
         {e.where, mat.name, r.porosity, spec.porosity, r.d_min, r.d_max, r.steps, r.lowest_mu,
          static_cast<int64_t>(r.discs.size() + r.clusters.size()),

@@ -52,6 +52,10 @@ struct ClusterSpec {
 struct ErdfLayerSpec {
   generate::ErdfSpec spec;
   int32_t material = 0;
+  // > 0: the sample's particles get the density that makes them weigh this under the
+  // scenario's gravity, N per metre of profile (a cover's surcharge ballast); the material's
+  // density is set to it
+  double weight_N_per_m = 0.0;
   std::string where;  // "FILE:LINE: erdf[k]" for messages
 };
 
