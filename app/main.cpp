@@ -26,6 +26,7 @@
 #include "claydem/calibrate/run_calibration.h"
 #include "claydem/core/version.h"
 #include "claydem/io/keys.h"
+#include "claydem/io/number_text.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/study_reader.h"
 #include "claydem/lab/figures.h"
@@ -196,7 +197,16 @@ int main(int argc, char** argv) {
     }
     if (*check) {
       const spec::Scenario sc = io::read_scenario_file(check_path, std::nullopt, check_sets);
-      if (sc.lab.enabled)
+      if (sc.cover.enabled) {
+        const char* modes[] = {"plate", "trapdoor", "trough"};
+        std::string layers;
+        for (const auto& l : sc.cover.layers)
+          layers += (layers.empty() ? "" : ", ") + l.name + " " + io::human(l.thickness) + " m (" +
+                    std::to_string(l.count) + ")";
+        std::printf("%s: valid (cover, %s: layers bottom-up %s; %zu walls, %zu stages)\n",
+                    check_path.c_str(), modes[static_cast<int>(sc.cover.movement)], layers.c_str(),
+                    sc.walls.size(), sc.stages.size());
+      } else if (sc.lab.enabled)
         std::printf("%s: valid (laboratory: %zu test kinds on one ERDF sample of %lld %s)\n",
                     check_path.c_str(), sc.lab.tests.size(),
                     static_cast<long long>(sc.erdf[0].spec.count),

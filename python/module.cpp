@@ -24,6 +24,7 @@
 #include "claydem/contact/extended_law.h"
 #include "claydem/core/version.h"
 #include "claydem/io/scenario_reader.h"
+#include "claydem/io/study_reader.h"
 #include "claydem/io/table.h"
 #include "claydem/lab/build.h"
 #include "claydem/lab/laboratory.h"
@@ -212,6 +213,40 @@ PYBIND11_MODULE(claydem, m) {
       .def_readonly("timestep_safety", &spec::Scenario::timestep_safety)
       .def_readonly("overrides", &spec::Scenario::overrides)
       .def_property_readonly("is_lab", [](const spec::Scenario& s) { return s.lab.enabled; })
+      .def_property_readonly("walls",
+                             [](const spec::Scenario& s) {
+                               std::vector<std::string> n;
+                               for (const auto& w : s.walls) n.push_back(w.name);
+                               return n;
+                             })
+      .def_property_readonly(
+          "cover",
+          [](const spec::Scenario& s) -> py::object {
+            // the [cover] as generated: its layers bottom-up (None without a [cover])
+            if (!s.cover.enabled) return py::none();
+            const char* modes[] = {"plate", "trapdoor", "trough"};
+            py::list layers;
+            for (const auto& l : s.cover.layers) {
+              py::dict d;
+              d["name"] = l.name;
+              d["material"] = s.materials[l.material].name;
+              d["bottom_m"] = l.bottom;
+              d["thickness_m"] = l.thickness;
+              d["particles"] = l.count;
+              d["bonded"] = l.bonded;
+              d["barrier"] = l.barrier;
+              layers.append(d);
+            }
+            py::dict c;
+            c["mode"] = modes[static_cast<int>(s.cover.movement)];
+            c["width_m"] = s.cover.width;
+            c["movement_width_m"] = s.cover.movement_width;
+            c["movement_m"] = s.cover.movement_end;
+            c["surcharge_kPa"] = 1e-3 * s.cover.surcharge_Pa;
+            c["layers"] = layers;
+            return std::move(c);
+          },
+          "The [cover] as generated (mode, widths, surcharge, layers bottom-up), or None.")
       .def_property_readonly("stages",
                              [](const spec::Scenario& s) {
                                std::vector<std::string> n;
@@ -261,6 +296,35 @@ PYBIND11_MODULE(claydem, m) {
       py::arg("vtk_every") = 0,
       "Runs a whole scenario (stages or [lab]) like `claydem run` and returns its summary.json "
       "as a dict; the results folder is `out`; vtk_every > 0 writes ParaView frames.");
+
+  m.def(
+      "read_study",
+      [](const std::string& path) {
+        const spec::StudySpec st = io::read_study_file(path);
+        py::list points;
+        for (size_t p = 0; p < st.points(); ++p) {
+          py::dict d;
+          py::dict values;
+          const std::vector<size_t> idx = st.point(p);
+          for (size_t a = 0; a < st.axes.size(); ++a)
+            values[py::str(st.axes[a].key)] = st.axes[a].values[idx[a]];
+          d["values"] = values;
+          d["overrides"] = st.run_overrides(p);
+          points.append(d);
+        }
+        py::dict out;
+        out["file"] = st.file;
+        out["scenario"] = st.scenario;
+        out["seeds"] = st.seeds;
+        out["outputs"] = st.outputs;
+        out["points"] = points;
+        return out;
+      },
+      py::arg("path"),
+      "Reads and validates a design study file (docs/study.md; every grid point's scenario is "
+      "read too): its scenario, seeds, outputs and grid points, each with its axis values and "
+      "the --set overrides of its runs. One run of the study in Python: "
+      "run(read_scenario(s['scenario'], seed, s['points'][k]['overrides']), out).");
 
   m.def(
       "barrier_flow",

@@ -162,3 +162,31 @@ def test_barrier_flow_matches_the_cubic_law_for_a_through_crack():
     assert r["head"].shape == (20, 240)
     intact = claydem.barrier_flow((-3.0, 0.3, 3.0, 0.8), 240, 20, k, {k_: np.array([]) for k_ in crack})
     assert abs(intact["k_eq"] - k) < 0.01 * k
+
+
+def test_a_cover_scenario_is_generated_and_read_back(src):
+    sc = claydem.read_scenario(os.path.join(src, "scenarios", "cover_trough_small.toml"),
+                               overrides={"cover.layer.clay.thickness_m": 0.6})
+    assert sc.stages == ["settle", "settlement"]
+    assert len(sc.walls) == 45 and sc.walls[1] == "trough_000"
+    c = sc.cover
+    assert c["mode"] == "trough" and c["movement_width_m"] == 2.0
+    assert [l["name"] for l in c["layers"]] == ["sand", "clay", "topsoil"]
+    clay = c["layers"][1]
+    assert clay["barrier"] and clay["bonded"] and clay["thickness_m"] == 0.6
+    assert abs(c["layers"][2]["bottom_m"] - 0.9) < 1e-12
+    assert "cover.layer.clay.thickness_m=0.6" in sc.title  # a varied scenario says so
+    assert demo(src).cover is None
+
+
+def test_one_run_of_a_study(src, tmp_path):
+    st = claydem.read_study(os.path.join(src, "tests", "data", "study", "demo_grid.toml"))
+    assert len(st["points"]) >= 2
+    p = st["points"][1]
+    sc = claydem.read_scenario(st["scenario"], seed=st["seeds"][0], overrides=p["overrides"])
+    s = claydem.run(sc, str(tmp_path / "one"), threads=1)
+    assert s["overrides"] == p["overrides"]
+    assert p["values"] == {"stage.settle.max_steps": 600, "stage.lift.max_steps": 400}
+    assert p["overrides"] == ["stage.settle.max_steps=600", "stage.lift.max_steps=400"]
+    with pytest.raises(claydem.InputError):
+        claydem.read_study(os.path.join(src, "tests", "data", "study", "bad", "no_axis.toml"))

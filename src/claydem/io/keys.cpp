@@ -347,6 +347,9 @@ constexpr KeySpec kKeys[] = {
   {"study", "outputs", T::kNameList, true, 0, 0, false, false, 0, "",
    "summary.json keys collected from each run (a dotted path into objects and arrays, e.g. "
    "walls.1.force_N.1); a missing or non-number value is an empty cell."},
+  {"study", "set", T::kNameList, false, 0, 0, false, false, 0, "[]",
+   "--set KEY=VALUE overrides of the scenario for every run of the study, before the axes' "
+   "values (e.g. [\"cover.movement_m=0.16\"])."},
   {"study", "chart", T::kNameList, false, 0, 0, false, false, 0, "all outputs",
    "Outputs drawn in the design charts (each one of the outputs)."},
   {"study.axis", "key", T::kString, true, 0, 0, false, false, 0, "",

@@ -89,9 +89,15 @@ StudySpec read_study_file(const std::string& path) {
       fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(path).parent_path() / rel;
   if (!fs::is_regular_file(sp)) s.fail("scenario", "no such file: " + sp.string());
   st.scenario = sp.lexically_normal().string();
+  if (s.has("set")) {
+    st.sets = s.name_list("set");
+    for (const auto& o : st.sets)
+      if (o.find('=') == std::string::npos || o.front() == '=')
+        s.fail("set", "\"" + o + "\" is not KEY=VALUE");
+  }
   Scenario sc;
   try {
-    sc = read_scenario_file(st.scenario);
+    sc = read_scenario_file(st.scenario, std::nullopt, st.sets);
   } catch (const InputError& e) {
     s.fail("scenario", std::string("the scenario is not valid: ") + e.what());
   }
@@ -147,7 +153,7 @@ StudySpec read_study_file(const std::string& path) {
   // every grid point, read once (with the first seed): nothing runs before all of them read
   for (size_t p = 0; p < st.points(); ++p) {
     try {
-      read_scenario_file(st.scenario, st.seeds[0], st.overrides(p));
+      read_scenario_file(st.scenario, st.seeds[0], st.run_overrides(p));
     } catch (const InputError& e) {
       const int a = axis_named(st, p, e.what());
       std::string point;

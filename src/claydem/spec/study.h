@@ -26,6 +26,7 @@ struct StudySpec {
   std::vector<std::string> outputs;  // summary.json keys (dotted paths) collected per run
   std::vector<std::string> chart;    // outputs drawn in the design charts
   std::vector<StudyAxisSpec> axes;   // one to three
+  std::vector<std::string> sets;     // --set KEY=VALUE of every run, before the axes' values
 
   size_t points() const {
     size_t n = 1;
@@ -42,7 +43,13 @@ struct StudySpec {
     }
     return idx;
   }
-  // The --set KEY=VALUE arguments of grid point p.
+  // The --set KEY=VALUE arguments of a run at grid point p: the study's own, then the axes'.
+  std::vector<std::string> run_overrides(size_t p) const {
+    std::vector<std::string> out = sets;
+    for (auto& o : overrides(p)) out.push_back(std::move(o));
+    return out;
+  }
+  // The axes' --set KEY=VALUE arguments of grid point p (one per axis, in axis order).
   std::vector<std::string> overrides(size_t p) const {
     const std::vector<size_t> idx = point(p);
     std::vector<std::string> out;

@@ -85,7 +85,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
     r.name = run_name(st, k);
     r.seed = st.seeds[k % st.seeds.size()];
     r.outputs.assign(st.outputs.size(), kNaN);
-    const std::vector<std::string> ov = st.overrides(k / st.seeds.size());
+    const std::vector<std::string> ov = st.run_overrides(k / st.seeds.size());
     const fs::path dir = out / "runs" / r.name;
     if (stop) {
       r.status = "skipped";
@@ -111,6 +111,11 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
       for (size_t o = 0; o < st.outputs.size(); ++o)
         r.outputs[o] = output_value(summary, st.outputs[o]);
     } catch (const lab::RunError& e) {
+      r.status = "failed";
+      r.error = e.what();
+    } catch (const spec::InputError& e) {
+      // every grid point's scenario was read before the runs: what it refuses now is its
+      // generation (an ERDF porosity a thin layer cannot reach), this run's alone
       r.status = "failed";
       r.error = e.what();
     } catch (const lab::Interrupted& e) {
@@ -189,6 +194,7 @@ StudyReport run_study(const spec::StudySpec& st, const StudyOptions& opt) {
                           {"study_file", st.file},
                           {"scenario", st.scenario},
                           {"axes", axes},
+                          {"set", st.sets},
                           {"seeds", st.seeds},
                           {"seeds_from_scenario", st.own_seed},
                           {"outputs", st.outputs},

@@ -217,7 +217,9 @@ std::vector<std::string> draw_charts(const spec::StudySpec& st,
     if (!any) continue;
     for (size_t i2 = 0; i2 < n2; ++i2) {
       io::Plot plot;
-      plot.title = out + " (mean over " + std::to_string(st.seeds.size()) + " seeds)";
+      plot.title = st.seeds.size() == 1
+                       ? out + " (seed " + std::to_string(st.seeds[0]) + ")"
+                       : out + " (mean over " + std::to_string(st.seeds.size()) + " seeds)";
       std::string file = "chart_" + safe(out);
       if (na > 2) {
         plot.title += ", " + st.axes[2].key + " = " + st.axes[2].text[i2];
