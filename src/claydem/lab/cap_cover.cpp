@@ -274,6 +274,7 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
       {"first_crack_mode", fc ? json(fc->tensile ? "tensile" : "shear") : json(nullptr)},
       {"first_crack_x_m", fc ? json(fc->x) : json(nullptr)},
       {"first_crack_place", fc ? json(place(fc->x)) : json(nullptr)},
+      {"first_crack_offset_ratio", fc ? json(std::abs(fc->x) / (0.5 * w)) : json(nullptr)},
       {"first_crack_y_m", fc ? json(fc->y) : json(nullptr)},
       // the face of the clay its earliest failure is nearer to, and its depth from the top
       {"first_crack_face",
