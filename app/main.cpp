@@ -116,7 +116,9 @@ int main(int argc, char** argv) {
   int cal_threads = 0;
   bool cal_quiet = false;
   CLI::App* cal = app.add_subcommand(
-      "calibrate", "find micro parameters that reproduce macro targets (docs/calibration.md)");
+      "calibrate",
+      "find micro parameters that reproduce macro targets ([lab] scenario), or back-analyse "
+      "a stage scenario's --set keys (docs/calibration.md)");
   cal->add_option("targets", cal_path, "calibration targets file (TOML)")->required();
   cal->add_option("--out", cal_out, "results folder (default results/<targets file name>)");
   cal->add_option("--threads", cal_threads, "OpenMP threads (default: all cores)")

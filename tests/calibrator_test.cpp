@@ -212,4 +212,32 @@ TEST(Calibrator, BadInput) {
                std::invalid_argument);
 }
 
+// A target with a scale: the misfit is ((f - value) / scale)^2, so a target of 0 can be
+// fitted (a crack's offset from the axis), and tolerance is on |f - value| / scale.
+TEST(Calibrator, AScaledTargetMayBeZero) {
+  Target rel{"a", 2.0, 1.0, 0.1, ""};
+  Target sc{"b", 0.0, 3.0, 0.2, ""};
+  sc.scale = 0.5;
+  EXPECT_DOUBLE_EQ(target_error(rel, 2.5), 0.25);
+  EXPECT_DOUBLE_EQ(target_error(sc, 0.25), 0.5);
+  EXPECT_DOUBLE_EQ(target_error(sc, -0.1), -0.2);
+  // J = 1 x 0.25^2 + 3 x 0.5^2
+  EXPECT_DOUBLE_EQ(objective({rel, sc}, {{"a", 2.5}, {"b", 0.25}}), 0.0625 + 0.75);
+  // the same target without its scale is refused (the misfit would be relative to 0)
+  Target zero = sc;
+  zero.scale = 0.0;
+  const std::vector<FreeParameter> free{{"x", 0.1, 10.0, 3.0}};
+  auto model = [](const std::vector<double>& x) { return Figures{{"b", x[0] - 1.0}}; };
+  EXPECT_THROW(calibrate(free, {zero}, model, Options{}), std::invalid_argument);
+  // with it, the search finds x = 1, where the figure is 0, within the tolerance
+  Options opt;
+  opt.max_evaluations = 40;
+  const Result r = calibrate(free, {sc}, model, opt);
+  ASSERT_TRUE(r.all_met) << r.stop_reason;
+  const Evaluation& b = r.evaluations[r.best];
+  EXPECT_LE(std::abs(b.params[0] - 1.0), 0.2 * 0.5);
+  EXPECT_DOUBLE_EQ(r.targets[0].relative_error, (b.params[0] - 1.0) / 0.5);
+  EXPECT_TRUE(r.targets[0].met);
+}
+
 }  // namespace

@@ -8,12 +8,16 @@
 
 namespace claydem::calibrate {
 
+double target_error(const Target& t, double f) {
+  return t.scale > 0.0 ? (f - t.value) / t.scale : (f - t.value) / t.value;
+}
+
 double objective(const std::vector<Target>& targets, const Figures& f) {
   double j = 0.0;
   for (const auto& t : targets) {
     const auto it = f.find(t.name);
     if (it == f.end() || !std::isfinite(it->second)) return HUGE_VAL;
-    const double e = (it->second - t.value) / t.value;
+    const double e = target_error(t, it->second);
     j += t.weight * e * e;
   }
   return j;
@@ -50,7 +54,7 @@ struct Run {
   bool all_met(const Figures& f) const {
     for (const auto& t : targets) {
       const auto it = f.find(t.name);
-      if (it == f.end() || !(std::abs((it->second - t.value) / t.value) <= t.tolerance))
+      if (it == f.end() || !(std::abs(target_error(t, it->second)) <= t.tolerance))
         return false;  // (a NaN figure, from a failed evaluation, is not met)
     }
     return true;
@@ -104,9 +108,9 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
       throw std::invalid_argument("calibrate: parameter '" + p.name + "' needs bounds 0 < lo < hi");
   std::vector<int> prop(targets.size(), -1);
   for (size_t t = 0; t < targets.size(); ++t) {
-    if (targets[t].value == 0.0)
+    if (targets[t].value == 0.0 && !(targets[t].scale > 0.0))
       throw std::invalid_argument("calibrate: target '" + targets[t].name +
-                                  "' is 0; the misfit is relative");
+                                  "' is 0; the misfit is relative (give a scale)");
     if (targets[t].proportional_to.empty()) continue;
     for (size_t k = 0; k < free.size(); ++k)
       if (free[k].name == targets[t].proportional_to) prop[t] = static_cast<int>(k);
@@ -252,7 +256,7 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
     o.name = targets[t].name;
     o.target = targets[t].value;
     o.achieved = b.figures.at(o.name);
-    o.relative_error = (o.achieved - o.target) / o.target;
+    o.relative_error = target_error(targets[t], o.achieved);
     o.tolerance = targets[t].tolerance;
     o.met = std::abs(o.relative_error) <= o.tolerance;
     if (!o.met) {

@@ -2,6 +2,8 @@
 //
 // The calibrator knows nothing of DEM: it minimises the weighted squared relative misfit
 //   J(x) = sum_t w_t ((f_t(x) - target_t) / target_t)^2
+// (a target with a scale s > 0 contributes w_t ((f_t(x) - target_t) / s)^2 instead: one
+// whose value may be 0, as a crack's offset from the axis)
 // of a model f (a callback: parameters -> figures) over bounded free parameters, in two
 // phases:
 //   1. structure: the paper's known proportionalities are used first -- a figure that
@@ -34,9 +36,9 @@ struct FreeParameter {
 
 struct Target {
   std::string name;    // a figure the model returns
-  double value = 0.0;  // != 0
+  double value = 0.0;  // != 0 (unless scale > 0)
   double weight = 1.0;
-  double tolerance = 0.05;  // relative
+  double tolerance = 0.05;  // relative (with a scale: of |f - value| / scale)
   // the free parameter this figure is proportional to (structure phase), or "" for none
   std::string proportional_to;
   // the figure is an angle in degrees whose tangent (not the angle) is taken as
@@ -44,7 +46,13 @@ struct Target {
   // first-order model only (phi does not vanish with mu); the rounds of the structure
   // phase, then the search, correct it.
   bool tangent = false;
+  // > 0: the error is (f - value) / scale instead of (f - value) / value (0: relative)
+  double scale = 0.0;
 };
+
+// The error of figure f against target t: (f - value) / value, or (f - value) / scale; the
+// misfit sums weight x error^2, a target is met where |error| <= tolerance.
+double target_error(const Target& t, double f);
 
 // The factor the structure phase (and the refinement on fresh samples) applies to the
 // parameter a target is proportional to, from the figure got: target / got, or the ratio
@@ -75,6 +83,7 @@ struct Evaluation {
 
 struct TargetOutcome {
   std::string name;
+  // relative_error: target_error (the error of a target with a scale is scaled, not relative)
   double target = 0.0, achieved = 0.0, relative_error = 0.0, tolerance = 0.0;
   bool met = false;
   std::string why;  // for an unmet target
@@ -101,8 +110,8 @@ struct Options {
 
 double objective(const std::vector<Target>& targets, const Figures& f);
 
-// Throws std::invalid_argument for bad bounds, a zero target, a proportional_to naming
-// no free parameter, or a target the model does not return.
+// Throws std::invalid_argument for bad bounds, a zero target without a scale, a proportional_to
+// naming no free parameter, or a target the model does not return.
 Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Target>& targets,
                  const Model& model, const Options& opt);
 

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "claydem/calibrate/calibrator.h"
+#include "claydem/calibrate/scenario_calibration.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/plot_png.h"
 #include "claydem/io/scenario_reader.h"
@@ -204,6 +205,7 @@ struct ReleaseWorkers {
 }  // namespace
 
 lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
+  if (spec.stage) return run_scenario_calibration(spec, opt);  // a back-analysis
   if (ranks().rank > 0) return calibration_worker(spec, opt);
   const ReleaseWorkers release;
   const auto t0 = std::chrono::steady_clock::now();

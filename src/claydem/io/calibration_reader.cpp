@@ -1,15 +1,178 @@
 // claydem::io::read_calibration_file (io/scenario_reader.h): a calibration targets file and
-// the [lab] scenario it names, every key checked like a scenario's.
+// the scenario it names, every key checked like a scenario's. The scenario decides the mode:
+// a [lab] scenario (micro parameters of a material and pair), or a stage scenario ([[stage]]
+// list or [cover]): a back-analysis whose free parameters are --set addresses and whose
+// targets are summary.json keys; its scenario is read at the start point and at both
+// corners of the bounds before anything runs.
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
+#include "claydem/io/override_text.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/toml_section.h"
 
 namespace claydem::io {
 
 using namespace toml_read;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kStageKeys = "scenario, seeds, set, max_evaluations";
+const char* const kLabKeys = "scenario, material, pair, max_evaluations, check_seeds";
+
+// A summary.json key (a dotted path) or a --set address: letters, digits, '_', '-' and
+// '.' between parts (no comma: they head the columns of evaluations.csv).
+bool dotted_path(const std::string& p) {
+  if (p.empty() || p.front() == '.' || p.back() == '.' || p.find("..") != std::string::npos)
+    return false;
+  for (char ch : p)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
+      return false;
+  return true;
+}
+
+// The rest of a targets file whose scenario is a stage scenario: [calibration]'s stage keys,
+// the [[target]] summary keys, the [[free]] --set addresses, then the scenario read at the
+// start point and at both corners of the bounds.
+void read_stage_mode(const std::string& path, toml::table& root, Section& top, toml::table& ct,
+                     const fs::path& sp, CalibrationSpec& c) {
+  // `seeds = []` is the default: taken out before the keys are read
+  if (const toml::array* a = ct.get_as<toml::array>("seeds"); a && a->empty()) ct.erase("seeds");
+  Section s(path, ct, "calibration", "calibration");
+  s.string("scenario");
+  const int cal_line = s.table_line();
+  for (const char* k : {"material", "pair", "check_seeds"})
+    if (s.has(k))
+      s.fail(k, "applies to a [lab] scenario only; " + sp.string() +
+                    " is a stage scenario (a back-analysis of its --set keys): allowed keys " +
+                    kStageKeys);
+  c.stage = true;
+  c.max_evaluations = s.integer("max_evaluations");
+  if (s.has("set")) {
+    c.sets = s.name_list("set");
+    for (const auto& o : c.sets)
+      if (o.find('=') == std::string::npos || o.front() == '=')
+        s.fail("set", "\"" + o + "\" is not KEY=VALUE");
+  }
+  try {
+    c.scenario = read_scenario_file(sp.lexically_normal().string(), std::nullopt, c.sets);
+  } catch (const InputError& e) {
+    s.fail(c.sets.empty() ? "scenario" : "set",
+           std::string("the scenario refuses it: ") + e.what());
+  }
+  if (c.scenario.lab.enabled) s.fail("set", "makes the scenario a [lab] scenario");
+  if (c.scenario.stages.empty())
+    s.fail("scenario", "neither a [lab] scenario nor a stage scenario: no [[stage]] or [cover]");
+  if (s.has("seeds")) {
+    for (int64_t v : s.integer_list("seeds")) {
+      if (std::find(c.seeds.begin(), c.seeds.end(), static_cast<uint64_t>(v)) != c.seeds.end())
+        s.fail("seeds", "seed " + std::to_string(v) + " given twice");
+      c.seeds.push_back(static_cast<uint64_t>(v));
+    }
+  }
+  if (c.seeds.empty()) {
+    c.seeds = {c.scenario.seed};
+    c.own_seed = true;
+  }
+  c.check_seeds.clear();
+  s.finish();
+
+  if (!root.get("target")) top.fail_at(1, "missing required section [[target]]");
+  each_table(top, root, "target", "target", [&](Section& t, const toml::table&, size_t) {
+    CalibrationTargetSpec x;
+    x.line = t.table_line();
+    x.quantity = t.string("quantity");
+    if (!dotted_path(x.quantity))
+      t.fail("quantity",
+             "not a summary.json key; allowed: a dotted path into its objects and arrays "
+             "(letters, digits, _ and -), e.g. final_load_kPa, walls.1.displacement_m.1");
+    x.value = t.number("value");
+    x.weight = t.number("weight");
+    x.tolerance = t.number("tolerance");
+    if (const auto sc = t.opt_number("scale")) x.scale = *sc;
+    if (x.value == 0.0 && !(x.scale > 0.0))
+      t.fail("value",
+             "is 0 and the misfit is relative; allowed: a value other than 0, or give scale "
+             "(the misfit is then ((f - value) / scale)^2)");
+    for (const auto& o : c.targets)
+      if (o.quantity == x.quantity) t.fail("quantity", "given twice");
+    c.targets.push_back(x);
+  });
+  if (!root.get("free")) top.fail_at(1, "missing required section [[free]]");
+  each_table(top, root, "free", "free", [&](Section& f, const toml::table& ft, size_t k) {
+    CalibrationFreeSpec x;
+    x.line = f.table_line();
+    x.parameter = f.string("parameter");
+    if (!dotted_path(x.parameter))
+      f.fail("parameter",
+             "not a --set address; allowed: dotted keys of the scenario (an array of tables' "
+             "entry by its name or index), e.g. cover.layer.sand.thickness_m");
+    if (x.parameter == "simulation.seed")
+      f.fail("parameter", "the seed is not a free parameter: give [calibration] seeds = [...]");
+    for (const auto& o : c.sets)
+      if (o.compare(0, x.parameter.size() + 1, x.parameter + "=") == 0)
+        f.fail("parameter", "fixed by [calibration] set (\"" + o + "\"); allowed: a key not set");
+    if (const toml::node* lo = ft.get("lo"); lo && lo->is_number() && !(as_double(*lo) > 0.0))
+      f.fail("lo",
+             "must be > 0: a free parameter is searched in the logarithm of its value; "
+             "allowed (0, 1e+15]");
+    x.lo = f.number("lo");
+    x.hi = f.number("hi");
+    if (!(x.hi > x.lo)) f.fail("hi", "must be above lo = " + fmt(x.lo));
+    if (!f.has("start"))
+      f.fail_at(f.table_line(), "missing required key 'free[" + std::to_string(k) +
+                                    "].start' (a stage scenario's calibration starts from it; "
+                                    "allowed [lo, hi] = [" +
+                                    fmt(x.lo) + ", " + fmt(x.hi) + "])");
+    x.start = f.number("start");
+    if (!(x.start >= x.lo && x.start <= x.hi))
+      f.fail("start",
+             "outside the bounds; allowed [lo, hi] = [" + fmt(x.lo) + ", " + fmt(x.hi) + "]");
+    for (const auto& o : c.free)
+      if (o.parameter == x.parameter) f.fail("parameter", "given twice");
+    c.free.push_back(x);
+  });
+  top.finish();
+
+  // the scenario at the start point and at both corners of the bounds, before any run
+  const std::string scen = c.scenario.file;
+  for (const char* which : {"start", "lo", "hi"}) {
+    std::vector<double> x;
+    for (const auto& f : c.free)
+      x.push_back(which[0] == 's' ? f.start : which[0] == 'l' ? f.lo : f.hi);
+    const std::vector<std::string> ov = calibration_overrides(c, x);
+    try {
+      read_scenario_file(scen, c.seeds[0], ov);
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      int named = -1;
+      for (size_t k = 0; k < c.free.size(); ++k)
+        if (msg.find(std::string(kOverridePrefix) + c.free[k].parameter + "=") != std::string::npos)
+          named = static_cast<int>(k);
+      if (named < 0 && c.free.size() == 1) named = 0;
+      const std::string point =
+          std::string(which[0] == 's' ? "the start point" : "the corner of ") +
+          (which[0] == 's' ? "" : std::string("all ") + which);
+      if (named >= 0) {
+        const CalibrationFreeSpec& f = c.free[named];
+        throw InputError(path + ":" + std::to_string(f.line) + ": free[" + std::to_string(named) +
+                         "] parameter = \"" + f.parameter + "\", " + which + " " +
+                         override_number(x[named]) + " (" + point +
+                         "): the scenario refuses it: " + msg);
+      }
+      std::string all;
+      for (size_t k = c.sets.size(); k < ov.size(); ++k) all += (all.empty() ? "" : ", ") + ov[k];
+      throw InputError(path + ":" + std::to_string(cal_line) + ": " + point + " (" + all +
+                       "): the scenario refuses it: " + msg);
+    }
+  }
+}
+
+}  // namespace
 
 CalibrationSpec read_calibration_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -32,12 +195,22 @@ CalibrationSpec read_calibration_file(const std::string& path) {
   {
     Section s(path, *n->as_table(), "calibration", "calibration");
     const std::string rel = s.string("scenario");
-    namespace fs = std::filesystem;
     const fs::path sp =
         fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(path).parent_path() / rel;
     if (!fs::exists(sp)) s.fail("scenario", "no such file: " + sp.string());
     c.scenario = read_scenario_file(sp.string());
-    if (!c.scenario.lab.enabled) s.fail("scenario", "not a [lab] scenario: nothing to measure");
+    if (!c.scenario.lab.enabled) {  // a stage scenario: a back-analysis
+      read_stage_mode(path, root, top, *root.get_as<toml::table>("calibration"), sp, c);
+      return c;
+    }
+    for (const char* k : {"seeds", "set"})
+      if (s.has(k))
+        s.fail(k, "applies to a stage scenario only (a back-analysis); " + sp.string() +
+                      " is a [lab] scenario: allowed keys " + kLabKeys);
+    if (!s.has("material"))
+      s.fail_at(s.table_line(),
+                "missing required key 'calibration.material' ([lab] scenario: material whose "
+                "kn, ks (and mu) are calibrated)");
     c.material = material_index(c.scenario, s, "material", s.string("material"));
     auto names = s.string_list("pair", 2);
     if (names.empty())
@@ -61,6 +234,9 @@ CalibrationSpec read_calibration_file(const std::string& path) {
   if (!root.get("target")) top.fail_at(1, "missing required section [[target]]");
   each_table(top, root, "target", "target", [&](Section& s, const toml::table&, size_t) {
     CalibrationTargetSpec t;
+    t.line = s.table_line();
+    if (s.has("scale"))
+      s.fail("scale", "applies to a stage scenario only; a [lab] calibration's misfit is relative");
     t.quantity = s.string("quantity");
     bool measurable = false;
     if (t.quantity == "young_modulus_MPa" || t.quantity == "poisson_ratio" ||
@@ -93,6 +269,11 @@ CalibrationSpec read_calibration_file(const std::string& path) {
   if (!root.get("free")) top.fail_at(1, "missing required section [[free]]");
   each_table(top, root, "free", "free", [&](Section& s, const toml::table&, size_t) {
     CalibrationFreeSpec f;
+    f.line = s.table_line();
+    if (s.has("start"))
+      s.fail("start",
+             "applies to a stage scenario only; a [lab] calibration starts from the "
+             "scenario's values");
     f.parameter = s.string("parameter");
     static const char* const kFree[] = {"kn",
                                         "ks",

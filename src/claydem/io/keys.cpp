@@ -40,9 +40,10 @@ constexpr SectionSpec kSections[] = {
    "stabilise_steps)."},
   {"calibration", false, true, "Calibration targets file (claydem calibrate FILE, "
    "docs/calibration.md), not a scenario: the lab scenario whose micro parameters are "
-   "calibrated, and the search settings."},
+   "calibrated, or a stage scenario ([[stage]] or [cover]) whose --set keys are "
+   "back-analysed, and the search settings."},
   {"target", true, true, "Calibration targets file: a macro figure to reach."},
-  {"free", true, true, "Calibration targets file: a free micro parameter and its bounds."},
+  {"free", true, true, "Calibration targets file: a free parameter and its bounds."},
   {"study", false, true, "Design study file (claydem study FILE, docs/study.md), not a scenario: "
    "the stage scenario run over the grid of the [[study.axis]] values and over seeds, and the "
    "summary.json keys collected."},
@@ -317,28 +318,49 @@ constexpr KeySpec kKeys[] = {
    "The layer analysed as the barrier (cracks, tightness); default: the one bonded layer."},
   // calibration targets file
   {"calibration", "scenario", T::kString, true, 0, 0, false, false, 0, "",
-   "The [lab] scenario (path relative to this file): sample recipe and tests."},
-  {"calibration", "material", T::kString, true, 0, 0, false, false, 0, "",
-   "Material whose kn, ks (and mu) are calibrated."},
+   "The scenario (path relative to this file): a [lab] scenario (sample recipe and tests), or "
+   "a stage scenario ([[stage]] list or [cover]: a back-analysis of its --set keys)."},
+  {"calibration", "material", T::kString, false, 0, 0, false, false, 0, "",
+   "[lab] scenario (required there): material whose kn, ks (and mu) are calibrated."},
   {"calibration", "pair", T::kStringList, false, 0, 0, false, false, 0, "[material, material]",
-   "Pair whose a_n, a_s (and mu) are calibrated."},
+   "[lab] scenario: pair whose a_n, a_s (and mu) are calibrated."},
   {"calibration", "max_evaluations", T::kInteger, false, 1, 10000, false, false, 30, "30",
-   "Most lab series run by the search (each: the scenario's tests on the one sample)."},
+   "Most evaluations run by the search (a [lab] scenario: its tests on the one sample; a stage "
+   "scenario: a run of each seed)."},
   {"calibration", "check_seeds", T::kIntegerList, false, 1, 9.0e15, false, false, 0, "[2, 3, 4]",
-   "Fresh samples (seeds) on which the calibrated parameters are checked at the end."},
+   "[lab] scenario: fresh samples (seeds) on which the calibrated parameters are checked at "
+   "the end."},
+  {"calibration", "seeds", T::kIntegerList, false, 0, 9.0e15, false, false, 0,
+   "[] (the scenario's)",
+   "Stage scenario: distinct seeds; every evaluation runs each, its figures are the means over "
+   "them ([] or none: the scenario's own seed)."},
+  {"calibration", "set", T::kNameList, false, 0, 0, false, false, 0, "[]",
+   "Stage scenario: --set KEY=VALUE overrides of every run, before the free parameters' values "
+   "(e.g. [\"cap_cover.frame_every_m=0.0\"])."},
   {"target", "quantity", T::kString, true, 0, 0, false, false, 0, "",
    "A lab summary figure: young_modulus_MPa, poisson_ratio, peak_stress_kPa, "
-   "tensile_strength_kPa, brazilian_tensile_strength_kPa, cohesion_kPa, friction_angle_deg."},
-  {"target", "value", T::kNumber, true, -1e12, 1e12, false, false, 0, "", "Target value (not 0)."},
+   "tensile_strength_kPa, brazilian_tensile_strength_kPa, cohesion_kPa, friction_angle_deg; "
+   "a stage scenario: a summary.json key (a dotted path into objects and arrays, e.g. "
+   "walls.1.displacement_m.1) whose value is a number."},
+  {"target", "value", T::kNumber, true, -1e12, 1e12, false, false, 0, "",
+   "Target value (not 0, unless scale is given)."},
   {"target", "weight", T::kNumber, false, 0, 1e6, true, false, 1.0, "1", "Weight in the misfit."},
   {"target", "tolerance", T::kNumber, false, 0, 10, true, false, 0.05, "0.05",
-   "Relative tolerance: the target is met within it."},
+   "Relative tolerance: the target is met within it (with scale: abs(f - value) / scale within "
+   "it)."},
+  {"target", "scale", T::kNumber, false, 0, 1e12, true, false, 0, "none (relative)",
+   "Stage scenario: the misfit is ((f - value) / scale)^2 instead of relative; needed when "
+   "value = 0."},
   {"free", "parameter", T::kString, true, 0, 0, false, false, 0, "",
    "kn (ks follows at the scenario's ks/kn unless ks is free too), ks, an, as, mu, or one of "
    "the calibrated [[pair]]'s extended terms it switches on: rolling_friction, "
-   "rolling_stiffness, bond_range, flat_joint_radius."},
-  {"free", "lo", T::kNumber, true, 0, 1e15, true, false, 0, "", "Lower bound (> 0)."},
+   "rolling_stiffness, bond_range, flat_joint_radius; a stage scenario: a number key as --set "
+   "addresses it (e.g. cover.layer.sand.thickness_m)."},
+  {"free", "lo", T::kNumber, true, 0, 1e15, true, false, 0, "",
+   "Lower bound (> 0: searched in the logarithm of the value)."},
   {"free", "hi", T::kNumber, true, 0, 1e15, true, false, 0, "", "Upper bound (> lo)."},
+  {"free", "start", T::kNumber, false, 0, 1e15, true, false, 0, "",
+   "Stage scenario (required there): the first point, in [lo, hi]."},
   // design study file
   {"study", "scenario", T::kString, true, 0, 0, false, false, 0, "",
    "The stage scenario (path relative to this file) every run reads."},

@@ -182,24 +182,37 @@ struct Scenario {
   LabSpec lab;
 };
 
-// A calibration targets file (claydem calibrate; calibrate/run_calibration.h).
+// A calibration targets file (claydem calibrate; calibrate/run_calibration.h). Two modes,
+// decided by the scenario: a [lab] scenario (micro parameters: material, pair, check_seeds)
+// or a stage scenario (stage = true, a back-analysis, calibrate/scenario_calibration.h:
+// free parameters are --set addresses, targets summary.json keys, every evaluation runs
+// every seed).
 struct CalibrationTargetSpec {
-  std::string quantity;  // a lab summary key
+  std::string quantity;  // a lab summary key; stage mode: a summary.json key (dotted path)
   double value = 0.0, weight = 1.0, tolerance = 0.05;
+  double scale = 0.0;  // stage mode: > 0: misfit ((f - value) / scale)^2; 0: relative
+  int line = 0;        // line of its [[target]] table (messages)
 };
 struct CalibrationFreeSpec {
-  std::string parameter;  // kn, ks, an, as, mu
+  std::string parameter;  // kn, ks, an, as, mu, ...; stage mode: a --set address of a number
   double lo = 0.0, hi = 0.0;
+  double start = 0.0;  // stage mode: the first point (in [lo, hi]); lab: the scenario's value
+  int line = 0;        // line of its [[free]] table (messages)
 };
 struct CalibrationSpec {
   std::string file;
-  Scenario scenario;      // the [lab] scenario
+  Scenario scenario;      // the [lab] scenario; stage mode: the stage scenario with `sets`
   int32_t material = -1;  // kn, ks, mu of this material
   int32_t pair = -1;      // index into scenario.pairs (a_n, a_s, mu), -1: none
   int64_t max_evaluations = 30;
   std::vector<uint64_t> check_seeds{2, 3, 4};
   std::vector<CalibrationTargetSpec> targets;
   std::vector<CalibrationFreeSpec> free;
+  // stage mode (a back-analysis of a [[stage]] or [cover] scenario)
+  bool stage = false;
+  std::vector<uint64_t> seeds;    // every evaluation runs each (never empty in stage mode)
+  bool own_seed = false;          // no seeds in the file: the scenario's own seed
+  std::vector<std::string> sets;  // --set KEY=VALUE of every run, before the free values
 };
 
 }  // namespace claydem::spec

@@ -1,0 +1,610 @@
+#include "claydem/calibrate/scenario_calibration.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "claydem/calibrate/calibrator.h"
+#include "claydem/calibrate/distributed.h"
+#include "claydem/core/version.h"
+#include "claydem/io/number_text.h"
+#include "claydem/io/output_dir.h"
+#include "claydem/io/override_text.h"
+#include "claydem/io/plot_png.h"
+#include "claydem/io/scenario_reader.h"
+#include "claydem/lab/stage_run.h"
+
+namespace claydem::calibrate {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// One seed's run of one evaluation: its figure for each target (NaN where its summary.json
+// has no number there), or why it failed.
+struct SeedRun {
+  uint64_t seed = 0;
+  std::vector<double> figures;
+  std::string error;  // "" when the run ended
+};
+
+json seed_to_json(const SeedRun& r) {
+  json f = json::array();
+  for (double v : r.figures) f.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+  return {{"seed", r.seed}, {"figures", f}, {"error", r.error}};
+}
+SeedRun seed_from_json(const json& j) {
+  SeedRun r;
+  r.seed = j["seed"].get<uint64_t>();
+  for (const auto& v : j["figures"]) r.figures.push_back(v.is_number() ? v.get<double>() : NAN);
+  r.error = j["error"].get<std::string>();
+  return r;
+}
+
+// The number at a dotted path of a summary.json (objects by key, arrays by index), or NaN.
+double summary_value(const json& summary, const std::string& path) {
+  const json* n = &summary;
+  for (size_t a = 0; a <= path.size();) {
+    const size_t b = std::min(path.find('.', a), path.size());
+    const std::string part = path.substr(a, b - a);
+    a = b + 1;
+    if (n->is_object() && n->contains(part)) {
+      n = &(*n)[part];
+    } else if (n->is_array() && !part.empty() && part.size() < 10 &&
+               part.find_first_not_of("0123456789") == std::string::npos &&
+               std::stoull(part) < n->size()) {
+      n = &(*n)[std::stoull(part)];
+    } else {
+      return NAN;
+    }
+    if (b == path.size()) break;
+  }
+  return n->is_number() ? n->get<double>() : NAN;
+}
+
+std::string seed_folder(uint64_t seed) {
+  return "seed_" + std::to_string(seed);
+}
+std::string eval_folder(int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "evaluations/eval_%03d", index);
+  return name;
+}
+
+// The seeds of this rank's share of one evaluation at x (seed k to rank k mod size), side
+// by side on the rank's threads; the other entries keep only their seed.
+std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vector<double>& x,
+                               const std::string& eval_dir, int rank, int size) {
+  const size_t ns = spec.seeds.size();
+  std::vector<size_t> mine;
+  for (size_t k = 0; k < ns; ++k)
+    if (static_cast<int>(k % size) == rank) mine.push_back(k);
+  std::vector<SeedRun> out(ns);
+  for (size_t k = 0; k < ns; ++k) out[k].seed = spec.seeds[k];
+  std::vector<std::exception_ptr> errors(mine.size());
+  const std::vector<std::string> ov = io::calibration_overrides(spec, x);
+  auto one = [&](size_t m) {
+    SeedRun& r = out[mine[m]];
+    r.figures.assign(spec.targets.size(), NAN);
+    try {
+      const spec::Scenario sc = io::read_scenario_file(
+          spec.scenario.file, spec.own_seed ? std::nullopt : std::optional<uint64_t>(r.seed), ov);
+      lab::RunOptions ro;
+      ro.out_dir = (fs::path(eval_dir) / seed_folder(r.seed)).string();
+      ro.quiet = true;  // one progress line per evaluation instead
+      ro.threads = 0;   // the thread count is the calibration's
+      const lab::RunReport rep = lab::run_stages(sc, ro);
+      std::ifstream in(rep.summary_path);
+      const json summary = json::parse(in);
+      for (size_t t = 0; t < spec.targets.size(); ++t)
+        r.figures[t] = summary_value(summary, spec.targets[t].quantity);
+    } catch (const lab::RunError& e) {
+      r.error = e.what();
+    } catch (const spec::InputError& e) {
+      // every corner was read before the search: what is refused now is this run's
+      // generation (an ERDF porosity a thin layer cannot reach)
+      r.error = e.what();
+    } catch (...) {
+      errors[m] = std::current_exception();  // (a signal, I/O: not the candidate's failure)
+    }
+  };
+  const int outer =
+      std::max(1, std::min<int>(static_cast<int>(mine.size()), omp_get_max_threads()));
+  if (outer > 1) {
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(1);  // each run's engine on one thread
+#pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
+    for (size_t m = 0; m < mine.size(); ++m) one(m);
+    omp_set_max_active_levels(levels);
+  } else {
+    for (size_t m = 0; m < mine.size(); ++m) one(m);
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
+std::string csv_header(const spec::CalibrationSpec& spec) {
+  std::string h = "evaluation,phase";
+  for (const auto& p : spec.free) h += "," + p.parameter;
+  for (const auto& t : spec.targets) h += "," + t.quantity;
+  return h + ",objective";
+}
+std::string seeds_header(const spec::CalibrationSpec& spec) {
+  std::string h = "evaluation,seed";
+  for (const auto& p : spec.free) h += "," + p.parameter;
+  for (const auto& t : spec.targets) h += "," + t.quantity;
+  return h + ",error";
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  std::string c;
+  while (std::getline(ss, c, ',')) cells.push_back(c);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+// evaluations.csv of an earlier run of the same file: the calibrator's cache.
+std::vector<Evaluation> read_log(const std::string& path, const spec::CalibrationSpec& spec) {
+  std::ifstream in(path);
+  if (!in) throw spec::InputError(path + ": cannot open the evaluation log to resume from");
+  std::string line;
+  std::getline(in, line);
+  if (line != csv_header(spec))
+    throw spec::InputError(path + ":1: not the evaluation log of this calibration (header '" +
+                           line + "', expected '" + csv_header(spec) + "')");
+  const size_t nf = spec.free.size(), nt = spec.targets.size();
+  std::vector<Evaluation> out;
+  for (int ln = 2; std::getline(in, line); ++ln) {
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() != 3 + nf + nt)
+      throw spec::InputError(path + ":" + std::to_string(ln) + ": expected " +
+                             std::to_string(3 + nf + nt) + " fields");
+    Evaluation e;
+    try {
+      e.index = std::stoi(cells[0]);
+      e.phase = cells[1];
+      for (size_t k = 0; k < nf; ++k) e.params.push_back(std::stod(cells[2 + k]));
+      for (size_t k = 0; k < nt; ++k)
+        e.figures[spec.targets[k].quantity] = std::stod(cells[2 + nf + k]);
+    } catch (const std::exception&) {
+      throw spec::InputError(path + ":" + std::to_string(ln) + ": not a row of numbers: " + line);
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
+// evaluations_seeds.csv beside it (when there): every seed's figures, by evaluation index.
+std::map<int, std::vector<SeedRun>> read_seed_log(const fs::path& path,
+                                                  const spec::CalibrationSpec& spec) {
+  std::map<int, std::vector<SeedRun>> out;
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line) || line != seeds_header(spec)) return out;
+  const size_t nf = spec.free.size(), nt = spec.targets.size();
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() < 2 + nf + nt) continue;
+    try {
+      SeedRun r;
+      r.seed = std::stoull(cells[1]);
+      for (size_t k = 0; k < nt; ++k) r.figures.push_back(std::stod(cells[2 + nf + k]));
+      for (size_t k = 2 + nf + nt; k < cells.size(); ++k)
+        r.error += (k > 2 + nf + nt ? "," : "") + cells[k];
+      out[std::stoi(cells[0])].push_back(r);
+    } catch (const std::exception&) {
+    }
+  }
+  return out;
+}
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+double mean_of(const std::vector<double>& v) {
+  double sum = 0.0;
+  int n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) {
+      sum += x;
+      ++n;
+    }
+  return n ? sum / n : NAN;
+}
+double sd_of(const std::vector<double>& v) {
+  const double m = mean_of(v);
+  double ss = 0.0;
+  int n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) {
+      ss += (x - m) * (x - m);
+      ++n;
+    }
+  return n > 1 ? std::sqrt(ss / (n - 1)) : (n == 1 ? 0.0 : NAN);
+}
+
+std::string file_part(const std::string& s) {
+  std::string o;
+  for (char c : s)
+    o += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' ? c : '_';
+  return o;
+}
+
+// Ranks > 0: run their share of each evaluation rank 0 sends until it says "done".
+lab::RunReport worker(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  for (;;) {
+    const json cmd = json::parse(share(""));
+    if (cmd["cmd"] == "done") break;
+    json reply = {{"results", json::array()}, {"error", ""}};
+    try {
+      const auto out = run_seeds(spec, cmd["x"].get<std::vector<double>>(),
+                                 cmd["dir"].get<std::string>(), ranks().rank, ranks().size);
+      for (size_t k = 0; k < out.size(); ++k)
+        if (static_cast<int>(k % ranks().size) == ranks().rank)
+          reply["results"].push_back({k, seed_to_json(out[k])});
+    } catch (const std::exception& e) {
+      reply["error"] = e.what();
+    }
+    collect(reply.dump());
+  }
+  return {};
+}
+
+// Rank 0 tells the other ranks to stop when it leaves, however it leaves.
+struct ReleaseWorkers {
+  ~ReleaseWorkers() {
+    if (ranks().size > 1) share(json{{"cmd", "done"}}.dump());
+  }
+};
+
+}  // namespace
+
+lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
+                                        const CalibrationOptions& opt) {
+  if (ranks().rank > 0) return worker(spec, opt);
+  const ReleaseWorkers release;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  std::vector<FreeParameter> free;
+  for (const auto& f : spec.free) free.push_back({f.parameter, f.lo, f.hi, f.start});
+  std::vector<Target> targets;
+  for (const auto& t : spec.targets) {
+    Target x;
+    x.name = t.quantity;
+    x.value = t.value;
+    x.weight = t.weight;
+    x.tolerance = t.tolerance;
+    x.scale = t.scale;
+    targets.push_back(x);
+  }
+  const size_t nt = targets.size(), ns = spec.seeds.size();
+  Options copt;
+  copt.max_evaluations = static_cast<int>(spec.max_evaluations);
+  std::map<int, std::vector<SeedRun>> old_seeds;
+  fs::path resume_dir;
+  if (!opt.resume.empty()) {
+    copt.cache = read_log(opt.resume, spec);
+    resume_dir = fs::path(opt.resume).parent_path();
+    old_seeds = read_seed_log(resume_dir / "evaluations_seeds.csv", spec);
+  }
+  auto old_index = [&](const std::vector<double>& x) {
+    for (const auto& c : copt.cache)
+      if (c.params == x) return c.index;
+    return -1;
+  };
+
+  io::OutputDir dir(opt.out_dir);
+  std::ofstream log(dir.path("evaluations.csv")), slog(dir.path("evaluations_seeds.csv"));
+  log << csv_header(spec) << "\n" << std::setprecision(17);
+  slog << seeds_header(spec) << "\n" << std::setprecision(17);
+  if (!opt.quiet)
+    std::fprintf(
+        stderr, "claydem calibrate: back-analysis of %s, %zu seed%s an evaluation%s\n",
+        spec.scenario.file.c_str(), ns, ns == 1 ? "" : "s",
+        ranks().size > 1 ? (", " + std::to_string(ranks().size) + " MPI ranks").c_str() : "");
+  std::map<int, std::vector<SeedRun>> seeds_of;  // by evaluation index
+  int next = 0, reused = 0;
+  bool ran = false;  // the model ran for the evaluation being made
+  const Model model = [&](const std::vector<double>& x) {
+    ran = true;
+    const std::string edir = dir.path(eval_folder(next));
+    if (ranks().size > 1) share(json{{"cmd", "eval"}, {"x", x}, {"dir", edir}}.dump());
+    std::vector<SeedRun> runs;
+    std::exception_ptr own;
+    try {
+      runs = run_seeds(spec, x, edir, 0, ranks().size);
+    } catch (...) {
+      own = std::current_exception();
+    }
+    if (ranks().size > 1) {  // (collected even after an error here: the ranks wait for it)
+      const auto msgs = collect("");
+      for (size_t r = 1; r < msgs.size() && !own; ++r) {
+        const json m = json::parse(msgs[r]);
+        if (!m["error"].get<std::string>().empty())
+          throw lab::RunError("MPI rank " + std::to_string(r) + ": " +
+                              m["error"].get<std::string>());
+        for (const auto& item : m["results"]) runs[item[0].get<size_t>()] = seed_from_json(item[1]);
+      }
+    }
+    if (own) std::rethrow_exception(own);
+    seeds_of[next] = runs;
+    for (const auto& r : runs)
+      if (!r.error.empty())
+        throw Infeasible("seed " + std::to_string(r.seed) + ": " + one_line(r.error));
+    Figures f;
+    for (size_t t = 0; t < nt; ++t) {
+      std::vector<double> v;
+      for (const auto& r : runs) v.push_back(r.figures[t]);
+      f[targets[t].name] = mean_of(v);
+      if (!std::isfinite(f[targets[t].name]))
+        throw Infeasible("no seed's summary.json has a number at '" + targets[t].name + "'");
+    }
+    return f;
+  };
+  copt.on_evaluation = [&](const Evaluation& e) {
+    const bool was_reused = !ran;  // from the log resumed from: the model did not run
+    if (was_reused) {
+      ++reused;
+      const int oi = old_index(e.params);
+      if (auto it = old_seeds.find(oi); oi >= 0 && it != old_seeds.end())
+        seeds_of[e.index] = it->second;
+    }
+    ran = false;
+    next = e.index + 1;
+    log << e.index << "," << e.phase;
+    for (double v : e.params) log << "," << v;
+    for (const auto& t : targets) log << "," << e.figures.at(t.name);
+    log << "," << e.objective << "\n";
+    log.flush();
+    if (auto it = seeds_of.find(e.index); it != seeds_of.end())
+      for (const auto& r : it->second) {
+        slog << e.index << "," << r.seed;
+        for (double v : e.params) slog << "," << v;
+        for (double v : r.figures) slog << "," << v;
+        std::string err = one_line(r.error);
+        std::replace(err.begin(), err.end(), ',', ';');
+        slog << "," << err << "\n";
+      }
+    slog.flush();
+    if (!opt.quiet) {
+      std::fprintf(stderr, "[calibrate] evaluation %d (%s): J = %.4g |", e.index, e.phase.c_str(),
+                   e.objective);
+      for (size_t k = 0; k < free.size(); ++k)
+        std::fprintf(stderr, " %s %.6g", free[k].name.c_str(), e.params[k]);
+      std::fprintf(stderr, " |");
+      for (const auto& t : targets)
+        std::fprintf(stderr, " %s %.4g (target %.4g)", t.name.c_str(), e.figures.at(t.name),
+                     t.value);
+      std::fprintf(stderr, "%s\n", was_reused ? " (reused)" : "");
+      if (!e.failure.empty())
+        std::fprintf(stderr,
+                     "[calibrate] evaluation %d FAILED, counted as infeasible and searched away "
+                     "from: %s\n",
+                     e.index, e.failure.c_str());
+    }
+  };
+  Result res;
+  try {
+    res = calibrate(free, targets, model, copt);
+  } catch (const Infeasible& e) {
+    log.close();
+    throw lab::RunError(spec.file + ": " + e.what() +
+                        " Narrow the bounds of the free parameters. The evaluations are in " +
+                        dir.path("evaluations.csv") + ".");
+  } catch (const lab::RunError& e) {
+    log.close();
+    throw lab::RunError(std::string(e.what()) + " The evaluations so far are in " +
+                        dir.path("evaluations.csv") + " (resume with --resume).");
+  }
+  log.close();
+  slog.close();
+  if (!log || !slog) throw std::runtime_error("cannot write " + dir.path("evaluations.csv"));
+  const Evaluation& best = res.evaluations[res.best];
+
+  // best_overrides.txt and best/seed_S/
+  const std::vector<std::string> best_ov = io::calibration_overrides(spec, best.params);
+  {
+    std::string t;
+    for (const auto& o : best_ov) t += o + "\n";
+    io::write_file_atomic(dir.path("best_overrides.txt"), t);
+  }
+  json best_folders = json::array();
+  {
+    const int oi = old_index(best.params);
+    const fs::path from = oi >= 0 && !resume_dir.empty()
+                              ? resume_dir / eval_folder(oi)
+                              : fs::path(dir.path(eval_folder(best.index)));
+    for (uint64_t seed : spec.seeds) {
+      const fs::path src = from / seed_folder(seed);
+      const fs::path dst = fs::path(dir.path("best")) / seed_folder(seed);
+      std::error_code ec;
+      if (fs::is_directory(src)) {
+        fs::create_directories(dst.parent_path(), ec);
+        fs::copy(src, dst, fs::copy_options::recursive, ec);
+      }
+      if (!fs::is_directory(src) || ec) {
+        if (!opt.quiet)
+          std::fprintf(stderr, "[calibrate] best/%s not copied: %s %s\n", seed_folder(seed).c_str(),
+                       src.string().c_str(), ec ? ec.message().c_str() : "is not there");
+        continue;
+      }
+      best_folders.push_back("best/" + seed_folder(seed));
+    }
+  }
+
+  // summary, report
+  const std::vector<SeedRun>* best_seeds =
+      seeds_of.count(best.index) ? &seeds_of.at(best.index) : nullptr;
+  json jp = json::object(), jpoint = json::object();
+  std::ostringstream rep;
+  rep << "claydem calibrate " << spec.file << " (back-analysis)\n  scenario " << spec.scenario.file
+      << ", seeds";
+  for (uint64_t s : spec.seeds) rep << " " << s;
+  rep << (spec.own_seed ? " (the scenario's)" : "") << "\n  " << res.evaluations.size()
+      << " evaluations (" << res.stop_reason << "), " << reused << " reused from "
+      << (opt.resume.empty() ? "no earlier run" : opt.resume)
+      << (res.failed > 0 ? ", " + std::to_string(res.failed) +
+                               " failed (a run blew up, or no seed gave a target; "
+                               "evaluations.csv: nan)"
+                         : "")
+      << "\n\n  free parameters (best, evaluation " << best.index << "):\n";
+  for (size_t k = 0; k < free.size(); ++k) {
+    jp[free[k].name] = {{"value", best.params[k]},
+                        {"lo", free[k].lo},
+                        {"hi", free[k].hi},
+                        {"start", free[k].start}};
+    jpoint[free[k].name] = best.params[k];
+    rep << "    " << free[k].name << " = " << io::override_number(best.params[k]) << "  (bounds "
+        << free[k].lo << " - " << free[k].hi << ", start " << free[k].start << ")\n";
+  }
+  rep << "\n  targets: target / mean over the seeds +- sd (per seed) / error\n";
+  json jt = json::array(), fitted = json::array();
+  for (size_t t = 0; t < nt; ++t) {
+    const TargetOutcome& o = res.targets[t];
+    std::vector<double> v;
+    json per_seed = json::array();
+    if (best_seeds)
+      for (const auto& r : *best_seeds) {
+        v.push_back(r.figures[t]);
+        per_seed.push_back(
+            {{"seed", r.seed},
+             {"value", std::isfinite(r.figures[t]) ? json(r.figures[t]) : json(nullptr)}});
+      }
+    const double sd = best_seeds ? sd_of(v) : NAN;
+    const bool scaled = targets[t].scale > 0.0;
+    fitted.push_back(o.name);
+    jt.push_back({{"quantity", o.name},
+                  {"target", o.target},
+                  {"weight", targets[t].weight},
+                  {"achieved_mean", o.achieved},
+                  {"sd", std::isfinite(sd) ? json(sd) : json(nullptr)},
+                  {"per_seed", per_seed},
+                  {"error_kind", scaled ? "scaled" : "relative"},
+                  {"scale", scaled ? json(targets[t].scale) : json(nullptr)},
+                  {"error", o.relative_error},
+                  {"tolerance", o.tolerance},
+                  {"met", o.met},
+                  {"why_not", o.why},
+                  {"fitted", true}});
+    rep << "    " << o.name << ": " << o.target << " / " << o.achieved;
+    if (best_seeds) {
+      rep << " +- " << sd << " (";
+      for (size_t k = 0; k < v.size(); ++k) rep << (k ? ", " : "") << v[k];
+      rep << ")";
+    }
+    rep << " / " << std::showpos << std::setprecision(3)
+        << (scaled ? o.relative_error : 100 * o.relative_error) << std::noshowpos
+        << std::setprecision(6)
+        << (scaled ? " (of scale " + io::human(targets[t].scale) + ")" : " %")
+        << (o.met ? "  met" : "  NOT MET: " + o.why) << "\n";
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep << "\n  best point: best_overrides.txt (claydem run " << spec.scenario.file
+      << " $(sed 's/^/--set /' best_overrides.txt)), its runs: best/; every evaluation: "
+         "evaluations.csv, every seed: evaluations_seeds.csv; "
+      << wall << " s\n";
+  json files = {"evaluations.csv", "evaluations_seeds.csv", "summary.json",
+                "report.txt",      "best_overrides.txt",    "convergence.png"};
+  for (const auto& t : targets) files.push_back("sensitivity_" + file_part(t.name) + ".png");
+  const json summary = {{"claydem_version", core::kVersion},
+                        {"mode", "stage"},
+                        {"calibration", spec.file},
+                        {"scenario", spec.scenario.file},
+                        {"seeds", spec.seeds},
+                        {"seeds_from_scenario", spec.own_seed},
+                        {"set", spec.sets},
+                        {"evaluations", res.evaluations.size()},
+                        {"evaluations_run", res.evaluations.size() - reused},
+                        {"evaluations_reused", reused},
+                        {"evaluations_failed", res.failed},
+                        {"resumed_from", opt.resume},
+                        {"stop_reason", res.stop_reason},
+                        {"all_targets_met", res.all_met},
+                        {"best_evaluation", best.index},
+                        {"objective", best.objective},
+                        {"best_point", jpoint},
+                        {"parameters", jp},
+                        {"best_overrides", best_ov},
+                        {"best_folders", best_folders},
+                        {"targets", jt},
+                        {"fitted_targets", fitted},
+                        {"wall_time_s", wall},
+                        {"threads", omp_get_max_threads()},
+                        {"mpi_ranks", ranks().size},
+                        {"files", files}};
+  // plots
+  {
+    io::Plot p{"Back-analysis: misfit against evaluation", "evaluation", "log10 misfit J", {}, {}};
+    io::Series s{"J", {}, {}};
+    io::Series b{"best so far", {}, {}};
+    b.r = 0.85;
+    b.g = 0.35;
+    b.b = 0.1;
+    double so_far = HUGE_VAL;
+    for (const auto& e : res.evaluations) {
+      so_far = std::min(so_far, e.objective);
+      if (!std::isfinite(e.objective)) continue;  // a failed evaluation: no point
+      s.x.push_back(e.index);
+      s.y.push_back(std::log10(std::max(e.objective, 1e-12)));
+      b.x.push_back(e.index);
+      b.y.push_back(std::log10(std::max(so_far, 1e-12)));
+    }
+    s.points = true;
+    p.series = {s, b};
+    io::plot_png(p, dir.path("convergence.png"));
+    const double palette[][3] = {
+        {0.1, 0.3, 0.8}, {0.85, 0.35, 0.1}, {0.1, 0.6, 0.2}, {0.6, 0.1, 0.6}, {0.2, 0.2, 0.2}};
+    for (const auto& t : targets) {
+      io::Plot q{"Sensitivity: " + t.name + " (mean over the seeds) against each free parameter",
+                 "parameter / best value",
+                 t.name,
+                 {},
+                 {}};
+      for (size_t k = 0; k < free.size(); ++k) {
+        io::Series sk{free[k].name, {}, {}};
+        for (const auto& e : res.evaluations) {
+          if (!std::isfinite(e.figures.at(t.name))) continue;  // a failed evaluation
+          sk.x.push_back(e.params[k] / best.params[k]);
+          sk.y.push_back(e.figures.at(t.name));
+        }
+        sk.points = true;
+        sk.r = palette[k % 5][0];
+        sk.g = palette[k % 5][1];
+        sk.b = palette[k % 5][2];
+        q.series.push_back(sk);
+      }
+      q.markers.push_back({"target " + io::human(t.value), 1.0, t.value, false});
+      io::plot_png(q, dir.path("sensitivity_" + file_part(t.name) + ".png"));
+    }
+  }
+  io::write_file_atomic(dir.path("report.txt"), rep.str());
+  io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
+  dir.commit();
+  if (!opt.quiet) std::printf("%s", rep.str().c_str());
+  lab::RunReport r;
+  r.wall_seconds = wall;
+  r.steps = static_cast<int64_t>(res.evaluations.size());
+  r.summary_path = (dir.target() / "summary.json").string();
+  return r;
+}
+
+}  // namespace claydem::calibrate
