@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
     if (*check) {
       const spec::Scenario sc = io::read_scenario_file(check_path, std::nullopt, check_sets);
       if (sc.cover.enabled) {
-        const char* modes[] = {"plate", "trapdoor", "trough"};
+        const char* modes[] = {"plate", "trapdoor", "trough", "heave"};
         std::string layers;
         for (const auto& l : sc.cover.layers)
           layers += (layers.empty() ? "" : ", ") + l.name + " " + io::human(l.thickness) + " m (" +

@@ -224,7 +224,7 @@ PYBIND11_MODULE(claydem, m) {
           [](const spec::Scenario& s) -> py::object {
             // the [cover] as generated: its layers bottom-up (None without a [cover])
             if (!s.cover.enabled) return py::none();
-            const char* modes[] = {"plate", "trapdoor", "trough"};
+            const char* modes[] = {"plate", "trapdoor", "trough", "heave"};
             py::list layers;
             for (const auto& l : s.cover.layers) {
               py::dict d;

@@ -85,6 +85,28 @@ TEST(Cover, TroughProfiles) {
   EXPECT_EQ(io::trough_shape("cosine", 2.0, 1.01), 0.0);
   EXPECT_NEAR(io::trough_shape("gaussian", 2.0, 1.0), std::exp(-4.5), 1e-15);  // 3 i
   EXPECT_EQ(io::trough_shape("gaussian", 2.0, -1.2), 0.0);
+  // a plateau: flat, then half a cosine over the ramp at each edge
+  EXPECT_EQ(io::trough_shape("plateau", 2.0, 0.74, 0.25), 1.0);
+  EXPECT_NEAR(io::trough_shape("plateau", 2.0, -0.875, 0.25), 0.5, 1e-15);
+  EXPECT_NEAR(io::trough_shape("plateau", 2.0, 1.0, 0.25), 0.0, 1e-15);
+}
+
+TEST(Cover, HeaveRisesAlongTheProfile) {
+  const spec::Scenario sc =
+      read(kCover, {"cover.mode=\"heave\"", "cover.profile=\"plateau\"", "cover.edge_ramp_m=0.25"});
+  EXPECT_EQ(sc.walls[1].name, "heave_000");
+  EXPECT_EQ(sc.stages[1].name, "lift");
+  for (const auto& w : sc.stages[1].walls) {
+    const core::Wall& seg = sc.walls[w.wall];
+    const double x = 0.5 * (seg.p0.x + seg.p1.x);
+    EXPECT_NEAR(w.velocity.y, 0.05 * io::trough_shape("plateau", 2.0, x, 0.25), 1e-15);
+    if (std::abs(x) < 0.7) EXPECT_EQ(w.velocity.y, 0.05);
+  }
+  EXPECT_TRUE(spec::base_rises(sc.cap_cover.movement));
+  EXPECT_NE(error_of(kCover, {"cover.profile=\"plateau\""}).find("edge_ramp_m"), std::string::npos);
+  EXPECT_NE(error_of(kCover, {"cover.edge_ramp_m=0.2"}).find("plateau\" only"), std::string::npos);
+  EXPECT_NE(error_of(kCover, {"cover.skirt_m=0.4"}).find("\"plate\" or \"trapdoor\" only"),
+            std::string::npos);
 }
 
 TEST(Cover, LayersStackBottomUpInTheirOwnBoxes) {
@@ -197,7 +219,7 @@ TEST(Cover, BadInputNamesTheKeyAndTheRange) {
   e = error_of(kCover, {"cover.mode=\"sinkhole\""});
   EXPECT_TRUE(has(e, "allowed values")) << e;
   e = error_of(kCover, {"cover.mode=\"plate\"", "cover.profile=\"cosine\""});
-  EXPECT_TRUE(has(e, "applies to mode = \"trough\" only")) << e;
+  EXPECT_TRUE(has(e, "applies to mode = \"trough\" or \"heave\" only")) << e;
   e = error_of(kCover, {"cover.layer.clay.bonded=false"});
   EXPECT_TRUE(has(e, "barrier = true")) << e;
   e = error_of(kCover, {"cover.layer.sand.box_lo_m=[0.0, 0.0]"});

@@ -10,8 +10,13 @@ namespace claydem::io {
 using namespace claydem::spec;
 using namespace toml_read;
 
-double trough_shape(const std::string& profile, double w, double x) {
+double trough_shape(const std::string& profile, double w, double x, double ramp) {
   if (std::abs(x) > 0.5 * w) return 0.0;
+  if (profile == "plateau") {
+    const double flat = 0.5 * w - ramp;
+    if (std::abs(x) <= flat) return 1.0;
+    return 0.5 * (1.0 + std::cos(std::numbers::pi * (std::abs(x) - flat) / ramp));
+  }
   if (profile == "gaussian") {
     const double i = w / 6.0;
     return std::exp(-x * x / (2.0 * i * i));
@@ -87,8 +92,11 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
     c.movement = BaseMovement::kTrapdoor;
   else if (mode == "trough")
     c.movement = BaseMovement::kTrough;
+  else if (mode == "heave")
+    c.movement = BaseMovement::kHeave;
   else
-    s.fail("mode", "allowed values: \"plate\", \"trapdoor\", \"trough\"");
+    s.fail("mode", "allowed values: \"plate\", \"trapdoor\", \"trough\", \"heave\"");
+  const bool profiled = c.movement == BaseMovement::kTrough || c.movement == BaseMovement::kHeave;
   const int32_t base = material_index(sc, s, "base_material", s.string("base_material"));
   const int32_t side = s.has("side_material")
                            ? material_index(sc, s, "side_material", s.string("side_material"))
@@ -101,19 +109,27 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
   c.speed = s.number("speed_m_per_s");
   const double ramp = s.number("ramp_s");
   const double skirt = s.has("skirt_m") ? s.number("skirt_m") : c.movement_end + 0.05;
-  if (c.movement != BaseMovement::kTrough && !(skirt > c.movement_end))
+  if (!profiled && !(skirt > c.movement_end))
     s.fail("skirt_m", "must be longer than movement_m = " + fmt(c.movement_end) +
                           " (nothing may pass under it); allowed (" + fmt(c.movement_end) +
                           ", 100]");
   c.profile = s.string("profile", "cosine");
-  if (c.profile != "cosine" && c.profile != "gaussian")
-    s.fail("profile", "allowed values: \"cosine\", \"gaussian\"");
+  if (c.profile != "cosine" && c.profile != "gaussian" && c.profile != "plateau")
+    s.fail("profile", "allowed values: \"cosine\", \"gaussian\", \"plateau\"");
+  c.edge_ramp = s.number("edge_ramp_m");
+  if (c.profile == "plateau" && !(c.edge_ramp > 0.0 && c.edge_ramp <= 0.5 * c.movement_width))
+    s.fail("edge_ramp_m", "a plateau needs its edge ramp; allowed (0, " +
+                              fmt(0.5 * c.movement_width) + "] (half of movement_width_m)");
+  if (c.profile != "plateau" && s.has("edge_ramp_m"))
+    s.fail("edge_ramp_m", "applies to profile = \"plateau\" only");
   c.segments = s.integer("segments");
   if (c.segments % 2 == 0)
     s.fail("segments", "must be odd (one segment centred on the axis); allowed 3, 5, ..., 2001");
-  if (c.movement != BaseMovement::kTrough)
+  if (profiled && s.has("skirt_m"))
+    s.fail("skirt_m", "applies to mode = \"plate\" or \"trapdoor\" only");
+  if (!profiled)
     for (const char* k : {"profile", "segments"})
-      if (s.has(k)) s.fail(k, "applies to mode = \"trough\" only");
+      if (s.has(k)) s.fail(k, "applies to mode = \"trough\" or \"heave\" only");
   c.surcharge_Pa = 1e3 * s.number("surcharge_kPa");
   if (c.surcharge_Pa > 0.0 && !(sc.gravity.y < 0.0))
     s.fail("surcharge_kPa",
@@ -180,14 +196,17 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
   auto& walls = sc.walls;
   walls.push_back(base_segment("ground_left", {-W, 0.0}, {-w, 0.0}, base));
   std::vector<std::pair<int32_t, double>> moving;  // wall, speed factor (vertical)
-  if (c.movement == BaseMovement::kTrough) {
+  if (profiled) {
+    const double up = c.movement == BaseMovement::kHeave ? 1.0 : -1.0;
     const double h = c.movement_width / static_cast<double>(c.segments);
     for (int64_t k = 0; k < c.segments; ++k) {
       char name[32];
-      std::snprintf(name, sizeof name, "trough_%03lld", static_cast<long long>(k));
+      std::snprintf(name, sizeof name, up > 0.0 ? "heave_%03lld" : "trough_%03lld",
+                    static_cast<long long>(k));
       const double x0 = -w + h * static_cast<double>(k), x1 = k + 1 == c.segments ? w : x0 + h;
-      moving.push_back({static_cast<int32_t>(walls.size()),
-                        -trough_shape(c.profile, c.movement_width, 0.5 * (x0 + x1))});
+      moving.push_back(
+          {static_cast<int32_t>(walls.size()),
+           up * trough_shape(c.profile, c.movement_width, 0.5 * (x0 + x1), c.edge_ramp)});
       walls.push_back(base_segment(name, {x0, 0.0}, {x1, 0.0}, base));
     }
     sc.cap_cover.plate_wall = moving[c.segments / 2].first;
@@ -219,7 +238,7 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
   settle.stop_unbalanced_ratio = s.number("settle_unbalanced_ratio");
   settle.history_every = s.integer("history_every");
   StageSpec move;
-  move.name = c.movement == BaseMovement::kPlate ? "lift" : "settlement";
+  move.name = base_rises(c.movement) ? "lift" : "settlement";
   move.local_damping = damping;
   move.max_time = 0.5 * ramp + c.movement_end / c.speed;
   move.history_every = settle.history_every;
@@ -244,12 +263,13 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
   a.sand = barrier > 0 ? c.layers[barrier - 1].material : -1;
   a.lift_stage = move.name;
   a.moving_walls.clear();
-  if (c.movement == BaseMovement::kTrough)
+  if (profiled)
     for (const auto& [wall, factor] : moving) a.moving_walls.push_back(wall);
   if (sc.title.empty()) {
     std::string t = "cover, ";
     t += c.movement == BaseMovement::kPlate      ? "plate lifted "
          : c.movement == BaseMovement::kTrapdoor ? "trapdoor lowered "
+         : c.movement == BaseMovement::kHeave    ? c.profile + " heave rising "
                                                  : c.profile + " trough settling ";
     t += cm(c.movement_end) + " m over " + cm(c.movement_width) + " m (" + cm(c.width) +
          " m profile): ";

@@ -13,8 +13,9 @@ namespace claydem::io {
 // `s` the [cover] section, `t` its table (for the [[cover.layer]] entries).
 void read_cover(spec::Scenario& sc, toml_read::Section& s, const toml::table& t);
 
-// The settlement of the trough `profile` ("cosine" | "gaussian") of width w at x, as a
-// fraction of its largest (1 on the axis, 0 beyond |x| = w / 2).
-double trough_shape(const std::string& profile, double w, double x);
+// The settlement (or heave) of the profile `profile` ("cosine" | "gaussian" | "plateau")
+// of width w at x, as a fraction of its largest (1 on the axis, 0 beyond |x| = w / 2);
+// "plateau": 1 over |x| <= w/2 - ramp, a half cosine down to 0 over the `ramp` at each edge.
+double trough_shape(const std::string& profile, double w, double x, double ramp = 0.0);
 
 }  // namespace claydem::io

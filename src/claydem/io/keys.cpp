@@ -262,13 +262,15 @@ constexpr KeySpec kKeys[] = {
    "Width of the profile between the two frictionless side walls (m)."},
   {"cover", "mode", T::kString, false, 0, 0, false, false, 0, "\"plate\"",
    "How the base moves: \"plate\" (a central plate rises: the bursting test), \"trapdoor\" (a "
-   "central segment goes down) or \"trough\" (short segments follow a settlement trough)."},
+   "central segment goes down), \"trough\" (short segments follow a settlement trough) or "
+   "\"heave\" (a trough upside down: the segments rise along the profile)."},
   {"cover", "base_material", T::kString, true, 0, 0, false, false, 0, "",
    "Material of the base walls (ground, plate or trapdoor or trough segments, skirts)."},
   {"cover", "side_material", T::kString, false, 0, 0, false, false, 0, "base_material",
    "Material of the two side walls."},
   {"cover", "movement_width_m", T::kNumber, true, 0, 1e3, true, false, 0, "",
-   "Width of the plate, the trapdoor or the trough (m), centred on x = 0; below width_m."},
+   "Width of the plate, the trapdoor, the trough or the heave (m), centred on x = 0; below "
+   "width_m."},
   {"cover", "movement_m", T::kNumber, true, 0, 10, true, false, 0, "",
    "Lift of the plate, or the largest settlement (trapdoor, trough centre), at the end (m)."},
   {"cover", "speed_m_per_s", T::kNumber, false, 0, 10, true, false, 0.05, "0.05",
@@ -279,11 +281,15 @@ constexpr KeySpec kKeys[] = {
    "Length of the vertical walls under the edges of the plate (rising with it) or of the "
    "trapdoor's pit (fixed); longer than movement_m."},
   {"cover", "profile", T::kString, false, 0, 0, false, false, 0, "\"cosine\"",
-   "Trough shape: \"cosine\" (settlement S (1 + cos(2 pi x / w)) / 2) or \"gaussian\" (S "
-   "exp(-x^2 / 2 i^2), i = w / 6, cut at the trough's edges)."},
+   "Trough or heave shape: \"cosine\" (settlement S (1 + cos(2 pi x / w)) / 2), \"gaussian\" "
+   "(S exp(-x^2 / 2 i^2), i = w / 6, cut at the trough's edges) or \"plateau\" (S over |x| <= "
+   "w/2 - edge_ramp_m, a half cosine down to 0 over edge_ramp_m at each edge)."},
+  {"cover", "edge_ramp_m", T::kNumber, false, 0, 1e3, true, false, 0, "",
+   "profile = \"plateau\": width of the half-cosine ramp at each edge (m), up to half of "
+   "movement_width_m; the profile is flat between them (a plate whose edges are eased)."},
   {"cover", "segments", T::kInteger, false, 3, 2001, false, false, 41, "41",
-   "Trough segments (odd: one is centred on the axis); each translates down at the profile's "
-   "rate at its middle."},
+   "Trough or heave segments (odd: one is centred on the axis); each translates down (up) at "
+   "the profile's rate at its middle."},
   {"cover", "surcharge_kPa", T::kNumber, false, 0, 1e4, false, false, 0, "0",
    "Overburden on the top face (kPa), carried by a ballast layer of loose grains (three top-layer "
    "diameters thick, density set to give this pressure) generated on the top layer."},

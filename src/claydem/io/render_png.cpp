@@ -42,7 +42,7 @@ Picture picture_of(const step::Simulation& sim, const std::string& title, int wi
   ymin -= margin;
   ymax += margin;
   const double scale = width_px / (xmax - xmin);
-  const int title_h = 40;
+  const int title_h = 54;  // the title, and the key to the marks under it
   pic.width = width_px;
   pic.height = std::clamp(static_cast<int>((ymax - ymin) * scale), 50, 8000) + title_h;
   pic.title = title;
@@ -99,6 +99,12 @@ void draw_picture(const Picture& pic, const std::string& path) {
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, 18);
+  {  // a long title (a varied scenario's) is set smaller to fit the width
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, pic.title.c_str(), &e);
+    if (e.x_advance > pic.width - 20)
+      cairo_set_font_size(cr, std::max(9.0, 18.0 * (pic.width - 20) / e.x_advance));
+  }
   cairo_move_to(cr, 10, 26);
   cairo_show_text(cr, pic.title.c_str());
   // Each disc as two fills, the outline's colour at r + w/2 then the disc's at r - w/2: the
@@ -136,6 +142,41 @@ void draw_picture(const Picture& pic, const std::string& path) {
       cairo_line_to(cr, m.x + 3, m.y - 3);
       cairo_stroke(cr);
     }
+  }
+  // the key to the marks, under the title
+  {
+    cairo_set_font_size(cr, 13);
+    double x = 10;
+    const double y = 44;
+    auto item = [&](double r, double g, double b, const char* text, int kind) {
+      cairo_set_source_rgb(cr, r, g, b);
+      cairo_new_path(cr);
+      if (kind == 0) {  // a dot
+        cairo_arc(cr, x + 4, y - 4, 3.0, 0, 2 * std::numbers::pi);
+        cairo_fill(cr);
+      } else if (kind == 1) {  // a cross
+        cairo_set_line_width(cr, 1.5);
+        cairo_move_to(cr, x + 1, y - 7);
+        cairo_line_to(cr, x + 7, y - 1);
+        cairo_move_to(cr, x + 1, y - 1);
+        cairo_line_to(cr, x + 7, y - 7);
+        cairo_stroke(cr);
+      } else {  // an outline
+        cairo_set_line_width(cr, 2.0);
+        cairo_arc(cr, x + 4, y - 4, 4.0, 0, 2 * std::numbers::pi);
+        cairo_stroke(cr);
+      }
+      cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+      cairo_move_to(cr, x + 12, y);
+      cairo_show_text(cr, text);
+      cairo_text_extents_t e;
+      cairo_text_extents(cr, text, &e);
+      x += 12 + e.x_advance + 18;
+    };
+    item(0.9, 0.0, 0.0, "bond broken in tension", 0);
+    item(1.0, 0.55, 0.0, "bond broken in shear", 1);
+    item(0.85, 0.0, 0.0, "disc that lost a bond", 2);
+    item(1.0, 0.55, 0.0, "disc holding a bond yielded in shear (kept, sliding)", 2);
   }
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 3.0);

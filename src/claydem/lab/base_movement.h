@@ -24,6 +24,8 @@ inline MovementNames movement_names(spec::BaseMovement m) {
     case spec::BaseMovement::kTrough:
       return {"trough", "settlement_m", "base_load_kPa", "trough settlement (centre)",
               "load on the trough"};
+    case spec::BaseMovement::kHeave:
+      return {"heave", "lift_m", "base_load_kPa", "heave (centre)", "load on the rising base"};
     default:
       return {"plate", "plate_displacement_m", "plate_load_kPa", "plate displacement",
               "load on the plate"};
@@ -34,6 +36,7 @@ inline MovementNames movement_names(spec::BaseMovement m) {
 inline MovementNames movement_names(const std::string& mode) {
   return movement_names(mode == "trapdoor" ? spec::BaseMovement::kTrapdoor
                         : mode == "trough" ? spec::BaseMovement::kTrough
+                        : mode == "heave"  ? spec::BaseMovement::kHeave
                                            : spec::BaseMovement::kPlate);
 }
 

@@ -35,7 +35,7 @@ CapCoverReport::CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputD
 
 double CapCoverReport::displacement(const step::Simulation& sim) const {
   const double up = sim.walls[spec_.plate_wall].displacement.y - y0_plate_;
-  return spec_.movement == spec::BaseMovement::kPlate ? up : -up;  // settlement: downwards
+  return spec::base_rises(spec_.movement) ? up : -up;  // settlement: downwards
 }
 
 double CapCoverReport::load_kPa(const step::Simulation& sim) const {
@@ -199,7 +199,7 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   json out;
   if (!lifted_) return out;
   const MovementNames names = movement_names(spec_.movement);
-  const bool plate = spec_.movement == spec::BaseMovement::kPlate;
+  const bool plate = spec::base_rises(spec_.movement);  // the bursting test's figures
   // reference clay layer
   double bottom = 1e300, top = -1e300, dsum = 0.0;
   int64_t nclay = 0;
@@ -309,6 +309,23 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
          {{"first_crack_m", kPaperFirstCrack_m},
           {"final_load_kPa", kPaperFinalLoad_kPa},
           {"end_displacement_m", kPaperEnd_m}}}}}};
+  // shear damage at the end, by place across the moving base: the clay bonds that broke in
+  // shear, and those kept but sliding at their shear limit (yielded), at their pair's
+  // reference midpoint
+  {
+    json sh = {{"axial", 0}, {"edge", 0}, {"beyond", 0}}, yd = sh;
+    for (const auto& fk : f)
+      if (!fk.tensile) sh[place(fk.x)] = sh[place(fk.x)].get<int>() + 1;
+    const auto& c = sim.contacts;
+    for (size_t k = 0; k < c.size(); ++k) {
+      const uint8_t fl = c.flags[k];
+      if (!(fl & contact::kBonded) || !(fl & contact::kYielded)) continue;
+      if (p.material[c.i[k]] != spec_.clay || p.material[c.j[k]] != spec_.clay) continue;
+      const double x = 0.5 * (ref_x_[p.id[c.i[k]]] + ref_x_[p.id[c.j[k]]]);
+      yd[place(x)] = yd[place(x)].get<int>() + 1;
+    }
+    out["shear_damage"] = {{"broken_in_shear", sh}, {"yielded_in_shear", yd}};
+  }
   out["movement"] = names.mode;
   out["movement_width_m"] = w;
   if (!plate) {  // the paper's and the field's figures are the plate test's

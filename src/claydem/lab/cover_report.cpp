@@ -24,7 +24,7 @@ std::string cover_report_text(const json& s, const std::string& barrier_line) {
   std::ostringstream t;
   char line[240];
   const std::string mode = s.value("movement", std::string("plate"));
-  const bool plate = mode == "plate";
+  const bool plate = mode == "plate" || mode == "heave";  // the base rises: the bursting test
   const double fc = num(s, "first_crack_displacement_m");
   const double final_load = num(s, "final_load_kPa"), final_disp = num(s, "final_displacement_m");
   const double w = num(s, "movement_width_m");
@@ -35,7 +35,8 @@ std::string cover_report_text(const json& s, const std::string& barrier_line) {
                  f_end = f.at("end_displacement_m");
     const double p_crack = p.at("first_crack_m"), p_load = p.at("final_load_kPa"),
                  p_end = p.at("end_displacement_m");
-    t << "claydem cap-cover bursting test                 claydem     paper (DEM)    field\n";
+    t << (mode == "heave" ? "the base heaving along a profile, not a plate:\n" : "")
+      << "claydem cap-cover bursting test                 claydem     paper (DEM)    field\n";
     if (std::isfinite(fc))
       std::snprintf(
           line, sizeof line,
@@ -146,6 +147,16 @@ std::string cover_report_text(const json& s, const std::string& barrier_line) {
                 "bonds kept but sliding at their shear limit (shear damage): %lld\n",
                 s.value("bonds_yielded_in_shear", 0LL));
   t << line;
+  if (s.contains("shear_damage")) {
+    const json& b = s["shear_damage"]["broken_in_shear"];
+    const json& y = s["shear_damage"]["yielded_in_shear"];
+    std::snprintf(line, sizeof line,
+                  "clay bonds broken / yielded in shear: %d / %d axial, %d / %d at the edges, "
+                  "%d / %d beyond\n",
+                  b.value("axial", 0), y.value("axial", 0), b.value("edge", 0), y.value("edge", 0),
+                  b.value("beyond", 0), y.value("beyond", 0));
+    t << line;
+  }
   return t.str();
 }
 

@@ -178,11 +178,13 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
 std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const json& summary) {
   const io::Table t = io::read_csv(path_in(folder, "load_curve.csv"));
   const MovementNames names = movement_names(summary.value("movement", std::string("plate")));
-  const bool plate = std::string(names.mode) == "plate";
+  const std::string mode = names.mode;
+  const bool plate = mode == "plate" || mode == "heave";  // the base rises
   io::Plot plot;
-  plot.title = plate ? "Cap-cover bursting test: plate load against plate displacement"
-                     : std::string("Cover over a settling ") + names.mode + ": " +
-                           names.load_words + " against the settlement";
+  plot.title = mode == "plate" ? "Cap-cover bursting test: plate load against plate displacement"
+               : plate ? "Bursting test, the base heaving along a profile: load against lift"
+                       : std::string("Cover over a settling ") + names.mode + ": " +
+                             names.load_words + " against the settlement";
   plot.xlabel = std::string(names.words) + " (cm)";
   plot.ylabel = std::string(names.load_words) + " (kN/m2)";
   plot.series.push_back(

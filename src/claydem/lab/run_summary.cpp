@@ -78,7 +78,7 @@ nlohmann::json run_summary(const RunFacts& f, const nlohmann::json& stages) {
                         {"particles", l.count},
                         {"bonded", l.bonded},
                         {"barrier", l.barrier}});
-    const char* modes[] = {"plate", "trapdoor", "trough"};
+    const char* modes[] = {"plate", "trapdoor", "trough", "heave"};
     summary["cover"] = {{"mode", modes[static_cast<int>(c.movement)]},
                         {"width_m", c.width},
                         {"movement_width_m", c.movement_width},
@@ -86,7 +86,7 @@ nlohmann::json run_summary(const RunFacts& f, const nlohmann::json& stages) {
                         {"speed_m_per_s", c.speed},
                         {"surcharge_kPa", 1e-3 * c.surcharge_Pa},
                         {"layers", layers}};
-    if (c.movement == spec::BaseMovement::kTrough) {
+    if (c.movement == spec::BaseMovement::kTrough || c.movement == spec::BaseMovement::kHeave) {
       summary["cover"]["profile"] = c.profile;
       summary["cover"]["segments"] = c.segments;
     }

@@ -88,8 +88,13 @@ struct StageSpec {
 // The cap-cover bursting test's analysis ([cap_cover] section).
 // How the base under a cover moves: the plate of the bursting test rises (upthrust); a
 // trapdoor (a central segment) or a settlement trough (many short segments following a
-// profile) goes down, as waste settles.
-enum class BaseMovement : uint8_t { kPlate, kTrapdoor, kTrough };
+// profile) goes down, as waste settles; a heave is a trough upside down (the segments rise
+// along the profile: an upthrust without the plate's square corners).
+enum class BaseMovement : uint8_t { kPlate, kTrapdoor, kTrough, kHeave };
+// The base rises (plate, heave) rather than settles.
+inline bool base_rises(BaseMovement m) {
+  return m == BaseMovement::kPlate || m == BaseMovement::kHeave;
+}
 
 struct CapCoverSpec {
   bool enabled = false;
@@ -147,7 +152,8 @@ struct CoverSpec {
   double width = 0.0;         // m, the profile between the side walls
   double surcharge_Pa = 0.0;  // carried by a ballast layer on the top face
   BaseMovement movement = BaseMovement::kPlate;
-  std::string profile;                 // trough: "cosine" | "gaussian"
+  std::string profile;                 // trough, heave: "cosine" | "gaussian" | "plateau"
+  double edge_ramp = 0.0;              // m, the plateau's edge ramps
   double movement_width = 0.0;         // m: plate, trapdoor or trough width
   double movement_end = 0.0;           // m: the lift, or the largest settlement
   double speed = 0.0;                  // m/s of the plate, trapdoor or trough centre
