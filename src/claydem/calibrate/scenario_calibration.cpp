@@ -463,8 +463,8 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
       << " evaluations (" << res.stop_reason << "), " << reused << " reused from "
       << (opt.resume.empty() ? "no earlier run" : opt.resume)
       << (res.failed > 0 ? ", " + std::to_string(res.failed) +
-                               " failed (a run blew up, or no seed gave a target; "
-                               "evaluations.csv: nan)"
+                               " failed (a run blew up or its generation was refused, or no "
+                               "seed gave a target; evaluations.csv: nan)"
                          : "")
       << "\n\n  free parameters (best, evaluation " << best.index << "):\n";
   for (size_t k = 0; k < free.size(); ++k) {
