@@ -104,7 +104,21 @@ def variant(doc, parameter, value):
             pair[k] = pair[k] * value
     else:
         raise ValueError(parameter)
+    doc["title"] = title_of(doc, parameter, value)
     return doc
+
+
+def title_of(doc, parameter, value):
+    """The title of a variant: the geometry it actually runs (its layers' thicknesses from
+    their ERDF boxes) and the varied parameter, not the base scenario's title."""
+    cc = doc["cap_cover"]
+    parts = []
+    for role in ("sand_material", "clay_material"):
+        if role in cc:
+            layer = next((e for e in doc["erdf"] if e["material"] == cc[role]), None)
+            if layer:
+                parts.append(f"{layer['box_hi_m'][1] - layer['box_lo_m'][1]:.3g} m {cc[role]}")
+    return f"cap-cover test, {parameter} = {value:g}: " + ", ".join(parts)
 
 
 def main(argv=None):

@@ -64,6 +64,9 @@ def test_sand_thickness_and_bond_factor_variants():
     assert abs((v["clay"]["box_hi_m"][1] - v["clay"]["box_lo_m"][1]) -
                (erdf["clay"]["box_hi_m"][1] - erdf["clay"]["box_lo_m"][1])) < 1e-12
     assert v["clay"]["count"] == erdf["clay"]["count"]
+    # a variant's title states the geometry it runs, not the base scenario's
+    title = parametric_study.variant(base, "sand_thickness", 0.6)["title"]
+    assert "0.6 m sand" in title and "0.5 m clay" in title and "0.3 m sand" not in title
     w = parametric_study.variant(base, "clay_bond_factor", 2.0)
     pair = next(p for p in w["pair"] if p["materials"] == ["clay", "clay"])
     old = next(p for p in base["pair"] if p["materials"] == ["clay", "clay"])
