@@ -6,7 +6,7 @@
 
 Inputs: the runs of scripts/paper_lab.sh (results/paper/<scenario>_s<seed>/), of
 scripts/lab_trends.sh (results/trends/<variant>/) and of scripts/cap_cover_seeds.sh
-(results/cap_cover_seeds/seed<N>/ for scenarios/cap_cover.toml and, with
+(results/cap_cover_seeds/seed<N>/ for scenarios/cap_cover_0305.toml and, with
 SCENARIO=scenarios/cap_cover_clay09.toml, results/cap_cover_clay09_seeds/seed<N>/). Every number in the page comes from
 those files; plots are copied (claydem's own) or drawn here with matplotlib from the
 runs' history.csv files, into docs/img/validation/. Nothing is typed by hand.
@@ -430,17 +430,19 @@ cap_cover_start = len(lines)
 w(CAP_COVER_HEADING)
 w("")
 w("Every figure below from `results/cap_cover_seeds/seed<N>/summary.json` "
-  "(`bash scripts/cap_cover_seeds.sh results/cap_cover_seeds $(seq 1 16)`) and "
+  "(`SCENARIO=scenarios/cap_cover_0305.toml bash scripts/cap_cover_seeds.sh results/cap_cover_seeds $(seq 1 16)`) and "
   "`results/cap_cover_clay09_seeds/seed<N>/summary.json` "
   "(`SCENARIO=scenarios/cap_cover_clay09.toml bash scripts/cap_cover_seeds.sh "
   "results/cap_cover_clay09_seeds $(seq 1 6)`), at the scenarios' `timestep_safety = 0.3` (docs/cap_cover.md, "
   "\"Timestep\") and with the walls and generation of docs/cap_cover.md, \"The model\" and "
   "\"Wall stiffness\". The paper gives no layer thickness; docs/cap_cover.md "
-  "explains the two geometries (0.5 m of clay, the default; 0.9 m, the thickness at which the "
-  "end load meets the field's, so the end load there is a fit and the first crack the check).")
+  "explains these two geometries (0.3 m of sand under 0.5 m of clay, scenarios/cap_cover_0305.toml; "
+  "0.9 m of clay, the thickness at which the end load meets the field's, so the end load there is a "
+  "fit and the first crack the check) and the default's, 0.9 m of sand under 0.7 m of clay, "
+  "identified from all the field's observations.")
 w("")
 cc = {}
-for label, folder in [("clay 0.5 m (default)", "cap_cover_seeds"), ("clay 0.9 m", "cap_cover_clay09_seeds")]:
+for label, folder in [("clay 0.5 m (cap_cover_0305)", "cap_cover_seeds"), ("clay 0.9 m", "cap_cover_clay09_seeds")]:
     d = os.path.join(ROOT, "results", folder)
     seeds = sorted(int(x[4:]) for x in os.listdir(d) if x.startswith("seed") and x[4:].isdigit()) if os.path.isdir(d) else []
     ss = [load(os.path.join(d, f"seed{k}")) for k in seeds]
