@@ -30,7 +30,10 @@ def test_overrides_as_a_dict_or_as_command_line_strings(src):
                                                 "stage.lift.max_time_s": 0.5,
                                                 "title": 'a "quoted" title',
                                                 "simulation.gravity_m_per_s2": [0.0, -9.0]})
-    assert sc.timestep_safety == 0.3 and sc.title == 'a "quoted" title'
+    # the title given, and the keys the overrides changed (a varied scenario says what it is)
+    assert sc.timestep_safety == 0.3 and sc.title == (
+        'a "quoted" title (with simulation.timestep_safety=0.3, stage.lift.max_time_s=0.5, '
+        'simulation.gravity_m_per_s2=[0.0, -9.0])')
     assert sc.overrides == ["simulation.timestep_safety=0.3", "stage.lift.max_time_s=0.5",
                             'title="a \\"quoted\\" title"', "simulation.gravity_m_per_s2=[0.0, -9.0]"]
     sc2 = claydem.read_scenario(path, overrides=["simulation.timestep_safety=0.3"])
