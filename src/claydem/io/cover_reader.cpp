@@ -26,7 +26,8 @@ double trough_shape(const std::string& profile, double w, double x, double ramp)
 
 namespace {
 
-std::string cm(double m) {
+// A number for a title: three significant digits.
+std::string three_digits(double m) {
   std::ostringstream o;
   o.precision(3);
   o << m;
@@ -73,10 +74,6 @@ ErdfLayerSpec read_layer(Scenario& sc, Section& s, double bottom, double width, 
                               " m); allowed [" + fmt(3.0 * d) + ", 100]");
   g.seed = erdf_seed(sc.seed, k);
   return e;
-}
-
-core::Wall base_segment(const std::string& name, core::Vec2 a, core::Vec2 b, int32_t m) {
-  return core::segment_wall(name, a, b, m);
 }
 
 }  // namespace
@@ -194,7 +191,7 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
   // walls: ground, the moving part with its skirts or pit walls, ground, the two sides
   const double W = 0.5 * c.width, w = 0.5 * c.movement_width;
   auto& walls = sc.walls;
-  walls.push_back(base_segment("ground_left", {-W, 0.0}, {-w, 0.0}, base));
+  walls.push_back(core::segment_wall("ground_left", {-W, 0.0}, {-w, 0.0}, base));
   std::vector<std::pair<int32_t, double>> moving;  // wall, speed factor (vertical)
   if (profiled) {
     const double up = c.movement == BaseMovement::kHeave ? 1.0 : -1.0;
@@ -207,7 +204,7 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
       moving.push_back(
           {static_cast<int32_t>(walls.size()),
            up * trough_shape(c.profile, c.movement_width, 0.5 * (x0 + x1), c.edge_ramp)});
-      walls.push_back(base_segment(name, {x0, 0.0}, {x1, 0.0}, base));
+      walls.push_back(core::segment_wall(name, {x0, 0.0}, {x1, 0.0}, base));
     }
     sc.cap_cover.plate_wall = moving[c.segments / 2].first;
   } else {
@@ -215,17 +212,17 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
     const char* centre = plate ? "plate" : "trapdoor";
     sc.cap_cover.plate_wall = static_cast<int32_t>(walls.size());
     moving.push_back({static_cast<int32_t>(walls.size()), plate ? 1.0 : -1.0});
-    walls.push_back(base_segment(centre, {-w, 0.0}, {w, 0.0}, base));
+    walls.push_back(core::segment_wall(centre, {-w, 0.0}, {w, 0.0}, base));
     const std::string edge = plate ? "skirt" : "pit";
     const size_t left = walls.size();
-    walls.push_back(base_segment(edge + "_left", {-w, 0.0}, {-w, -skirt}, base));
-    walls.push_back(base_segment(edge + "_right", {w, -skirt}, {w, 0.0}, base));
+    walls.push_back(core::segment_wall(edge + "_left", {-w, 0.0}, {-w, -skirt}, base));
+    walls.push_back(core::segment_wall(edge + "_right", {w, -skirt}, {w, 0.0}, base));
     if (plate) {  // the skirts rise with the plate
       moving.push_back({static_cast<int32_t>(left), 1.0});
       moving.push_back({static_cast<int32_t>(left + 1), 1.0});
     }
   }
-  walls.push_back(base_segment("ground_right", {w, 0.0}, {W, 0.0}, base));
+  walls.push_back(core::segment_wall("ground_right", {w, 0.0}, {W, 0.0}, base));
   walls.push_back(core::line_wall("side_left", {-W, 0.0}, {1.0, 0.0}, side));
   walls.push_back(core::line_wall("side_right", {W, 0.0}, {-1.0, 0.0}, side));
 
@@ -271,11 +268,11 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
          : c.movement == BaseMovement::kTrapdoor ? "trapdoor lowered "
          : c.movement == BaseMovement::kHeave    ? c.profile + " heave rising "
                                                  : c.profile + " trough settling ";
-    t += cm(c.movement_end) + " m over " + cm(c.movement_width) + " m (" + cm(c.width) +
-         " m profile): ";
+    t += three_digits(c.movement_end) + " m over " + three_digits(c.movement_width) + " m (" +
+         three_digits(c.width) + " m profile): ";
     for (size_t k = 0; k < c.layers.size(); ++k)
-      t += (k ? ", " : "") + cm(c.layers[k].thickness) + " m " + c.layers[k].name;
-    if (c.surcharge_Pa > 0.0) t += ", surcharge " + cm(1e-3 * c.surcharge_Pa) + " kPa";
+      t += (k ? ", " : "") + three_digits(c.layers[k].thickness) + " m " + c.layers[k].name;
+    if (c.surcharge_Pa > 0.0) t += ", surcharge " + three_digits(1e-3 * c.surcharge_Pa) + " kPa";
     sc.title = t;
   }
 }
