@@ -16,10 +16,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "claydem/calibrate/calibration_plots.h"
 #include "claydem/calibrate/calibrator.h"
 #include "claydem/calibrate/scenario_calibration.h"
 #include "claydem/io/output_dir.h"
-#include "claydem/io/plot_png.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/laboratory.h"
 
@@ -498,50 +498,11 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
   io::write_file_atomic(dir.path("report.txt"), rep.str());
   // plots
-  {
-    io::Plot p{"Calibration: misfit against evaluation", "evaluation", "log10 misfit J", {}, {}};
-    io::Series s{"J", {}, {}};
-    io::Series b{"best so far", {}, {}};
-    b.r = 0.85;
-    b.g = 0.35;
-    b.b = 0.1;
-    double so_far = HUGE_VAL;
-    for (const auto& e : res.evaluations) {
-      so_far = std::min(so_far, e.objective);
-      if (!std::isfinite(e.objective)) continue;  // a failed evaluation: no point
-      s.x.push_back(e.index);
-      s.y.push_back(std::log10(std::max(e.objective, 1e-12)));
-      b.x.push_back(e.index);
-      b.y.push_back(std::log10(std::max(so_far, 1e-12)));
-    }
-    s.points = true;
-    p.series = {s, b};
-    io::plot_png(p, dir.path("convergence.png"));
-    for (const auto& t : targets) {
-      io::Plot q{"Sensitivity: " + t.name + " against each free parameter",
-                 "parameter / best value",
-                 t.name,
-                 {},
-                 {}};
-      const double palette[][3] = {
-          {0.1, 0.3, 0.8}, {0.85, 0.35, 0.1}, {0.1, 0.6, 0.2}, {0.6, 0.1, 0.6}, {0.2, 0.2, 0.2}};
-      for (size_t k = 0; k < free.size(); ++k) {
-        io::Series sk{free[k].name, {}, {}};
-        for (const auto& e : res.evaluations) {
-          if (!std::isfinite(e.figures.at(t.name))) continue;  // a failed evaluation
-          sk.x.push_back(e.params[k] / best.params[k]);
-          sk.y.push_back(e.figures.at(t.name));
-        }
-        sk.points = true;
-        sk.r = palette[k % 5][0];
-        sk.g = palette[k % 5][1];
-        sk.b = palette[k % 5][2];
-        q.series.push_back(sk);
-      }
-      q.markers.push_back({"target " + io::human(t.value), 1.0, t.value, false});
-      io::plot_png(q, dir.path("sensitivity_" + t.name + ".png"));
-    }
-  }
+  draw_convergence(res, "Calibration: misfit against evaluation", dir.path("convergence.png"));
+  for (const auto& t : targets)
+    draw_sensitivity(res, free, t, best.params,
+                     "Sensitivity: " + t.name + " against each free parameter",
+                     dir.path("sensitivity_" + t.name + ".png"));
   dir.commit();
   if (!opt.quiet) std::printf("%s", rep.str().c_str());
   lab::RunReport r;
