@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job from a bare machine: install packages, build (Release), run the built-in
-# scenario. Results land in results/demo/ (summary.json, history.csv, events.csv,
-# particles_final.csv, final.png).
+# scenario (scenarios/cap_cover.toml, the bursting test). Results land in results/cap_cover/
+# (report.txt, summary.json, load_displacement.png, first_crack.png, final.png, frames/,
+# history.csv, events.csv, cracks.csv).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
