@@ -245,7 +245,10 @@ step::Simulation clusters_bed(uint64_t seed, bool three_disc = false) {
 }
 
 // The clusters on 1 and 2 threads: the same bits, with clusters stepped inside the
-// integration's region (their members all in one thread's share) or after it.
+// integration's region (their members all in one thread's share) or after it. The two
+// threads' boundary follows the clock: on a busy machine it can miss every cluster for a
+// whole run (measured: 2 runs of 15 beside two busy processes), so the two-thread run is
+// repeated, each time to the same bits, until one has stepped clusters across it.
 TEST(Determinism, ClustersSameHashForOneAndTwoThreads) {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
@@ -253,13 +256,18 @@ TEST(Determinism, ClustersSameHashForOneAndTwoThreads) {
     s.run(800);
     return std::make_tuple(s.state_hash(), s.rebuilds, s.clusters_stepped_late());
   };
-  const auto one = run(1), two = run(2);
-  omp_set_num_threads(omp_get_num_procs());
+  const auto one = run(1);
   ASSERT_GT(std::get<1>(one), 3);  // reordered several times
   EXPECT_EQ(std::get<2>(one), 0);  // one thread: every cluster in its share
-  EXPECT_GT(std::get<2>(two), 0);  // two: some across the boundary
-  EXPECT_EQ(std::get<0>(one), std::get<0>(two));
-  EXPECT_EQ(std::get<1>(one), std::get<1>(two));
+  int64_t late = 0;
+  for (int attempt = 0; attempt < 6 && late == 0; ++attempt) {
+    const auto two = run(2);
+    late = std::get<2>(two);
+    EXPECT_EQ(std::get<0>(one), std::get<0>(two)) << "attempt " << attempt;
+    EXPECT_EQ(std::get<1>(one), std::get<1>(two)) << "attempt " << attempt;
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_GT(late, 0);  // two threads: some clusters across the boundary, in one run at least
 }
 
 // The clusters stepped eight at a time (AVX-512, where the processor has it), four-lane
