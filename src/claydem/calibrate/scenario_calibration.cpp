@@ -19,10 +19,12 @@
 #include "claydem/calibrate/calibrator.h"
 #include "claydem/calibrate/distributed.h"
 #include "claydem/core/version.h"
+#include "claydem/io/json_path.h"
 #include "claydem/io/number_text.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/override_text.h"
 #include "claydem/io/scenario_reader.h"
+#include "claydem/lab/side_by_side.h"
 #include "claydem/lab/stage_run.h"
 
 namespace claydem::calibrate {
@@ -51,27 +53,6 @@ SeedRun seed_from_json(const json& j) {
   for (const auto& v : j["figures"]) r.figures.push_back(v.is_number() ? v.get<double>() : NAN);
   r.error = j["error"].get<std::string>();
   return r;
-}
-
-// The number at a dotted path of a summary.json (objects by key, arrays by index), or NaN.
-double summary_value(const json& summary, const std::string& path) {
-  const json* n = &summary;
-  for (size_t a = 0; a <= path.size();) {
-    const size_t b = std::min(path.find('.', a), path.size());
-    const std::string part = path.substr(a, b - a);
-    a = b + 1;
-    if (n->is_object() && n->contains(part)) {
-      n = &(*n)[part];
-    } else if (n->is_array() && !part.empty() && part.size() < 10 &&
-               part.find_first_not_of("0123456789") == std::string::npos &&
-               std::stoull(part) < n->size()) {
-      n = &(*n)[std::stoull(part)];
-    } else {
-      return NAN;
-    }
-    if (b == path.size()) break;
-  }
-  return n->is_number() ? n->get<double>() : NAN;
 }
 
 std::string seed_folder(uint64_t seed) {
@@ -109,7 +90,7 @@ std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vec
       std::ifstream in(rep.summary_path);
       const json summary = json::parse(in);
       for (size_t t = 0; t < spec.targets.size(); ++t)
-        r.figures[t] = summary_value(summary, spec.targets[t].quantity);
+        r.figures[t] = io::number_at(summary, spec.targets[t].quantity);
     } catch (const lab::RunError& e) {
       r.error = e.what();
     } catch (const spec::InputError& e) {
@@ -120,17 +101,7 @@ std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vec
       errors[m] = std::current_exception();  // (a signal, I/O: not the candidate's failure)
     }
   };
-  const int outer =
-      std::max(1, std::min<int>(static_cast<int>(mine.size()), omp_get_max_threads()));
-  if (outer > 1) {
-    const int levels = omp_get_max_active_levels();
-    omp_set_max_active_levels(1);  // each run's engine on one thread
-#pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
-    for (size_t m = 0; m < mine.size(); ++m) one(m);
-    omp_set_max_active_levels(levels);
-  } else {
-    for (size_t m = 0; m < mine.size(); ++m) one(m);
-  }
+  lab::side_by_side(mine.size(), one);
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
   return out;

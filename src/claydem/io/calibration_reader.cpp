@@ -175,17 +175,7 @@ void read_stage_mode(const std::string& path, toml::table& root, Section& top, t
 }  // namespace
 
 CalibrationSpec read_calibration_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the calibration file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  toml::table root;
-  try {
-    root = toml::parse(ss.str(), path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
-                     ": not valid TOML: " + std::string(e.description()));
-  }
+  toml::table root = parse_toml_file(path, "calibration file");
   CalibrationSpec c;
   c.file = path;
   Section top(path, root, "", "", {"calibration", "target", "free"});

@@ -62,17 +62,7 @@ int axis_named(const StudySpec& st, size_t p, const std::string& msg) {
 }  // namespace
 
 StudySpec read_study_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the study file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  toml::table root;
-  try {
-    root = toml::parse(ss.str(), path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
-                     ": not valid TOML: " + std::string(e.description()));
-  }
+  toml::table root = parse_toml_file(path, "study file");
   StudySpec st;
   st.file = path;
   Section top(path, root, "", "", {"study"});

@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -308,6 +309,21 @@ inline int32_t material_index(const Scenario& sc, Section& s, std::string_view k
   std::string known;
   for (const auto& m : sc.materials) known += (known.empty() ? "" : ", ") + m.name;
   s.fail(key, "no material of that name; defined: " + known);
+}
+
+// A TOML input file (a calibration targets or a study file) parsed; `what` names it in the
+// message when it cannot be opened ("calibration file"), a syntax error gives its line.
+inline toml::table parse_toml_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the " + what);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return toml::parse(ss.str(), path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) +
+                     ": not valid TOML: " + std::string(e.description()));
+  }
 }
 
 // The generation keys of an [[erdf]] sample (all but its box, count and material), read

@@ -14,8 +14,10 @@
 
 #include "claydem/calibrate/distributed.h"
 #include "claydem/core/version.h"
+#include "claydem/io/json_path.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
+#include "claydem/lab/side_by_side.h"
 #include "claydem/lab/stage_run.h"
 #include "claydem/study/study_outputs.h"
 
@@ -109,7 +111,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
         r.wall_s = rep.wall_seconds;
       }
       for (size_t o = 0; o < st.outputs.size(); ++o)
-        r.outputs[o] = output_value(summary, st.outputs[o]);
+        r.outputs[o] = io::number_at(summary, st.outputs[o]);
     } catch (const lab::RunError& e) {
       r.status = "failed";
       r.error = e.what();
@@ -135,17 +137,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
                    mine.size(), r.name.c_str(), r.status.c_str(), wall);
     }
   };
-  const int outer =
-      std::max(1, std::min<int>(static_cast<int>(mine.size()), omp_get_max_threads()));
-  if (outer > 1) {
-    const int levels = omp_get_max_active_levels();
-    omp_set_max_active_levels(1);  // each run's engine on one thread
-#pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
-    for (size_t m = 0; m < mine.size(); ++m) one(m);
-    omp_set_max_active_levels(levels);
-  } else {
-    for (size_t m = 0; m < mine.size(); ++m) one(m);
-  }
+  lab::side_by_side(mine.size(), one);
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);  // (not a run's failure: I/O and the like)
   sh.signal = signal;

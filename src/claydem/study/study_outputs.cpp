@@ -82,26 +82,6 @@ RunResult run_result_from_json(const nlohmann::json& j) {
   return r;
 }
 
-double output_value(const nlohmann::json& summary, const std::string& path) {
-  const nlohmann::json* n = &summary;
-  for (size_t a = 0; a <= path.size();) {
-    const size_t b = std::min(path.find('.', a), path.size());
-    const std::string part = path.substr(a, b - a);
-    a = b + 1;
-    if (n->is_object() && n->contains(part)) {
-      n = &(*n)[part];
-    } else if (n->is_array() && !part.empty() && part.size() < 10 &&
-               part.find_first_not_of("0123456789") == std::string::npos &&
-               std::stoull(part) < n->size()) {
-      n = &(*n)[std::stoull(part)];
-    } else {
-      return kNaN;
-    }
-    if (b == path.size()) break;
-  }
-  return n->is_number() ? n->get<double>() : kNaN;
-}
-
 std::vector<std::vector<Stat>> point_stats(const spec::StudySpec& st,
                                            const std::vector<RunResult>& all) {
   const size_t ns = st.seeds.size(), no = st.outputs.size();

@@ -36,10 +36,6 @@ struct RunResult {
 nlohmann::json to_json(const RunResult& r);
 RunResult run_result_from_json(const nlohmann::json& j);
 
-// The number at a dotted path of a summary (object keys, array indexes), NaN when absent
-// or not a number.
-double output_value(const nlohmann::json& summary, const std::string& path);
-
 struct Stat {
   double mean = kNaN, sd = kNaN;
   size_t n = 0;
