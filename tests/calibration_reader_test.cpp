@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <string>
 
+#include "claydem/calibrate/run_calibration.h"
 #include "claydem/io/scenario_reader.h"
 
 namespace {
@@ -26,6 +28,7 @@ TEST(CalibrationReader, ReadsTargetsFreeParametersAndTheLabScenario) {
   EXPECT_GE(c.pair, 0);
   EXPECT_EQ(c.max_evaluations, 12);
   EXPECT_EQ(c.check_seeds, std::vector<uint64_t>{2});
+  EXPECT_TRUE(c.seeds.empty());  // the scenario's own sample
 }
 
 TEST(CalibrationReader, ReadsAStageScenarioBackAnalysis) {
@@ -75,6 +78,30 @@ TEST_P(CalibrationReaderBad, NamesFileLineKeyAndValue) {
   }
 }
 
+// The Table 1 clay's calibration (rolling resistance, free kn, a_n, mu, six samples): E
+// is steered by kn, Rt by a_n and, the rotations held, Rc by the contact friction; the
+// same targets without rolling resistance leave Rc to the search.
+TEST(CalibrationReader, TheTable1ClayFileReadsWithItsSamplesAndStructure) {
+  const fs::path f =
+      fs::path(CLAYDEM_SOURCE_DIR) / "scenarios" / "calibration" / "clay_table1_full.toml";
+  auto c = claydem::io::read_calibration_file(f.string());
+  EXPECT_EQ(c.seeds, (std::vector<uint64_t>{11, 12, 13, 14, 15, 16}));
+  EXPECT_EQ(c.check_seeds, (std::vector<uint64_t>{2, 3, 4}));
+  auto proportional = [](const std::vector<claydem::calibrate::Target>& ts) {
+    std::map<std::string, std::string> m;
+    for (const auto& t : ts) m[t.name] = t.proportional_to;
+    return m;
+  };
+  auto m = proportional(claydem::calibrate::lab_targets(c));
+  EXPECT_EQ(m["young_modulus_MPa"], "kn");
+  EXPECT_EQ(m["tensile_strength_kPa"], "an");
+  EXPECT_EQ(m["peak_stress_kPa"], "mu");
+  c.scenario.pairs[c.pair].rolling_friction = 0.0;  // point bonds: Rc is not mu's
+  m = proportional(claydem::calibrate::lab_targets(c));
+  EXPECT_EQ(m["peak_stress_kPa"], "");
+  EXPECT_EQ(m["young_modulus_MPa"], "kn");
+}
+
 // The scenario's refusal is given at the [[free]] table's line.
 TEST(CalibrationReader, ABadFreeAddressNamesItsLine) {
   const std::string path = (kDir / "bad" / "stage_hi_out_of_range.toml").string();
@@ -97,7 +124,8 @@ INSTANTIATE_TEST_SUITE_P(
                       // the keys of one mode refused in the other
                       Bad{"stage_material.toml", "calibration.material", "[lab] scenario only"},
                       Bad{"stage_check_seeds.toml", "calibration.check_seeds", "[2, 3]"},
-                      Bad{"lab_seeds.toml", "calibration.seeds", "stage scenario only"},
+                      Bad{"lab_seeds.toml", "calibration.seeds", "also a check seed"},
+                      Bad{"lab_set.toml", "calibration.set", "stage scenario only"},
                       Bad{"lab_scale.toml", "target[0].scale", "0.5"},
                       Bad{"lab_start.toml", "free[0].start", "2000000"},
                       // a stage scenario's own rules

@@ -92,6 +92,75 @@ TEST(Calibration, IncompatibleTargetsEndWithAClearReport) {
   fs::remove_all(r.dir);
 }
 
+// Several calibration samples ([calibration] seeds): every evaluation tests each of them,
+// side by side, and is judged on their means; evaluations_seeds.csv has every sample's
+// figures, and the summary the best evaluation's.
+TEST(Calibration, SeveralSamplesAreJudgedOnTheirMeans) {
+  std::string text = slurp(kCal / "clay_small_targets.toml");
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const size_t k = text.find(a);
+    ASSERT_NE(k, std::string::npos) << a;
+    text.replace(k, a.size(), b);
+  };
+  replace("scenario = \"clay_small_lab.toml\"",
+          "scenario = \"" + (kCal / "clay_small_lab.toml").string() + "\"");
+  replace("max_evaluations = 12", "max_evaluations = 3\nseeds = [5, 6]");
+  const fs::path f =
+      fs::temp_directory_path() / ("claydem_cal_seeds_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(f) << text;
+  const CalRun r = calibrate(f, "seeds");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json& s = r.summary;
+  EXPECT_EQ(s["seeds"], json::array({5, 6}));
+  EXPECT_TRUE(fs::exists(r.dir / "evaluations/eval_000/seed_5/tension/history.csv"));
+  EXPECT_TRUE(fs::exists(r.dir / "evaluations/eval_000/seed_6/unconfined/history.csv"));
+  // evaluations.csv: the means of evaluations_seeds.csv's rows, to the last bit
+  auto rows = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::vector<double>> out;
+    while (std::getline(in, line)) {
+      std::stringstream ss(line);
+      std::string c;
+      std::vector<double> v;
+      while (std::getline(ss, c, ',')) v.push_back(std::atof(c.c_str()));
+      out.push_back(v);
+    }
+    return out;
+  };
+  const auto ev = rows(r.dir / "evaluations.csv");        // evaluation, phase, kn, an, E, Rt, J
+  const auto sd = rows(r.dir / "evaluations_seeds.csv");  // evaluation, seed, E, Rt
+  ASSERT_EQ(sd.size(), 2 * ev.size());
+  for (size_t k = 0; k < ev.size(); ++k) {
+    EXPECT_EQ(sd[2 * k][0], ev[k][0]);
+    EXPECT_EQ(sd[2 * k][1], 5.0);
+    EXPECT_EQ(sd[2 * k + 1][1], 6.0);
+    for (size_t t = 0; t < 2; ++t) {
+      EXPECT_EQ(ev[k][4 + t], (sd[2 * k][2 + t] + sd[2 * k + 1][2 + t]) / 2.0) << k << " " << t;
+      EXPECT_NE(sd[2 * k][2 + t], sd[2 * k + 1][2 + t]);  // two different samples
+    }
+  }
+  for (const auto& t : s["targets"]) {
+    ASSERT_EQ(t["calibration_samples"].size(), 2u) << t["quantity"];
+    EXPECT_DOUBLE_EQ(t["achieved"].get<double>(), (t["calibration_samples"][0].get<double>() +
+                                                   t["calibration_samples"][1].get<double>()) /
+                                                      2.0);
+  }
+  // resumed: no evaluation runs again, and the samples' figures come from the old log
+  const CalRun again =
+      calibrate(f, "seeds_resume", "--resume " + (r.dir / "evaluations.csv").string());
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_FALSE(fs::exists(again.dir / "evaluations" / "eval_000"));
+  for (size_t k = 0; k < s["targets"].size(); ++k)
+    EXPECT_EQ(again.summary["targets"][k]["calibration_samples"],
+              s["targets"][k]["calibration_samples"]);
+  EXPECT_EQ(rows(again.dir / "evaluations_seeds.csv"), sd);
+  fs::remove(f);
+  fs::remove_all(r.dir);
+  fs::remove_all(again.dir);
+}
+
 // `mpirun -np 2 claydem calibrate`: the fresh-sample checks are spread over two ranks
 // (seed 4 on rank 1) and the calibration ends with the same figures and parameters as
 // without MPI.

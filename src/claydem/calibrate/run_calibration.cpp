@@ -13,6 +13,8 @@
 #include <exception>
 #include <fstream>
 #include <iomanip>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -22,6 +24,7 @@
 #include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/laboratory.h"
+#include "claydem/lab/side_by_side.h"
 
 namespace claydem::calibrate {
 
@@ -204,20 +207,12 @@ struct ReleaseWorkers {
 
 }  // namespace
 
-lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
-  if (spec.stage) return run_scenario_calibration(spec, opt);  // a back-analysis
-  if (ranks().rank > 0) return calibration_worker(spec, opt);
-  const ReleaseWorkers release;
-  const auto t0 = std::chrono::steady_clock::now();
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  std::vector<FreeParameter> free;
-  for (const auto& f : spec.free)
-    free.push_back({f.parameter, f.lo, f.hi, start_value(spec, f.parameter)});
+std::vector<Target> lab_targets(const spec::CalibrationSpec& spec) {
   bool ks_free = false;
-  for (const auto& f : free) ks_free = ks_free || f.name == "ks";
+  for (const auto& f : spec.free) ks_free = ks_free || f.parameter == "ks";
   auto is_free = [&](const std::string& n) {
-    for (const auto& f : free)
-      if (f.name == n) return true;
+    for (const auto& f : spec.free)
+      if (f.parameter == n) return true;
     return false;
   };
   std::vector<Target> targets;
@@ -233,6 +228,29 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     }
     targets.push_back(x);
   }
+  // With rolling resistance on the calibrated pair, the rotations held, the contact
+  // friction sets Rc / Rt (docs/calibration.md, "How far each term moves Rc / Rt"): Rc is
+  // steered by mu, to first order as a proportion (the secant of the structure rounds
+  // corrects it), unless the friction angle already is.
+  bool mu_taken = false;
+  for (const auto& t : targets) mu_taken = mu_taken || t.proportional_to == "mu";
+  if (is_free("mu") && !mu_taken && spec.pair >= 0 &&
+      spec.scenario.pairs[spec.pair].rolling_friction > 0.0)
+    for (auto& t : targets)
+      if (t.name == "peak_stress_kPa") t.proportional_to = "mu";
+  return targets;
+}
+
+lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
+  if (spec.stage) return run_scenario_calibration(spec, opt);  // a back-analysis
+  if (ranks().rank > 0) return calibration_worker(spec, opt);
+  const ReleaseWorkers release;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  std::vector<FreeParameter> free;
+  for (const auto& f : spec.free)
+    free.push_back({f.parameter, f.lo, f.hi, start_value(spec, f.parameter)});
+  const std::vector<Target> targets = lab_targets(spec);
   Options copt;
   copt.max_evaluations = static_cast<int>(spec.max_evaluations);
   if (!opt.resume.empty()) copt.cache = read_log(opt.resume, free, targets);
@@ -241,20 +259,76 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   ro.out_dir = opt.out_dir;
   ro.threads = opt.threads;
   ro.quiet = true;  // one progress line per evaluation instead of per stage
+  // The calibration samples: the scenario's own (one), or one per [calibration] seed (the
+  // figures of an evaluation are then the means over them). Each is generated once, with
+  // the scenario's parameters, side by side on the threads.
+  const std::vector<uint64_t>& cal_seeds = spec.seeds;
+  const size_t nc = std::max<size_t>(1, cal_seeds.size());
   if (!opt.quiet)
-    std::fprintf(stderr, "claydem calibrate: preparing the sample of %s\n",
+    std::fprintf(stderr, "claydem calibrate: preparing %s of %s\n",
+                 cal_seeds.empty() ? "the sample" : (std::to_string(nc) + " samples").c_str(),
                  spec.scenario.file.c_str());
-  const lab::Laboratory laboratory(spec.scenario, ro);
+  std::vector<std::unique_ptr<lab::Laboratory>> labs(nc);
+  if (cal_seeds.empty()) {
+    labs[0] = std::make_unique<lab::Laboratory>(spec.scenario, ro);
+  } else {
+    std::vector<std::exception_ptr> errors(nc);
+    lab::side_by_side(nc, [&](size_t k) {
+      try {
+        labs[k] = std::make_unique<lab::Laboratory>(
+            io::read_scenario_file(spec.scenario.file, cal_seeds[k]), ro);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    });
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
   io::OutputDir dir(opt.out_dir);
   std::ofstream log(dir.path("evaluations.csv"));
   log << csv_header(free, targets) << "\n" << std::setprecision(17);
-  json last_summary;
+  // every sample's figures, by evaluation (several calibration samples only)
+  std::ofstream slog;
+  if (!cal_seeds.empty()) {
+    slog.open(dir.path("evaluations_seeds.csv"));
+    slog << "evaluation,seed";
+    for (const auto& t : targets) slog << "," << t.name;
+    slog << "\n" << std::setprecision(17);
+  }
+  std::map<int, std::vector<Figures>> per_seed;     // evaluation index -> each sample's figures
+  if (!cal_seeds.empty() && !opt.resume.empty()) {  // the resumed calibration's rows
+    std::ifstream old(std::filesystem::path(opt.resume).parent_path() / "evaluations_seeds.csv");
+    std::string line;
+    if (std::getline(old, line))
+      while (std::getline(old, line)) {
+        slog << line << "\n";
+        std::stringstream ss(line);
+        std::vector<std::string> cells;
+        std::string c;
+        while (std::getline(ss, c, ',')) cells.push_back(c);
+        if (cells.size() != 2 + targets.size()) continue;
+        Figures f;
+        for (size_t k = 0; k < targets.size(); ++k) f[targets[k].name] = std::stod(cells[2 + k]);
+        per_seed[std::stoi(cells[0])].push_back(f);
+      }
+  }
+  std::vector<Figures> last_seeds;  // those of the model's last run
   copt.on_evaluation = [&](const Evaluation& e) {
     log << e.index << "," << e.phase;
     for (double v : e.params) log << "," << v;
     for (const auto& t : targets) log << "," << e.figures.at(t.name);
     log << "," << e.objective << "\n";
     log.flush();
+    if (!last_seeds.empty()) {  // run now (not taken from the resumed log)
+      for (size_t k = 0; k < last_seeds.size(); ++k) {
+        slog << e.index << "," << cal_seeds[k];
+        for (const auto& t : targets) slog << "," << last_seeds[k].at(t.name);
+        slog << "\n";
+      }
+      slog.flush();
+      per_seed[e.index] = std::move(last_seeds);
+      last_seeds.clear();
+    }
     if (!opt.quiet) {
       std::fprintf(stderr, "[calibrate] evaluation %d (%s): J = %.4g |", e.index, e.phase.c_str(),
                    e.objective);
@@ -274,16 +348,45 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   };
   int count = 0;
   const Model model = [&](const std::vector<double>& x) {
+    const int index = count++;
     char name[32];
-    std::snprintf(name, sizeof name, "evaluations/eval_%03d/", count++);
-    try {
-      last_summary = laboratory.run_tests(apply(spec, spec.scenario, x), dir, name);
-    } catch (const lab::RunError& e) {
-      // a candidate this sample cannot be tested with (it blew up): not the end of the
-      // calibration, a point to steer away from
-      throw Infeasible(e.what());
+    std::snprintf(name, sizeof name, "evaluations/eval_%03d/", index);
+    const spec::Scenario laws = apply(spec, spec.scenario, x);
+    if (cal_seeds.empty()) {
+      try {
+        return figures_of(labs[0]->run_tests(laws, dir, name), targets);
+      } catch (const lab::RunError& e) {
+        // a candidate this sample cannot be tested with (it blew up): not the end of the
+        // calibration, a point to steer away from
+        throw Infeasible(e.what());
+      }
     }
-    return figures_of(last_summary, targets);
+    std::vector<Figures> f(nc);
+    std::vector<std::string> failed(nc);
+    std::vector<std::exception_ptr> errors(nc);
+    lab::side_by_side(nc, [&](size_t k) {
+      try {
+        f[k] = figures_of(
+            labs[k]->run_tests(laws, dir, name + ("seed_" + std::to_string(cal_seeds[k]) + "/")),
+            targets);
+      } catch (const lab::RunError& e) {
+        failed[k] = "seed " + std::to_string(cal_seeds[k]) + ": " + e.what();
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    });
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    for (const auto& m : failed)
+      if (!m.empty()) throw Infeasible(m);  // one sample blew up: the point is steered away from
+    Figures mean;
+    for (const auto& t : targets) {
+      double sum = 0.0;
+      for (const auto& fk : f) sum += fk.at(t.name);
+      mean[t.name] = sum / static_cast<double>(nc);  // NaN where a sample lacks it
+    }
+    last_seeds = std::move(f);
+    return mean;
   };
   Result res;
   try {
@@ -348,9 +451,10 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   // Refinement on the fresh samples' mean: one sample is not the material. A target that
   // is proportional to a free parameter and misses its tolerance on the fresh mean gets
   // that parameter scaled by target / fresh mean, checked again on the same seeds, and
-  // adopted if the misfit of the means falls.
+  // adopted if the misfit of the means falls. Not with several calibration samples: their
+  // mean is the material's estimate, and the fresh samples stay a check.
   json refinement = nullptr;
-  if (ns > 0) {
+  if (ns > 0 && cal_seeds.empty()) {
     std::vector<double> y = best.params;
     bool scaled = false;
     for (const auto& t : targets) {
@@ -440,7 +544,14 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
         << (refined ? ", best on the calibration sample " + io::human(best.params[k]) : "")
         << ")\n";
   }
-  rep << "\n  targets: target / achieved on the calibration sample / fresh samples mean +- sd\n";
+  const std::string on_cal =
+      cal_seeds.empty() ? "the calibration sample" : "the calibration samples' mean (seeds" + [&] {
+        std::string t;
+        for (uint64_t sd : cal_seeds) t += " " + std::to_string(sd);
+        return t;
+      }() + ")";
+  rep << "\n  targets: target / achieved on " << on_cal << " / fresh samples mean +- sd\n";
+  const auto best_seeds = per_seed.find(best.index);
   bool all_fresh = ns > 0;
   for (size_t k = 0; k < targets.size(); ++k) {
     const TargetOutcome& o = res.targets[k];
@@ -464,6 +575,11 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
                   {"fresh_mean", mean},
                   {"fresh_sd", sd},
                   {"fresh_mean_met", fresh_met}});
+    if (best_seeds != per_seed.end()) {
+      std::vector<double> cs;
+      for (const auto& f : best_seeds->second) cs.push_back(f.at(o.name));
+      jt.back()["calibration_samples"] = cs;
+    }
     rep << "    " << std::left << std::setw(32) << o.name << std::right << o.target << " / "
         << o.achieved << " (" << std::showpos << std::setprecision(3) << 100 * o.relative_error
         << std::noshowpos << " %) / " << mean << " +- " << sd << std::setprecision(6)
@@ -477,24 +593,26 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep << "\n  calibrated blocks: calibrated.toml; every evaluation: evaluations.csv; " << wall
       << " s\n";
-  json summary = {{"claydem_version", core::kVersion},
-                  {"calibration", spec.file},
-                  {"scenario", spec.scenario.file},
-                  {"evaluations", res.evaluations.size()},
-                  {"evaluations_failed", res.failed},
-                  {"resumed_from", opt.resume},
-                  {"stop_reason", res.stop_reason},
-                  {"all_targets_met", res.all_met},
-                  {"all_targets_met_on_fresh_mean", all_fresh},
-                  {"best_evaluation", best.index},
-                  {"objective", best.objective},
-                  {"parameters", jp},
-                  {"targets", jt},
-                  {"check_seeds", spec.check_seeds},
-                  {"refinement", refinement},
-                  {"wall_time_s", wall},
-                  {"threads", omp_get_max_threads()},
-                  {"mpi_ranks", ranks().size}};
+  json summary = {
+      {"claydem_version", core::kVersion},
+      {"calibration", spec.file},
+      {"scenario", spec.scenario.file},
+      {"evaluations", res.evaluations.size()},
+      {"evaluations_failed", res.failed},
+      {"resumed_from", opt.resume},
+      {"stop_reason", res.stop_reason},
+      {"all_targets_met", res.all_met},
+      {"all_targets_met_on_fresh_mean", all_fresh},
+      {"best_evaluation", best.index},
+      {"objective", best.objective},
+      {"parameters", jp},
+      {"targets", jt},
+      {"seeds", cal_seeds.empty() ? std::vector<uint64_t>{spec.scenario.seed} : cal_seeds},
+      {"check_seeds", spec.check_seeds},
+      {"refinement", refinement},
+      {"wall_time_s", wall},
+      {"threads", omp_get_max_threads()},
+      {"mpi_ranks", ranks().size}};
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
   io::write_file_atomic(dir.path("report.txt"), rep.str());
   // plots

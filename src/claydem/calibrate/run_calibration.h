@@ -1,9 +1,10 @@
 // claydem::calibrate::run_calibration -- `claydem calibrate TARGETS.toml`: the calibrator
 // (calibrator.h) wired to the virtual laboratory (lab/laboratory.h).
 //
-// One sample is generated and prepared from the targets file's [lab] scenario; every
-// evaluation runs the scenario's tests on a copy of it with the candidate micro
-// parameters (so the noise is the model's, not the packing's). Structure first: E is
+// One sample is generated and prepared from the targets file's [lab] scenario (or one per
+// [calibration] seed: the figures are then their means); every evaluation runs the
+// scenario's tests on a copy of it with the candidate micro parameters (so the noise is
+// the model's, not the packing's). Structure first: E is
 // proportional to kn at fixed ks/kn, the tensile strength to a_n (the paper's section
 // 3.2, measured in docs/validation.md); then NLopt's BOBYQA on the remaining misfit.
 // At the end the calibrated parameters are checked on fresh samples (check_seeds, run in
@@ -15,6 +16,9 @@
 #pragma once
 #include <string>
 
+#include <vector>
+
+#include "claydem/calibrate/calibrator.h"
 #include "claydem/lab/run_types.h"
 #include "claydem/spec/scenario.h"
 
@@ -26,6 +30,12 @@ struct CalibrationOptions {
   bool quiet = false;
   std::string resume;  // evaluations.csv of an earlier run of the same file
 };
+
+// The targets of a [lab] calibration with the structure the calibrator exploits: E
+// proportional to kn (ks following at its ratio), the tensile strengths to a_n, tan(phi)
+// to mu; with rolling resistance on the calibrated pair, Rc to mu (the contact friction
+// sets Rc / Rt once the rotations are held), unless the friction angle claims mu.
+std::vector<Target> lab_targets(const spec::CalibrationSpec& spec);
 
 lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt);
 

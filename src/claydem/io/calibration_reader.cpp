@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* const kStageKeys = "scenario, seeds, set, max_evaluations";
-const char* const kLabKeys = "scenario, material, pair, max_evaluations, check_seeds";
+const char* const kLabKeys = "scenario, material, pair, max_evaluations, seeds, check_seeds";
 
 // A summary.json key (a dotted path) or a --set address: letters, digits, '_', '-' and
 // '.' between parts (no comma: they head the columns of evaluations.csv).
@@ -182,6 +182,10 @@ CalibrationSpec read_calibration_file(const std::string& path) {
   const toml::node* n = root.get("calibration");
   if (!n) top.fail_at(1, "missing required section [calibration]");
   if (!n->is_table()) top.fail("calibration", "must be a table [calibration]");
+  // `seeds = []` is the default (the scenario's own seed): taken out before the keys are read
+  if (toml::table* ct = root.get_as<toml::table>("calibration"))
+    if (const toml::array* a = ct->get_as<toml::array>("seeds"); a && a->empty())
+      ct->erase("seeds");
   {
     Section s(path, *n->as_table(), "calibration", "calibration");
     const std::string rel = s.string("scenario");
@@ -193,10 +197,9 @@ CalibrationSpec read_calibration_file(const std::string& path) {
       read_stage_mode(path, root, top, *root.get_as<toml::table>("calibration"), sp, c);
       return c;
     }
-    for (const char* k : {"seeds", "set"})
-      if (s.has(k))
-        s.fail(k, "applies to a stage scenario only (a back-analysis); " + sp.string() +
-                      " is a [lab] scenario: allowed keys " + kLabKeys);
+    if (s.has("set"))
+      s.fail("set", "applies to a stage scenario only (a back-analysis); " + sp.string() +
+                        " is a [lab] scenario: allowed keys " + kLabKeys);
     if (!s.has("material"))
       s.fail_at(s.table_line(),
                 "missing required key 'calibration.material' ([lab] scenario: material whose "
@@ -217,6 +220,19 @@ CalibrationSpec read_calibration_file(const std::string& path) {
       for (int64_t v : s.integer_list("check_seeds"))
         c.check_seeds.push_back(static_cast<uint64_t>(v));
     }
+    // the calibration samples (none: the scenario's own seed, one sample); a check sample
+    // must be fresh, none of them
+    if (s.has("seeds"))
+      for (int64_t v : s.integer_list("seeds")) {
+        const auto u = static_cast<uint64_t>(v);
+        if (std::find(c.seeds.begin(), c.seeds.end(), u) != c.seeds.end())
+          s.fail("seeds", "seed " + std::to_string(v) + " given twice");
+        if (std::find(c.check_seeds.begin(), c.check_seeds.end(), u) != c.check_seeds.end())
+          s.fail("seeds", "seed " + std::to_string(v) +
+                              " is also a check seed; allowed: seeds other than check_seeds "
+                              "(a check sample is one the calibration has not seen)");
+        c.seeds.push_back(u);
+      }
     s.finish();
   }
   const auto& tests = c.scenario.lab.tests;

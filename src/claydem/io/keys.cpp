@@ -338,8 +338,9 @@ constexpr KeySpec kKeys[] = {
    "the end."},
   {"calibration", "seeds", T::kIntegerList, false, 0, 9.0e15, false, false, 0,
    "[] (the scenario's)",
-   "Stage scenario: distinct seeds; every evaluation runs each, its figures are the means over "
-   "them ([] or none: the scenario's own seed)."},
+   "Distinct seeds; every evaluation runs each (a [lab] scenario: its tests on the sample of "
+   "each seed, none of them a check seed), its figures are the means over them ([] or none: "
+   "the scenario's own seed)."},
   {"calibration", "set", T::kNameList, false, 0, 0, false, false, 0, "[]",
    "Stage scenario: --set KEY=VALUE overrides of every run, before the free parameters' values "
    "(e.g. [\"cap_cover.frame_every_m=0.0\"])."},
