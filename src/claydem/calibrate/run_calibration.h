@@ -12,7 +12,8 @@
 // Outputs (DIR): evaluations.csv (every evaluation, written as it is made: an interrupted
 // calibration resumes from it with --resume), calibrated.toml (material and pair blocks
 // ready for a scenario), summary.json, report.txt, convergence.png, sensitivity_<target>.png,
-// evaluations/eval_NNN/ and check_seed_S/ (the lab tests' own folders).
+// evaluations/eval_NNN/ (eval_NNN/seed_S/ with several samples, whose figures are also in
+// evaluations_seeds.csv) and check_seed_S/ (the lab tests' own folders).
 #pragma once
 #include <string>
 
