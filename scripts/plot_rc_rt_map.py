@@ -1,4 +1,5 @@
-"""Rc / Rt against each contact term's parameter, one curve per term (scripts/rc_rt_map.sh)."""
+"""Rc / Rt against each contact term's parameter, one curve per term, with the direct and
+the Brazilian tensile strength (scripts/rc_rt_map.sh)."""
 import csv
 import sys
 
@@ -8,25 +9,29 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 rows = list(csv.DictReader(open(sys.argv[1])))
-point = [float(r["Rc_over_Rt"]) for r in rows if r["mechanism"] == "point"]
 labels = {"rolling": "rolling resistance, mu 0.2 (x: mu_r)",
           "rolling_mu1": "rolling resistance, mu 1.0 (x: mu_r)",
+          "rolling_held": "rolling resistance, mu_r 3, ks = kn / 4 (x: contact friction mu)",
           "flat_joint": "flat joint, 4 elements (x: radius multiplier)",
           "bond_range": "bond interaction range (x: gap / mean radius)"}
-fig, ax = plt.subplots(figsize=(7.5, 4.8))
-for mech, label in labels.items():
-    pts = [(float(r["value"]), float(r["Rc_over_Rt"])) for r in rows
-           if r["mechanism"] == mech and r["Rc_over_Rt"] != "nan"]
-    if pts:
-        ax.plot(*zip(*sorted(pts)), "o-", label=label)
-if point:
-    ax.axhline(point[0], color="grey", ls="--", label=f"point bond (paper): {point[0]:.1f}")
-ax.axhline(17.0, color="k", ls=":", label="Table 1: 170 / 10 = 17")
-ax.set_xscale("log")
-ax.set_xlabel("the term's parameter")
-ax.set_ylabel("Rc / Rt (unconfined / direct tension)")
-ax.set_title("Table 4 recipe: how far each term moves Rc / Rt")
-ax.grid(True, which="both", alpha=0.3)
-ax.legend(fontsize=8)
+fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharex=True)
+for ax, col, what in ((axes[0], "Rc_over_Rt", "direct tension"),
+                      (axes[1], "Rc_over_Rt_brazilian", "Brazilian")):
+    for mech, label in labels.items():
+        pts = [(float(r["value"]), float(r[col])) for r in rows
+               if r["mechanism"] == mech and r[col] != "nan"]
+        if pts:
+            ax.plot(*zip(*sorted(pts)), "o-", label=label)
+    point = [float(r[col]) for r in rows if r["mechanism"] == "point" and r[col] != "nan"]
+    if point:
+        ax.axhline(point[0], color="grey", ls="--", label=f"point bond (paper): {point[0]:.1f}")
+    ax.axhline(17.0, color="k", ls=":", label="Table 1: 170 / 10 = 17")
+    ax.set_xscale("log")
+    ax.set_xlabel("the term's parameter")
+    ax.set_ylabel(f"Rc / Rt (unconfined / {what})")
+    ax.set_title(f"Rt from {what}")
+    ax.grid(True, which="both", alpha=0.3)
+axes[0].legend(fontsize=7)
+fig.suptitle("Table 4 recipe: how far each term moves Rc / Rt")
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=120)
