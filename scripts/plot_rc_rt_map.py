@@ -14,7 +14,7 @@ labels = {"rolling": "rolling resistance, mu 0.2 (x: mu_r)",
           "rolling_held": "rolling resistance, mu_r 3, ks = kn / 4 (x: contact friction mu)",
           "flat_joint": "flat joint, 4 elements (x: radius multiplier)",
           "bond_range": "bond interaction range (x: gap / mean radius)"}
-fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharex=True)
+fig, axes = plt.subplots(1, 2, figsize=(12, 5.8), sharex=True)
 for ax, col, what in ((axes[0], "Rc_over_Rt", "direct tension"),
                       (axes[1], "Rc_over_Rt_brazilian", "Brazilian")):
     for mech, label in labels.items():
@@ -31,7 +31,8 @@ for ax, col, what in ((axes[0], "Rc_over_Rt", "direct tension"),
     ax.set_ylabel(f"Rc / Rt (unconfined / {what})")
     ax.set_title(f"Rt from {what}")
     ax.grid(True, which="both", alpha=0.3)
-axes[0].legend(fontsize=7)
+handles, names = axes[0].get_legend_handles_labels()
+fig.legend(handles, names, fontsize=8, loc="lower center", ncol=3)
 fig.suptitle("Table 4 recipe: how far each term moves Rc / Rt")
-fig.tight_layout()
+fig.tight_layout(rect=(0, 0.13, 1, 1))
 fig.savefig(sys.argv[2], dpi=120)
