@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -27,6 +29,29 @@ using CalRun = claydem_test::CommandRun;
 CalRun calibrate(const fs::path& targets, const std::string& tag, const std::string& extra = "") {
   return claydem_test::run_claydem("calibrate " + targets.string() + " --threads 2 " + extra,
                                    "cal_" + tag);
+}
+
+// A variant of clay_small_targets.toml in the temporary folder: its scenario by absolute
+// path, each (text, replacement) edit applied once, `append` added at the end.
+fs::path variant_targets(const std::string& tag,
+                         const std::vector<std::pair<std::string, std::string>>& edits,
+                         const std::string& append = "") {
+  std::string text = slurp(kCal / "clay_small_targets.toml");
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const size_t k = text.find(a);
+    if (k == std::string::npos) {
+      ADD_FAILURE() << "clay_small_targets.toml has no '" << a << "'";
+      return;
+    }
+    text.replace(k, a.size(), b);
+  };
+  replace("scenario = \"clay_small_lab.toml\"",
+          "scenario = \"" + (kCal / "clay_small_lab.toml").string() + "\"");
+  for (const auto& [a, b] : edits) replace(a, b);
+  const fs::path f = fs::temp_directory_path() /
+                     ("claydem_cal_" + tag + "_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(f) << text << append;
+  return f;
 }
 
 TEST(Calibration, ReducedClayEAndRtFromKnAndAn) {
@@ -67,18 +92,9 @@ TEST(Calibration, ReducedClayEAndRtFromKnAndAn) {
 // gives about 4): the calibration ends with the best compromise and says which target
 // is out of reach and why, exit status 0.
 TEST(Calibration, IncompatibleTargetsEndWithAClearReport) {
-  std::string text = slurp(kCal / "clay_small_targets.toml");
-  text += "\n[[target]]\nquantity = \"peak_stress_kPa\"\nvalue = 170.0\n";
-  const size_t k = text.find("max_evaluations = 12");
-  ASSERT_NE(k, std::string::npos);
-  text.replace(k, 20, "max_evaluations = 8");
-  const std::string rel = "scenario = \"clay_small_lab.toml\"";
-  ASSERT_NE(text.find(rel), std::string::npos);
-  text.replace(text.find(rel), rel.size(),
-               "scenario = \"" + (kCal / "clay_small_lab.toml").string() + "\"");
   const fs::path f =
-      fs::temp_directory_path() / ("claydem_incompatible_" + std::to_string(::getpid()) + ".toml");
-  std::ofstream(f) << text;
+      variant_targets("incompatible", {{"max_evaluations = 12", "max_evaluations = 8"}},
+                      "\n[[target]]\nquantity = \"peak_stress_kPa\"\nvalue = 170.0\n");
   const CalRun r = calibrate(f, "incompatible");
   fs::remove(f);
   ASSERT_EQ(r.status, 0) << r.err;
@@ -96,18 +112,8 @@ TEST(Calibration, IncompatibleTargetsEndWithAClearReport) {
 // side by side, and is judged on their means; evaluations_seeds.csv has every sample's
 // figures, and the summary the best evaluation's.
 TEST(Calibration, SeveralSamplesAreJudgedOnTheirMeans) {
-  std::string text = slurp(kCal / "clay_small_targets.toml");
-  auto replace = [&](const std::string& a, const std::string& b) {
-    const size_t k = text.find(a);
-    ASSERT_NE(k, std::string::npos) << a;
-    text.replace(k, a.size(), b);
-  };
-  replace("scenario = \"clay_small_lab.toml\"",
-          "scenario = \"" + (kCal / "clay_small_lab.toml").string() + "\"");
-  replace("max_evaluations = 12", "max_evaluations = 3\nseeds = [5, 6]");
   const fs::path f =
-      fs::temp_directory_path() / ("claydem_cal_seeds_" + std::to_string(::getpid()) + ".toml");
-  std::ofstream(f) << text;
+      variant_targets("seeds", {{"max_evaluations = 12", "max_evaluations = 3\nseeds = [5, 6]"}});
   const CalRun r = calibrate(f, "seeds");
   ASSERT_EQ(r.status, 0) << r.err;
   const json& s = r.summary;
@@ -166,18 +172,7 @@ TEST(Calibration, SeveralSamplesAreJudgedOnTheirMeans) {
 // without MPI.
 TEST(Calibration, MpiRanksGiveTheSameResult) {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
-  std::string text = slurp(kCal / "clay_small_targets.toml");
-  auto replace = [&](const std::string& a, const std::string& b) {
-    const size_t k = text.find(a);
-    ASSERT_NE(k, std::string::npos) << a;
-    text.replace(k, a.size(), b);
-  };
-  replace("scenario = \"clay_small_lab.toml\"",
-          "scenario = \"" + (kCal / "clay_small_lab.toml").string() + "\"");
-  replace("check_seeds = [2]", "check_seeds = [2, 4]");
-  const fs::path f =
-      fs::temp_directory_path() / ("claydem_cal_mpi_" + std::to_string(::getpid()) + ".toml");
-  std::ofstream(f) << text;
+  const fs::path f = variant_targets("mpi", {{"check_seeds = [2]", "check_seeds = [2, 4]"}});
   const CalRun plain =
       claydem_test::run_claydem("calibrate " + f.string() + " --threads 1 --quiet", "cal_plain");
   ASSERT_EQ(plain.status, 0) << plain.err;
