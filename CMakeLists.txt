@@ -17,6 +17,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # sparse solver of the barrier flow model
+find_package(Qhull REQUIRED)  # the packing's Delaunay triangulation (analysis/packing_dual)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)  # the pictures' writer (io/png_write)
@@ -48,6 +49,7 @@ target_compile_definitions(claydem_lib PUBLIC CLAYDEM_VERSION="${PROJECT_VERSION
 target_precompile_headers(claydem_lib PRIVATE <vector> <string> <algorithm> <cmath> <sstream>
                           <fstream> <nlohmann/json.hpp>)
 target_link_libraries(claydem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus Eigen3::Eigen
+                      Qhull::qhull_r
                       nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::PNG PkgConfig::NLOPT)
 if(MPI_CXX_FOUND AND NOT CLAYDEM_SANITIZE)
   target_link_libraries(claydem_lib PUBLIC MPI::MPI_CXX)

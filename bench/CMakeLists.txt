@@ -1,6 +1,7 @@
 # Benchmarks (built when CLAYDEM_BUILD_BENCH is ON).
 #   claydem_peers_bench: plain program running the peers' problems P1, P2, P3
 #                        (../shared/peers/README.md beside the checkout); see bench/run_bench.sh.
+#   claydem_flow_bench:  the barrier flow model on a crack pattern of the default cap cover.
 #   claydem_bench:       Google Benchmark micro benchmarks on the P3 10k bed (contact force
 #                        pass, step, neighbour build, rebuild, pair kernel per law, render).
 find_package(benchmark REQUIRED)
@@ -17,3 +18,7 @@ add_executable(claydem_bench micro_bench.cpp)
 target_link_libraries(claydem_bench PRIVATE claydem_bench_problems claydem_lib
                       benchmark::benchmark)
 target_compile_definitions(claydem_bench PRIVATE CLAYDEM_PEERS_DIR="${CLAYDEM_PEERS_DIR}")
+
+# claydem_flow_bench: the barrier flow model on a crack pattern of the default cap cover's size
+add_executable(claydem_flow_bench flow_bench.cpp)
+target_link_libraries(claydem_flow_bench PRIVATE claydem_lib benchmark::benchmark)

@@ -7,7 +7,7 @@
 set -euo pipefail
 PKGS=(g++ cmake ninja-build pkg-config
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libcairo2-dev libpng-dev
-      libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev libeigen3-dev python3
+      libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev libeigen3-dev libqhull-dev python3
       python3-matplotlib python3-numpy
       clang libclang-rt-14-dev libomp-dev   # the libFuzzer target (scripts/fuzz.sh)
       clang-format                          # scripts/check_format.sh

@@ -118,6 +118,21 @@ TEST(AverageStress, SquareLatticeMatchesContactForcesAndWalls) {
   // the walls: n contacts of force f over the height n a
   const double wall_stress = -sim.walls[0].force.y / (n * a);
   EXPECT_NEAR(wall_stress, expected, 1e-6 * expected);
+  // each interior disc's own stress: two contacts of f a direction at the arm a / 2 (the
+  // middle of the overlap) over its area pi r^2: the lattice's stress f / a over the disc's
+  // share pi r^2 / a^2 of its cell
+  const auto each = claydem::analysis::particle_stresses(sim);
+  const double own = expected * a * a / (3.141592653589793 * r * r);
+  int interior = 0;
+  for (size_t k = 0; k < each.size(); ++k) {
+    const double x = sim.particles.x[k], y = sim.particles.y[k];
+    if (x < 0.5 * a || y < 0.5 * a || x > (n - 1.5) * a || y > (n - 1.5) * a) continue;
+    ++interior;
+    EXPECT_NEAR(each[k].xx, own, 1e-6 * own);
+    EXPECT_NEAR(each[k].yy, own, 1e-6 * own);
+    EXPECT_NEAR(each[k].xy, 0.0, 1e-9 * own);
+  }
+  EXPECT_EQ(interior, (n - 2) * (n - 2));
 }
 
 }  // namespace

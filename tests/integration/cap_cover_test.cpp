@@ -82,12 +82,43 @@ TEST(CapCoverSmall, LoadRisesFailuresAreTensileInTheClayNoneInTheSand) {
     EXPECT_LE(c["orientation_deg"].get<double>(), 90.0);
   }
   EXPECT_TRUE(fs::exists(r.dir / "crack_segments.csv"));
+  // the seal: a ligament of intact clay no thicker than the layer and its stretches adding up
+  // to it, the flow without it above the flow with it, a verdict with its margin, the
+  // aperture law's cap on every open crack, the layer under the clay in the flow
+  const std::string report = claydem_test::slurp(r.dir / "report.txt");
+  const auto& box = s["clay_layer_box_m"];
+  const double H = box[3].get<double>() - box[1].get<double>();
+  const double lig = s["seal_ligament_m"].get<double>();
+  EXPECT_GT(lig, 0.0);
+  EXPECT_LE(lig, H + 1e-12);
+  double sum = 0.0;
+  for (const auto& t : s["seal_ligament_stretches_m"])
+    sum += std::hypot(t[2].get<double>() - t[0].get<double>(),
+                      t[3].get<double>() - t[1].get<double>());
+  EXPECT_NEAR(sum, lig, 1e-9 * H);
+  EXPECT_NEAR(s["seal_ligament_grains"].get<double>(),
+              lig / s["clay_mean_diameter_m"].get<double>(), 1e-9);
+  EXPECT_GT(s["k_eq_without_ligament_m_per_s"].get<double>(),
+            s["equivalent_conductivity_final_m_per_s"].get<double>());
+  EXPECT_EQ(s["verdict"].get<std::string>(),
+            s["seal_ligament_grains"].get<double>() < 3.0 ? "limited by resolution" : "sealing");
+  EXPECT_NEAR(s["tightness_margin"].get<double>(),
+              1e-8 / s["equivalent_conductivity_final_m_per_s"].get<double>(), 1e-9);
+  EXPECT_EQ(s["largest_hydraulic_aperture_m"].get<double>(), 43e-6);
+  EXPECT_GT(s["below_thickness_m"].get<double>(), 0.0);
+  ASSERT_EQ(s["aperture_law_sensitivity"].size(), 5u);
+  EXPECT_EQ(s["aperture_law_sensitivity"][0]["k_eq_final_m_per_s"].get<double>(),
+            s["equivalent_conductivity_final_m_per_s"].get<double>());
+  EXPECT_NE(report.find("  seal: "), std::string::npos) << report;
+  EXPECT_NE(report.find("the barrier at each frame"), std::string::npos) << report;
   // the barrier at each snapshot: one record a frame, k_eq never below the intact clay's
   ASSERT_FALSE(s["barrier_at_frames"].empty());
   for (const auto& b : s["barrier_at_frames"]) {
     EXPECT_GE(b["k_eq_m_per_s"].get<double>(), 1e-9 * (1 - 1e-9));
     EXPECT_GE(b["largest_aperture_m"].get<double>(),
               b["largest_aperture_top_face_m"].get<double>());
+    EXPECT_LE(b["seal_ligament_m"].get<double>(), H + 1e-12);
+    EXPECT_GE(b["k_eq_without_ligament_m_per_s"].get<double>(), b["k_eq_m_per_s"].get<double>());
   }
   claydem_test::expect_plot_redraws(
       r.dir, {"load_displacement.png", "leakage.png", "barrier_flow.png", "final.png"});

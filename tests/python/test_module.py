@@ -165,6 +165,33 @@ def test_barrier_flow_matches_the_cubic_law_for_a_through_crack():
     assert r["head"].shape == (20, 240)
     intact = claydem.barrier_flow((-3.0, 0.3, 3.0, 0.8), 240, 20, k, {k_: np.array([]) for k_ in crack})
     assert abs(intact["k_eq"] - k) < 0.01 * k
+    assert intact["seal"]["length"] == 0.5 and intact["seal"]["k_eq_without"] is None
+
+
+def test_barrier_flow_follows_an_inclined_crack_on_any_grid():
+    # a 45-degree through-crack of 0.1 mm on a 2.4 m x 0.36 m layer: k + T sin(theta) / W,
+    # the closed form of a channel of length H / sin(theta), on two grids
+    import math
+    import numpy as np
+    import claydem
+
+    a, W, H, k, t = 1e-4, 2.4, 0.36, 1e-9, math.radians(45.0)
+    crack = {"x": np.array([0.0137]), "y": np.array([0.18]), "tx": np.array([math.cos(t)]),
+             "ty": np.array([math.sin(t)]), "length": np.array([1.02 * H / math.sin(t)]),
+             "aperture": np.array([a])}
+    expected = k + claydem.cubic_law_transmissivity(a) * math.sin(t) / W
+    got = [claydem.barrier_flow((-1.2, 0.0, 1.2, 0.36), nx, ny, k, crack)["k_eq"]
+           for nx, ny in ((48, 8), (96, 16))]
+    for g in got:
+        assert abs(g - expected) < 0.05 * expected
+    assert abs(got[1] - got[0]) < 0.05 * got[0]
+    # under 0.9 m of silty sand the leak leaves the base, less than with a drained face
+    sand = claydem.barrier_flow((-1.2, 0.0, 1.2, 0.36), 96, 16, k, crack, below_thickness=0.9,
+                                k_below=1e-5)
+    assert sand["head"].shape == (16 + 40, 96)
+    assert 0.3 * got[1] < sand["k_eq"] < got[1]
+    assert sand["seal"]["cracked_through"]
+    assert claydem.hydraulic_aperture(1e-2) == 43e-6
 
 
 def test_a_cover_scenario_is_generated_and_read_back(src):

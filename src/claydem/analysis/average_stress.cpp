@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace claydem::analysis {
 
@@ -64,6 +65,31 @@ Stress2 window_stress(const step::Simulation& sim, core::Vec2 lo, core::Vec2 hi)
   s.xx = -sxx / area;
   s.yy = -syy / area;
   s.xy = -0.5 * (sxy + syx) / area;
+  return s;
+}
+
+std::vector<Stress2> particle_stresses(const step::Simulation& sim) {
+  const auto& p = sim.particles;
+  const auto& c = sim.contacts;
+  std::vector<Stress2> s(p.size());
+  for (Stress2& t : s) t.particles = 1;
+  for (size_t k = 0; k < c.size(); ++k) {
+    if (!(c.flags[k] & contact::kTouching)) continue;
+    const int32_t i = c.i[k], j = c.j[k];
+    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], d = std::hypot(dx, dy);
+    if (!(d > 0.0)) continue;
+    const double nx = dx / d, ny = dy / d, fx = c.force[k].fx, fy = c.force[k].fy;
+    // the contact point in the middle of the overlap (or of the gap of a bond): on i an arm
+    // (d + r_i - r_j) / 2 along n and the force f, on j an arm (d + r_j - r_i) / 2 along -n
+    // and the force -f (the same sign of product)
+    for (const int32_t q : {i, j}) {
+      const double arm = 0.5 * (d + p.r[q] - p.r[q == i ? j : i]);
+      const double a = arm / (std::numbers::pi * p.r[q] * p.r[q]);
+      s[q].xx -= a * nx * fx;
+      s[q].yy -= a * ny * fy;
+      s[q].xy -= a * 0.5 * (nx * fy + ny * fx);
+    }
+  }
   return s;
 }
 

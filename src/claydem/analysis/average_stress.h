@@ -7,6 +7,8 @@
 // In static equilibrium it equals the boundary traction average; away from the walls it
 // is an independent check of the stress computed from the wall forces.
 #pragma once
+#include <vector>
+
 #include "claydem/core/vec2.h"
 #include "claydem/step/simulation.h"
 
@@ -18,5 +20,10 @@ struct Stress2 {
 };
 
 Stress2 window_stress(const step::Simulation& sim, core::Vec2 lo, core::Vec2 hi);
+
+// The Love-Weber stress of each particle (index order) from its pair contacts alone:
+// -(1 / (pi r^2)) sum_c l_c n_c (x) f_c, n_c towards the other disc, l_c the arm to the
+// middle of the overlap (particles = 1).
+std::vector<Stress2> particle_stresses(const step::Simulation& sim);
 
 }  // namespace claydem::analysis

@@ -9,101 +9,175 @@
 
 namespace claydem::analysis {
 
-double cubic_law_transmissivity(double a) {
-  return kWaterDensity_kg_per_m3 * kGravity_m_per_s2 * a * a * a / (12.0 * kWaterViscosity_Pa_s);
+namespace {
+
+// The mean distance from a cell to a piece (a, b), from 8 x 8 points of the cell.
+double mean_distance(double cx0, double cy0, double w, double h, double ax, double ay, double bx,
+                     double by) {
+  const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+  double sum = 0.0;
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 8; ++i) {
+      const double x = cx0 + (i + 0.5) * w / 8.0, y = cy0 + (j + 0.5) * h / 8.0;
+      const double t = l2 > 0.0 ? std::clamp(((x - ax) * ex + (y - ay) * ey) / l2, 0.0, 1.0) : 0.0;
+      sum += std::hypot(x - ax - t * ex, y - ay - t * ey);
+    }
+  return sum / 64.0;
 }
 
-namespace {
-double harmonic(double a, double b) {
-  return a + b > 0.0 ? 2.0 * a * b / (a + b) : 0.0;
-}
 }  // namespace
 
 FlowResult solve_barrier_flow(const FlowGrid& g, double k_clay,
-                              const std::vector<CrackSegment>& cracks, double window_x0,
-                              double window_x1) {
-  if (g.nx < 1 || g.ny < 1 || !(g.x1 > g.x0) || !(g.y1 > g.y0) || !(k_clay > 0.0))
+                              const std::vector<CrackSegment>& cracks, const FlowOptions& o) {
+  const BelowBarrier& below = o.below;
+  const bool has_below = below.thickness_m > 0.0;
+  if (g.nx < 1 || g.ny < 1 || !(g.x1 > g.x0) || !(g.y1 > g.y0) || !(k_clay > 0.0) ||
+      (has_below && !(below.conductivity > 0.0)))
     throw std::invalid_argument("solve_barrier_flow: an empty grid or a conductivity <= 0");
-  const int nx = g.nx, ny = g.ny, n = nx * ny;
-  const double dx = (g.x1 - g.x0) / nx, dy = (g.y1 - g.y0) / ny;
-  std::vector<double> kxx(n, k_clay), kyy(n, k_clay);
-  // the crack tensors, from pieces of each segment much shorter than a cell
-  const double piece_max = 0.125 * std::min(dx, dy);
-  for (const CrackSegment& s : cracks) {
-    if (!(s.aperture > 0.0) || !(s.length > 0.0)) continue;
-    const double T = cubic_law_transmissivity(s.aperture);
-    const int pieces = std::max(1, static_cast<int>(std::ceil(s.length / piece_max)));
-    const double l = s.length / pieces;
-    for (int k = 0; k < pieces; ++k) {
-      const double u = (k + 0.5) / pieces - 0.5;
-      const double px = s.x + u * s.length * s.tx, py = s.y + u * s.length * s.ty;
-      const int i = static_cast<int>(std::floor((px - g.x0) / dx));
-      const int j = static_cast<int>(std::floor((py - g.y0) / dy));
-      if (i < 0 || i >= nx || j < 0 || j >= ny) continue;
-      const double w = T * l / (dx * dy);
-      kxx[j * nx + i] += w * s.tx * s.tx;
-      kyy[j * nx + i] += w * s.ty * s.ty;
-    }
+  FlowResult r;
+  const double dy_b = (g.y1 - g.y0) / g.ny;
+  const int nb = !has_below ? 0
+                 : below.ny > 0
+                     ? below.ny
+                     : std::max(1, static_cast<int>(std::lround(below.thickness_m / dy_b)));
+  CellGrid& c = r.cells;
+  c.x0 = g.x0;
+  c.x1 = g.x1;
+  c.nx = g.nx;
+  for (int j = 0; j < nb; ++j) c.row_y.push_back(g.y0 - below.thickness_m * (nb - j) / nb);
+  for (int j = 0; j <= g.ny; ++j) c.row_y.push_back(g.y0 + (g.y1 - g.y0) * j / g.ny);
+  r.barrier_row0 = nb;
+  const int nx = g.nx, rows = c.rows(), n = nx * rows;
+  const double dx = c.dx();
+  auto dy = [&](int j) { return c.row_y[j + 1] - c.row_y[j]; };
+  r.k.assign(n, k_clay);
+  for (int j = 0; j < nb; ++j) {
+    const double kj = j == nb - 1 && below.interface_conductivity > 0.0
+                          ? below.interface_conductivity
+                          : below.conductivity;
+    std::fill(r.k.begin() + j * nx, r.k.begin() + (j + 1) * nx, kj);
+  }
+  const double join = o.join_tolerance_m >= 0.0 ? o.join_tolerance_m : 0.25 * std::min(dx, dy_b);
+  r.network = build_crack_network(cracks, g.x0, g.y0, g.x1, g.y1, c, join);
+  const auto& pts = r.network.points;
+  const auto& pcs = r.network.pieces;
+  const int np = static_cast<int>(pts.size());
+  // unknowns: the cells, then the network's points that do not take a face's head
+  std::vector<int> unknown(np, -1);
+  std::vector<double> fixed(np, 0.0);
+  int nu = n;
+  for (int p = 0; p < np; ++p) {
+    if (pts[p].face == PointFace::kTop)
+      fixed[p] = 1.0;
+    else if (pts[p].face == PointFace::kBottom && !has_below)
+      fixed[p] = 0.0;
+    else
+      unknown[p] = nu++;
   }
   std::vector<Eigen::Triplet<double>> a;
-  a.reserve(static_cast<size_t>(5 * n));
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n), diag = Eigen::VectorXd::Zero(n);
-  auto link = [&](int p, int q, double G) {
-    a.emplace_back(p, q, -G);
-    a.emplace_back(q, p, -G);
-    diag[p] += G;
-    diag[q] += G;
+  a.reserve(static_cast<size_t>(5 * n + 8 * pcs.size()));
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nu), diag = Eigen::VectorXd::Zero(nu);
+  struct Boundary {
+    int u;        // the unknown that drains or takes in
+    double G, x;  // conductance, where
+    bool top;     // to head 1 (else to the base, head 0)
+    bool network;
   };
-  for (int j = 0; j < ny; ++j)
+  std::vector<Boundary> bnd;
+  auto link = [&](int u, int v, double G) {  // two unknowns
+    a.emplace_back(u, v, -G);
+    a.emplace_back(v, u, -G);
+    diag[u] += G;
+    diag[v] += G;
+  };
+  auto to_point = [&](int u, int p, double G, double x) {  // an unknown and a point
+    if (unknown[p] >= 0) return link(u, unknown[p], G);
+    diag[u] += G;
+    rhs[u] += G * fixed[p];
+    bnd.push_back({u, G, x, fixed[p] > 0.5, true});
+  };
+  for (int j = 0; j < rows; ++j)
     for (int i = 0; i < nx; ++i) {
-      const int c = j * nx + i;
-      if (i + 1 < nx) link(c, c + 1, harmonic(kxx[c], kxx[c + 1]) * dy / dx);
-      if (j + 1 < ny) link(c, c + nx, harmonic(kyy[c], kyy[c + nx]) * dx / dy);
+      const int cc = j * nx + i;
+      if (i + 1 < nx) {
+        const double k1 = r.k[cc], k2 = r.k[cc + 1];
+        link(cc, cc + 1, 2.0 * k1 * k2 / (k1 + k2) * dy(j) / dx);
+      }
+      if (j + 1 < rows)
+        link(cc, cc + nx, dx / (0.5 * dy(j) / r.k[cc] + 0.5 * dy(j + 1) / r.k[cc + nx]));
     }
-  std::vector<double> g_bottom(nx);
+  const double xc0 = g.x0 + 0.5 * dx;
   for (int i = 0; i < nx; ++i) {
-    const int top = (ny - 1) * nx + i;
-    const double gt = kyy[top] * dx / (0.5 * dy);  // to the head 1 m on the top face
+    const int top = (rows - 1) * nx + i;
+    const double gt = r.k[top] * dx / (0.5 * dy(rows - 1)), gb = r.k[i] * dx / (0.5 * dy(0));
     diag[top] += gt;
     rhs[top] += gt;
-    g_bottom[i] = kyy[i] * dx / (0.5 * dy);  // to the head 0 on the bottom face
-    diag[i] += g_bottom[i];
+    bnd.push_back({top, gt, xc0 + i * dx, true, false});
+    diag[i] += gb;
+    bnd.push_back({i, gb, xc0 + i * dx, false, false});
   }
-  for (int c = 0; c < n; ++c) a.emplace_back(c, c, diag[c]);
-  Eigen::SparseMatrix<double> A(n, n);
+  for (const NetworkPiece& pc : pcs) {
+    const NetworkPoint &A = pts[pc.a], &B = pts[pc.b];
+    const double G = pc.T / pc.length;
+    if (unknown[pc.a] >= 0 && unknown[pc.b] >= 0)
+      link(unknown[pc.a], unknown[pc.b], G);
+    else if (unknown[pc.a] >= 0)
+      to_point(unknown[pc.a], pc.b, G, B.x);
+    else if (unknown[pc.b] >= 0)
+      to_point(unknown[pc.b], pc.a, G, A.x);
+    // exchange with the cell, but not along a face that takes a head (the piece is at it)
+    if (unknown[pc.a] < 0 && unknown[pc.b] < 0) continue;
+    const int i = pc.cell % nx, j = pc.cell / nx;
+    const double d = mean_distance(g.x0 + i * dx, c.row_y[j], dx, dy(j), A.x, A.y, B.x, B.y);
+    const double G_fm = 2.0 * r.k[pc.cell] * pc.length / d;
+    to_point(pc.cell, pc.a, 0.5 * G_fm, A.x);
+    to_point(pc.cell, pc.b, 0.5 * G_fm, B.x);
+  }
+  // a crack's mouth on the barrier's bottom face discharges into the cell under it
+  if (has_below)
+    for (int p = 0; p < np; ++p) {
+      if (pts[p].face != PointFace::kBottom) continue;
+      const int cell = c.cell_of(pts[p].x, g.y0 - 0.5 * dy(nb - 1));
+      if (cell >= 0) link(cell, unknown[p], r.k[cell] * dx / (0.5 * dy(nb - 1)));
+    }
+  for (int u = 0; u < nu; ++u) a.emplace_back(u, u, diag[u]);
+  Eigen::SparseMatrix<double> A(nu, nu);
   A.setFromTriplets(a.begin(), a.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
   if (solver.info() != Eigen::Success)
     throw std::runtime_error("solve_barrier_flow: the flow system could not be factorised");
   const Eigen::VectorXd h = solver.solve(rhs);
-  FlowResult r;
   r.head.assign(h.data(), h.data() + n);
-  r.qx.assign(n, 0.0);
-  r.qy.assign(n, 0.0);
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int c = j * nx + i;
-      if (i + 1 < nx) {  // the face between c and c + 1
-        const double q = std::abs(harmonic(kxx[c], kxx[c + 1]) * dy / dx * (h[c + 1] - h[c]));
-        r.qx[c] += 0.5 * q;
-        r.qx[c + 1] += 0.5 * q;
-      }
-      const double below =
-          j > 0 ? harmonic(kyy[c], kyy[c - nx]) * dx / dy * (h[c] - h[c - nx]) : g_bottom[i] * h[c];
-      const double above = j + 1 < ny ? harmonic(kyy[c], kyy[c + nx]) * dx / dy * (h[c + nx] - h[c])
-                                      : kyy[c] * dx / (0.5 * dy) * (1.0 - h[c]);
-      r.qy[c] = 0.5 * (std::abs(below) + std::abs(above));
+  r.point_head.resize(np);
+  for (int p = 0; p < np; ++p) r.point_head[p] = unknown[p] >= 0 ? h[unknown[p]] : fixed[p];
+  r.piece_flow.resize(pcs.size());
+  r.segment_flow.assign(cracks.size(), 0.0);
+  for (size_t k = 0; k < pcs.size(); ++k) {
+    const NetworkPiece& pc = pcs[k];
+    r.piece_flow[k] = pc.T / pc.length * (r.point_head[pc.a] - r.point_head[pc.b]);
+    double& s = r.segment_flow[pc.segment];
+    s = std::max(s, std::abs(r.piece_flow[k]));
+  }
+  for (const Boundary& b : bnd) {
+    if (b.top) {
+      if (b.network) r.q_network_in += b.G * (1.0 - h[b.u]);
+      continue;
     }
-  r.kxx = kxx;
-  r.kyy = kyy;
-  for (int i = 0; i < nx; ++i) {
-    const double q = g_bottom[i] * h[i];
+    const double q = b.G * h[b.u];
     r.q_total += q;
-    const double xc = g.x0 + (i + 0.5) * dx;
-    if (xc >= window_x0 && xc <= window_x1) r.q_window += q;
+    if (b.x >= o.window_x0 && b.x <= o.window_x1) r.q_window += q;
   }
   r.k_eq = r.q_total * (g.y1 - g.y0) / (g.x1 - g.x0);
   return r;
+}
+
+FlowResult solve_barrier_flow(const FlowGrid& grid, double k_clay,
+                              const std::vector<CrackSegment>& cracks, double window_x0,
+                              double window_x1) {
+  FlowOptions o;
+  o.window_x0 = window_x0;
+  o.window_x1 = window_x1;
+  return solve_barrier_flow(grid, k_clay, cracks, o);
 }
 
 }  // namespace claydem::analysis

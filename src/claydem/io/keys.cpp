@@ -255,8 +255,32 @@ constexpr KeySpec kKeys[] = {
    "10 x clay_conductivity_m_per_s",
    "The barrier stops sealing when the layer's equivalent vertical conductivity passes this "
    "(m/s; above clay_conductivity_m_per_s; 0: ten times it)."},
-  {"cap_cover", "flow_cell_diameters", T::kNumber, false, 0.5, 10, false, false, 1.0, "1",
-   "Cell size of the flow model's grid over the clay layer, in mean clay diameters."},
+  {"cap_cover", "flow_cell_diameters", T::kNumber, false, 0.5, 10, false, false, 2.0, "2",
+   "Cell size of the flow model's grid over the clay layer, in mean clay diameters (the "
+   "cracks are a network of their own: k_eq moves by 1.6 % from 0.5 to 4; docs/cap_cover.md)."},
+  {"cap_cover", "below_conductivity_m_per_s", T::kNumber, false, 0, 1, false, false, 1e-5, "1e-5",
+   "Hydraulic conductivity of the layer under the barrier down to the drained base (m/s; a "
+   "silty sand's order; 0: the barrier's bottom face is drained; docs/cap_cover.md, "
+   "\"Barrier tightness\")."},
+  {"cap_cover", "interface_conductivity_m_per_s", T::kNumber, false, 0, 1, false, false, 0,
+   "0 (as the layer under the barrier)",
+   "Hydraulic conductivity of the interface: the row of flow cells just under the barrier "
+   "(m/s; 0: that of the layer under it)."},
+  {"cap_cover", "hydraulic_aperture_ratio", T::kNumber, false, 0, 1, true, false, 1.0, "1",
+   "Hydraulic aperture of a crack over its mechanical gap (the gap between the two discs' "
+   "surfaces), before the cap."},
+  {"cap_cover", "hydraulic_aperture_max_m", T::kNumber, false, 0, 1, false, false, 43e-6, "43e-6",
+   "Largest hydraulic aperture of a crack (m; 0: none): 43 micrometres, the largest that "
+   "McKay, Cherry & Gillham (1993) back-calculated from the flow through fractured clay."},
+  {"cap_cover", "aperture_closure_stress_kPa", T::kNumber, false, 0, 1e6, false, false, 0, "0",
+   "Normal closure of a crack under the compressive stress sigma_n of the clay around it: "
+   "a_h / (1 + sigma_n / this) (Barton-Bandis, largest closure the aperture; kPa; 0: none)."},
+  {"cap_cover", "crack_join_diameters", T::kNumber, false, 0, 2, false, false, 0.35, "0.35",
+   "Crack segment ends closer than this many mean clay diameters join (to each other, to a "
+   "segment, to the top or bottom face of the barrier)."},
+  {"cap_cover", "seal_min_grains", T::kNumber, false, 0, 100, false, false, 3.0, "3",
+   "A seal that rests on less intact clay than this many mean grain diameters is reported as "
+   "limited by the model's resolution."},
   // cover
   {"cover", "width_m", T::kNumber, true, 0, 1e3, true, false, 0, "",
    "Width of the profile between the two frictionless side walls (m)."},

@@ -413,6 +413,13 @@ void read_cap_cover(Scenario& sc, Section& s) {
            "must be above clay_conductivity_m_per_s = " + fmt(c.clay_conductivity) +
                " (the intact clay seals; allowed range (" + fmt(c.clay_conductivity) + ", 1])");
   c.flow_cell_diameters = s.number("flow_cell_diameters");
+  c.below_conductivity = s.number("below_conductivity_m_per_s");
+  c.interface_conductivity = s.number("interface_conductivity_m_per_s");
+  c.aperture.ratio = s.number("hydraulic_aperture_ratio");
+  c.aperture.max_m = s.number("hydraulic_aperture_max_m");
+  c.aperture.closure_stress_Pa = 1e3 * s.number("aperture_closure_stress_kPa");
+  c.crack_join_diameters = s.number("crack_join_diameters");
+  c.seal_min_grains = s.number("seal_min_grains");
 }
 
 Scenario parse(const toml::table& root, const std::string& file, const std::string& base_dir,

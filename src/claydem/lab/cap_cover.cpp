@@ -177,19 +177,24 @@ void CapCoverReport::history_header(std::ostream& out) const {
   const MovementNames n = movement_names(spec_.movement);
   out << "," << n.column << "," << n.load_column
       << ",k_eq_m_per_s,open_crack_segments,"
-         "largest_aperture_m,largest_aperture_top_face_m,largest_aperture_bottom_face_m";
+         "largest_aperture_m,largest_aperture_top_face_m,largest_aperture_bottom_face_m,"
+         "seal_ligament_m,k_eq_without_ligament_m_per_s";
 }
 
 void CapCoverReport::history_row(std::ostream& out, const step::Simulation& sim) const {
   out << "," << (lifted_ ? displacement(sim) : 0.0) << "," << load_kPa(sim) << ",";
   if (!lifted_) {  // no reference state, no cracks counted yet: the intact clay
-    out << spec_.clay_conductivity << ",0,0,0,0";
+    out << spec_.clay_conductivity << ",0,0,0,0,nan,nan";
     return;
   }
   if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
   const BarrierTightness::Reading b = flow_.read(sim);
   out << b.flow.k_eq << "," << b.open << "," << b.max_aperture << "," << b.max_aperture_top << ","
-      << b.max_aperture_bottom;
+      << b.max_aperture_bottom << "," << b.seal.length_m << ",";
+  if (b.seal.k_eq_without >= 0.0)
+    out << b.seal.k_eq_without;
+  else
+    out << "nan";
 }
 
 nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& text) {
@@ -336,7 +341,7 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   std::string barrier_line;
   {
     if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
-    const BarrierTightness::Reading final = flow_.read(sim);
+    const BarrierTightness::Reading final = flow_.read(sim, true, true);
     const io::Table h = io::read_csv(dir_.path("history.csv"));
     const json b = flow_.summary(final, h, barrier_line);
     for (auto it = b.begin(); it != b.end(); ++it) out[it.key()] = it.value();
@@ -359,7 +364,13 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
              {"open_crack_segments", static_cast<int>(h.col("open_crack_segments")[r])},
              {"largest_aperture_m", h.col("largest_aperture_m")[r]},
              {"largest_aperture_top_face_m", h.col("largest_aperture_top_face_m")[r]},
-             {"largest_aperture_bottom_face_m", h.col("largest_aperture_bottom_face_m")[r]}});
+             {"largest_aperture_bottom_face_m", h.col("largest_aperture_bottom_face_m")[r]},
+             {"seal_ligament_m", h.col("seal_ligament_m")[r]},
+             {"seal_ligament_grains", h.col("seal_ligament_m")[r] / flow_.grain()},
+             {"k_eq_without_ligament_m_per_s",
+              std::isfinite(h.col("k_eq_without_ligament_m_per_s")[r])
+                  ? json(h.col("k_eq_without_ligament_m_per_s")[r])
+                  : json(nullptr)}});
       }
     }
     out["barrier_at_frames"] = at_frames;

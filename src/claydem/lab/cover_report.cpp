@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "claydem/lab/base_movement.h"
+
 namespace claydem::lab {
 
 namespace {
@@ -156,6 +158,24 @@ std::string cover_report_text(const json& s, const std::string& barrier_line) {
                   b.value("axial", 0), y.value("axial", 0), b.value("edge", 0), y.value("edge", 0),
                   b.value("beyond", 0), y.value("beyond", 0));
     t << line;
+  }
+  // the barrier at each snapshot of frames/: its conductivity, its seal and the seal's margin
+  if (s.contains("barrier_at_frames") && !s["barrier_at_frames"].empty()) {
+    const double thr = num(s, "tightness_threshold_m_per_s");
+    const MovementNames names = movement_names(s.value("movement", std::string("plate")));
+    const char* column = names.column;
+    t << "the barrier at each frame (" << names.words
+      << ", k_eq, the seal's intact clay, k_eq without it / threshold):\n";
+    for (const json& f : s["barrier_at_frames"]) {
+      const double d = num(f, column);
+      const double wo = num(f, "k_eq_without_ligament_m_per_s");
+      char w[40] = "  -";
+      if (std::isfinite(wo)) std::snprintf(w, sizeof w, "%6.2f", wo / thr);
+      std::snprintf(line, sizeof line, "  %6.1f cm  %9.3g m/s  %6.1f cm (%5.1f grains)  %s\n",
+                    cm(d), num(f, "k_eq_m_per_s"), cm(num(f, "seal_ligament_m")),
+                    num(f, "seal_ligament_grains"), w);
+      t << line;
+    }
   }
   return t.str();
 }

@@ -238,6 +238,15 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
         k.x.push_back(100 * h.col(names.column)[r]);
         k.y.push_back(h.col("k_eq_m_per_s")[r]);
       }
+    // the margin: k_eq were the seal's ligament cracked as the network
+    io::Series wo = series("k_eq were the seal's intact clay cracked", {}, {}, 3);
+    wo.dashed = true;
+    if (h.has("k_eq_without_ligament_m_per_s"))
+      for (size_t r = 0; r < h.rows(); ++r)
+        if (stage[r] == lift && std::isfinite(h.col("k_eq_without_ligament_m_per_s")[r])) {
+          wo.x.push_back(100 * h.col(names.column)[r]);
+          wo.y.push_back(h.col("k_eq_without_ligament_m_per_s")[r]);
+        }
     if (!k.x.empty()) {
       io::Plot lk;
       lk.title = "Barrier tightness: equivalent vertical conductivity of the clay layer";
@@ -247,6 +256,7 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
       const double thr = summary.at("tightness_threshold_m_per_s").get<double>(),
                    clay = num(summary, "clay_conductivity_m_per_s");
       lk.series.push_back(k);
+      if (!wo.x.empty()) lk.series.push_back(wo);
       lk.series.push_back(
           series("threshold " + io::human(thr) + " m/s", {k.x.front(), k.x.back()}, {thr, thr}, 1));
       if (std::isfinite(clay))
@@ -261,57 +271,89 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
       drawn.push_back("leakage.png");
     }
   }
-  // the crack segments in the reference layer, coloured by the flow along them
+  // the crack network in the reference layer, coloured by the flow along each segment
   if (summary.contains("clay_layer_box_m") &&
       std::filesystem::exists(path_in(folder, "crack_segments.csv"))) {
     const io::Table c = io::read_csv(path_in(folder, "crack_segments.csv"));
     const auto& b = summary.at("clay_layer_box_m");
     const double bx0 = b[0], by0 = b[1], bx1 = b[2], by1 = b[3];
     io::Plot fp;
-    fp.title = "Crack segments at the end, in the reference clay layer: colour = flow along them";
+    // the layer's thickness drawn over 40 % of the plot's height, room above for the legend
+    const int width = 1600, height = 620;
+    const double thick = by1 - by0, span = 1.1 * (bx1 - bx0);
+    fp.y_lo = by0 - 0.3 * thick;
+    fp.y_hi = by0 + 2.2 * thick;
+    const double exaggeration = (0.4 * (height - 120) / thick) / ((width - 255) / span);
+    char title[200];
+    std::snprintf(title, sizeof title,
+                  "Crack network at the end, in the reference clay layer (heights x %.1f): "
+                  "colour = flow along each segment for 1 m of head",
+                  exaggeration);
+    fp.title = title;
     fp.xlabel = "x (m)";
     fp.ylabel = "y (m)";
-    fp.equal_aspect = true;
     io::Series box = series("clay layer", {bx0, bx1, bx1, bx0, bx0}, {by0, by0, by1, by1, by0}, 0);
     box.r = box.g = box.b = 0.3;
+    box.width = 1.0;
     fp.series.push_back(box);
-    double qlo = 1e300, qhi = -1e300;
+    // the moving base under the layer
+    if (summary.contains("movement_width_m")) {
+      const double w = summary.at("movement_width_m").get<double>(), y = by0 - 0.04 * (by1 - by0);
+      io::Series base =
+          series(std::string(names.mode) + " (" + io::human(w) + " m, under the layers)",
+                 {-0.5 * w, 0.5 * w}, {y, y}, 0);
+      base.r = base.g = base.b = 0.1;
+      base.width = 6.0;
+      fp.series.push_back(base);
+    }
+    // the colour scale: four decades down from the largest flow; less is drawn grey
+    double qhi = -1e300;
     for (double q : c.col("flow_m3_per_s_per_m"))
-      if (q > 0.0) {
-        qlo = std::min(qlo, std::log10(q));
-        qhi = std::max(qhi, std::log10(q));
-      }
-    bool closed_listed = false;
+      if (q > 0.0) qhi = std::max(qhi, std::log10(q));
+    const double qlo = qhi - 4.0;
+    bool low_listed = false, closed_listed = false, gap_listed = false;
     for (size_t k = 0; k < c.rows(); ++k) {
       const double x = c.col("x_ref_m")[k], y = c.col("y_ref_m")[k], tx = c.col("tx")[k],
                    ty = c.col("ty")[k], hl = 0.5 * c.col("length_m")[k],
-                   q = c.col("flow_m3_per_s_per_m")[k];
+                   q = c.col("flow_m3_per_s_per_m")[k], ap = c.col("aperture_m")[k];
       io::Series s{"", {x - hl * tx, x + hl * tx}, {y - hl * ty, y + hl * ty}};
-      if (q > 0.0) {
-        const double u = qhi > qlo ? (std::log10(q) - qlo) / (qhi - qlo) : 1.0;
-        s.r = u;
-        s.g = 0.15;
-        s.b = 1.0 - u;
+      const bool interface = c.has("crack") && c.col("crack")[k] == -2;
+      if (q > 0.0 && std::log10(q) >= qlo) {
+        io::colour_of((std::log10(q) - qlo) / (qhi - qlo), s.r, s.g, s.b);
+        s.width = 3.0;
+        if (interface && !gap_listed) s.label = "gap under the clay (coloured by flow)";
+        gap_listed = gap_listed || interface;
+      } else if (ap > 0.0) {
+        s.r = s.g = s.b = 0.6;
+        if (!low_listed) s.label = "open, flow < 1e-4 of the largest";
+        low_listed = true;
       } else {
-        s.r = s.g = s.b = 0.75;
-        if (!closed_listed) s.label = "closed (aperture 0)";
+        s.r = s.g = s.b = 0.85;
+        s.width = 1.0;
+        if (!closed_listed) s.label = "broken bond, closed again";
         closed_listed = true;
       }
       fp.series.push_back(s);
     }
-    if (qhi >= qlo) {
-      io::Series lo{
-          "flow " + io::human(std::pow(10.0, qlo)) + " m3/s per m (blue)", {}, {}, 0.0, 0.15, 1.0};
-      io::Series hi{"to " + io::human(std::pow(10.0, qhi)) + " (red), for 1 m of head",
-                    {},
-                    {},
-                    1.0,
-                    0.15,
-                    0.0};
-      fp.series.push_back(lo);
-      fp.series.push_back(hi);
+    if (qhi > -1e300) fp.colour_bar = {"flow along the segment (m3/s per m)", qlo, qhi, true};
+    // the seal's ligament: the intact clay along the path of least intact clay
+    if (summary.contains("seal_ligament_stretches_m")) {
+      bool first = true;
+      for (const auto& st : summary.at("seal_ligament_stretches_m")) {
+        io::Series l{first ? "seal: " + io::human(100.0 * num(summary, "seal_ligament_m")) +
+                                 " cm of intact clay (" +
+                                 io::human(num(summary, "seal_ligament_grains")) + " grains)"
+                           : "",
+                     {st[0].get<double>(), st[2].get<double>()},
+                     {st[1].get<double>(), st[3].get<double>()}};
+        l.r = l.g = l.b = 0.0;
+        l.width = 3.0;
+        l.dashed = true;
+        fp.series.push_back(l);
+        first = false;
+      }
     }
-    io::plot_png(fp, path_in(folder, "barrier_flow.png"), 1600, 460);
+    io::plot_png(fp, path_in(folder, "barrier_flow.png"), width, height);
     drawn.push_back("barrier_flow.png");
   }
   return drawn;

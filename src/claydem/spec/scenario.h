@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "claydem/analysis/hydraulic_aperture.h"
 #include "claydem/contact/laws.h"
 #include "claydem/core/material.h"
 #include "claydem/core/walls.h"
@@ -108,10 +109,15 @@ struct CapCoverSpec {
   std::string lift_stage;
   int64_t crack_min_bonds = 5;
   double crack_link_diameters = 2.0;
-  double frame_every = 0.01;          // m of plate displacement between snapshots (0: none)
-  double clay_conductivity = 1e-9;    // intact clay, m/s
-  double tightness_threshold = 1e-8;  // k_eq beyond it: the barrier no longer seals, m/s
-  double flow_cell_diameters = 1.0;   // flow grid cell, mean clay diameters
+  double frame_every = 0.01;                // m of plate displacement between snapshots (0: none)
+  double clay_conductivity = 1e-9;          // intact clay, m/s
+  double tightness_threshold = 1e-8;        // k_eq beyond it: the barrier no longer seals, m/s
+  double flow_cell_diameters = 2.0;         // flow grid cell, mean clay diameters
+  double below_conductivity = 1e-5;         // the layer under the barrier, m/s (0: drained face)
+  double interface_conductivity = 0;        // the flow cells just under the barrier (0: as below)
+  analysis::HydraulicApertureLaw aperture;  // mechanical gap -> hydraulic aperture
+  double crack_join_diameters = 0.35;       // crack ends this close join, mean clay diameters
+  double seal_min_grains = 3.0;             // a thinner seal: limited by the model's resolution
 };
 
 // A virtual laboratory test series ([lab] section, lab/laboratory.h).
