@@ -200,6 +200,11 @@ TEST(SealLigament, TwoCracksFromTheTwoFacesAreHeldByTheClayBetweenTheirTips) {
       seal_ligament(solve_barrier_flow(kFine, kClay, {}, 0, 0), kFine, kClay, {}, {});
   EXPECT_NEAR(intact.length_m, kH, 1e-12);
   EXPECT_LT(intact.k_eq_without, 0.0);
+  // a crack of 1 micrometre carries less than a cell's width of clay: no path for the water
+  const std::vector<CrackSegment> thin = {from_to(0.0, kY1, 0.0, 0.02, 1e-6)};
+  const SealLigament hairline =
+      seal_ligament(solve_barrier_flow(kFine, kClay, thin, 0, 0), kFine, kClay, thin, {});
+  EXPECT_NEAR(hairline.length_m, kH, 1e-12);
   const std::vector<CrackSegment> t = {across(70.0, 0.0)};
   const SealLigament through =
       seal_ligament(solve_barrier_flow(kFine, kClay, t, 0, 0), kFine, kClay, t, {});

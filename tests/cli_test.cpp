@@ -161,6 +161,7 @@ const std::vector<BadCase> kBadCases = {
   {"history_every_zero.toml", "stage[0].history_every", true, {"= 0"}},
   {"cap_cover_negative_conductivity.toml", "cap_cover.clay_conductivity_m_per_s", true, {"-1e-09"}},
   {"cap_cover_threshold_below_clay.toml", "cap_cover.tightness_threshold_m_per_s", true, {"5e-10", "above clay_conductivity_m_per_s"}},
+  {"cap_cover_aperture_cap_too_wide.toml", "cap_cover.hydraulic_aperture_max_m", true, {"0.01", "(0, 0.001]"}},
   {"max_steps_negative.toml", "stage[0].max_steps", true, {"-5"}},
   {"nan_number.toml", "material[0].mu", true, {"nan"}},
   {"inf_number.toml", "material[0].kn_N_per_m", true, {"inf"}},

@@ -145,7 +145,10 @@ FlowResult solve_barrier_flow(const FlowGrid& g, double k_clay,
   A.setFromTriplets(a.begin(), a.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
   if (solver.info() != Eigen::Success)
-    throw std::runtime_error("solve_barrier_flow: the flow system could not be factorised");
+    throw std::runtime_error(
+        "solve_barrier_flow: the flow system could not be factorised (channels far too "
+        "conductive beside the media: hydraulic apertures of millimetres and more, where the "
+        "cubic law no longer holds)");
   const Eigen::VectorXd h = solver.solve(rhs);
   r.head.assign(h.data(), h.data() + n);
   r.point_head.resize(np);

@@ -204,7 +204,11 @@ CrackNetwork build_crack_network(const std::vector<CrackSegment>& segments, doub
     if (std::abs(s.uy) > 1e-15)
       for (size_t m = 1; m + 1 < grid.row_y.size(); ++m) add((grid.row_y[m] - s.ay) / s.uy);
   }
-  // the pieces between consecutive nodes of each segment
+  // the pieces between consecutive nodes of each segment; two nodes closer than a
+  // thousandth of the join tolerance (or of a cell) are one point: no channel so short that
+  // its conductance would dwarf the rest of the system's
+  const double shortest =
+      1e-3 * (tol > 0.0 ? tol : std::min(grid.dx(), grid.row_y.back() - grid.row_y.front()));
   CrackNetwork out;
   std::vector<NetworkPiece> raw;
   for (size_t k = 0; k < n; ++k) {
@@ -214,7 +218,7 @@ CrackNetwork build_crack_network(const std::vector<CrackSegment>& segments, doub
     size_t prev = 0;
     for (size_t m = 1; m < nd.size(); ++m) {
       const double len = nd[m].s - nd[prev].s;
-      if (len <= 1e-12 * std::max(1.0, s.L)) {  // the same place twice: one point
+      if (len <= shortest) {  // the same place twice: one point
         uf.unite(nd[prev].pid, nd[m].pid);
         continue;
       }

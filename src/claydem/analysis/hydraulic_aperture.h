@@ -5,7 +5,8 @@
 //
 // ratio and max: the measured hydraulic apertures of fractured clay are far below the
 // visible widths (McKay, Cherry & Gillham 1993: 1-43 micrometres back-calculated with the
-// cubic law); max = 0 leaves the aperture uncapped. The last factor is the hyperbolic
+// cubic law); max = 0 leaves the aperture uncapped (the [cap_cover] key allows up to 1 mm,
+// about where the cubic law's laminar flow ends). The last factor is the hyperbolic
 // normal closure of Barton-Bandis with the largest closure equal to the aperture itself
 // (closure = K_ni a, Pa): a crack under a compressive normal stress sigma_n closes
 // gradually; closure = 0 turns it off. sigma_n (compression positive) is the stress of the

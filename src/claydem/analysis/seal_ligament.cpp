@@ -27,17 +27,25 @@ SealLigament seal_ligament(const FlowResult& flow, const FlowGrid& g, double k_c
     while (root[p] != p) p = root[p] = root[root[p]];
     return p;
   };
+  // a piece that carries less than a cell's width of clay (T < k_clay min(dx, dy)) is no
+  // path for the water: it is not part of the network here
+  const double t_min = k_clay * std::min((g.x1 - g.x0) / g.nx, H / g.ny);
+  std::vector<char> used(pts.size(), 0);
   double tmax = 0.0;
   for (const NetworkPiece& pc : pcs) {
+    if (pc.T < t_min) continue;
     const int a = find(pc.a), b = find(pc.b);
     if (a != b) root[std::max(a, b)] = std::min(a, b);
+    used[pc.a] = used[pc.b] = 1;
     tmax = std::max(tmax, pc.T);
   }
+  if (!(tmax > 0.0)) return out;
   out.aperture_m =
       std::cbrt(tmax * 12.0 * kWaterViscosity_Pa_s / (kWaterDensity_kg_per_m3 * kGravity_m_per_s2));
-  std::vector<int> part(pts.size(), -1);  // each point's part
+  std::vector<int> part(pts.size(), -1);  // each point's part (-1: not on a conducting piece)
   int C = 0;
   for (size_t p = 0; p < pts.size(); ++p) {
+    if (!used[p]) continue;
     const int r = find(static_cast<int>(p));
     if (part[r] < 0) part[r] = C++;
     part[p] = part[r];
@@ -54,6 +62,7 @@ SealLigament seal_ligament(const FlowResult& flow, const FlowGrid& g, double k_c
   };
   std::vector<std::vector<int32_t>> bins(static_cast<size_t>(nbx) * nby), members(C);
   for (size_t p = 0; p < pts.size(); ++p) {
+    if (part[p] < 0) continue;
     int bi, bj;
     bin_of(pts[p].x, pts[p].y, bi, bj);
     bins[static_cast<size_t>(bj) * nbx + bi].push_back(static_cast<int32_t>(p));
@@ -74,6 +83,7 @@ SealLigament seal_ligament(const FlowResult& flow, const FlowGrid& g, double k_c
   const double cx = 0.5 * (g.x0 + g.x1);
   relax(BOT, H, -1, {cx, g.y1, cx, g.y0});
   for (size_t p = 0; p < pts.size(); ++p) {
+    if (part[p] < 0) continue;
     const NetworkPoint& P = pts[p];
     relax(part[p], P.face == PointFace::kTop ? 0.0 : g.y1 - P.y, -1, {P.x, g.y1, P.x, P.y});
   }

@@ -1,7 +1,8 @@
 // claydem::analysis seal ligament -- what holds a cracked barrier's seal, and how far it is
 // from failing (docs/cap_cover.md, "Barrier tightness").
 //
-// The connected parts of the open crack network (analysis/crack_network.h), the top face and
+// The connected parts of the open crack network (analysis/crack_network.h; its pieces that
+// carry at least a cell's width of clay, T >= k_clay min(dx, dy)), the top face and
 // the bottom face are the nodes of a graph; two nodes are joined by the shortest stretch of
 // intact clay between them (between two parts: their closest points; between a part and a
 // face: its point nearest the face, straight across; between the faces: the thickness). The

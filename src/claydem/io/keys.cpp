@@ -269,9 +269,11 @@ constexpr KeySpec kKeys[] = {
   {"cap_cover", "hydraulic_aperture_ratio", T::kNumber, false, 0, 1, true, false, 1.0, "1",
    "Hydraulic aperture of a crack over its mechanical gap (the gap between the two discs' "
    "surfaces), before the cap."},
-  {"cap_cover", "hydraulic_aperture_max_m", T::kNumber, false, 0, 1, false, false, 43e-6, "43e-6",
-   "Largest hydraulic aperture of a crack (m; 0: none): 43 micrometres, the largest that "
-   "McKay, Cherry & Gillham (1993) back-calculated from the flow through fractured clay."},
+  {"cap_cover", "hydraulic_aperture_max_m", T::kNumber, false, 0, 1e-3, true, false, 43e-6,
+   "43e-6",
+   "Largest hydraulic aperture of a crack (m; up to 1 mm, about where the cubic law's laminar "
+   "flow ends): 43 micrometres, the largest that McKay, Cherry & Gillham (1993) back-calculated "
+   "from the flow through fractured clay."},
   {"cap_cover", "aperture_closure_stress_kPa", T::kNumber, false, 0, 1e6, false, false, 0, "0",
    "Normal closure of a crack under the compressive stress sigma_n of the clay around it: "
    "a_h / (1 + sigma_n / this) (Barton-Bandis, largest closure the aperture; kPa; 0: none)."},

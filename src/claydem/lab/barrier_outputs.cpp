@@ -131,7 +131,7 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
   const std::string verdict = seal["verdict"];
   const auto& lig = final.seal;
   std::ostringstream t;
-  char line[320];
+  char line[512];
   std::snprintf(line, sizeof line,
                 "barrier: k_eq %.3g m/s at the end (intact clay %.3g, threshold %.3g, %.3g x "
                 "%s it): ",
@@ -158,14 +158,15 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
     std::snprintf(line, sizeof line,
                   "  seal: it rests on %.1f cm of intact clay (%.1f grains of %.1f mm) along the "
                   "path of least intact clay, in %zu stretch(es); the longest, %.1f cm, at x = "
-                  "%.2f m, from %.1f to %.1f cm above the clay's bottom face%s\n",
+                  "%.2f m, from %.1f to %.1f cm above the clay's bottom face",
                   100.0 * lig.length_m, lig.length_m / dmean_, 1e3 * dmean_, lig.stretches.size(),
                   100.0 * a.length(), 0.5 * (a.x0 + a.x1), 100.0 * (a.y0 - grid_.y0),
-                  100.0 * (a.y1 - grid_.y0),
-                  lig.length_m >= kLigamentSearchGrains * dmean_ ? " (at most: longer stretches "
-                                                                   "are not searched for)"
-                                                                 : "");
+                  100.0 * (a.y1 - grid_.y0));
     t << line;
+    if (lig.length_m >= kLigamentSearchGrains * dmean_)
+      t << "; an upper bound: gaps of more than " << io::human(kLigamentSearchGrains)
+        << " grains between two cracks are not looked across";
+    t << "\n";
     if (lig.k_eq_without >= 0.0) {
       std::snprintf(line, sizeof line,
                     "  without it (cracked as the network, %.3g micrometres) k_eq would be %.3g "
@@ -187,7 +188,7 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
   const analysis::HydraulicApertureLaw base = spec_.aperture;
   const std::pair<const char*, analysis::HydraulicApertureLaw> variants[] = {
       {"as set", base},
-      {"the gap itself", {1.0, 0.0, 0.0}},
+      {"cap 1 mm", {base.ratio, 1e-3, base.closure_stress_Pa}},
       {"cap 10 micrometres", {base.ratio, 10e-6, base.closure_stress_Pa}},
       {"cap 100 micrometres", {base.ratio, 100e-6, base.closure_stress_Pa}},
       {"closure 100 kPa", {base.ratio, base.max_m, 1e5}}};

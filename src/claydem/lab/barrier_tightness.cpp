@@ -257,26 +257,9 @@ BarrierTightness::Reading BarrierTightness::read(const step::Simulation& sim, bo
     out.segments[k].aperture = all[k].aperture;
     out.max_hydraulic_aperture = std::max(out.max_hydraulic_aperture, all[k].aperture);
   }
-  // the same channels as at the last reading (with the cap on the apertures, most readings
-  // between two new cracks): the same flow, bit for bit, without solving it again
-  auto same = [](const std::vector<analysis::CrackSegment>& a,
-                 const std::vector<analysis::CrackSegment>& b) {
-    return a.size() == b.size() &&
-           std::equal(a.begin(), a.end(), b.begin(), [](const auto& p, const auto& q) {
-             return p.x == q.x && p.y == q.y && p.tx == q.tx && p.ty == q.ty &&
-                    p.length == q.length && p.aperture == q.aperture;
-           });
-  };
-  if (memo_.valid && same(all, memo_.input) && (memo_.without || !without)) {
-    out.flow = memo_.flow;
-    out.seal = memo_.seal;
-    if (!without) out.seal.k_eq_without = -1.0;
-    return out;
-  }
   out.flow = analysis::solve_barrier_flow(grid_, spec_.clay_conductivity, all, options_);
   out.seal = analysis::seal_ligament(out.flow, grid_, spec_.clay_conductivity, all, options_,
                                      without, kLigamentSearchGrains * dmean_);
-  memo_ = {true, without, all, out.flow, out.seal};
   return out;
 }
 

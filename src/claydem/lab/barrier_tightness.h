@@ -111,15 +111,6 @@ class BarrierTightness {
     bool bonded = false;           // bonded at the reference
   };
   analysis::PackingDual dual_;
-  // the last reading's channels and what they gave (a pure function of them: reused when the
-  // next reading's are the same)
-  struct Memo {
-    bool valid = false, without = false;
-    std::vector<analysis::CrackSegment> input;
-    analysis::FlowResult flow;
-    analysis::SealLigament seal;
-  };
-  mutable Memo memo_;
   std::vector<Face> faces_;
   std::vector<int32_t> clay_index_;  // particle id -> index among the clay discs (-1 none)
 };
