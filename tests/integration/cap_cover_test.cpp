@@ -118,7 +118,11 @@ TEST(CapCoverSmall, LoadRisesFailuresAreTensileInTheClayNoneInTheSand) {
     EXPECT_GE(b["largest_aperture_m"].get<double>(),
               b["largest_aperture_top_face_m"].get<double>());
     EXPECT_LE(b["seal_ligament_m"].get<double>(), H + 1e-12);
-    EXPECT_GE(b["k_eq_without_ligament_m_per_s"].get<double>(), b["k_eq_m_per_s"].get<double>());
+    // (null where no crack conducts: the ligament is then the whole layer)
+    if (b["k_eq_without_ligament_m_per_s"].is_null())
+      EXPECT_NEAR(b["seal_ligament_m"].get<double>(), H, 1e-9 * H);
+    else
+      EXPECT_GE(b["k_eq_without_ligament_m_per_s"].get<double>(), b["k_eq_m_per_s"].get<double>());
   }
   claydem_test::expect_plot_redraws(
       r.dir, {"load_displacement.png", "leakage.png", "barrier_flow.png", "final.png"});
