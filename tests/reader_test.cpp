@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "claydem/io/nearest_name.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/build.h"
 
@@ -81,7 +82,8 @@ TEST(Reader, BadOverridesNameTheArgumentTheKeyAndTheRange) {
        {"t.toml: --set simulation.timestep_safety=2: key 'simulation.timestep_safety' = 2",
         "allowed (0, 1]"}},
       {"simulation.timestep_safty=0.3",
-       {"unknown key 'simulation.timestep_safty'", "--set simulation.timestep_safty=0.3"}},
+       {"unknown key 'simulation.timestep_safty'", "--set simulation.timestep_safty=0.3",
+        "(did you mean 'timestep_safety'?)"}},
       {"material.c.mu=0.1", {"no [[material]] entry 'c' (entries: a, b)"}},
       {"material.5.mu=0.1", {"no [[material]] entry '5'"}},
       {"material.a.kn_N_per_m=-1", {"key 'material[0].kn_N_per_m' = -1: out of range"}},
@@ -220,6 +222,34 @@ discs = [[1.0, 0.0, 0.01], [1.019, 0.0, 0.009]]
   const double A = 3.14159265358979 * (1e-4 + 0.81e-4);
   EXPECT_NEAR(sim.clusters.mass[0] / (2000.0 * A), 1.0, 1e-9);  // touching: no overlap
   EXPECT_EQ(sim.particles.size(), 3u);
+}
+
+// A misspelt key: the nearest known keys by edit distance ("did you mean"), and a required
+// key missing beside a misspelling of it (another unit) names the misspelling.
+TEST(Reader, MisspeltKeysGetTheNearestKnownOnes) {
+  EXPECT_EQ(io::edit_distance("density_g_per_cm3", "density_kg_per_m3"), 2u);
+  EXPECT_EQ(io::edit_distance("", "abc"), 3u);
+  EXPECT_EQ(io::edit_distance("kitten", "sitting"), 3u);  // the textbook pair
+  const std::vector<std::string> keys = {"density_kg_per_m3", "kn_N_per_m", "ks_N_per_m", "mu"};
+  EXPECT_EQ(io::nearest_names("kn_N_per_mm", keys),
+            (std::vector<std::string>{"kn_N_per_m", "ks_N_per_m"}));
+  EXPECT_TRUE(io::nearest_names("friction", keys).empty());
+  EXPECT_EQ(io::quoted_choices({"a", "b", "c"}), "'a', 'b' or 'c'");
+  std::string base = kBase;
+  const size_t at = base.find("density_kg_per_m3");
+  ASSERT_NE(at, std::string::npos);
+  base.replace(at, std::string("density_kg_per_m3").size(), "density_g_per_cm3");
+  std::string e;
+  try {
+    io::read_scenario_text(base, "t.toml", ".", std::nullopt, {});
+  } catch (const spec::InputError& err) {
+    e = err.what();
+  }
+  EXPECT_NE(e.find("missing required key 'material[0].density_kg_per_m3'"), std::string::npos) << e;
+  EXPECT_NE(e.find("the table has 'density_g_per_cm3', which is not a key: did you mean "
+                   "'density_kg_per_m3'?"),
+            std::string::npos)
+      << e;
 }
 
 }  // namespace

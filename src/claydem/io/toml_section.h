@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "claydem/io/keys.h"
+#include "claydem/io/nearest_name.h"
 #include "claydem/spec/scenario.h"
 
 namespace claydem::io::toml_read {
@@ -239,14 +240,14 @@ class Section {
       if (seen_.count(key)) continue;
       if (std::find(subs_.begin(), subs_.end(), key) != subs_.end()) continue;
       std::string allowed;
-      for (const auto& s : key_table())
-        if (s.section == sec_) allowed += (allowed.empty() ? "" : ", ") + std::string(s.key);
-      for (const auto& s : subs_) allowed += ", " + s;
-      for (const auto& s : borrowed_) allowed += ", " + s;
+      for (const auto& s : known_names()) allowed += (allowed.empty() ? "" : ", ") + s;
       if (find_key(sec_, key))
         fail_node(&v, "key '" + path(key) + "' does not apply here (see the other keys of " +
                           where_ + ")");
-      fail_node(&v, "unknown key '" + path(key) + "'; allowed keys: " + allowed);
+      const std::vector<std::string> near = nearest_names(key, known_names());
+      fail_node(&v, "unknown key '" + path(key) + "'" +
+                        (near.empty() ? "" : " (did you mean " + quoted_choices(near) + "?)") +
+                        "; allowed keys: " + allowed);
     }
   }
 
@@ -261,10 +262,31 @@ class Section {
   const toml::node* get(std::string_view key, const KeySpec& s) {
     seen_.insert(std::string(key));
     const toml::node* n = t_.get(key);
-    if (!n && s.required)
+    if (!n && s.required) {
+      // a key of the table that is not a key and is close to the missing one: misspelt
+      std::string hint;
+      const std::vector<std::string> known = known_names();
+      for (auto&& [k, v] : t_) {
+        const std::string written(k.str());
+        if (std::find(known.begin(), known.end(), written) != known.end()) continue;
+        if (nearest_names(written, {std::string(key)}).empty()) continue;
+        hint = "; the table has '" + written + "', which is not a key: did you mean '" +
+               std::string(key) + "'?";
+        break;
+      }
       fail_at(table_line(),
-              "missing required key '" + path(key) + "' (" + std::string(s.doc) + ")");
+              "missing required key '" + path(key) + "' (" + std::string(s.doc) + ")" + hint);
+    }
     return n;
+  }
+  // the keys this table takes: its section's, its sub-sections, the borrowed ones
+  std::vector<std::string> known_names() const {
+    std::vector<std::string> out;
+    for (const auto& s : key_table())
+      if (s.section == sec_) out.emplace_back(s.key);
+    for (const auto& s : subs_) out.push_back(s);
+    for (const auto& s : borrowed_) out.push_back(s);
+    return out;
   }
   static bool in_range(const KeySpec& s, double v) {
     return std::isfinite(v) && (s.lo_open ? v > s.lo : v >= s.lo) &&
