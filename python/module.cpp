@@ -171,6 +171,7 @@ class Model {
                             st.check_every);
     lab::StageLoop loop(sim_, st.name, sc_.file, quiet_);
     loop.observe(sanity).observe(hooks).stop_when(lab::stage_stop_rule(st, t0_));
+    loop.budget(st.max_steps, st.max_time, st.stop_unbalanced_ratio > 0.0);
     py::gil_scoped_release release;
     return loop.run().stop_reason;
   }

@@ -487,6 +487,27 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
+// Progress into a file (a saved log): plain lines, each stage's budget done in steps of 5 %,
+// none overwritten in place, none over 300 characters.
+TEST(CliRun, ProgressIntoAFileIsShortPlainLines) {
+  TempDir tmp;
+  const Result r = claydem("run " + quote((kSource / "scenarios" / "demo.toml").string()) +
+                               " --out " + quote((tmp.path() / "demo").string()),
+                           tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);
+  std::istringstream in(r.err);
+  std::string line;
+  int lines = 0, with_fraction = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    EXPECT_LE(line.size(), 300u) << line;
+    with_fraction += line.find(" %") != std::string::npos;
+  }
+  EXPECT_GE(lines, 5) << r.err;
+  EXPECT_GE(with_fraction, 3) << r.err;
+}
+
 TEST(CliRun, DemoWritesAllResultsAndEventsMatchSummary) {
   TempDir tmp;
   const fs::path out = tmp.path() / "demo";

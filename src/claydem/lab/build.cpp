@@ -1,4 +1,5 @@
 #include "claydem/lab/build.h"
+#include "claydem/lab/stage_progress.h"
 
 #include <algorithm>
 #include <chrono>
@@ -57,11 +58,13 @@ step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
   for (const auto& e : sc.erdf) {
     generate::ErdfSpec spec = e.spec;
     const core::Material& mat = sc.materials[e.material];
+    // on a terminal one line overwritten in place, on a pipe or a file a line each
+    const bool terminal = progress_on_terminal();
     if (!quiet)
       spec.progress = [&](int64_t step, double n, double mu) {
-        std::fprintf(stderr, "\r[%s] ERDF %s: step %lld  porosity %.4f (target %.4f)  mu %.3g   ",
-                     e.where.c_str(), mat.name.c_str(), static_cast<long long>(step), n,
-                     spec.porosity, mu);
+        std::fprintf(stderr, "%s[%s] ERDF %s: step %lld  porosity %.4f (target %.4f)  mu %.3g%s",
+                     terminal ? "\r" : "", e.where.c_str(), mat.name.c_str(),
+                     static_cast<long long>(step), n, spec.porosity, mu, terminal ? "   " : "\n");
         std::fflush(stderr);
       };
     generate::ErdfResult r;
@@ -74,11 +77,11 @@ step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
     }
     if (!quiet)
       std::fprintf(stderr,
-                   "\r[%s] ERDF %s: %lld particles, porosity %.4f (target %.4f), D %.4g-%.4g m, "
+                   "%s[%s] ERDF %s: %lld particles, porosity %.4f (target %.4f), D %.4g-%.4g m, "
                    "%lld steps, lowest mu %.3g\n",
-                   e.where.c_str(), mat.name.c_str(), static_cast<long long>(spec.count),
-                   r.porosity, spec.porosity, r.d_min, r.d_max, static_cast<long long>(r.steps),
-                   r.lowest_mu);
+                   terminal ? "\r" : "", e.where.c_str(), mat.name.c_str(),
+                   static_cast<long long>(spec.count), r.porosity, spec.porosity, r.d_min, r.d_max,
+                   static_cast<long long>(r.steps), r.lowest_mu);
     double density = mat.density;
     if (e.weight_N_per_m > 0.0) {  // the density that gives the sample its weight
       double area = 0.0;

@@ -173,6 +173,14 @@ void CapCoverReport::load_state(core::ByteReader& r, const std::string& from_dir
   }
 }
 
+std::string CapCoverReport::progress(const StageView& v) const {
+  if (!lifted_ || v.name != spec_.lift_stage) return {};
+  char b[80];
+  std::snprintf(b, sizeof b, "%s %.1f cm", movement_names(spec_.movement).words,
+                100.0 * displacement(v.sim));
+  return b;
+}
+
 void CapCoverReport::history_header(std::ostream& out) const {
   const MovementNames n = movement_names(spec_.movement);
   out << "," << n.column << "," << n.load_column

@@ -42,6 +42,8 @@ class CapCoverReport : public StageObserver, public HistoryColumns {
     observe(v.sim);
     return {};
   }
+  // "plate displacement 12.3 cm" once the movement has begun
+  std::string progress(const StageView& v) const override;
   void history_header(std::ostream& out) const override;
   void history_row(std::ostream& out, const step::Simulation& sim) const override;
   // Analysis, plots, report.txt; returns the figures for summary.json and the text report.

@@ -32,6 +32,7 @@ std::string Lab::run_stage(step::Simulation& sim, const std::string& name, int64
   cancel_watch.cancel = cancel;
   StageLoop loop(sim, name, sc.file, opt.quiet);
   loop.observe(control).observe(sanity).observe(cancel_watch);
+  loop.budget(max_steps, 0.0, true);
   loop.stop_when([&](const step::Simulation& s, int64_t n) -> std::string {
     std::string r = stop(s, n);
     if (r.empty() && n >= max_steps) r = "max_steps";

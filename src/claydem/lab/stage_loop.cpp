@@ -5,6 +5,7 @@
 #include "claydem/io/number_text.h"
 #include "claydem/lab/build.h"
 #include "claydem/lab/run_types.h"
+#include "claydem/lab/stage_progress.h"
 
 namespace claydem::lab {
 
@@ -14,21 +15,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-// The progress line on stderr (overwritten in place), at most once a second: stage, step n
-// of the stage, the stage's simulated time, particle-steps/s of this part, broken bonds.
-void progress_line(Clock::time_point& last, Clock::time_point part_start, const std::string& stage,
-                   int64_t n, int64_t n_part, double t, const step::Simulation& sim) {
-  const auto now = Clock::now();
-  if (now - last <= std::chrono::seconds(1)) return;
-  last = now;
-  const double el = std::chrono::duration<double>(now - part_start).count();
-  std::fprintf(stderr, "\r[%s] step %lld  t = %s s  %s particle-steps/s  broken bonds %lld   ",
-               stage.c_str(), static_cast<long long>(n), io::human(t).c_str(),
-               io::human(static_cast<double>(n_part) * sim.particles.size() / el).c_str(),
-               static_cast<long long>(sim.broken_tensile + sim.broken_shear));
-  std::fflush(stderr);
 }
 
 }  // namespace
@@ -52,10 +38,10 @@ double StageLoop::wall_seconds() const {
 StageRecord StageLoop::go(int64_t step0, double t0, double wall_before, bool resumed) {
   wall_before_ = wall_before;
   wall0_ = Clock::now();
-  auto last_progress = wall0_;
   StageView v(sim_, name_, step0, t0);
   v.n = sim_.step_count - step0;
   const int64_t n_part0 = v.n;
+  StageProgress progress(name_, max_steps_, max_time_, early_, v.n, sim_.time - t0, wall0_);
   if (!resumed)
     for (StageObserver* o : observers_) o->stage_begins(v);
   std::string reason;
@@ -73,8 +59,14 @@ StageRecord StageLoop::go(int64_t step0, double t0, double wall_before, bool res
     }
     if (reason.empty() && stop_) reason = stop_(sim_, v.n);
     if (!reason.empty()) break;
-    if (!quiet_ && (v.n & 255) == 0)
-      progress_line(last_progress, wall0_, name_, v.n, v.n - n_part0, sim_.time - t0, sim_);
+    if (!quiet_ && (v.n & 255) == 0) {
+      std::string extra;
+      for (const StageObserver* o : observers_) {
+        const std::string w = o->progress(v);
+        if (!w.empty()) extra += (extra.empty() ? "" : "  ") + w;
+      }
+      progress.update(v.n, v.n - n_part0, sim_.time - t0, sim_, extra);
+    }
     for (StageObserver* o : observers_) o->going_on(v);
   }
   for (StageObserver* o : observers_) o->stage_ends(v, reason);
@@ -86,11 +78,7 @@ StageRecord StageLoop::go(int64_t step0, double t0, double wall_before, bool res
   rec.wall_time_s = wall_seconds();
   rec.timestep_s = sim_.settings.dt;
   rec.unbalanced_ratio = sim_.unbalanced_ratio();
-  if (!quiet_)
-    std::fprintf(stderr, "\r[%s] done: %lld steps, %s s simulated, %s s wall (%s)%20s\n",
-                 name_.c_str(), static_cast<long long>(rec.steps),
-                 io::human(rec.simulated_time_s).c_str(), io::human(rec.wall_time_s).c_str(),
-                 reason.c_str(), "");
+  if (!quiet_) progress.done(rec.steps, rec.simulated_time_s, rec.wall_time_s, reason);
   return rec;
 }
 

@@ -65,6 +65,8 @@ class StageObserver {
   virtual std::string after_step(StageView&) { return {}; }
   // After each step that does not end the stage: outputs, checkpoints, interruptions.
   virtual void going_on(StageView&) {}
+  // Words for the progress line (a cover's base movement); "" for none.
+  virtual std::string progress(const StageView&) const { return {}; }
   // The stage has ended, for `reason`.
   virtual void stage_ends(StageView&, const std::string& /*reason*/) {}
 };
@@ -104,6 +106,14 @@ class StageLoop {
     stop_ = std::move(rule);
     return *this;
   }
+  // The stage's budget, for its progress line (lab/stage_progress.h): max_steps and
+  // max_time_s (0: none), and whether a balance rule can end it earlier.
+  StageLoop& budget(int64_t max_steps, double max_time_s, bool may_stop_early) {
+    max_steps_ = max_steps;
+    max_time_ = max_time_s;
+    early_ = may_stop_early;
+    return *this;
+  }
   // Runs the stage from now (its start actions just done) to its end. Throws RunError on a
   // blow-up, and whatever an observer throws (an interruption).
   StageRecord run() { return go(sim_.step_count, sim_.time, 0.0, false); }
@@ -123,6 +133,9 @@ class StageLoop {
   bool quiet_;
   std::vector<StageObserver*> observers_;
   StopRule stop_;
+  int64_t max_steps_ = 0;
+  double max_time_ = 0.0;
+  bool early_ = false;
   double wall_before_ = 0.0;
   std::chrono::steady_clock::time_point wall0_ = std::chrono::steady_clock::now();
 };

@@ -238,6 +238,7 @@ class StageRun {
     if (cap_) loop.observe(*cap_);
     loop.observe(sanity).observe(*hist_).observe(*vtk_).observe(control_);
     loop.stop_when(stage_stop_rule(st, pr_.t0));
+    loop.budget(st.max_steps, st.max_time, st.stop_unbalanced_ratio > 0.0);
     loop_ = &loop;
     StageRecord rec = fresh ? loop.run() : loop.resume(pr_.step0, pr_.t0, pr_.stage_wall);
     // (a stage resumed mid-way: the analysis saw its start in the earlier part)

@@ -78,6 +78,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
   std::atomic<bool> stop{false};
   std::atomic<int> signal{0};
   std::atomic<size_t> finished{0};
+  const auto start = std::chrono::steady_clock::now();
   const std::string who =
       rk.size > 1 ? " [rank " + std::to_string(rk.rank) + "/" + std::to_string(rk.size) + "]" : "";
   auto one = [&](size_t m) {
@@ -133,8 +134,15 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
     if (!opt.quiet) {
       char wall[32] = "";
       if (std::isfinite(r.wall_s)) std::snprintf(wall, sizeof wall, ", %.2f s", r.wall_s);
-      std::fprintf(stderr, "claydem study%s: %zu/%zu done: %s (%s%s)\n", who.c_str(), n,
-                   mine.size(), r.name.c_str(), r.status.c_str(), wall);
+      // the time left at the pace so far (the runs side by side included)
+      const double spent =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      char left[48] = "";
+      if (n < mine.size())
+        std::snprintf(left, sizeof left, "; about %.0f s left",
+                      spent / static_cast<double>(n) * static_cast<double>(mine.size() - n));
+      std::fprintf(stderr, "claydem study%s: %zu/%zu done: %s (%s%s)%s\n", who.c_str(), n,
+                   mine.size(), r.name.c_str(), r.status.c_str(), wall, left);
     }
   };
   lab::side_by_side(mine.size(), one);
