@@ -25,6 +25,7 @@
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/laboratory.h"
 #include "claydem/lab/side_by_side.h"
+#include "claydem/lab/stage_progress.h"
 
 namespace claydem::calibrate {
 
@@ -313,6 +314,7 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
       }
   }
   std::vector<Figures> last_seeds;  // those of the model's last run
+  int count = 0;  // the evaluations run in this part (not taken from a resumed log)
   copt.on_evaluation = [&](const Evaluation& e) {
     log << e.index << "," << e.phase;
     for (double v : e.params) log << "," << v;
@@ -338,6 +340,14 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
       for (const auto& t : targets)
         std::fprintf(stderr, " %s %.4g (target %.4g)", t.name.c_str(), e.figures.at(t.name),
                      t.value);
+      // of how many at most, and the time left at most at the pace of this part's evaluations
+      if (count > 0 && copt.max_evaluations > e.index + 1) {
+        const double spent =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::fprintf(
+            stderr, " | %d of at most %d, at most %s left", e.index + 1, copt.max_evaluations,
+            lab::duration_text(spent / count * (copt.max_evaluations - e.index - 1)).c_str());
+      }
       std::fprintf(stderr, "\n");
       if (!e.failure.empty())
         std::fprintf(stderr,
@@ -346,7 +356,6 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
                      e.index, e.failure.c_str());
     }
   };
-  int count = 0;
   const Model model = [&](const std::vector<double>& x) {
     const int index = count++;
     char name[32];

@@ -10,7 +10,6 @@
 
 namespace claydem::lab {
 
-namespace {
 std::string duration_text(double s) {
   char b[32];
   if (s < 90.0)
@@ -21,7 +20,6 @@ std::string duration_text(double s) {
     std::snprintf(b, sizeof b, "%.1f h", s / 3600.0);
   return b;
 }
-}  // namespace
 
 bool progress_on_terminal() {
   return ::isatty(::fileno(stderr)) == 1;

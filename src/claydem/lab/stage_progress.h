@@ -18,6 +18,8 @@ namespace claydem::lab {
 
 // stderr is a terminal (progress overwritten in place) rather than a pipe or a file.
 bool progress_on_terminal();
+// A time left as people read it: "45 s", "12 min", "2.5 h".
+std::string duration_text(double seconds);
 
 class StageProgress {
  public:
