@@ -81,9 +81,9 @@ std::string BarrierTightness::segments_csv(const Reading& r, const std::vector<i
   // the channels along the barrier's bottom face where it came off the layer under it
   for (size_t k = 0; k < r.interface.size(); ++k) {
     const auto& s = r.interface[k];
-    const double ah = k + r.segments.size() < q.size() ? q[k + r.segments.size()] : 0.0;
+    const double flow = k + r.segments.size() < q.size() ? q[k + r.segments.size()] : 0.0;
     c << s.x << "," << s.y << "," << s.tx << "," << s.ty << "," << s.length << "," << s.aperture
-      << "," << spec_.aperture(s.aperture, 0.0) << "," << ah << ",-2\n";
+      << "," << spec_.aperture(s.aperture, 0.0) << "," << flow << ",-2\n";
   }
   return c.str();
 }
@@ -193,7 +193,8 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
       {"cap 100 micrometres", {base.ratio, 100e-6, base.closure_stress_Pa}},
       {"closure 100 kPa", {base.ratio, base.max_m, 1e5}}};
   for (const auto& [name, law] : variants) {
-    const double kl = k_eq_with(final, law);
+    // (the law as set: the reading's own flow, not solved again)
+    const double kl = &law == &variants[0].second ? k : k_eq_with(final, law);
     laws.push_back(
         {{"law", name},
          {"ratio", law.ratio},
