@@ -62,7 +62,8 @@ file(READ ${CLAYDEM_DEFAULT_SCENARIO} CLAYDEM_DEFAULT_SCENARIO_TEXT)
 configure_file(app/default_scenario.cpp.in ${CMAKE_BINARY_DIR}/generated/default_scenario.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CLAYDEM_DEFAULT_SCENARIO})
 
-add_executable(claydem app/main.cpp ${CMAKE_BINARY_DIR}/generated/default_scenario.cpp)
+add_executable(claydem app/main.cpp app/check_command.cpp
+               ${CMAKE_BINARY_DIR}/generated/default_scenario.cpp)
 target_link_libraries(claydem PRIVATE claydem_lib CLI11::CLI11)
 
 # The Python module (pybind11 from Debian, docs/python.md): build/python/claydem*.so, for
@@ -90,3 +91,76 @@ if(CLAYDEM_BUILD_BENCH AND NOT CLAYDEM_SANITIZE)
   add_subdirectory(bench)
 endif()
 add_subdirectory(tests)
+
+# Installation (Debian layout, GNUInstallDirs): `cmake --install build --prefix PREFIX` puts
+# the program in PREFIX/bin, the Python module where Debian's python3 looks under the prefix,
+# and the scenarios, documentation and examples in PREFIX/share/claydem. The scenarios keep
+# their tree: the study and calibration files name their base scenarios, and a cap cover its
+# reference curves, relative to themselves (scenario = "../cover_plate.toml").
+include(GNUInstallDirs)
+install(TARGETS claydem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET claydem_python)
+  # Debian's python3 reads PREFIX/lib/python3/dist-packages for PREFIX /usr (the .deb); under
+  # /usr/local it reads lib/python3.X/dist-packages instead (set this, or use PYTHONPATH).
+  set(CLAYDEM_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+      "Folder of the installed Python module, relative to the install prefix")
+  install(TARGETS claydem_python LIBRARY DESTINATION ${CLAYDEM_PYTHON_INSTALL_DIR})
+endif()
+set(CLAYDEM_INSTALL_SHAREDIR ${CMAKE_INSTALL_DATADIR}/claydem)
+install(DIRECTORY scenarios/ DESTINATION ${CLAYDEM_INSTALL_SHAREDIR}/scenarios)
+install(DIRECTORY docs/ DESTINATION ${CLAYDEM_INSTALL_SHAREDIR}/docs)
+if(EXISTS ${CMAKE_SOURCE_DIR}/examples)
+  install(DIRECTORY examples/ DESTINATION ${CLAYDEM_INSTALL_SHAREDIR}/examples
+          USE_SOURCE_PERMISSIONS PATTERN "__pycache__" EXCLUDE)
+  # examples/lab_test.py's default scenario (../tests/data/lab/clay_small.toml beside it), the
+  # reduced laboratory series of the test suite
+  install(DIRECTORY tests/data/lab/ DESTINATION ${CLAYDEM_INSTALL_SHAREDIR}/tests/data/lab
+          FILES_MATCHING PATTERN "*.toml")
+endif()
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# A Debian package: `cd build && cpack -G DEB` gives claydem_<version>_amd64.deb, installed
+# under /usr (the program in /usr/bin, the module in /usr/lib/python3/dist-packages).
+set(CPACK_PACKAGE_NAME claydem)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_VENDOR "claydem developers")
+set(CPACK_PACKAGE_CONTACT "claydem developers <dev@claydem>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "2D discrete element engine and virtual laboratory for cohesive soils")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "claydem developers <dev@claydem>")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
+# the extended description (CPack puts the summary above it as the synopsis line)
+string(CONCAT CPACK_DEBIAN_PACKAGE_DESCRIPTION
+       "claydem simulates discs, rigid two-disc sand clusters, walls, linear contacts and\n"
+       "contact bonds in 2D. It runs the virtual geotechnical laboratory (biaxial, unconfined,\n"
+       "direct tension and Brazilian tests), calibrates micro parameters from macro targets,\n"
+       "and says whether a landfill's compacted clay cap cover cracks under differential\n"
+       "settlement, and when. It ships the claydem program, a Python 3 module, the scenarios,\n"
+       "the documentation and examples (/usr/share/claydem).")
+# The shared libraries' packages from dpkg-shlibdeps (dpkg-dev); without it, the Debian 12
+# packages of the libraries the program and the module link (ldd, dpkg -S).
+find_program(CLAYDEM_DPKG_SHLIBDEPS dpkg-shlibdeps)
+set(CLAYDEM_DEB_DEPENDS "")
+if(CLAYDEM_DPKG_SHLIBDEPS)
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+else()
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS OFF)
+  list(APPEND CLAYDEM_DEB_DEPENDS libc6 libgcc-s1 libstdc++6 libgomp1 libtomlplusplus3
+       libqhull-r8.0 libcairo2 libpng16-16 libnlopt-cxx0)
+  if(MPI_CXX_FOUND AND NOT CLAYDEM_SANITIZE)
+    list(APPEND CLAYDEM_DEB_DEPENDS libopenmpi3)
+  endif()
+endif()
+if(TARGET claydem_python)
+  # the module's ABI is this Python's minor version; numpy for its arrays
+  math(EXPR CLAYDEM_PY_NEXT_MINOR "${Python_VERSION_MINOR} + 1")
+  list(APPEND CLAYDEM_DEB_DEPENDS "python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}~)"
+       "python3 (<< ${Python_VERSION_MAJOR}.${CLAYDEM_PY_NEXT_MINOR})" python3-numpy)
+  set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-matplotlib")
+endif()
+list(JOIN CLAYDEM_DEB_DEPENDS ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
+include(CPack)

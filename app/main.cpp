@@ -3,9 +3,9 @@
 //               [--set KEY=VALUE ...] [--checkpoint-every STEPS] [--checkpoint-minutes M]
 //               [--stop-after STEPS] [--vtk-every STEPS]
 //   claydem run --resume CHECKPOINT [--out DIR] [--threads N] [--quiet] [--stop-after STEPS]
-//   claydem check SCENARIO.toml [--set KEY=VALUE ...]      validate only
+//   claydem check FILE.toml [--set KEY=VALUE ...]   validate a scenario, study or calibration
 //   claydem plot DIR                 redraw the standard figures of a results folder
-//   claydem keys                     the scenario reference (Markdown)
+//   claydem keys [--summary SCENARIO]   the scenario reference (Markdown), or the summary keys
 //   [mpirun -np N] claydem calibrate TARGETS.toml [--out DIR] [--threads N] [--resume CSV]
 //   [mpirun -np N] claydem study STUDY.toml [--out DIR] [--threads N] [--quiet]
 //                                    a design study: a scenario over a grid of keys and seeds
@@ -22,11 +22,13 @@
 #include <string>
 #include <vector>
 
+#include "check_command.h"
 #include "claydem/calibrate/distributed.h"
 #include "claydem/calibrate/run_calibration.h"
 #include "claydem/core/version.h"
 #include "claydem/io/keys.h"
 #include "claydem/io/number_text.h"
+#include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/study_reader.h"
 #include "claydem/lab/figures.h"
@@ -98,12 +100,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(int64_t{1}, int64_t{1} << 62));
 
   std::string check_path;
-  CLI::App* check = app.add_subcommand("check", "validate a scenario file and exit");
-  check->add_option("scenario", check_path, "scenario TOML file")->required();
+  CLI::App* check =
+      app.add_subcommand("check", "validate a scenario, study or calibration file and exit");
+  check->add_option("file", check_path, "scenario, study or calibration TOML file")->required();
   std::vector<std::string> check_sets;
   check->add_option("--set", check_sets, set_help)->type_name("KEY=VALUE")->allow_extra_args(false);
 
   CLI::App* keys = app.add_subcommand("keys", "print the scenario reference (Markdown)");
+  std::string summary_of;
+  std::vector<std::string> keys_sets;
+  keys->add_option("--summary", summary_of,
+                   "instead, the summary.json keys this scenario's runs write (a study's outputs, "
+                   "a back-analysis' targets)");
+  keys->add_option("--set", keys_sets, set_help)->type_name("KEY=VALUE")->allow_extra_args(false);
 
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand(
@@ -146,6 +155,10 @@ int main(int argc, char** argv) {
   }
   try {
     if (*keys) {
+      if (!summary_of.empty()) {
+        app::print_summary_keys(summary_of, keys_sets);
+        return 0;
+      }
       std::cout << io::key_reference_markdown();
       return 0;
     }
@@ -198,27 +211,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*check) {
-      const spec::Scenario sc = io::read_scenario_file(check_path, std::nullopt, check_sets);
-      if (sc.cover.enabled) {
-        const char* modes[] = {"plate", "trapdoor", "trough", "heave"};
-        std::string layers;
-        for (const auto& l : sc.cover.layers)
-          layers += (layers.empty() ? "" : ", ") + l.name + " " + io::human(l.thickness) + " m (" +
-                    std::to_string(l.count) + ")";
-        std::printf("%s: valid (cover, %s: layers bottom-up %s; %zu walls, %zu stages)\n",
-                    check_path.c_str(), modes[static_cast<int>(sc.cover.movement)], layers.c_str(),
-                    sc.walls.size(), sc.stages.size());
-      } else if (sc.lab.enabled)
-        std::printf("%s: valid (laboratory: %zu test kinds on one ERDF sample of %lld %s)\n",
-                    check_path.c_str(), sc.lab.tests.size(),
-                    static_cast<long long>(sc.erdf[0].spec.count),
-                    sc.erdf[0].spec.clusters ? "clusters" : "discs");
-      else
-        std::printf(
-            "%s: valid (%zu discs, %zu clusters, %zu ERDF samples, %zu walls, %zu "
-            "stages)\n",
-            check_path.c_str(), sc.discs.size(), sc.clusters.size(), sc.erdf.size(),
-            sc.walls.size(), sc.stages.size());
+      app::check_file(check_path, check_sets);
       return 0;
     }
     if (!resume_path.empty()) {
@@ -251,9 +244,15 @@ int main(int argc, char** argv) {
     opt.threads = threads;
     opt.quiet = quiet;
     opt.out_dir = !out_dir.empty() ? out_dir
-                  : scenario_path.empty()
-                      ? "results/cap_cover"
-                      : "results/" + std::filesystem::path(scenario_path).stem().string();
+                                   : io::default_results_folder(
+                                         scenario_path.empty()
+                                             ? "cap_cover"
+                                             : std::filesystem::path(scenario_path).stem().string(),
+                                         sets, seed_override);
+    if (const std::string e = io::earlier_results(opt.out_dir); !e.empty())
+      std::fprintf(stderr, "claydem: %s holds %s: this run replaces them\n", opt.out_dir.c_str(),
+                   e.c_str());
+    for (const auto& w : sc.warnings) std::fprintf(stderr, "claydem: warning: %s\n", w.c_str());
     // a [lab] scenario runs the laboratory series; any other its [[stage]] list
     const lab::RunReport rep = sc.lab.enabled ? lab::run_lab(sc, opt) : lab::run_stages(sc, opt);
     if (!quiet)

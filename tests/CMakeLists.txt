@@ -37,3 +37,13 @@ if(TARGET claydem_python)
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CLAYDEM_SOURCE_DIR=${CMAKE_SOURCE_DIR};CLAYDEM_BINARY=$<TARGET_FILE:claydem>;GOMP_SPINCOUNT=20000;MPLBACKEND=Agg")
 endif()
+
+# The installed tree on its own: cmake --install into a scratch prefix under the build folder,
+# then the installed program and Python module from another folder (tests/install/).
+if(NOT CLAYDEM_SANITIZE AND TARGET claydem_python)
+  add_test(NAME install_into_scratch_prefix
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_BINARY_DIR}/install-test-prefix ${Python_EXECUTABLE} ${CMAKE_COMMAND})
+  set_tests_properties(install_into_scratch_prefix PROPERTIES LABELS integration TIMEOUT 600
+    ENVIRONMENT "GOMP_SPINCOUNT=20000")
+endif()

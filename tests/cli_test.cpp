@@ -162,6 +162,8 @@ const std::vector<BadCase> kBadCases = {
   {"cap_cover_negative_conductivity.toml", "cap_cover.clay_conductivity_m_per_s", true, {"-1e-09"}},
   {"cap_cover_threshold_below_clay.toml", "cap_cover.tightness_threshold_m_per_s", true, {"5e-10", "above clay_conductivity_m_per_s"}},
   {"cap_cover_aperture_cap_too_wide.toml", "cap_cover.hydraulic_aperture_max_m", true, {"0.01", "(0, 0.001]"}},
+  {"cap_cover_reference_curve_in_cm.toml", "cap_cover.reference_curves", true, {"reference_curve_in_cm.csv:4", "= 25", "[-10, 10]"}},
+  {"cap_cover_reference_curve_labels.toml", "cap_cover.reference_curve_labels", false, {"2 labels for 1"}},
   {"max_steps_negative.toml", "stage[0].max_steps", true, {"-5"}},
   {"nan_number.toml", "material[0].mu", true, {"nan"}},
   {"inf_number.toml", "material[0].kn_N_per_m", true, {"inf"}},
@@ -569,6 +571,82 @@ TEST(CliCheck, GoodFilesAreValid) {
   }
   const Result r = claydem("check " + quote((kGood / "minimal.toml").string()), tmp);
   EXPECT_NE(r.out.find("3 discs"), std::string::npos) << r.out;
+}
+
+// `claydem check` knows a study and a calibration file by their sections and validates each
+// whole: a shipped study is valid; a calibration whose target the scenario's summaries do
+// not have exits 2 naming the file, the target's line, the key and the nearest ones.
+TEST(CliCheck, StudyAndCalibrationFilesAreValidatedWhole) {
+  TempDir tmp;
+  const Result st = claydem(
+      "check " +
+          quote((kSource / "scenarios" / "studies" / "cap_cover_geometry_counts.toml").string()),
+      tmp);
+  EXPECT_EQ(st.status, 0) << st.err;
+  EXPECT_NE(st.out.find("valid (study of"), std::string::npos) << st.out;
+  const fs::path cal = tmp.path() / "bad_target.toml";
+  std::ofstream(cal) << "[calibration]\nscenario = \""
+                     << (kSource / "scenarios" / "cap_cover_small.toml").string()
+                     << "\"\nmax_evaluations = 3\n\n[[target]]\nquantity = \"final_load_kpa\"\n"
+                        "value = 40.0\n\n[[free]]\nparameter = \"stage.lift.max_time_s\"\n"
+                        "lo = 0.5\nhi = 2.0\nstart = 1.0\n";
+  const Result r = claydem("check " + quote(cal.string()), tmp);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.err.find(cal.string() + ":6:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("target[0].quantity"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("did you mean 'final_load_kPa'"), std::string::npos) << r.err;
+  // the same file, run: refused before any evaluation (no results folder)
+  const Result run = claydem(
+      "calibrate " + quote(cal.string()) + " --out " + quote((tmp.path() / "cal").string()), tmp);
+  EXPECT_EQ(run.status, 2) << run.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "cal"));
+}
+
+// Messages that help: a value far outside its unit's physical range is a warning naming
+// the unit; a --set into a [cover] the scenario does not have names the scenarios that have
+// one (and those exist, with a [cover]).
+TEST(CliMessages, UnitWarningAndTheScenariosOfAMissingSection) {
+  TempDir tmp;
+  const std::string demo = quote((kSource / "scenarios" / "demo.toml").string());
+  const Result w = claydem("check " + demo + " --set material.0.density_kg_per_m3=2.0", tmp);
+  EXPECT_EQ(w.status, 0) << w.err;
+  EXPECT_NE(w.err.find("warning"), std::string::npos) << w.err;
+  EXPECT_NE(w.err.find("density_kg_per_m3' = 2"), std::string::npos) << w.err;
+  EXPECT_NE(w.err.find("kg/m3"), std::string::npos) << w.err;
+  EXPECT_TRUE(claydem("check " + demo, tmp).err.empty());  // none for a clay's 2000 kg/m3
+  const Result c = claydem("check " + demo + " --set cover.movement_m=0.1", tmp);
+  EXPECT_EQ(c.status, 2);
+  EXPECT_NE(c.err.find("this scenario has no [cover]"), std::string::npos) << c.err;
+  for (const char* f : {"cover_plate.toml", "cover_trough.toml", "cover_plate_small.toml",
+                        "cover_trough_small.toml"}) {
+    EXPECT_NE(c.err.find(f), std::string::npos) << f;
+    EXPECT_NE(slurp(kSource / "scenarios" / f).find("\n[cover]"), std::string::npos) << f;
+  }
+}
+
+// With no --out, a run's folder names the seed and the overrides, so another seed does not
+// replace seed 1's results; a run into a folder that holds results says so.
+TEST(CliRun, TheDefaultFolderNamesTheSeedAndOverridesAndAReplacementIsSaid) {
+  TempDir tmp;
+  const std::string demo = quote((kSource / "scenarios" / "demo.toml").string());
+  const std::string base = "cd " + quote(tmp.path().string()) + " && " + quote(CLAYDEM_BINARY);
+  auto run = [&](const std::string& args) {
+    return std::system((base + " run " + demo + " --quiet " + args + " 2> " +
+                        quote((tmp.path() / "err.txt").string()))
+                           .c_str());
+  };
+  ASSERT_EQ(run("--set stage.settle.max_steps=50 --set stage.lift.max_steps=50"), 0);
+  const fs::path one =
+      tmp.path() / "results" / "demo_stage.settle.max_steps-50_stage.lift.max_steps-50";
+  EXPECT_TRUE(fs::exists(one / "summary.json")) << one;
+  ASSERT_EQ(run("--set stage.settle.max_steps=50 --set stage.lift.max_steps=50 --seed 2"), 0);
+  EXPECT_TRUE(fs::exists(one.string() + "_seed-2/summary.json"));
+  EXPECT_TRUE(fs::exists(one / "summary.json"));  // seed 1's are still there
+  EXPECT_EQ(slurp(tmp.path() / "err.txt"), "");
+  ASSERT_EQ(run("--set stage.settle.max_steps=50 --set stage.lift.max_steps=50 --seed 2"), 0);
+  const std::string err = slurp(tmp.path() / "err.txt");
+  EXPECT_NE(err.find("holds the results of an earlier run of"), std::string::npos) << err;
+  EXPECT_NE(err.find("seed 2"), std::string::npos) << err;
 }
 
 TEST(CliKeys, ReferenceDocIsTheOutputOfKeys) {

@@ -81,6 +81,38 @@ TEST(Curves, BadInputAndInterpolation) {
   EXPECT_DOUBLE_EQ(claydem::analysis::value_at({0.0, 1.0, 2.0}, {0.0, 10.0, 30.0}, 5.0), 30.0);
 }
 
+// Window means against the closed forms: y = x on 0..10 has mean (lo+hi)/2 over [lo, hi]
+// and, for m consecutive integers, the sample standard deviation sqrt(m (m + 1) / 12).
+TEST(Curves, WindowMeansAndTheLargestWindow) {
+  using claydem::analysis::largest_window_mean;
+  using claydem::analysis::window_mean;
+  std::vector<double> x, y;
+  for (int k = 0; k <= 10; ++k) {
+    x.push_back(k);
+    y.push_back(k);
+  }
+  const auto w = window_mean(x, y, 2.0, 6.0);  // 2, 3, 4, 5, 6
+  EXPECT_EQ(w.n, 5u);
+  EXPECT_DOUBLE_EQ(w.mean, 4.0);
+  EXPECT_DOUBLE_EQ(w.sd, std::sqrt(5.0 * 6.0 / 12.0));
+  EXPECT_DOUBLE_EQ(w.centre, 4.0);
+  EXPECT_EQ(window_mean(x, y, 20.0, 30.0).n, 0u);
+  EXPECT_TRUE(std::isnan(window_mean(x, y, 20.0, 30.0).mean));
+  EXPECT_DOUBLE_EQ(window_mean(x, y, 3.0, 3.0).sd, 0.0);
+  // a curve with one spike: the largest window of half-width 1 is around the peak, and its
+  // mean is not the spike's sample
+  std::vector<double> s(11, 1.0);
+  s[5] = 10.0;
+  const auto m = largest_window_mean(x, s, 1.0);
+  EXPECT_DOUBLE_EQ(m.centre, 4.0);  // the first of the three windows holding the spike
+  EXPECT_DOUBLE_EQ(m.mean, 4.0);    // (1 + 1 + 10) / 3
+  EXPECT_GT(m.sd, 0.0);
+  // windows hanging over the ends are not taken while whole ones exist
+  const auto r = largest_window_mean(x, y, 1.0);
+  EXPECT_DOUBLE_EQ(r.centre, 9.0);
+  EXPECT_DOUBLE_EQ(r.mean, 9.0);
+}
+
 // A square lattice of discs compressed by four walls, every contact overlapping by
 // delta: each contact carries f = k delta, so the stress is f / (2r - delta) in both
 // directions, from the wall forces and from the Love-Weber average of the interior alike.

@@ -76,7 +76,9 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"value_twice.toml", "study.axis[0].values", "value 200 given twice"},
         Bad{"seed_axis.toml", "study.axis[0].key", "seeds = [...]"},
         Bad{"no_axis.toml", "[[study.axis]]", "one to three"},
-        Bad{"lab_scenario.toml", "study.scenario", "a [lab] scenario"}),
+        Bad{"lab_scenario.toml", "study.scenario", "a [lab] scenario"},
+        // a summary key the scenario's runs do not write: the nearest ones
+        Bad{"unknown_output.toml", "study.outputs", "did you mean 'final_load_kPa'"}),
     [](const ::testing::TestParamInfo<Bad>& i) { return fs::path(i.param.file).stem().string(); });
 
 TEST(StudyReader, OutOfRangeLineIsTheAxisTable) {

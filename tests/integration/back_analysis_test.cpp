@@ -13,8 +13,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "browser.h"
 #include "command_run.h"
 
 namespace fs = std::filesystem;
@@ -90,6 +92,7 @@ TEST(BackAnalysis, RecoversTheDemoLiftTimeOnTwoSeedsResumesAndDoesNotDependOnThr
                         "best/seed_1/summary.json", "best/seed_2/summary.json",
                         "evaluations/eval_000/seed_2/history.csv"})
     EXPECT_TRUE(fs::exists(r.dir / f)) << f;
+  claydem_test::expect_report_renders(r.dir, false);
   const auto ev = lines(r.dir / "evaluations.csv");
   ASSERT_EQ(ev.size(), static_cast<size_t>(n) + 1);
   EXPECT_EQ(ev[0], "evaluation,phase,stage.lift.max_time_s,walls.1.displacement_m.1,objective");
@@ -131,12 +134,32 @@ TEST(BackAnalysis, RecoversTheDemoLiftTimeOnTwoSeedsResumesAndDoesNotDependOnThr
   fs::remove(file);
 }
 
+// A target the scenario's summaries have no key for, or that is text: refused before any
+// run, with the file, the target's line and the nearest keys.
+TEST(BackAnalysis, AnUnknownOrTextTargetIsRefusedBeforeAnyRun) {
+  for (const auto& [q, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"wall", "did you mean 'walls'"},
+           {"state_hash", "is text, not a number"},
+           {"energies_J", "give a dotted path to a number"}}) {
+    const fs::path file = targets_file("bad", q, 1.0, 3);
+    const CommandRun r = run_claydem("calibrate " + file.string() + " --threads 2", "ba_bad");
+    EXPECT_EQ(r.status >> 8, 2) << r.err;
+    EXPECT_NE(r.err.find(file.string() + ":8:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(r.dir)) << "a refused calibration ran";
+    fs::remove(file);
+  }
+}
+
+// A target that exists in the summaries but holds no number in any run (a wall the demo does
+// not have): every evaluation fails, and the report says why.
 TEST(BackAnalysis, ATargetNoRunGivesFailsEveryEvaluation) {
-  const fs::path file = targets_file("none", "no_such_key", 1.0, 3);
+  const fs::path file = targets_file("none", "walls.9.force_N.1", 1.0, 3);
   const CommandRun r = run_claydem("calibrate " + file.string() + " --threads 2", "ba_none");
   EXPECT_EQ(r.status >> 8, 2) << r.err;
   EXPECT_NE(r.err.find("every one of the 3 evaluations failed"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("no seed's summary.json has a number at 'no_such_key'"), std::string::npos)
+  EXPECT_NE(r.err.find("no seed's summary.json has a number at 'walls.9.force_N.1'"),
+            std::string::npos)
       << r.err;
   fs::remove(file);
   std::error_code ec;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include "browser.h"
 #include "command_run.h"
 
 #include <cstdio>
@@ -70,6 +71,7 @@ TEST(Calibration, ReducedClayEAndRtFromKnAndAn) {
                         "sensitivity_young_modulus_MPa.png", "check_seed_2/unconfined/history.csv",
                         "evaluations/eval_000/tension/history.csv"})
     EXPECT_TRUE(fs::exists(r.dir / f)) << f;
+  claydem_test::expect_report_renders(r.dir, false);
   // calibrated.toml is a ready block: the calibrated kn and a_n
   const std::string toml = slurp(r.dir / "calibrated.toml");
   EXPECT_NE(toml.find("[[material]]"), std::string::npos);

@@ -3,13 +3,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "browser.h"
 #include "command_run.h"
 
 namespace fs = std::filesystem;
@@ -22,13 +25,36 @@ struct SmallRun {
   fs::path dir;
 };
 
+struct io_table {
+  std::vector<double> d, load;
+};
+// load_curve.csv: displacement (m), load (kN/m2) per millimetre
+io_table read_curve(const fs::path& p) {
+  io_table t;
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  double a, b;
+  char comma;
+  while (in >> a >> comma >> b) {
+    t.d.push_back(a);
+    t.load.push_back(b);
+  }
+  return t;
+}
+
 SmallRun run_small(int threads) {
   const fs::path out = fs::temp_directory_path() /
                        ("claydem_cc_" + std::to_string(::getpid()) + "_" + std::to_string(threads));
   fs::remove_all(out);
   const std::string cmd = std::string(CLAYDEM_BINARY) + " run " + CLAYDEM_SOURCE_DIR +
                           "/scenarios/cap_cover_small.toml --quiet --threads " +
-                          std::to_string(threads) + " --out " + out.string() + " > /dev/null";
+                          std::to_string(threads) + " --out " + out.string() +
+                          // a measured curve drawn beside claydem's (tests/data/cover)
+                          " --set 'cap_cover.reference_curves=[\"" + CLAYDEM_SOURCE_DIR +
+                          "/tests/data/cover/measured_curve.csv\"]'"
+                          " --set 'cap_cover.reference_curve_labels=[\"a measured curve\"]'"
+                          " > /dev/null";
   SmallRun r{std::system(cmd.c_str()), {}, out};
   std::ifstream in(out / "summary.json");
   if (in) r.summary = nlohmann::json::parse(in);
@@ -59,6 +85,59 @@ TEST(CapCoverSmall, LoadRisesFailuresAreTensileInTheClayNoneInTheSand) {
       EXPECT_TRUE(fs::exists(r.dir / name)) << name;
     }
     EXPECT_TRUE(fs::exists(r.dir / "first_crack.png"));
+    // the snapshot is the state at the first crack's earliest failure, within a millimetre
+    ASSERT_TRUE(s["first_crack_picture_displacement_m"].is_number());
+    EXPECT_NEAR(s["first_crack_picture_displacement_m"].get<double>(),
+                s["first_crack_displacement_m"].get<double>(), 1e-3);
+    EXPECT_NE(std::find(s["files"].begin(), s["files"].end(), "first_crack.png"), s["files"].end());
+  }
+  // report.html: names every picture of the folder, and a real browser draws them all; with
+  // a picture gone, its own check says so
+  claydem_test::expect_report_renders(r.dir);
+  {
+    const fs::path copy = r.dir.string() + "_missing";
+    fs::remove_all(copy);
+    fs::create_directories(copy);
+    fs::copy_file(r.dir / "report.html", copy / "report.html");
+    fs::copy_file(r.dir / "final.png", copy / "final.png");
+    if (!claydem_test::chromium().empty()) {
+      const auto v = claydem_test::view_in_browser(copy / "report.html");
+      EXPECT_EQ(v.drawn, 1) << v.check;
+      EXPECT_GT(v.pictures, 1) << v.check;
+      EXPECT_NE(v.check.find("missing: "), std::string::npos) << v.check;
+    }
+    fs::remove_all(copy);
+  }
+  claydem_test::expect_summary_keys_listed(
+      s, std::string(CLAYDEM_SOURCE_DIR) + "/scenarios/cap_cover_small.toml");
+  // the reference curve, copied beside the results (the figures are drawn from the folder)
+  ASSERT_EQ(s["reference_curves"].size(), 1u);
+  EXPECT_EQ(s["reference_curves"][0]["label"], "a measured curve");
+  EXPECT_EQ(read_curve(r.dir / "reference_curve_1.csv").d.size(), 6u);
+  // the headline loads: means over a window of the load curve, with their spread there
+  {
+    const io_table curve = read_curve(r.dir / "load_curve.csv");
+    const double d = s["final_displacement_m"].get<double>(), hw = s["load_window_half_width_m"];
+    EXPECT_DOUBLE_EQ(hw, 0.005);
+    double sum = 0.0, ss = 0.0;
+    int n = 0;
+    for (size_t k = 0; k < curve.d.size(); ++k)
+      if (curve.d[k] >= d - 2 * hw && curve.d[k] <= d) {
+        sum += curve.load[k];
+        ++n;
+      }
+    ASSERT_GE(n, 5);
+    const double mean = sum / n;
+    for (size_t k = 0; k < curve.d.size(); ++k)
+      if (curve.d[k] >= d - 2 * hw && curve.d[k] <= d)
+        ss += (curve.load[k] - mean) * (curve.load[k] - mean);
+    EXPECT_NEAR(s["final_load_kPa"].get<double>(), mean, 1e-6 * std::abs(mean));
+    EXPECT_NEAR(s["final_load_sd_kPa"].get<double>(), std::sqrt(ss / (n - 1)), 1e-6);
+    EXPECT_GE(s["max_load_kPa"].get<double>(), s["final_load_kPa"].get<double>());
+    EXPECT_GE(s["max_load_sd_kPa"].get<double>(), 0.0);
+    const std::string report = claydem_test::slurp(r.dir / "report.txt");
+    EXPECT_NE(report.find(" +- "), std::string::npos) << report;
+    EXPECT_EQ(report.find(" kPa"), std::string::npos) << report;  // loads in kN/m2
   }
   // the barrier: intact clay 1e-9 m/s, the default threshold ten times it; the cracks of the
   // reduced model (none through the layer) raise k_eq but leave it sealing

@@ -3,6 +3,7 @@
 #pragma once
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +58,31 @@ inline void expect_plot_redraws(const std::filesystem::path& dir,
   EXPECT_EQ(std::system(cmd.c_str()), 0);
   for (size_t k = 0; k < figures.size(); ++k)
     EXPECT_TRUE(slurp(dir / figures[k]) == before[k]) << figures[k] << " redrawn differently";
+}
+
+}  // namespace claydem_test
+
+namespace claydem_test {
+
+// `claydem keys --summary SCENARIO` (the keys a study or a back-analysis may name, checked
+// before any run) lists exactly the top-level keys of the summary that SCENARIO's run wrote
+// (vtk_frames only with --vtk-every).
+inline void expect_summary_keys_listed(const nlohmann::json& summary, const std::string& scenario,
+                                       const std::string& sets = "") {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("claydem_keys_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(CLAYDEM_BINARY) + " keys --summary " + scenario + " " + sets +
+                          " > " + out.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::istringstream in(slurp(out));
+  fs::remove(out);
+  std::vector<std::string> listed;
+  for (std::string line; std::getline(in, line);) listed.push_back(line.substr(0, line.find(' ')));
+  for (auto it = summary.begin(); it != summary.end(); ++it)
+    EXPECT_NE(std::find(listed.begin(), listed.end(), it.key()), listed.end())
+        << it.key() << " is in the summary, not in claydem keys --summary";
+  for (const auto& k : listed)
+    if (k != "vtk_frames") EXPECT_TRUE(summary.contains(k)) << k << " listed, not in the summary";
 }
 
 }  // namespace claydem_test

@@ -13,6 +13,8 @@
 
 namespace fs = std::filesystem;
 
+#include "command_run.h"
+
 namespace {
 
 struct CoverRun {
@@ -57,6 +59,9 @@ TEST(CoverTrough, SurchargeCracksAndTheDistortionsFollowTheSettlement) {
   EXPECT_EQ(s["cover"]["mode"], "trough");
   EXPECT_EQ(s["cover"]["layers"].size(), 3u);
   EXPECT_EQ(s["cover"]["surcharge_kPa"], 25.0);
+  claydem_test::expect_summary_keys_listed(
+      s, std::string(CLAYDEM_SOURCE_DIR) + "/scenarios/cover_trough_small.toml",
+      "--set cover.surcharge_kPa=25");
   EXPECT_NE(s["title"].get<std::string>().find("surcharge 25 kPa"), std::string::npos);
   // the trough's centre settles by movement_m; distortion = settlement / half the width
   const double end = s["final_displacement_m"], w = s["movement_width_m"];

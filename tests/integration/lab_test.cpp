@@ -7,6 +7,7 @@
 
 #include <sys/wait.h>
 #include <unistd.h>
+#include "browser.h"
 #include "command_run.h"
 
 #include <cstdio>
@@ -62,6 +63,7 @@ TEST(LabSmall, ClaySeriesUnconfinedTensionBiaxial) {
         "tension/history.csv", "tension/events.csv", "tension/final.png",
         "biaxial_P50kPa/history.csv", "biaxial_P200kPa/stress_strain.png"})
     EXPECT_TRUE(fs::exists(r.dir / f)) << f;
+  claydem_test::expect_report_renders(r.dir);
   claydem_test::expect_plot_redraws(
       r.dir, {"mohr.png", "biaxial_curves.png", "biaxial_volumetric.png", "compression_tension.png",
               "unconfined/stress_strain.png", "tension/stress_strain.png",

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "browser.h"
 #include "command_run.h"
 
 namespace {
@@ -85,11 +86,15 @@ TEST(StudyCommand, RunsTheGridReusesItAndDoesNotDependOnThreads) {
     EXPECT_EQ(rows[k][3], "ran");
     // steps = settle.max_steps + lift.max_steps (both stages cut short); 0 cracks
     EXPECT_EQ(std::stod(rows[k][4]), std::stod(rows[k][0]) + std::stod(rows[k][1])) << k;
-    EXPECT_EQ(rows[k][8], "");  // state_hash is a string: an empty cell
-    EXPECT_EQ(rows[k][9], "");  // no_such_key
+    EXPECT_EQ(rows[k][8], "");                // state_hash is a string: an empty cell
+    EXPECT_EQ(std::stod(rows[k][9]), 600.0);  // particles
     EXPECT_TRUE(fs::exists(two / rows[k][10] / "summary.json")) << rows[k][10];
   }
   EXPECT_EQ(rows[1][10], "runs/settle.max_steps-600_lift.max_steps-200_seed-1");
+  // the study's report: its own charts drawn, a link to each run's report
+  claydem_test::expect_report_renders(two, false);
+  EXPECT_NE(slurp(two / "report.html").find("href=\"" + rows[1][10] + "/report.html\""),
+            std::string::npos);
   EXPECT_GT(fs::file_size(two / "chart_walls.1.force_N.1.png"), 1000u);
   EXPECT_FALSE(fs::exists(two / "chart_steps.png"));  // not charted
   const auto mean = csv(two / "study_mean.csv");

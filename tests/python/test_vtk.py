@@ -4,8 +4,12 @@ import os
 import xml.etree.ElementTree as ET
 
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+import pytest
+
+# (scripts/setup.sh leaves python3-vtk9 out where it would remove python3-paraview)
+pytest.importorskip("vtkmodules.vtkIOXML", reason="Debian's python3-vtk9 is not installed")
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader  # noqa: E402
 
 import claydem
 

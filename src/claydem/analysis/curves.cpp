@@ -1,6 +1,7 @@
 #include "claydem/analysis/curves.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace claydem::analysis {
@@ -94,6 +95,47 @@ CurveFigures analyse_curve(const std::vector<double>& strain, const std::vector<
   f.modulus = ls_slope(strain, stress, 0, last);
   if (lateral) f.poisson = -ls_slope(strain, *lateral, 0, last);
   return f;
+}
+
+}  // namespace claydem::analysis
+
+namespace claydem::analysis {
+
+WindowMean window_mean(const std::vector<double>& x, const std::vector<double>& y, double lo,
+                       double hi) {
+  WindowMean w;
+  w.centre = 0.5 * (lo + hi);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < x.size() && k < y.size(); ++k)
+    if (x[k] >= lo && x[k] <= hi) {
+      sum += y[k];
+      ++w.n;
+    }
+  if (w.n == 0) {
+    w.mean = w.sd = std::nan("");
+    return w;
+  }
+  w.mean = sum / static_cast<double>(w.n);
+  double ss = 0.0;
+  for (std::size_t k = 0; k < x.size() && k < y.size(); ++k)
+    if (x[k] >= lo && x[k] <= hi) ss += (y[k] - w.mean) * (y[k] - w.mean);
+  w.sd = w.n > 1 ? std::sqrt(ss / static_cast<double>(w.n - 1)) : 0.0;
+  return w;
+}
+
+WindowMean largest_window_mean(const std::vector<double>& x, const std::vector<double>& y,
+                               double half) {
+  WindowMean best;
+  best.mean = best.sd = std::nan("");
+  if (x.empty()) return best;
+  const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+  const bool any_whole = *hi - *lo >= 2.0 * half;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (any_whole && (x[k] - half < *lo - 1e-12 || x[k] + half > *hi + 1e-12)) continue;
+    const WindowMean w = window_mean(x, y, x[k] - half, x[k] + half);
+    if (w.n > 0 && !(w.mean <= best.mean)) best = w;
+  }
+  return best;
 }
 
 }  // namespace claydem::analysis

@@ -57,3 +57,21 @@ double ls_slope(const std::vector<double>& x, const std::vector<double>& y, std:
                 std::size_t last);
 
 }  // namespace claydem::analysis
+
+namespace claydem::analysis {
+
+// The mean and the sample standard deviation of the y(x) samples with lo <= x <= hi: a
+// headline figure of a noisy curve as a window's mean with its spread. n = 0 (mean and sd
+// NaN) when no sample lies in the window; sd = 0 for one sample.
+struct WindowMean {
+  double mean = 0.0, sd = 0.0, centre = 0.0;  // centre: the window's middle, (lo + hi) / 2
+  std::size_t n = 0;
+};
+WindowMean window_mean(const std::vector<double>& x, const std::vector<double>& y, double lo,
+                       double hi);
+// The largest window_mean over windows [x_k - half, x_k + half] centred on the samples whose
+// whole window lies within the samples' range (or every sample, when none does).
+WindowMean largest_window_mean(const std::vector<double>& x, const std::vector<double>& y,
+                               double half);
+
+}  // namespace claydem::analysis

@@ -1,6 +1,7 @@
 #include "claydem/calibrate/run_calibration.h"
 #include "claydem/core/version.h"
 #include "claydem/io/number_text.h"
+#include "claydem/lab/report_html.h"
 
 #include "claydem/calibrate/distributed.h"
 
@@ -630,6 +631,7 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     draw_sensitivity(res, free, t, best.params,
                      "Sensitivity: " + t.name + " against each free parameter",
                      dir.path("sensitivity_" + t.name + ".png"));
+  lab::write_report_html(dir.path(""), summary, "claydem calibration: " + spec.file, false);
   dir.commit();
   if (!opt.quiet) std::printf("%s", rep.str().c_str());
   lab::RunReport r;

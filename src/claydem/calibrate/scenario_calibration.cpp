@@ -1,4 +1,5 @@
 #include "claydem/calibrate/scenario_calibration.h"
+#include "claydem/lab/report_html.h"
 
 #include <omp.h>
 
@@ -493,8 +494,8 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
       << " $(sed 's/^/--set /' best_overrides.txt)), its runs: best/; every evaluation: "
          "evaluations.csv, every seed: evaluations_seeds.csv; "
       << wall << " s\n";
-  json files = {"evaluations.csv", "evaluations_seeds.csv", "summary.json",
-                "report.txt",      "best_overrides.txt",    "convergence.png"};
+  json files = {"evaluations.csv",    "evaluations_seeds.csv", "summary.json", "report.txt",
+                "best_overrides.txt", "convergence.png",       "report.html"};
   for (const auto& t : targets) files.push_back("sensitivity_" + file_part(t.name) + ".png");
   const json summary = {{"claydem_version", core::kVersion},
                         {"mode", "stage"},
@@ -531,6 +532,7 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
         dir.path("sensitivity_" + file_part(t.name) + ".png"));
   io::write_file_atomic(dir.path("report.txt"), rep.str());
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
+  lab::write_report_html(dir.path(""), summary, "claydem back-analysis: " + spec.file, false);
   dir.commit();
   if (!opt.quiet) std::printf("%s", rep.str().c_str());
   lab::RunReport r;

@@ -90,6 +90,7 @@ void read_stage_mode(const std::string& path, toml::table& root, Section& top, t
       t.fail("quantity",
              "not a summary.json key; allowed: a dotted path into its objects and arrays "
              "(letters, digits, _ and -), e.g. final_load_kPa, walls.1.displacement_m.1");
+    check_summary_path(t, "quantity", x.quantity, c.scenario, true);
     x.value = t.number("value");
     x.weight = t.number("weight");
     x.tolerance = t.number("tolerance");

@@ -240,6 +240,12 @@ constexpr KeySpec kKeys[] = {
   {"cap_cover", "lift_stage", T::kString, false, 0, 0, false, false, 0, "",
    "Stage during which the plate is lifted (reference state = its start; required without "
    "[cover])."},
+  {"cap_cover", "reference_curves", T::kNameList, false, 0, 0, false, false, 0, "[]",
+   "Measured or published load-displacement curves drawn in load_displacement.png beside "
+   "claydem's: CSV files (relative to the scenario's folder), a header line, then the base's "
+   "displacement (m) and the load on it (kN/m2) in the first two columns (docs/scenarios.md)."},
+  {"cap_cover", "reference_curve_labels", T::kNameList, false, 0, 0, false, false, 0,
+   "the files' names", "The reference curves' labels in the figure, one per curve."},
   {"cap_cover", "crack_min_bonds", T::kInteger, false, 2, 1e6, false, false, 5, "5",
    "Broken bonds linked together that make a crack (isolated failures do not)."},
   {"cap_cover", "crack_link_diameters", T::kNumber, false, 0, 100, true, false, 2.0, "2",

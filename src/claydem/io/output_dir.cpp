@@ -2,10 +2,13 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
+
+#include <nlohmann/json.hpp>
 
 namespace claydem::io {
 
@@ -53,6 +56,52 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error("cannot rename " + tmp + " to " + path);
+}
+
+std::string default_results_folder(const std::string& stem, const std::vector<std::string>& sets,
+                                   const std::optional<uint64_t>& seed) {
+  auto safe = [](const std::string& t) {
+    std::string o;
+    for (char c : t)
+      o +=
+          std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' ? c : '_';
+    return o;
+  };
+  std::string name = stem;
+  for (const auto& s : sets) {
+    const size_t eq = s.find('=');
+    name += "_" + safe(eq == std::string::npos ? s : s.substr(0, eq) + "-" + s.substr(eq + 1));
+  }
+  if (seed) name += "_seed-" + std::to_string(*seed);
+  if (name.size() > 120) {
+    uint64_t h = 1469598103934665603ull;  // FNV-1a of the whole name
+    for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
+    char tail[24];
+    std::snprintf(tail, sizeof tail, "_%016llx", static_cast<unsigned long long>(h));
+    name = name.substr(0, 100) + tail;
+  }
+  return (std::filesystem::path("results") / name).string();
+}
+
+std::string earlier_results(const std::string& folder) {
+  std::ifstream in(std::filesystem::path(folder) / "summary.json");
+  if (!in) return {};
+  std::string what = "the results of an earlier run";
+  try {
+    const nlohmann::json s = nlohmann::json::parse(in);
+    const std::string file = s.contains("scenario") && s["scenario"].is_string()
+                                 ? s["scenario"].get<std::string>()
+                             : s.contains("study_file") && s["study_file"].is_string()
+                                 ? s["study_file"].get<std::string>()
+                                 : "";
+    if (!file.empty()) what += " of " + file;
+    if (s.contains("seed") && s["seed"].is_number_unsigned())
+      what += ", seed " + std::to_string(s["seed"].get<uint64_t>());
+    if (s.contains("overrides") && s["overrides"].is_array() && !s["overrides"].empty())
+      what += ", with " + std::to_string(s["overrides"].size()) + " override(s)";
+  } catch (const std::exception&) {
+  }
+  return what;
 }
 
 }  // namespace claydem::io

@@ -1,4 +1,5 @@
 #include "claydem/io/plot_png.h"
+#include "claydem/io/plot_layout.h"
 #include "claydem/io/png_write.h"
 
 #include <cairo.h>
@@ -12,16 +13,6 @@
 
 namespace claydem::io {
 
-namespace {
-double nice_step(double range) {
-  const double raw = range / 6.0;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
-    if (raw <= m * p) return m * p;
-  return 10 * p;
-}
-}  // namespace
-
 void colour_of(double u, double& r, double& g, double& b) {
   u = std::clamp(u, 0.0, 1.0);
   r = u;
@@ -31,79 +22,14 @@ void colour_of(double u, double& r, double& g, double& b) {
 
 void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
   // a log axis: the same plot of log10 y, its ticks at whole decades
-  Plot logged;
-  if (plot_in.log_y) {
-    logged = plot_in;
-    auto lg = [](double y) { return y > 0.0 ? std::log10(y) : std::nan(""); };
-    for (auto& s : logged.series)
-      for (double& y : s.y) y = lg(y);
-    for (auto& m : logged.markers)
-      if (!m.vertical) m.y = lg(m.y);
-  }
-  const Plot& plot = plot_in.log_y ? logged : plot_in;
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (const auto& s : plot.series)
-    for (size_t k = 0; k < s.x.size(); ++k) {
-      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
-      x0 = std::min(x0, s.x[k]);
-      x1 = std::max(x1, s.x[k]);
-      y0 = std::min(y0, s.y[k]);
-      y1 = std::max(y1, s.y[k]);
-    }
-  for (const auto& m : plot.markers) {
-    x0 = std::min(x0, m.x);
-    x1 = std::max(x1, m.x);
-    if (!m.vertical) {
-      y0 = std::min(y0, m.y);
-      y1 = std::max(y1, m.y);
-    }
-  }
-  const bool fixed_y = plot.y_hi > plot.y_lo && !plot.log_y;
-  if (fixed_y) {
-    y0 = plot.y_lo;
-    y1 = plot.y_hi;
-  }
-  if (!(x1 > x0)) x1 = x0 + 1.0;
-  if (!(y1 > y0)) y1 = y0 + 1.0;
-  if (!plot.log_y && !fixed_y) y0 = std::min(y0, 0.0);
-  x0 = std::min(x0, 0.0);
-  const double xs = nice_step(x1 - x0),
-               ys = plot.log_y ? std::max(1.0, nice_step(y1 - y0)) : nice_step(y1 - y0);
-  x0 = std::floor(x0 / xs) * xs;
-  x1 = std::ceil(x1 / xs) * xs;
-  // a log axis over less than two decades: from the 1-2-5 tick under the data to the one
-  // over it
-  const bool fine_log = plot.log_y && y1 - y0 < 2.0;
-  if (fine_log) {
-    auto below = [](double v) {
-      double best = std::floor(v);
-      for (double m : {2.0, 5.0, 10.0})
-        if (std::floor(v) + std::log10(m) <= v + 1e-12) best = std::floor(v) + std::log10(m);
-      return best;
-    };
-    auto above = [](double v) {
-      for (double m : {1.0, 2.0, 5.0, 10.0})
-        if (std::floor(v) + std::log10(m) >= v - 1e-12) return std::floor(v) + std::log10(m);
-      return std::floor(v) + 1.0;
-    };
-    y0 = below(y0);
-    y1 = above(y1 + 0.02 * (y1 - y0));
-  } else if (!fixed_y) {
-    y0 = std::floor(y0 / ys) * ys;
-    // 5 % headroom above the highest point (a negative top too: y1 * 1.05 would cut it off)
-    y1 = std::ceil((y1 >= 0.0 ? y1 * 1.05 : y1 + 0.05 * (y1 - y0)) / ys) * ys;
-  }
-  const bool bar = !plot.colour_bar.label.empty();
-  const double L = 105, R = bar ? 150 : 30, T = 50, B = 70;
-  if (plot.equal_aspect) {  // widen the range of the axis with the larger scale
-    const double sx = (x1 - x0) / (W - L - R), sy = (y1 - y0) / (H - T - B);
-    if (sx > sy)
-      y1 = y0 + sx * (H - T - B);
-    else
-      x1 = x0 + sy * (W - L - R);
-  }
-  auto X = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
-  auto Y = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
+  const Plot plot = plotted(plot_in);
+  const Frame f = frame_of(plot, W, H);
+  const double x0 = f.x0, x1 = f.x1, y0 = f.y0, y1 = f.y1, xs = f.xs, ys = f.ys;
+  const bool fine_log = f.fine_log, bar = !plot.colour_bar.label.empty();
+  const double L = f.L, R = f.R, T = f.T, B = f.B;
+  auto X = [&](double x) { return f.X(x); };
+  auto Y = [&](double y) { return f.Y(y); };
+  const LabelLayout lay = layout_labels(plot, f);
   cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
   // (destroyed on every way out, an error of the writer included)
   const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owner(
@@ -122,7 +48,7 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
     cairo_line_to(cr, X(x), Y(y1));
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    std::snprintf(buf, sizeof buf, "%g", x);
+    std::snprintf(buf, sizeof buf, "%g", std::abs(x) < 1e-9 * xs ? 0.0 : x);
     cairo_move_to(cr, X(x) - 10, Y(y0) + 20);
     cairo_show_text(cr, buf);
   }
@@ -147,7 +73,7 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
     else if (plot.log_y)
       std::snprintf(buf, sizeof buf, "1e%g", y);
     else
-      std::snprintf(buf, sizeof buf, "%g", y);
+      std::snprintf(buf, sizeof buf, "%g", std::abs(y) < 1e-9 * ys ? 0.0 : y);
     cairo_text_extents_t te;
     cairo_text_extents(cr, buf, &te);
     cairo_move_to(cr, L - 8 - te.x_advance, Y(y) + 5);  // right-aligned against the axis
@@ -171,7 +97,6 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
   cairo_show_text(cr, plot.ylabel.c_str());
   cairo_restore(cr);
   cairo_set_font_size(cr, 13);
-  double ly = T + 20;
   for (const auto& s : plot.series) {
     cairo_set_source_rgb(cr, s.r, s.g, s.b);
     cairo_set_line_width(cr, s.width);
@@ -195,30 +120,77 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
     }
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
-    if (s.label.empty()) continue;  // (drawn, not listed)
-    cairo_move_to(cr, W - R - 330, ly);
-    cairo_line_to(cr, W - R - 300, ly);
-    cairo_stroke(cr);
-    cairo_move_to(cr, W - R - 290, ly + 5);
-    cairo_show_text(cr, s.label.c_str());
-    ly += 20;
   }
+  // the marks, then the legend and the labels over everything, each on a white box
   for (const auto& m : plot.markers) {
     cairo_set_source_rgb(cr, m.r, m.g, m.b);
-    if (m.vertical) {
+    if (m.vertical || m.horizontal) {
       const double dash[] = {6.0, 4.0};
       cairo_set_dash(cr, dash, 2, 0);
       cairo_set_line_width(cr, 1.5);
-      cairo_move_to(cr, X(m.x), Y(y0));
-      cairo_line_to(cr, X(m.x), Y(y1));
+      if (m.vertical) {
+        cairo_move_to(cr, X(m.x), Y(y0));
+        cairo_line_to(cr, X(m.x), Y(y1));
+      } else {
+        cairo_move_to(cr, X(x0), Y(m.y));
+        cairo_line_to(cr, X(x1), Y(m.y));
+      }
       cairo_stroke(cr);
       cairo_set_dash(cr, nullptr, 0, 0);
-      cairo_move_to(cr, X(m.x) + 4, Y(y1) + 15 + 15 * (&m - plot.markers.data()) % 60);
     } else {
       cairo_arc(cr, X(m.x), Y(m.y), 6, 0, 2 * std::numbers::pi);
       cairo_fill(cr);
-      cairo_move_to(cr, X(m.x) - 250, Y(m.y) - 10);
     }
+  }
+  auto white_box = [&](const Box& b) {
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
+    cairo_rectangle(cr, b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
+    cairo_fill(cr);
+  };
+  if (!lay.legend.empty()) {
+    white_box(lay.legend);
+    cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
+    cairo_set_line_width(cr, 1.0);
+    cairo_rectangle(cr, lay.legend.x0, lay.legend.y0, lay.legend.x1 - lay.legend.x0,
+                    lay.legend.y1 - lay.legend.y0);
+    cairo_stroke(cr);
+    double ly = lay.legend.y0 + 14;
+    for (const auto& s : plot.series) {
+      if (s.label.empty()) continue;
+      cairo_set_source_rgb(cr, s.r, s.g, s.b);
+      cairo_set_line_width(cr, std::min(s.width, 4.0));
+      const double dash[] = {5.0, 3.0};
+      cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
+      if (s.points) {
+        cairo_arc(cr, lay.legend.x0 + 25, ly, 4, 0, 2 * std::numbers::pi);
+        cairo_fill(cr);
+      } else {
+        cairo_move_to(cr, lay.legend.x0 + 10, ly);
+        cairo_line_to(cr, lay.legend.x0 + 40, ly);
+        cairo_stroke(cr);
+      }
+      cairo_set_dash(cr, nullptr, 0, 0);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      cairo_move_to(cr, lay.legend.x0 + 50, ly + 5);
+      cairo_show_text(cr, s.label.c_str());
+      ly += 20;
+    }
+  }
+  for (size_t k = 0; k < plot.markers.size(); ++k) {
+    const Marker& m = plot.markers[k];
+    const Box& b = lay.labels[k];
+    if (m.label.empty() || b.empty()) continue;
+    if (lay.leader[k]) {  // from the box's nearest point to the mark
+      const double px = std::clamp(X(m.x), b.x0, b.x1), py = std::clamp(Y(m.y), b.y0, b.y1);
+      cairo_set_source_rgb(cr, m.r, m.g, m.b);
+      cairo_set_line_width(cr, 1.0);
+      cairo_move_to(cr, px, py);
+      cairo_line_to(cr, X(m.x), Y(m.y));
+      cairo_stroke(cr);
+    }
+    white_box(b);
+    cairo_set_source_rgb(cr, m.r, m.g, m.b);
+    cairo_move_to(cr, b.x0 + 4, b.y1 - 5);
     cairo_show_text(cr, m.label.c_str());
   }
   if (bar) {  // the colour scale: a vertical bar right of the plot, its ticks and label

@@ -1,5 +1,6 @@
 // claydem::io plot -- simple x-y line plots as PNG (Cairo): axes with ticks and labels
-// in units, several series, reference markers (points and vertical lines) with labels.
+// in units, several series, reference markers (points, vertical and horizontal lines) with
+// labels; the legend and the labels placed where they overlap nothing (io/plot_layout).
 #pragma once
 #include <string>
 #include <vector>
@@ -15,11 +16,12 @@ struct Series {
   bool dashed = false;
 };
 
-struct Marker {  // a labelled point, or a vertical line when `vertical`
+struct Marker {  // a labelled point, a vertical line at x, or a horizontal line at y
   std::string label;
   double x = 0.0, y = 0.0;
   bool vertical = false;
   double r = 0.8, g = 0.1, b = 0.1;
+  bool horizontal = false;
 };
 
 // A colour scale drawn as a bar at the right of the plot: colour_of(u), u in [0, 1], from

@@ -14,6 +14,7 @@
 #include "claydem/generate/lattice.h"
 #include "claydem/io/cover_reader.h"
 #include "claydem/io/keys.h"
+#include "claydem/io/reference_curve.h"
 #include "claydem/io/scenario_checks.h"
 #include "claydem/io/toml_section.h"
 
@@ -375,7 +376,7 @@ void read_stage(Scenario& sc, Section& s, const toml::table& t) {
   sc.stages.push_back(st);
 }
 
-void read_cap_cover(Scenario& sc, Section& s) {
+void read_cap_cover(Scenario& sc, Section& s, const std::string& base_dir) {
   auto& c = sc.cap_cover;
   c.enabled = true;
   if (sc.cover.enabled) {  // the cover set the geometry: only the analysis keys here
@@ -420,11 +421,36 @@ void read_cap_cover(Scenario& sc, Section& s) {
   c.aperture.closure_stress_Pa = 1e3 * s.number("aperture_closure_stress_kPa");
   c.crack_join_diameters = s.number("crack_join_diameters");
   c.seal_min_grains = s.number("seal_min_grains");
+  const std::vector<std::string> files = s.name_list("reference_curves");
+  std::vector<std::string> labels = s.name_list("reference_curve_labels");
+  if (!labels.empty() && labels.size() != files.size())
+    s.fail("reference_curve_labels", "has " + std::to_string(labels.size()) + " labels for " +
+                                         std::to_string(files.size()) +
+                                         " reference_curves: one label per curve");
+  namespace fs = std::filesystem;
+  for (size_t k = 0; k < files.size(); ++k) {
+    const fs::path p =
+        fs::path(files[k]).is_absolute() ? fs::path(files[k]) : fs::path(base_dir) / files[k];
+    try {
+      c.reference_curves.push_back(read_reference_curve(
+          p.string(), labels.empty() ? fs::path(files[k]).stem().string() : labels[k]));
+    } catch (const InputError& e) {
+      s.fail("reference_curves", std::string(e.what()));
+    }
+    c.reference_curves.back().file = files[k];
+  }
 }
 
 Scenario parse(const toml::table& root, const std::string& file, const std::string& base_dir,
                std::optional<uint64_t> seed) {
   Scenario sc;
+  struct Warnings {  // the reader's warnings go to this scenario while it is read
+    std::vector<std::string>* before;
+    explicit Warnings(std::vector<std::string>* w) : before(reader_warnings) {
+      reader_warnings = w;
+    }
+    ~Warnings() { reader_warnings = before; }
+  } warnings(&sc.warnings);
   sc.file = file;
   Section top(file, root, "", "",
               {"simulation", "material", "pair", "disc", "particles_csv", "cluster", "hex_block",
@@ -493,12 +519,12 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
   if (const toml::node* n = root.get("cap_cover")) {
     if (!n->is_table()) top.fail("cap_cover", "must be a table [cap_cover]");
     Section s(file, *n->as_table(), "cap_cover", "cap_cover");
-    read_cap_cover(sc, s);
+    read_cap_cover(sc, s, base_dir);
     s.finish();
   } else if (sc.cover.enabled) {  // the cover's analysis with its defaults
     const toml::table none;
     Section s(file, none, "cap_cover", "cap_cover");
-    read_cap_cover(sc, s);
+    read_cap_cover(sc, s, base_dir);
   }
   if (const toml::node* n = root.get("lab")) {
     if (!n->is_table()) top.fail("lab", "must be a table [lab]");
@@ -552,6 +578,21 @@ void apply_override(toml::table& root, const std::string& arg, const std::string
     const std::string& name = part[c];
     done += (done.empty() ? "" : ".") + name;
     toml::node* n = t->get(name);
+    if (!n && c == 0) {  // a section that makes another kind of scenario: where it is
+      if (name == "cover")
+        throw InputError(
+            where +
+            "this scenario has no [cover]: it lists its own particles, walls and stages "
+            "(set those keys; claydem keys lists them). The scenarios of a cover described by "
+            "its layers over a base that moves, which [cover] keys set: "
+            "scenarios/cover_plate.toml (the bursting test of scenarios/cap_cover.toml in that "
+            "form), cover_trough.toml, cover_plate_small.toml, cover_trough_small.toml "
+            "(docs/cover.md)");
+      if (name == "lab")
+        throw InputError(where +
+                         "this scenario has no [lab]: a laboratory series is a scenario of its "
+                         "own, e.g. scenarios/paper/clay_table4.toml (docs/laboratory.md)");
+    }
     if (!n) {
       t->insert(name, toml::table{});
       n = t->get(name);

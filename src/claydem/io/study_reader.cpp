@@ -111,6 +111,7 @@ StudySpec read_study_file(const std::string& path) {
       s.fail("outputs", "\"" + st.outputs[k] + "\" is not a summary.json key");
     for (size_t j = 0; j < k; ++j)
       if (st.outputs[j] == st.outputs[k]) s.fail("outputs", st.outputs[k] + " given twice");
+    check_summary_path(s, "outputs", st.outputs[k], sc, false);
   }
   st.chart = s.has("chart") ? s.name_list("chart") : st.outputs;
   for (const auto& c : st.chart)

@@ -18,6 +18,7 @@
 #include "claydem/io/keys.h"
 #include "claydem/io/nearest_name.h"
 #include "claydem/spec/scenario.h"
+#include "claydem/spec/summary_keys.h"
 
 namespace claydem::io::toml_read {
 
@@ -68,6 +69,26 @@ inline const std::string* override_of(const toml::node* n) {
   if (!n || !n->source().path) return nullptr;
   const std::string& p = *n->source().path;
   return p.compare(0, kOverridePrefix.size(), kOverridePrefix) == 0 ? &p : nullptr;
+}
+
+// Where the readers put warnings (a value far outside the physical range of its unit): the
+// scenario being read (parse() points it at Scenario::warnings for the time it reads).
+inline thread_local std::vector<std::string>* reader_warnings = nullptr;
+
+// A number legal for its key but far outside the range its unit makes physical: the warning
+// naming the unit ("" when none).
+inline std::string unit_warning(std::string_view key, double v) {
+  auto ends = [&](std::string_view suffix) {
+    return key.size() >= suffix.size() && key.substr(key.size() - suffix.size()) == suffix;
+  };
+  if (ends("_kg_per_m3") && (v < 100.0 || v > 25000.0))
+    return std::string("far ") + (v < 100.0 ? "below" : "above") +
+           " the densities of soils, rocks and metals (100 to 25000 kg/m3): the unit is kg/m3" +
+           (v < 100.0 && v > 0.5 ? " (a value in g/cm3 is 1000 times smaller)" : "");
+  if ((key == "kn_N_per_m" || key == "ks_N_per_m") && v > 0.0 && v < 1.0)
+    return "a contact stiffness under 1 N/m (per metre of thickness): the unit is N/m, "
+           "a clay's is about 1e6 to 1e9";
+  return {};
 }
 
 class Section {
@@ -125,6 +146,15 @@ class Section {
     if (!n->is_number()) fail(key, "must be a number");
     const double v = as_double(*n);
     check_range(key, s, v);
+    if (reader_warnings) {
+      const std::string w = unit_warning(key, v);
+      if (!w.empty()) {
+        const std::string* o = override_of(n);
+        reader_warnings->push_back(file_ +
+                                   (o ? ": " + *o : ":" + std::to_string(n->source().begin.line)) +
+                                   ": key '" + path(key) + "' = " + fmt(v) + ": " + w);
+      }
+    }
     return v;
   }
   std::optional<double> opt_number(std::string_view key) {
@@ -375,6 +405,39 @@ inline const std::vector<std::string>& erdf_generation_keys() {
 // The seed of the k-th generated sample of a scenario of seed `seed`.
 inline uint64_t erdf_seed(uint64_t seed, size_t k) {
   return seed * 1000003ull + 7919ull * (k + 1);
+}
+
+// A summary.json path of a study's output or a calibration's target (`key` of `s`): its
+// first part must be a key the runs of `sc` write (spec/summary_keys.h), else the nearest
+// names; a calibration target (`number`) must lead to a number: not a text key, and into
+// an object or array by a dotted path.
+inline void check_summary_path(Section& s, std::string_view key, const std::string& path,
+                               const spec::Scenario& sc, bool number) {
+  const std::string head = path.substr(0, path.find('.'));
+  const std::vector<spec::SummaryKey> keys = spec::summary_keys(sc);
+  const auto it = std::find_if(keys.begin(), keys.end(),
+                               [&](const spec::SummaryKey& k) { return k.name == head; });
+  const std::string kind = sc.cap_cover.enabled ? (spec::base_rises(sc.cap_cover.movement)
+                                                       ? "a cap cover over a rising base"
+                                                       : "a cover over a settling base")
+                                                : "a stage run";
+  if (it == keys.end()) {
+    std::vector<std::string> names;
+    for (const auto& k : keys) names.push_back(k.name);
+    const std::vector<std::string> near = nearest_names(head, names);
+    s.fail(key,
+           "'" + head + "' is not a key of the summary.json that " + sc.file + " (" + kind +
+               ") writes" +
+               (near.empty() ? std::string("") : " (did you mean " + quoted_choices(near) + "?)") +
+               "; its keys: claydem keys --summary " + sc.file);
+  }
+  if (!number) return;
+  if (it->value == spec::SummaryValue::kText)
+    s.fail(key, "'" + head + "' is text, not a number: a target must be a number");
+  if (it->value == spec::SummaryValue::kContainer && path == head)
+    s.fail(key, "'" + head +
+                    "' is an object or an array: give a dotted path to a number in it (e.g. " +
+                    "walls.1.force_N.1, energies_J.kinetic)");
 }
 
 // The opt-in terms of a [[pair]] (contact/extended_law.h): each checked against the rest.

@@ -11,7 +11,9 @@
 #include <stdexcept>
 
 #include "claydem/analysis/cracks.h"
+#include "claydem/analysis/curves.h"
 #include "claydem/io/output_dir.h"
+#include "claydem/io/reference_curve.h"
 #include "claydem/io/render_png.h"
 #include "claydem/lab/base_movement.h"
 #include "claydem/lab/cover_report.h"
@@ -26,6 +28,12 @@ constexpr double kPaperFirstCrack_m = 0.017, kPaperFinalLoad_kPa = 40.0, kPaperE
 // the limiting distortion (settlement / half the trough width) of compacted clay barriers in
 // centrifuge tests (Rajesh & Viswanadham 2010)
 constexpr double kCentrifugeDistortion = 0.07;
+// The headline loads are the means of the load curve's millimetre samples over a window
+// of this half-width (a noisy curve's single sample is not a figure), with their spread.
+constexpr double kLoadHalfWindow_m = 0.005;
+// first_crack.png's candidate states: at most this many, one per half millimetre
+constexpr size_t kCandidates = 64;
+constexpr double kCandidateSpacing_m = 0.0005;
 }  // namespace
 
 CapCoverReport::CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputDir& dir)
@@ -72,6 +80,7 @@ void CapCoverReport::observe(const step::Simulation& sim) {
   const double d = lifting_ ? displacement(sim) : 0.0;
   while (event_disp_.size() < sim.events.size()) event_disp_.push_back(d);
   if (!lifting_) return;
+  if (!crack_seen_ && sim.events.size() > events_seen_) take_first_crack_candidate(sim, d);
   acc_load_ += load_kPa(sim);
   ++acc_n_;
   if (d >= next_sample_) {
@@ -93,6 +102,115 @@ void CapCoverReport::observe(const step::Simulation& sim) {
     next_frame_ += spec_.frame_every;
     if (pending_.size() >= static_cast<size_t>(std::max(1, omp_get_max_threads()))) draw_frames();
   }
+}
+
+CapCoverReport::Layer CapCoverReport::clay_layer(const step::Simulation& sim) const {
+  const auto& p = sim.particles;
+  Layer l;
+  double dsum = 0.0;
+  int64_t n = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.material[i] != spec_.clay) continue;
+    l.bottom = std::min(l.bottom, ref_y_[p.id[i]] - p.r[i]);
+    l.top = std::max(l.top, ref_y_[p.id[i]] + p.r[i]);
+    dsum += 2 * p.r[i];
+    ++n;
+  }
+  l.dmean = n ? dsum / n : 0.0;
+  return l;
+}
+
+std::vector<analysis::Failure> CapCoverReport::clay_failures(const step::Simulation& sim,
+                                                             int64_t* sand) const {
+  std::vector<analysis::Failure> f;
+  if (sand) *sand = 0;
+  for (size_t k = 0; k < sim.events.size(); ++k) {
+    const auto& e = sim.events[k];
+    if (sand && spec_.sand >= 0 && (e.material_i == spec_.sand || e.material_j == spec_.sand))
+      ++*sand;
+    if (e.material_i != spec_.clay || e.material_j != spec_.clay) continue;
+    f.push_back({0.5 * (ref_x_[e.id_i] + ref_x_[e.id_j]), 0.5 * (ref_y_[e.id_i] + ref_y_[e.id_j]),
+                 k < event_disp_.size() ? event_disp_[k] : 0.0,
+                 e.mode == step::FailureMode::kTensile});
+  }
+  return f;
+}
+
+void CapCoverReport::take_first_crack_candidate(const step::Simulation& sim, double d) {
+  bool clay = false;
+  for (size_t k = events_seen_; k < sim.events.size(); ++k)
+    clay =
+        clay || (sim.events[k].material_i == spec_.clay && sim.events[k].material_j == spec_.clay);
+  events_seen_ = sim.events.size();
+  if (!clay || candidates_.size() >= kCandidates ||
+      (!candidates_.empty() && d < candidates_.back().d + kCandidateSpacing_m))
+    return;
+  candidates_.push_back({d, load_kPa(sim), io::picture_of(sim, "")});
+  const Layer l = clay_layer(sim);
+  crack_seen_ = analysis::find_cracks(clay_failures(sim), spec_.crack_link_diameters * l.dmean,
+                                      spec_.crack_min_bonds, l.bottom, l.top, l.dmean)
+                    .first >= 0;
+}
+
+double CapCoverReport::draw_first_crack(const step::Simulation& sim, const analysis::Cracks& cr,
+                                        const std::vector<analysis::Failure>& f,
+                                        const std::vector<size_t>& event_of) {
+  if (cr.first < 0) return -1.0;
+  const MovementNames names = movement_names(spec_.movement);
+  const analysis::Failure& first = f[cr.first];
+  const Candidate* best = nullptr;
+  for (const Candidate& c : candidates_)
+    if (std::abs(c.d - first.disp) <= 0.001 &&
+        (!best || std::abs(c.d - first.disp) < std::abs(best->d - first.disp)))
+      best = &c;
+  if (!best) {  // (a run resumed from a checkpoint taken meanwhile) the next frame
+    for (const auto& [d, name] : frames_)
+      if (d >= first.disp) {
+        std::error_code ec;
+        std::filesystem::copy_file(dir_.path(name), dir_.path("first_crack.png"),
+                                   std::filesystem::copy_options::overwrite_existing, ec);
+        if (!ec) return d;
+      }
+    return -1.0;
+  }
+  io::Picture pic = best->picture;
+  // the ring: around the first crack's failures so far, where they broke (current positions)
+  double sx = 0.0, sy = 0.0;
+  int n = 0;
+  std::vector<std::pair<double, double>> at;
+  const int crack = cr.crack_of[cr.first];
+  for (size_t k = 0; k < f.size(); ++k)
+    if (cr.crack_of[k] == crack && f[k].disp <= best->d + 1e-12) {
+      const auto& e = sim.events[event_of[k]];
+      at.push_back({pic.px(e.x), pic.py(e.y)});
+      sx += at.back().first;
+      sy += at.back().second;
+      ++n;
+    }
+  if (n == 0) {
+    const auto& e = sim.events[event_of[cr.first]];
+    at.push_back({pic.px(e.x), pic.py(e.y)});
+    sx = at.back().first;
+    sy = at.back().second;
+    n = 1;
+  }
+  const double cx = sx / n, cy = sy / n;
+  double r = 0.0;
+  for (const auto& [x, y] : at) r = std::max(r, std::hypot(x - cx, y - cy));
+  r += 3.0 * clay_layer(sim).dmean * pic.scale + 6.0;
+  char label[160];
+  std::snprintf(label, sizeof label, "first crack (%s), %s %.2f cm",
+                first.tensile ? "tensile" : "shear", names.words, 100.0 * first.disp);
+  pic.notes.push_back({cx, cy, r, label});
+  char title[240];
+  std::snprintf(title, sizeof title,
+                "First crack: %s %.2f cm, load %.1f kN/m2 (the crack confirmed at %.2f cm, "
+                "%lld bonds)",
+                names.words, 100.0 * best->d, best->load, 100.0 * cr.first_confirmed,
+                static_cast<long long>(spec_.crack_min_bonds));
+  pic.title = title;
+  io::draw_picture(pic, dir_.path("first_crack.png"));
+  return best->d;
 }
 
 // One picture per thread (a frame takes about 0.1 s on one; the step's threads are idle
@@ -213,32 +331,18 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   if (!lifted_) return out;
   const MovementNames names = movement_names(spec_.movement);
   const bool plate = spec::base_rises(spec_.movement);  // the bursting test's figures
-  // reference clay layer
-  double bottom = 1e300, top = -1e300, dsum = 0.0;
-  int64_t nclay = 0;
-  std::vector<double> r_of(p.size());
-  for (size_t i = 0; i < p.size(); ++i) {
-    r_of[p.id[i]] = p.r[i];
-    if (p.material[i] != spec_.clay) continue;
-    bottom = std::min(bottom, ref_y_[p.id[i]] - p.r[i]);
-    top = std::max(top, ref_y_[p.id[i]] + p.r[i]);
-    dsum += 2 * p.r[i];
-    ++nclay;
-  }
-  const double dmean = nclay ? dsum / nclay : 0.0;
+  const Layer layer = clay_layer(sim);
+  const double bottom = layer.bottom, top = layer.top, dmean = layer.dmean;
   const double link = spec_.crack_link_diameters * dmean;
-  // clay-clay failures in time order, at reference positions
-  std::vector<analysis::Failure> f;
-  int64_t tensile = 0, shear = 0, in_sand = 0;
-  for (size_t k = 0; k < sim.events.size(); ++k) {
-    const auto& e = sim.events[k];
-    if (spec_.sand >= 0 && (e.material_i == spec_.sand || e.material_j == spec_.sand)) ++in_sand;
-    if (e.material_i != spec_.clay || e.material_j != spec_.clay) continue;
-    const bool t = e.mode == step::FailureMode::kTensile;
-    (t ? tensile : shear)++;
-    f.push_back({0.5 * (ref_x_[e.id_i] + ref_x_[e.id_j]), 0.5 * (ref_y_[e.id_i] + ref_y_[e.id_j]),
-                 k < event_disp_.size() ? event_disp_[k] : 0.0, t});
-  }
+  // clay-clay failures in time order, at reference positions; the event of each
+  int64_t in_sand = 0;
+  const std::vector<analysis::Failure> f = clay_failures(sim, &in_sand);
+  std::vector<size_t> event_of;
+  for (size_t k = 0; k < sim.events.size(); ++k)
+    if (sim.events[k].material_i == spec_.clay && sim.events[k].material_j == spec_.clay)
+      event_of.push_back(k);
+  int64_t tensile = 0, shear = 0;
+  for (const auto& fk : f) (fk.tensile ? tensile : shear)++;
   const analysis::Cracks cr =
       analysis::find_cracks(f, link, spec_.crack_min_bonds, bottom, top, dmean);
   {  // every clay failure with its reference position and crack (-1: isolated)
@@ -252,16 +356,18 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   }
   const double crack_confirmed = cr.first_confirmed, through = cr.through, depth = cr.depth_ratio;
   const int ncracks = cr.count;
-  // load curve figures
-  size_t imax = 0;
-  for (size_t k = 0; k < curve_load_.size(); ++k)
-    if (curve_load_[k] > curve_load_[imax]) imax = k;
-  const double final_load = curve_load_.back(), final_disp = curve_d_.back();
+  // load curve figures: window means with their spread
+  const double final_disp = curve_d_.back();
+  const analysis::WindowMean final_load = analysis::window_mean(
+      curve_d_, curve_load_, final_disp - 2.0 * kLoadHalfWindow_m, final_disp);
+  const analysis::WindowMean max_load =
+      analysis::largest_window_mean(curve_d_, curve_load_, kLoadHalfWindow_m);
   const analysis::Failure* fc = cr.first >= 0 ? &f[cr.first] : nullptr;
-  // like for like: the load at the paper DEM's end (19 cm), the load curve's sample there
-  double load_19 = -1.0;
-  for (size_t k = 0; k < curve_d_.size() && load_19 < 0.0; ++k)
-    if (curve_d_[k] >= kPaperEnd_m - 1e-9) load_19 = curve_load_[k];
+  // like for like: the load at the paper DEM's end (19 cm), the window around it
+  analysis::WindowMean load_19;
+  if (final_disp >= kPaperEnd_m - 1e-9)
+    load_19 = analysis::window_mean(curve_d_, curve_load_, kPaperEnd_m - kLoadHalfWindow_m,
+                                    kPaperEnd_m + kLoadHalfWindow_m);
   // where a crack lies across the plate: in the axial part (|x| <= a quarter of the plate
   // width), at an edge (within a quarter of the width of x = +-w/2), or beyond
   const double w = spec_.plate_width;
@@ -293,16 +399,20 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
       {"first_crack_face",
        fc ? json(top - fc->y < fc->y - bottom ? "top" : "bottom") : json(nullptr)},
       {"first_crack_depth_ratio", fc ? json((top - fc->y) / thick) : json(nullptr)},
-      {"load_at_19_cm_kPa", load_19 >= 0.0 ? json(load_19) : json(nullptr)},
+      {"load_at_19_cm_kPa", load_19.n ? json(load_19.mean) : json(nullptr)},
+      {"load_at_19_cm_sd_kPa", load_19.n ? json(load_19.sd) : json(nullptr)},
       {"cracks_axial", n_axial},
       {"cracks_at_plate_edges", n_edge},
       {"cracks_beyond_plate", n_beyond},
       {"first_failure_displacement_m", f.empty() ? json(nullptr) : json(f[0].disp)},
       {"weight_load_kPa", weight_kPa_},
-      {"final_load_kPa", final_load},
+      {"final_load_kPa", final_load.mean},
+      {"final_load_sd_kPa", final_load.sd},
       {"final_displacement_m", final_disp},
-      {"max_load_kPa", curve_load_[imax]},
-      {"displacement_at_max_load_m", curve_d_[imax]},
+      {"max_load_kPa", max_load.mean},
+      {"max_load_sd_kPa", max_load.sd},
+      {"displacement_at_max_load_m", max_load.centre},
+      {"load_window_half_width_m", kLoadHalfWindow_m},
       {"broken_bonds_tensile", tensile},
       {"broken_bonds_shear", shear},
       {"broken_bonds_in_sand", in_sand},
@@ -343,6 +453,7 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   out["movement_width_m"] = w;
   if (!plate) {  // the paper's and the field's figures are the plate test's
     out.erase("load_at_19_cm_kPa");
+    out.erase("load_at_19_cm_sd_kPa");
     out["reference"] = {{"centrifuge", {{"limiting_distortion", kCentrifugeDistortion}}}};
   }
   // the barrier's tightness at the end, and where it stopped sealing (history.csv's rows)
@@ -405,16 +516,20 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     for (size_t k = 0; k < curve_d_.size(); ++k) c << curve_d_[k] << "," << curve_load_[k] << "\n";
     io::write_file_atomic(dir_.path("load_curve.csv"), c.str());
   }
+  // the scenario's reference curves, beside the run's files (the figures are drawn from
+  // the folder alone)
+  out["reference_curves"] = json::array();
+  for (size_t k = 0; k < spec_.reference_curves.size(); ++k) {
+    const std::string name = "reference_curve_" + std::to_string(k + 1) + ".csv";
+    io::write_file_atomic(dir_.path(name), io::reference_curve_csv(spec_.reference_curves[k]));
+    out["reference_curves"].push_back({{"label", spec_.reference_curves[k].label},
+                                       {"file", name},
+                                       {"source", spec_.reference_curves[k].file}});
+  }
   draw_cap_cover_figures(dir_.path(""), out);
-  // snapshot at the first crack: the first frame once the crack is confirmed
-  if (crack_confirmed >= 0)
-    for (const auto& [d, name] : frames_)
-      if (d >= crack_confirmed) {
-        std::error_code ec;  // a frame missing after a resume from a moved checkpoint
-        std::filesystem::copy_file(dir_.path(name), dir_.path("first_crack.png"),
-                                   std::filesystem::copy_options::overwrite_existing, ec);
-        if (!ec) break;
-      }
+  // snapshot at the first crack
+  const double pictured = draw_first_crack(sim, cr, f, event_of);
+  out["first_crack_picture_displacement_m"] = pictured >= 0.0 ? json(pictured) : json(nullptr);
   // one-screen report, from the summary's figures
   text = cover_report_text(out, barrier_line);
   io::write_file_atomic(dir_.path("report.txt"), text);

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "claydem/analysis/cracks.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/render_png.h"
 #include "claydem/lab/barrier_tightness.h"
@@ -71,6 +72,22 @@ class CapCoverReport : public StageObserver, public HistoryColumns {
   void observe(const step::Simulation& sim);  // after each step
   double load_kPa(const step::Simulation& sim) const;
   double displacement(const step::Simulation& sim) const;
+  // The reference clay layer: its bottom and top (m) and its discs' mean diameter.
+  struct Layer {
+    double bottom = 1e300, top = -1e300, dmean = 0.0;
+  };
+  Layer clay_layer(const step::Simulation& sim) const;
+  // The clay-clay failures so far in time order, at reference positions (in `sand`, the
+  // failures that involve the sand).
+  std::vector<analysis::Failure> clay_failures(const step::Simulation& sim,
+                                               int64_t* sand = nullptr) const;
+  // first_crack.png: the state at the first crack's earliest failure (at most
+  // kCandidates states taken when clay bonds broke, one per half millimetre, until a crack
+  // is confirmed); its displacement, or -1 when none was drawn
+  void take_first_crack_candidate(const step::Simulation& sim, double d);
+  double draw_first_crack(const step::Simulation& sim, const analysis::Cracks& cr,
+                          const std::vector<analysis::Failure>& f,
+                          const std::vector<size_t>& event_of);
 
   spec::CapCoverSpec spec_;
   const io::OutputDir& dir_;
@@ -88,6 +105,14 @@ class CapCoverReport : public StageObserver, public HistoryColumns {
   int frame_ = 0;
   std::vector<std::pair<double, std::string>> frames_;        // displacement, file
   std::vector<std::pair<io::Picture, std::string>> pending_;  // taken, not drawn: file
+  struct Candidate {
+    double d, load;
+    io::Picture picture;
+  };
+  // (not in checkpoints: a run resumed before its first crack draws the next frame)
+  std::vector<Candidate> candidates_;
+  size_t events_seen_ = 0;
+  bool crack_seen_ = false;
 };
 
 }  // namespace claydem::lab

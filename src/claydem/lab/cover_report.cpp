@@ -20,6 +20,18 @@ std::string text(const json& s, const char* key) {
 double cm(double m) {
   return 100.0 * m;
 }
+// "49.1 +- 2.3" from a headline load and its window's spread (key, key's _sd twin)
+std::string load_text(const json& s, const char* key) {
+  const std::string k = key;  // "..._kPa" -> "..._sd_kPa"
+  const std::string sd_key = k.substr(0, k.size() - 4) + "_sd_kPa";
+  char b[48];
+  const double v = num(s, key), sd = num(s, sd_key.c_str());
+  if (std::isfinite(sd))
+    std::snprintf(b, sizeof b, "%.1f +- %.1f", v, sd);
+  else
+    std::snprintf(b, sizeof b, "%.1f", v);
+  return b;
+}
 }  // namespace
 
 std::string cover_report_text(const json& s, const std::string& barrier_line) {
@@ -28,7 +40,7 @@ std::string cover_report_text(const json& s, const std::string& barrier_line) {
   const std::string mode = s.value("movement", std::string("plate"));
   const bool plate = mode == "plate" || mode == "heave";  // the base rises: the bursting test
   const double fc = num(s, "first_crack_displacement_m");
-  const double final_load = num(s, "final_load_kPa"), final_disp = num(s, "final_displacement_m");
+  const double final_disp = num(s, "final_displacement_m");
   const double w = num(s, "movement_width_m");
   if (plate) {
     const json& f = s.at("reference").at("field");
@@ -37,36 +49,31 @@ std::string cover_report_text(const json& s, const std::string& barrier_line) {
                  f_end = f.at("end_displacement_m");
     const double p_crack = p.at("first_crack_m"), p_load = p.at("final_load_kPa"),
                  p_end = p.at("end_displacement_m");
-    t << (mode == "heave" ? "the base heaving along a profile, not a plate:\n" : "")
-      << "claydem cap-cover bursting test                 claydem     paper (DEM)    field\n";
-    if (std::isfinite(fc))
-      std::snprintf(
-          line, sizeof line,
-          "first crack at plate displacement          %7.2f cm     %5.1f cm     %5.1f cm\n", cm(fc),
-          cm(p_crack), cm(f_crack));
-    else
-      std::snprintf(
-          line, sizeof line,
-          "first crack at plate displacement             none     %5.1f cm     %5.1f cm\n",
-          cm(p_crack), cm(f_crack));
-    t << line;
-    std::snprintf(
-        line, sizeof line,
-        "load at the end (%5.1f cm)                 %7.1f kPa   ~%4.0f kPa     %4.0f kPa\n",
-        cm(final_disp), final_load, p_load, f_load);
-    t << line;
-    std::snprintf(
-        line, sizeof line,
-        "                                                        (at %2.0f cm)    (at %2.0f cm)\n",
-        cm(p_end), cm(f_end));
-    t << line;
-    const double l19 = num(s, "load_at_19_cm_kPa");
-    if (std::isfinite(l19)) {
-      std::snprintf(line, sizeof line,
-                    "load at 19 cm (the paper DEM's end)        %7.1f kPa   ~%4.0f kPa\n", l19,
-                    p_load);
+    t << (mode == "heave" ? "the base heaving along a profile, not a plate:\n" : "");
+    // the table's columns: what, claydem, the paper's DEM, the field
+    auto row = [&](const std::string& what, const std::string& ours, const std::string& paper,
+                   const std::string& field) {
+      std::snprintf(line, sizeof line, "%-44s %-22s %-13s %s\n", what.c_str(), ours.c_str(),
+                    paper.c_str(), field.c_str());
       t << line;
-    }
+    };
+    auto fmt = [](const char* f, double v) {
+      char b[48];
+      std::snprintf(b, sizeof b, f, v);
+      return std::string(b);
+    };
+    row("claydem cap-cover bursting test", "claydem", "paper (DEM)", "field");
+    row("first crack at plate displacement", std::isfinite(fc) ? fmt("%.2f cm", cm(fc)) : "none",
+        fmt("%.1f cm", cm(p_crack)), fmt("%.1f cm", cm(f_crack)));
+    char what[64];
+    std::snprintf(what, sizeof what, "load at the end (mean over %.1f-%.1f cm)",
+                  cm(final_disp) - 1.0, cm(final_disp));
+    row(what, load_text(s, "final_load_kPa") + " kN/m2", fmt("~%.0f kN/m2", p_load),
+        fmt("%.0f kN/m2", f_load));
+    row("", "", fmt("(at %.0f cm)", cm(p_end)), fmt("(at %.0f cm)", cm(f_end)));
+    if (std::isfinite(num(s, "load_at_19_cm_kPa")))
+      row("load at 19 cm (mean over 18.5-19.5 cm)", load_text(s, "load_at_19_cm_kPa") + " kN/m2",
+          fmt("~%.0f kN/m2", p_load), "");
   } else {
     const double lim = s.at("reference").at("centrifuge").at("limiting_distortion");
     std::snprintf(line, sizeof line,
@@ -91,17 +98,18 @@ std::string cover_report_text(const json& s, const std::string& barrier_line) {
                   "limiting distortion of compacted clay barriers (centrifuge)         %9.4f\n",
                   lim);
     t << line;
-    std::snprintf(line, sizeof line,
-                  "load on the settling base at the end       %7.1f kPa (at rest: %.1f kPa)\n",
-                  final_load, num(s, "weight_load_kPa"));
+    std::snprintf(
+        line, sizeof line,
+        "load on the settling base, mean over its last cm: %s kN/m2 (at rest: %.1f kN/m2)\n",
+        load_text(s, "final_load_kPa").c_str(), num(s, "weight_load_kPa"));
     t << line;
   }
   std::snprintf(line, sizeof line,
-                "max load                                   %7.1f kPa at %.1f cm\n",
-                num(s, "max_load_kPa"), cm(num(s, "displacement_at_max_load_m")));
+                "max load (the largest mean over 1 cm)        %s kN/m2 at %.1f cm\n",
+                load_text(s, "max_load_kPa").c_str(), cm(num(s, "displacement_at_max_load_m")));
   t << line;
   if (plate) {
-    std::snprintf(line, sizeof line, "weight of the layers on the plate          %7.1f kPa\n",
+    std::snprintf(line, sizeof line, "weight of the layers on the plate            %.1f kN/m2\n",
                   num(s, "weight_load_kPa"));
     t << line;
   }

@@ -11,6 +11,7 @@
 #include "claydem/io/render_png.h"
 #include "claydem/io/table.h"
 #include "claydem/lab/base_movement.h"
+#include "claydem/lab/report_html.h"
 #include "claydem/lab/run_checkpoint.h"
 #include "claydem/spec/scenario.h"
 
@@ -189,6 +190,34 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
   plot.ylabel = std::string(names.load_words) + " (kN/m2)";
   plot.series.push_back(
       series("claydem", scaled(t.col(names.column), 100), t.col(names.load_column), 0));
+  // the scenario's reference curves (measured or published), dashed
+  if (summary.contains("reference_curves"))
+    for (size_t k = 0; k < summary["reference_curves"].size(); ++k) {
+      const json& rc = summary["reference_curves"][k];
+      const io::Table c = io::read_csv(path_in(folder, rc.at("file").get<std::string>()));
+      io::Series s{rc.at("label").get<std::string>(), scaled(c.col("displacement_m"), 100),
+                   c.col("load_kPa")};
+      // colours apart from the paper's (grey), the field's (green) and claydem's (blue, red)
+      static const double kColours[][3] = {
+          {0.55, 0.2, 0.7}, {0.6, 0.4, 0.1}, {0.0, 0.55, 0.55}, {0.1, 0.1, 0.1}};
+      s.r = kColours[k % 4][0];
+      s.g = kColours[k % 4][1];
+      s.b = kColours[k % 4][2];
+      s.dashed = true;
+      plot.series.push_back(s);
+    }
+  // the weight of the layers on the base before it moves
+  if (std::isfinite(num(summary, "weight_load_kPa"))) {
+    io::Marker wm{"weight of the layers " + io::human(num(summary, "weight_load_kPa")) + " kN/m2",
+                  0.0,
+                  num(summary, "weight_load_kPa"),
+                  false,
+                  0.35,
+                  0.35,
+                  0.35};
+    wm.horizontal = true;
+    plot.markers.push_back(wm);
+  }
   const double fc = num(summary, "first_crack_displacement_m");
   if (!plate) {
     if (std::isfinite(fc))
@@ -359,6 +388,20 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
   return drawn;
 }
 
+std::string final_picture_title(const std::string& title, const step::Simulation& sim,
+                                const json& summary) {
+  const std::string bonds = std::to_string(sim.broken_tensile + sim.broken_shear) + " broken bonds";
+  if (!summary.contains("final_displacement_m") || !summary.contains("movement"))
+    return title + "  (t = " + io::human(sim.time) + " s, " + bonds + ")";
+  // a moving base: where it ended, and the load on it
+  const MovementNames names = movement_names(summary["movement"].get<std::string>());
+  char b[160];
+  std::snprintf(b, sizeof b, ": %s %.1f cm, load %.1f kN/m2, %s", names.words,
+                100.0 * num(summary, "final_displacement_m"), num(summary, "final_load_kPa"),
+                bonds.c_str());
+  return title + b;
+}
+
 std::vector<std::string> redraw(const std::string& folder) {
   const std::string sp = path_in(folder, "summary.json");
   std::ifstream in(sp);
@@ -383,11 +426,12 @@ std::vector<std::string> redraw(const std::string& folder) {
     const std::string title = summary.value("title", std::string()).empty()
                                   ? summary.value("scenario", std::string())
                                   : summary.value("title", std::string());
-    io::render_png(sim, path_in(folder, "final.png"),
-                   title + "  (t = " + io::human(sim.time) + " s, " +
-                       std::to_string(sim.broken_tensile + sim.broken_shear) + " broken bonds)");
+    io::render_png(sim, path_in(folder, "final.png"), final_picture_title(title, sim, summary));
     drawn.push_back("final.png");
   }
+  write_report_html(folder, summary, "",
+                    !summary.contains("calibration") && !summary.contains("study_file"));
+  drawn.push_back("report.html");
   return drawn;
 }
 

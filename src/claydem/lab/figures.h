@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "claydem/step/simulation.h"
+
 namespace claydem::lab {
 
 // The lab figures of `folder`, whose summary is `summary` (tests' history.csv in their
@@ -22,5 +24,9 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder,
 // spec::InputError when `folder` has no readable summary.json, std::runtime_error naming
 // the file when a CSV it needs is missing.
 std::vector<std::string> redraw(const std::string& folder);
+// final.png's title: `title`, then where a moving base ended and the load on it (from
+// `summary`), else the simulated time; the broken bonds.
+std::string final_picture_title(const std::string& title, const step::Simulation& sim,
+                                const nlohmann::json& summary);
 
 }  // namespace claydem::lab

@@ -26,6 +26,7 @@
 #include "claydem/lab/build.h"
 #include "claydem/lab/figures.h"
 #include "claydem/lab/lab_test.h"
+#include "claydem/lab/report_html.h"
 #include "claydem/spec/scenario.h"
 
 namespace claydem::lab {
@@ -368,7 +369,10 @@ RunReport run_lab(const spec::Scenario& sc, const RunOptions& opt) {
   json summary = lab.run_tests(sc, dir, "");
   const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
   summary["wall_time_s"] = wall;
+  io::write_file_atomic(dir.path("scenario.toml"),
+                        scenario_as_run(sc.file, sc.source_text, sc.overrides));
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
+  write_report_html(dir.path(""), summary);
   dir.commit();
   if (!opt.quiet) {
     std::printf("\n%s: %s\n", sc.file.c_str(), sc.title.c_str());

@@ -20,6 +20,8 @@
 #include "claydem/io/results_csv.h"
 #include "claydem/lab/build.h"
 #include "claydem/lab/cap_cover.h"
+#include "claydem/lab/figures.h"
+#include "claydem/lab/report_html.h"
 #include "claydem/lab/run_summary.h"
 #include "claydem/lab/vtk_series.h"
 
@@ -293,10 +295,6 @@ class StageRun {
     io::write_particles(sim_, dir.path("particles_final.csv"));
     vtk_->frame(sim_);
     vtk_->write_pvds();
-    io::render_png(sim_, dir.path("final.png"),
-                   (sc_.title.empty() ? sc_.file : sc_.title) + "  (t = " + io::human(sim_.time) +
-                       " s, " + std::to_string(sim_.broken_tensile + sim_.broken_shear) +
-                       " broken bonds)");
     const double wall = pr_.wall_before + seconds_since(t_start_);
     RunFacts facts{sc_, sim_, wall, pr_.total_steps, pr_.parts, resumed_from_, hist_->balance};
     nlohmann::json summary = run_summary(facts, stages_);
@@ -312,8 +310,17 @@ class StageRun {
       for (const char* f : {"load_displacement.png", "leakage.png", "barrier_flow.png",
                             "report.txt", "cracks.csv", "crack_segments.csv", "load_curve.csv"})
         summary["files"].push_back(f);
+      if (!summary["first_crack_picture_displacement_m"].is_null())
+        summary["files"].push_back("first_crack.png");
     }
+    io::render_png(sim_, dir.path("final.png"),
+                   final_picture_title(sc_.title.empty() ? sc_.file : sc_.title, sim_, summary));
+    io::write_file_atomic(dir.path("scenario.toml"),
+                          scenario_as_run(sc_.file, sc_.source_text, sc_.overrides));
+    summary["files"].push_back("scenario.toml");
+    summary["files"].push_back("report.html");
     io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
+    write_report_html(dir.path(""), summary);
     dir.commit();
     if (!stale_partial_.empty()) {
       std::error_code ec;

@@ -97,6 +97,12 @@ inline bool base_rises(BaseMovement m) {
   return m == BaseMovement::kPlate || m == BaseMovement::kHeave;
 }
 
+// A measured or published load-displacement curve (io/reference_curve reads it).
+struct ReferenceCurve {
+  std::string label, file;  // file: as given in the scenario
+  std::vector<double> displacement_m, load_kPa;
+};
+
 struct CapCoverSpec {
   bool enabled = false;
   BaseMovement movement = BaseMovement::kPlate;
@@ -118,6 +124,7 @@ struct CapCoverSpec {
   analysis::HydraulicApertureLaw aperture;  // mechanical gap -> hydraulic aperture
   double crack_join_diameters = 0.35;       // crack ends this close join, mean clay diameters
   double seal_min_grains = 3.0;             // a thinner seal: limited by the model's resolution
+  std::vector<ReferenceCurve> reference_curves;  // drawn in the load figure
 };
 
 // A virtual laboratory test series ([lab] section, lab/laboratory.h).
@@ -175,6 +182,9 @@ struct Scenario {
   std::string source_text, base_dir;
   std::optional<uint64_t> seed_override;
   std::vector<std::string> overrides;
+  // values legal for their keys but far outside the physical range of their unit (the
+  // reader's warnings: "FILE:LINE: key ... = ...: ..."), said by check and run
+  std::vector<std::string> warnings;
   std::string title;
   uint64_t seed = 1;
   double timestep_safety = 0.2;

@@ -17,6 +17,7 @@
 #include "claydem/io/json_path.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
+#include "claydem/lab/report_html.h"
 #include "claydem/lab/side_by_side.h"
 #include "claydem/lab/stage_run.h"
 #include "claydem/study/study_outputs.h"
@@ -185,7 +186,7 @@ StudyReport run_study(const spec::StudySpec& st, const StudyOptions& opt) {
     write_study_csv(st, all, (out / "study.csv").string());
     write_mean_csv(st, stats, (out / "study_mean.csv").string());
     io::write_file_atomic((out / "report.txt").string(), report_text(st, all, stats));
-    json files = {"study.csv", "study_mean.csv", "report.txt"};
+    json files = {"study.csv", "study_mean.csv", "report.txt", "report.html"};
     for (const auto& f : draw_charts(st, stats, out.string())) files.push_back(f);
     json axes = json::array();
     for (const auto& a : st.axes) axes.push_back({{"key", a.key}, {"values", a.values}});
@@ -210,6 +211,7 @@ StudyReport run_study(const spec::StudySpec& st, const StudyOptions& opt) {
                           {"wall_time_s", wall},
                           {"files", files}};
     io::write_file_atomic((out / "summary.json").string(), summary.dump(2) + "\n");
+    lab::write_report_html(out.string(), summary, "claydem study: " + st.file, false);
     report = {{"runs", all.size()}, {"ran", ran},   {"reused", reused},
               {"failed", failed},   {"wall", wall}, {"signal", signal}};
   }

@@ -1,0 +1,29 @@
+// claydem::spec summary keys -- the top-level keys of the summary.json a stage scenario's
+// run writes (lab/run_summary, and for a cap cover lab/cap_cover and lab/barrier_outputs),
+// so that a study's outputs and a back-analysis' targets, which name one of them (the first
+// part of a dotted path), are checked before any run. `claydem keys --summary SCENARIO`
+// prints them; the end-to-end tests compare them with the runs' own summaries.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "claydem/spec/scenario.h"
+
+namespace claydem::spec {
+
+enum class SummaryValue : char {
+  kNumber,     // a number (or null where the run had none: no crack, say)
+  kText,       // a string
+  kContainer,  // an object or an array: a dotted path goes into it
+};
+struct SummaryKey {
+  std::string name;
+  SummaryValue value;
+};
+
+// The run's keys, then the cap cover's.
+std::vector<SummaryKey> summary_keys(const Scenario& sc);
+// The names alone.
+std::vector<std::string> summary_key_names(const Scenario& sc);
+
+}  // namespace claydem::spec
