@@ -159,8 +159,8 @@ def main(argv=None):
                      "broken_bonds_shear": s["broken_bonds_shear"],
                      "first_crack_x_m": s["first_crack_x_m"], "folder": name})
         print(f"{args.parameter} = {v:g}: first crack {rows[-1]['first_crack_m']}, "
-              f"final load {rows[-1]['final_load_kPa']:.1f} kPa, weight "
-              f"{rows[-1]['weight_load_kPa']:.1f} kPa")
+              f"final load {rows[-1]['final_load_kPa']:.1f} kN/m2, weight "
+              f"{rows[-1]['weight_load_kPa']:.1f} kN/m2")
     with open(os.path.join(args.out, "study.csv"), "w", newline="") as f:
         wr = csv.DictWriter(f, fieldnames=list(rows[0]))
         wr.writeheader()

@@ -3,7 +3,9 @@
 take the default run's figures from (time, first crack, loads, the barrier).
 
     claydem study scenarios/studies/cap_cover_geometry_full.toml --threads 2
-    python3 scripts/default_run_doc.py results/cap_cover_geometry_full > docs/default_run.md
+    claydem run --threads 2 --quiet --out results/cap_cover
+    python3 scripts/default_run_doc.py results/cap_cover_geometry_full results/cap_cover \
+        > docs/default_run.md
 
 The study runs scenarios/cover_plate_sized.toml at the default's thicknesses, the same model
 as the built-in scenario (seed 1 ends on the same state hash as `claydem run`), on seeds 1,
@@ -17,10 +19,10 @@ import sys
 
 
 def main():
-    if len(sys.argv) != 2:
+    if len(sys.argv) != 3:
         sys.exit(__doc__)
     folder = sys.argv[1]
-    study = json.load(open(os.path.join(folder, "summary.json")))
+    alone = json.load(open(os.path.join(sys.argv[2], "summary.json")))  # the plain run
     runs = []
     for name in sorted(os.listdir(os.path.join(folder, "runs"))):
         s = json.load(open(os.path.join(folder, "runs", name, "summary.json")))
@@ -60,7 +62,6 @@ def main():
          lambda s: f"{100 * s['seal_ligament_m']:.1f} ({s['seal_ligament_grains']:.1f})", "-",
          "-"),
         ("verdict", lambda s: s["verdict"], "-", "-"),
-        ("wall time, 2 threads (s)", lambda s: f"{s['wall_time_s']:.0f}", "-", "-"),
     ]
     seeds = [s["seed"] for s in runs]
     print("# The default run's figures")
@@ -71,11 +72,14 @@ def main():
     print("Produced by:")
     print()
     print("    claydem study scenarios/studies/cap_cover_geometry_full.toml --threads 2")
-    print("    python3 scripts/default_run_doc.py results/cap_cover_geometry_full > docs/default_run.md")
+    print("    claydem run --threads 2 --quiet --out results/cap_cover")
+    print("    python3 scripts/default_run_doc.py results/cap_cover_geometry_full results/cap_cover \\")
+    print("        > docs/default_run.md")
     print()
     print("(the study runs `scenarios/cover_plate_sized.toml` at the default's thicknesses: the")
-    print("same model, seed 1 ends on the same state hash as `claydem run --threads 2`,")
-    print(f"{runs[0]['state_hash']}). Each load is the mean of the load curve's millimetre samples")
+    same = "the same" if alone["state_hash"] == runs[0]["state_hash"] else "NOT the same"
+    print(f"same model: seed 1 ends on {same} state hash as `claydem run --threads 2`,")
+    print(f"{alone['state_hash']}). Each load is the mean of the load curve's millimetre samples")
     print("over the window named, ± their standard deviation there (summary.json's `*_kPa` and")
     print("`*_sd_kPa`; the curve is noisy: a single sample is no figure).")
     print()
@@ -86,14 +90,16 @@ def main():
     fc = [100 * s["first_crack_displacement_m"] for s in runs if s.get("first_crack_displacement_m")]
     l19 = [s["load_at_19_cm_kPa"] for s in runs if s.get("load_at_19_cm_kPa") is not None]
     l25 = [s["final_load_kPa"] for s in runs]
-    wall = [s["wall_time_s"] for s in runs]
     print()
     print(f"Over the {len(runs)} seeds (mean ± sample sd): first crack {statistics.mean(fc):.2f} ±"
           f" {statistics.stdev(fc):.2f} cm; load at 19 cm {statistics.mean(l19):.1f} ±"
           f" {statistics.stdev(l19):.1f} kN/m2; at the end {statistics.mean(l25):.1f} ±"
-          f" {statistics.stdev(l25):.1f} kN/m2; a run {min(wall):.0f} to {max(wall):.0f} s on 2"
-          f" threads ({study.get('threads', 2)} threads, one run at a time, claydem"
-          f" {runs[0]['claydem_version']}).")
+          f" {statistics.stdev(l25):.1f} kN/m2.")
+    print()
+    print(f"The run's time: `claydem run --threads 2` (seed 1, {alone['particles']} particles,"
+          f" {alone['steps']} steps) took {alone['wall_time_s']:.0f} s of wall time on a 2-core"
+          f" machine ({alone['particle_steps_per_s']:.2e} particle-steps/s; the setup and the"
+          " build come before it; docs/performance.md has the benchmarks).")
 
 
 if __name__ == "__main__":
