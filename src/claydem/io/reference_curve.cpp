@@ -1,6 +1,7 @@
 #include "claydem/io/reference_curve.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -11,6 +12,9 @@ namespace claydem::io {
 spec::ReferenceCurve read_reference_curve(const std::string& path, const std::string& label) {
   spec::ReferenceCurve c;
   c.label = label;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))  // (not a device or a folder)
+    throw spec::InputError(path + ": no such file (the reference curve)");
   std::ifstream in(path);
   if (!in) throw spec::InputError(path + ": cannot open the reference curve");
   std::string line;
