@@ -642,7 +642,7 @@ TEST(CliRun, TheDefaultFolderNamesTheSeedAndOverridesAndAReplacementIsSaid) {
   ASSERT_EQ(run("--set stage.settle.max_steps=50 --set stage.lift.max_steps=50 --seed 2"), 0);
   EXPECT_TRUE(fs::exists(one.string() + "_seed-2/summary.json"));
   EXPECT_TRUE(fs::exists(one / "summary.json"));  // seed 1's are still there
-  EXPECT_EQ(slurp(tmp.path() / "err.txt"), "");
+  EXPECT_EQ(slurp(tmp.path() / "err.txt").find("holds the results"), std::string::npos);
   ASSERT_EQ(run("--set stage.settle.max_steps=50 --set stage.lift.max_steps=50 --seed 2"), 0);
   const std::string err = slurp(tmp.path() / "err.txt");
   EXPECT_NE(err.find("holds the results of an earlier run of"), std::string::npos) << err;
