@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Timestep study on the reduced cap-cover model (scenarios/cap_cover_small.toml, plate
 # lifted 8 cm): the same scenario with timestep_safety 0.2 (the default), 0.3 and 0.4, each
-# for seeds 1-3. The question (docs/cap_cover.md, "Timestep"): would a larger
+# for seeds 1-3. The question (docs/cap_cover_studies.md, "Timestep"): would a larger
 # timestep, fewer steps for the same lift, change the answer? Compares the load at 1, 2, 4
 # and 8 cm of lift, the first crack and the broken bonds, seed by seed, and the steps of
 # the settling and the lift (the ERDF generation keeps its own timestep, safety 0.2).
