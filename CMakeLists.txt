@@ -37,24 +37,44 @@ if(CLAYDEM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-file(GLOB_RECURSE CLAYDEM_SOURCES CONFIGURE_DEPENDS src/claydem/*.cpp)
-add_library(claydem_lib STATIC ${CLAYDEM_SOURCES})
-# position-independent: the library also goes into the Python module (a shared object)
-set_property(TARGET claydem_lib PROPERTY POSITION_INDEPENDENT_CODE ON)
-set_target_properties(claydem_lib PROPERTIES OUTPUT_NAME claydem)
-target_include_directories(claydem_lib PUBLIC src)
-target_compile_definitions(claydem_lib PUBLIC CLAYDEM_VERSION="${PROJECT_VERSION}")
+# The library, one static target per layer of the one-way house (docs/architecture.md): a
+# layer links only the layers under it, so an include that goes upwards fails to link.
+#   core <- contact <- step <- generate; step <- analysis; analysis, generate <- spec
+#   spec, step <- io <- lab <- calibrate <- study
+# claydem_lib is all of them (the program, the Python module, the tests and the benchmarks).
+set(CLAYDEM_LAYERS core contact step generate analysis spec io lab calibrate study)
+set(CLAYDEM_LAYER_core_DEPS OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+set(CLAYDEM_LAYER_contact_DEPS claydem_core)
+set(CLAYDEM_LAYER_step_DEPS claydem_contact)
+set(CLAYDEM_LAYER_generate_DEPS claydem_step)
+set(CLAYDEM_LAYER_analysis_DEPS claydem_step Eigen3::Eigen Qhull::qhull_r)
+set(CLAYDEM_LAYER_spec_DEPS claydem_analysis claydem_generate)
+set(CLAYDEM_LAYER_io_DEPS claydem_spec tomlplusplus::tomlplusplus PkgConfig::CAIRO PkgConfig::PNG)
+set(CLAYDEM_LAYER_lab_DEPS claydem_io)
+set(CLAYDEM_LAYER_calibrate_DEPS claydem_lab PkgConfig::NLOPT)
+set(CLAYDEM_LAYER_study_DEPS claydem_calibrate)
+foreach(layer IN LISTS CLAYDEM_LAYERS)
+  file(GLOB CLAYDEM_LAYER_SOURCES CONFIGURE_DEPENDS src/claydem/${layer}/*.cpp)
+  add_library(claydem_${layer} STATIC ${CLAYDEM_LAYER_SOURCES})
+  # position-independent: the library also goes into the Python module (a shared object)
+  set_property(TARGET claydem_${layer} PROPERTY POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(claydem_${layer} PUBLIC src)
+  target_compile_definitions(claydem_${layer} PUBLIC CLAYDEM_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(claydem_${layer} PUBLIC ${CLAYDEM_LAYER_${layer}_DEPS})
+endforeach()
 # The headers most translation units parse (the standard library's containers and streams,
 # nlohmann/json): compiled once per build instead of once per file.
-target_precompile_headers(claydem_lib PRIVATE <vector> <string> <algorithm> <cmath> <sstream>
+target_precompile_headers(claydem_core PRIVATE <vector> <string> <algorithm> <cmath> <sstream>
                           <fstream> <nlohmann/json.hpp>)
-target_link_libraries(claydem_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus Eigen3::Eigen
-                      Qhull::qhull_r
-                      nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::PNG PkgConfig::NLOPT)
+foreach(layer contact step generate analysis spec io lab study)
+  target_precompile_headers(claydem_${layer} REUSE_FROM claydem_core)
+endforeach()
 if(MPI_CXX_FOUND AND NOT CLAYDEM_SANITIZE)
-  target_link_libraries(claydem_lib PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(claydem_lib PRIVATE CLAYDEM_HAVE_MPI)
+  target_link_libraries(claydem_calibrate PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(claydem_calibrate PRIVATE CLAYDEM_HAVE_MPI)
 endif()
+add_library(claydem_lib INTERFACE)
+target_link_libraries(claydem_lib INTERFACE claydem_study)
 
 # The built-in default scenario is embedded in the program.
 set(CLAYDEM_DEFAULT_SCENARIO ${CMAKE_SOURCE_DIR}/scenarios/cap_cover.toml)
