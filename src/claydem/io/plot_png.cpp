@@ -20,24 +20,16 @@ void colour_of(double u, double& r, double& g, double& b) {
   b = 1.0 - u;
 }
 
-void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
-  // a log axis: the same plot of log10 y, its ticks at whole decades
-  const Plot plot = plotted(plot_in);
-  const Frame f = frame_of(plot, W, H);
-  const double x0 = f.x0, x1 = f.x1, y0 = f.y0, y1 = f.y1, xs = f.xs, ys = f.ys;
-  const bool fine_log = f.fine_log, bar = !plot.colour_bar.label.empty();
-  const double L = f.L, R = f.R, T = f.T, B = f.B;
-  auto X = [&](double x) { return f.X(x); };
-  auto Y = [&](double y) { return f.Y(y); };
-  const LabelLayout lay = layout_labels(plot, f);
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
-  // (destroyed on every way out, an error of the writer included)
-  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owner(
-      surf, cairo_surface_destroy);
-  cairo_t* cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+namespace {
+
+// The grid, the ticks and their values, the frame, the title and the axes' labels.
+void draw_axes(cairo_t* cr, const Plot& plot, const Frame& f) {
+  [[maybe_unused]] const double x0 = f.x0, x1 = f.x1, y0 = f.y0, y1 = f.y1, xs = f.xs, ys = f.ys;
+  [[maybe_unused]] const double L = f.L, R = f.R, T = f.T, B = f.B;
+  [[maybe_unused]] const int W = f.W, H = f.H;
+  [[maybe_unused]] auto X = [&](double x) { return f.X(x); };
+  [[maybe_unused]] auto Y = [&](double y) { return f.Y(y); };
+  const bool fine_log = f.fine_log;
   cairo_set_font_size(cr, 14);
   char buf[64];
   // grid and ticks
@@ -96,6 +88,12 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
   cairo_rotate(cr, -std::numbers::pi / 2);
   cairo_show_text(cr, plot.ylabel.c_str());
   cairo_restore(cr);
+}
+
+// Each series as a line (dashed or not) or as points.
+void draw_series(cairo_t* cr, const Plot& plot, const Frame& f) {
+  auto X = [&](double x) { return f.X(x); };
+  auto Y = [&](double y) { return f.Y(y); };
   cairo_set_font_size(cr, 13);
   for (const auto& s : plot.series) {
     cairo_set_source_rgb(cr, s.r, s.g, s.b);
@@ -121,6 +119,15 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
   }
+}
+
+// The markers, then the legend and the labels where the layout put them, over everything.
+void draw_marks(cairo_t* cr, const Plot& plot, const Frame& f, const LabelLayout& lay) {
+  [[maybe_unused]] const double x0 = f.x0, x1 = f.x1, y0 = f.y0, y1 = f.y1, xs = f.xs, ys = f.ys;
+  [[maybe_unused]] const double L = f.L, R = f.R, T = f.T, B = f.B;
+  [[maybe_unused]] const int W = f.W, H = f.H;
+  [[maybe_unused]] auto X = [&](double x) { return f.X(x); };
+  [[maybe_unused]] auto Y = [&](double y) { return f.Y(y); };
   // the marks, then the legend and the labels over everything, each on a white box
   for (const auto& m : plot.markers) {
     cairo_set_source_rgb(cr, m.r, m.g, m.b);
@@ -193,7 +200,17 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
     cairo_move_to(cr, b.x0 + 4, b.y1 - 5);
     cairo_show_text(cr, m.label.c_str());
   }
-  if (bar) {  // the colour scale: a vertical bar right of the plot, its ticks and label
+}
+
+// The colour scale: a vertical bar right of the plot, its ticks and label.
+void draw_colour_bar(cairo_t* cr, const Plot& plot, const Frame& f) {
+  [[maybe_unused]] const double x0 = f.x0, x1 = f.x1, y0 = f.y0, y1 = f.y1, xs = f.xs, ys = f.ys;
+  [[maybe_unused]] const double L = f.L, R = f.R, T = f.T, B = f.B;
+  [[maybe_unused]] const int W = f.W, H = f.H;
+  [[maybe_unused]] auto X = [&](double x) { return f.X(x); };
+  [[maybe_unused]] auto Y = [&](double y) { return f.Y(y); };
+  char buf[64];
+  {
     const ColourBar& cb = plot.colour_bar;
     const double bx = W - R + 20, bw = 22, by0 = Y(y0), by1 = Y(y1);
     const int steps = 100;
@@ -227,6 +244,27 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
     cairo_show_text(cr, cb.label.c_str());
     cairo_restore(cr);
   }
+}
+
+}  // namespace
+
+void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
+  // a log axis: the same plot of log10 y, its ticks at whole decades
+  const Plot plot = plotted(plot_in);
+  const Frame f = frame_of(plot, W, H);
+  const LabelLayout lay = layout_labels(plot, f);
+  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+  // (destroyed on every way out, an error of the writer included)
+  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owner(
+      surf, cairo_surface_destroy);
+  cairo_t* cr = cairo_create(surf);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  draw_axes(cr, plot, f);
+  draw_series(cr, plot, f);
+  draw_marks(cr, plot, f, lay);
+  if (!plot.colour_bar.label.empty()) draw_colour_bar(cr, plot, f);
   cairo_destroy(cr);
   write_png(surf, path, 6);
 }
