@@ -176,7 +176,11 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
   return drawn;
 }
 
-std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const json& summary) {
+namespace {
+
+// load_displacement.png (the paper's Figure 7): the load curve, the reference curves, the
+// weight, the paper's and the field's marks (or the centrifuge's limit).
+void draw_load_figure(const std::string& folder, const json& summary) {
   const io::Table t = io::read_csv(path_in(folder, "load_curve.csv"));
   const MovementNames names = movement_names(summary.value("movement", std::string("plate")));
   const std::string mode = names.mode;
@@ -255,7 +259,13 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
           {"claydem: " + io::human(l19) + " kN/m2 at 19 cm", 19.0, l19, false, 0.1, 0.3, 0.8});
   }
   io::plot_png(plot, path_in(folder, "load_displacement.png"));
-  std::vector<std::string> drawn = {"load_displacement.png"};
+}
+
+// leakage.png: the barrier's equivalent conductivity during the movement (history.csv's rows
+// of the moving stage) and without the seal's ligament; false when there is none to draw.
+bool draw_leakage(const std::string& folder, const json& summary) {
+  const MovementNames names = movement_names(summary.value("movement", std::string("plate")));
+  const double fc = num(summary, "first_crack_displacement_m");
   // the barrier's equivalent conductivity during the lift (history.csv's rows of the lift)
   const io::Table h = io::read_csv(path_in(folder, "history.csv"));
   if (h.has("k_eq_m_per_s") && h.has("stage") && summary.contains("tightness_threshold_m_per_s")) {
@@ -297,9 +307,16 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
       if (std::isfinite(lost))
         lk.markers.push_back({"stops sealing", 100 * lost, 0, true, 0.1, 0.1, 0.6});
       io::plot_png(lk, path_in(folder, "leakage.png"));
-      drawn.push_back("leakage.png");
+      return true;
     }
   }
+  return false;
+}
+
+// barrier_flow.png: the crack network in the reference layer, coloured by the flow along each
+// segment; false when the folder has no crack_segments.csv.
+bool draw_barrier_flow(const std::string& folder, const json& summary) {
+  const MovementNames names = movement_names(summary.value("movement", std::string("plate")));
   // the crack network in the reference layer, coloured by the flow along each segment
   if (summary.contains("clay_layer_box_m") &&
       std::filesystem::exists(path_in(folder, "crack_segments.csv"))) {
@@ -383,8 +400,18 @@ std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const
       }
     }
     io::plot_png(fp, path_in(folder, "barrier_flow.png"), width, height);
-    drawn.push_back("barrier_flow.png");
+    return true;
   }
+  return false;
+}
+
+}  // namespace
+
+std::vector<std::string> draw_cap_cover_figures(const std::string& folder, const json& summary) {
+  draw_load_figure(folder, summary);
+  std::vector<std::string> drawn = {"load_displacement.png"};
+  if (draw_leakage(folder, summary)) drawn.push_back("leakage.png");
+  if (draw_barrier_flow(folder, summary)) drawn.push_back("barrier_flow.png");
   return drawn;
 }
 
