@@ -113,6 +113,66 @@ Frame frame_of(const Plot& plot, int W, int H) {
   return f;
 }
 
+namespace {
+
+// The data as points every few pixels along each line (pixels).
+std::vector<std::pair<double, double>> data_points(const Plot& p, const Frame& f) {
+  std::vector<std::pair<double, double>> pts;
+  for (const auto& s : p.series)
+    for (size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      const double X = f.X(s.x[k]), Y = f.Y(s.y[k]);
+      pts.push_back({X, Y});
+      if (k + 1 < s.x.size() && !s.points && std::isfinite(s.x[k + 1]) &&
+          std::isfinite(s.y[k + 1])) {
+        const double X1 = f.X(s.x[k + 1]), Y1 = f.Y(s.y[k + 1]);
+        const int n = static_cast<int>(std::min(400.0, std::hypot(X1 - X, Y1 - Y) / 4.0));
+        for (int j = 1; j < n; ++j) pts.push_back({X + (X1 - X) * j / n, Y + (Y1 - Y) * j / n});
+      }
+    }
+  return pts;
+}
+
+// A place a label of w x h pixels may take, and how far it is from its mark.
+struct Candidate {
+  Box b;
+  double distance;
+};
+
+// The places of marker m's label, nearest first: beside a vertical line at any height,
+// above or under a horizontal one anywhere along it, around a point on rings further out.
+std::vector<Candidate> candidates(const Marker& m, const Frame& f, const Box& area, double w,
+                                  double h) {
+  std::vector<Candidate> c;
+  if (m.vertical) {
+    const double X = f.X(m.x);
+    for (double y = area.y0 + 4; y + h <= area.y1 - 4; y += 0.5 * h)
+      for (const double side : {1.0, -1.0}) {
+        const Box b = side > 0 ? Box{X + 4, y, X + 4 + w, y + h} : Box{X - 4 - w, y, X - 4, y + h};
+        c.push_back({b, y - area.y0});
+      }
+  } else if (m.horizontal) {
+    const double Y = f.Y(m.y);
+    for (double x = area.x1 - 4 - w; x >= area.x0 + 4; x -= 0.25 * w)
+      for (const double side : {-1.0, 1.0}) {
+        const Box b = side < 0 ? Box{x, Y - 3 - h, x + w, Y - 3} : Box{x, Y + 3, x + w, Y + 3 + h};
+        c.push_back({b, area.x1 - x});
+      }
+  } else {
+    const double X = f.X(m.x), Y = f.Y(m.y);
+    for (const double r : {8.0, 30.0, 60.0, 100.0, 160.0})
+      for (int a = 0; a < 16; ++a) {
+        const double t = a * std::numbers::pi / 8.0, dx = r * std::cos(t), dy = -r * std::sin(t);
+        // the box's corner or edge nearest the point at distance r in direction t
+        const double bx = dx >= 0 ? X + dx : X + dx - w, by = dy >= 0 ? Y + dy : Y + dy - h;
+        c.push_back({{bx, by, bx + w, by + h}, r});
+      }
+  }
+  return c;
+}
+
+}  // namespace
+
 LabelLayout layout_labels(const Plot& p, const Frame& f) {
   LabelLayout out;
   out.area = {f.L, f.T, f.W - f.R, f.H - f.B};
@@ -128,20 +188,7 @@ LabelLayout layout_labels(const Plot& p, const Frame& f) {
     cairo_text_extents(cr, s.c_str(), &e);
     return e.x_advance;
   };
-  // the data as points every few pixels along each line
-  std::vector<std::pair<double, double>> pts;
-  for (const auto& s : p.series)
-    for (size_t k = 0; k < s.x.size(); ++k) {
-      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
-      const double X = f.X(s.x[k]), Y = f.Y(s.y[k]);
-      pts.push_back({X, Y});
-      if (k + 1 < s.x.size() && !s.points && std::isfinite(s.x[k + 1]) &&
-          std::isfinite(s.y[k + 1])) {
-        const double X1 = f.X(s.x[k + 1]), Y1 = f.Y(s.y[k + 1]);
-        const int n = static_cast<int>(std::min(400.0, std::hypot(X1 - X, Y1 - Y) / 4.0));
-        for (int j = 1; j < n; ++j) pts.push_back({X + (X1 - X) * j / n, Y + (Y1 - Y) * j / n});
-      }
-    }
+  const std::vector<std::pair<double, double>> pts = data_points(p, f);
   auto covered = [&](const Box& b) {
     int n = 0;
     for (const auto& [x, y] : pts) n += x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1;
@@ -196,37 +243,7 @@ LabelLayout layout_labels(const Plot& p, const Frame& f) {
     const Marker& m = p.markers[k];
     if (m.label.empty()) continue;
     const double w = width_of(m.label) + 8, h = kLabelH;
-    struct Candidate {
-      Box b;
-      double distance;
-    };
-    std::vector<Candidate> c;
-    if (m.vertical) {  // beside the line, at any height
-      const double X = f.X(m.x);
-      for (double y = out.area.y0 + 4; y + h <= out.area.y1 - 4; y += 0.5 * h)
-        for (const double side : {1.0, -1.0}) {
-          const Box b =
-              side > 0 ? Box{X + 4, y, X + 4 + w, y + h} : Box{X - 4 - w, y, X - 4, y + h};
-          c.push_back({b, y - out.area.y0});
-        }
-    } else if (m.horizontal) {  // above or under the line, anywhere along it
-      const double Y = f.Y(m.y);
-      for (double x = out.area.x1 - 4 - w; x >= out.area.x0 + 4; x -= 0.25 * w)
-        for (const double side : {-1.0, 1.0}) {
-          const Box b =
-              side < 0 ? Box{x, Y - 3 - h, x + w, Y - 3} : Box{x, Y + 3, x + w, Y + 3 + h};
-          c.push_back({b, out.area.x1 - x});
-        }
-    } else {  // around the point, rings further out
-      const double X = f.X(m.x), Y = f.Y(m.y);
-      for (const double r : {8.0, 30.0, 60.0, 100.0, 160.0})
-        for (int a = 0; a < 16; ++a) {
-          const double t = a * std::numbers::pi / 8.0, dx = r * std::cos(t), dy = -r * std::sin(t);
-          // the box's corner or edge nearest the point at distance r in direction t
-          const double bx = dx >= 0 ? X + dx : X + dx - w, by = dy >= 0 ? Y + dy : Y + dy - h;
-          c.push_back({{bx, by, bx + w, by + h}, r});
-        }
-    }
+    const std::vector<Candidate> c = candidates(m, f, out.area, w, h);
     const Candidate* best = nullptr;
     double best_cost = std::numeric_limits<double>::infinity();
     const Candidate* fallback = nullptr;
