@@ -25,6 +25,12 @@ namespace {
 // The paper's figures (section "Application to a real case") and the field test (Camp 2008).
 constexpr double kFieldFirstCrack_m = 0.02, kFieldFinalLoad_kPa = 42.0, kFieldEnd_m = 0.25;
 constexpr double kPaperFirstCrack_m = 0.017, kPaperFinalLoad_kPa = 40.0, kPaperEnd_m = 0.19;
+// Where x lies across a moving base of width w: in the axial part (|x| <= a quarter of the
+// width), at an edge (within a quarter of the width of x = +-w/2), or beyond.
+const char* place_across(double x, double w) {
+  const double ax = std::abs(x);
+  return ax <= 0.25 * w ? "axial" : ax <= 0.75 * w ? "edge" : "beyond";
+}
 // the limiting distortion (settlement / half the trough width) of compacted clay barriers in
 // centrifuge tests (Rajesh & Viswanadham 2010)
 constexpr double kCentrifugeDistortion = 0.07;
@@ -323,10 +329,127 @@ void CapCoverReport::history_row(std::ostream& out, const step::Simulation& sim)
     out << "nan";
 }
 
+// Shear damage at the end, by place across the moving base: the clay bonds that broke in
+// shear, and those kept but sliding at their shear limit (yielded), at their pair's
+// reference midpoint.
+nlohmann::json CapCoverReport::shear_damage(const step::Simulation& sim,
+                                            const std::vector<analysis::Failure>& f) const {
+  using nlohmann::json;
+  const auto& p = sim.particles;
+  auto place = [&](double x) { return place_across(x, spec_.plate_width); };
+  json sh = {{"axial", 0}, {"edge", 0}, {"beyond", 0}}, yd = sh;
+  for (const auto& fk : f)
+    if (!fk.tensile) sh[place(fk.x)] = sh[place(fk.x)].get<int>() + 1;
+  const auto& c = sim.contacts;
+  for (size_t k = 0; k < c.size(); ++k) {
+    const uint8_t fl = c.flags[k];
+    if (!(fl & contact::kBonded) || !(fl & contact::kYielded)) continue;
+    if (p.material[c.i[k]] != spec_.clay || p.material[c.j[k]] != spec_.clay) continue;
+    const double x = 0.5 * (ref_x_[p.id[c.i[k]]] + ref_x_[p.id[c.j[k]]]);
+    yd[place(x)] = yd[place(x)].get<int>() + 1;
+  }
+  return {{"broken_in_shear", sh}, {"yielded_in_shear", yd}};
+}
+
+// The barrier's figures at the end and at each frame into `out`, crack_segments.csv; returns
+// report.txt's lines of the barrier.
+std::string CapCoverReport::barrier_figures(const step::Simulation& sim,
+                                            const std::vector<int>& crack_of, nlohmann::json& out) {
+  using nlohmann::json;
+  const MovementNames names = movement_names(spec_.movement);
+  const bool plate = spec::base_rises(spec_.movement);
+  const double w = spec_.plate_width;
+  std::string barrier_line;
+  if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
+  const BarrierTightness::Reading final = flow_.read(sim, true, true);
+  const io::Table h = io::read_csv(dir_.path("history.csv"));
+  const json b = flow_.summary(final, h, barrier_line);
+  for (auto it = b.begin(); it != b.end(); ++it) out[it.key()] = it.value();
+  const std::vector<double> q = flow_.segment_flows(final);
+  out["crack_list"] = flow_.crack_list(final, crack_of, q);
+  // the barrier at each snapshot of frames/: the first history row of the lift at or past
+  // the frame's displacement
+  json at_frames = json::array();
+  if (h.has("stage") && h.has("k_eq_m_per_s")) {
+    const auto& stage = h.text_col("stage");
+    const auto& d = h.col(names.column);
+    size_t r = 0;
+    for (const auto& [fd, name] : frames_) {
+      while (r < h.rows() && (stage[r] != spec_.lift_stage || d[r] < fd - 1e-12)) ++r;
+      if (r >= h.rows()) break;
+      at_frames.push_back(
+          {{"frame", name},
+           {names.column, d[r]},
+           {"k_eq_m_per_s", h.col("k_eq_m_per_s")[r]},
+           {"open_crack_segments", static_cast<int>(h.col("open_crack_segments")[r])},
+           {"largest_aperture_m", h.col("largest_aperture_m")[r]},
+           {"largest_aperture_top_face_m", h.col("largest_aperture_top_face_m")[r]},
+           {"largest_aperture_bottom_face_m", h.col("largest_aperture_bottom_face_m")[r]},
+           {"seal_ligament_m", h.col("seal_ligament_m")[r]},
+           {"seal_ligament_grains", h.col("seal_ligament_m")[r] / flow_.grain()},
+           {"k_eq_without_ligament_m_per_s",
+            std::isfinite(h.col("k_eq_without_ligament_m_per_s")[r])
+                ? json(h.col("k_eq_without_ligament_m_per_s")[r])
+                : json(nullptr)}});
+    }
+  }
+  out["barrier_at_frames"] = at_frames;
+  if (!plate) {  // distortion = settlement / half the width of the settling base
+    auto distortion = [&](const char* key) {
+      return out.contains(key) && out[key].is_number() ? json(out[key].get<double>() / (0.5 * w))
+                                                       : json(nullptr);
+    };
+    out["settlement_at_first_crack_m"] = out["first_crack_displacement_m"];
+    out["distortion_at_first_crack"] = distortion("first_crack_displacement_m");
+    out["distortion_at_through_crack"] = distortion("through_crack_displacement_m");
+    out["distortion_at_loss_of_tightness"] = distortion("tightness_lost_displacement_m");
+    out["final_distortion"] = distortion("final_displacement_m");
+  }
+  io::write_file_atomic(dir_.path("crack_segments.csv"), flow_.segments_csv(final, crack_of, q));
+  return barrier_line;
+}
+
+// cracks.csv: every clay failure with its reference position and crack (-1: isolated).
+void CapCoverReport::write_cracks_csv(const std::vector<analysis::Failure>& f,
+                                      const std::vector<int>& crack_of) const {
+  const MovementNames names = movement_names(spec_.movement);
+  std::ostringstream c;
+  c << "index,x_ref_m,y_ref_m," << names.column << ",mode,crack\n";
+  c.precision(8);
+  for (size_t k = 0; k < f.size(); ++k)
+    c << k << "," << f[k].x << "," << f[k].y << "," << f[k].disp << ","
+      << (f[k].tensile ? "tensile" : "shear") << "," << crack_of[k] << "\n";
+  io::write_file_atomic(dir_.path("cracks.csv"), c.str());
+}
+
+// The headline loads: window means of the load curve with their spread; the weight.
+nlohmann::json CapCoverReport::load_figures() const {
+  using nlohmann::json;
+  const double final_disp = curve_d_.back();
+  const analysis::WindowMean final_load = analysis::window_mean(
+      curve_d_, curve_load_, final_disp - 2.0 * kLoadHalfWindow_m, final_disp);
+  const analysis::WindowMean max_load =
+      analysis::largest_window_mean(curve_d_, curve_load_, kLoadHalfWindow_m);
+  // like for like: the load at the paper DEM's end (19 cm), the window around it
+  analysis::WindowMean load_19;
+  if (final_disp >= kPaperEnd_m - 1e-9)
+    load_19 = analysis::window_mean(curve_d_, curve_load_, kPaperEnd_m - kLoadHalfWindow_m,
+                                    kPaperEnd_m + kLoadHalfWindow_m);
+  return {{"load_at_19_cm_kPa", load_19.n ? json(load_19.mean) : json(nullptr)},
+          {"load_at_19_cm_sd_kPa", load_19.n ? json(load_19.sd) : json(nullptr)},
+          {"weight_load_kPa", weight_kPa_},
+          {"final_load_kPa", final_load.mean},
+          {"final_load_sd_kPa", final_load.sd},
+          {"final_displacement_m", final_disp},
+          {"max_load_kPa", max_load.mean},
+          {"max_load_sd_kPa", max_load.sd},
+          {"displacement_at_max_load_m", max_load.centre},
+          {"load_window_half_width_m", kLoadHalfWindow_m}};
+}
+
 nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& text) {
   using nlohmann::json;
   draw_frames();
-  const auto& p = sim.particles;
   json out;
   if (!lifted_) return out;
   const MovementNames names = movement_names(spec_.movement);
@@ -345,36 +468,14 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
   for (const auto& fk : f) (fk.tensile ? tensile : shear)++;
   const analysis::Cracks cr =
       analysis::find_cracks(f, link, spec_.crack_min_bonds, bottom, top, dmean);
-  {  // every clay failure with its reference position and crack (-1: isolated)
-    std::ostringstream c;
-    c << "index,x_ref_m,y_ref_m," << names.column << ",mode,crack\n";
-    c.precision(8);
-    for (size_t k = 0; k < f.size(); ++k)
-      c << k << "," << f[k].x << "," << f[k].y << "," << f[k].disp << ","
-        << (f[k].tensile ? "tensile" : "shear") << "," << cr.crack_of[k] << "\n";
-    io::write_file_atomic(dir_.path("cracks.csv"), c.str());
-  }
+  write_cracks_csv(f, cr.crack_of);
   const double crack_confirmed = cr.first_confirmed, through = cr.through, depth = cr.depth_ratio;
   const int ncracks = cr.count;
-  // load curve figures: window means with their spread
-  const double final_disp = curve_d_.back();
-  const analysis::WindowMean final_load = analysis::window_mean(
-      curve_d_, curve_load_, final_disp - 2.0 * kLoadHalfWindow_m, final_disp);
-  const analysis::WindowMean max_load =
-      analysis::largest_window_mean(curve_d_, curve_load_, kLoadHalfWindow_m);
   const analysis::Failure* fc = cr.first >= 0 ? &f[cr.first] : nullptr;
-  // like for like: the load at the paper DEM's end (19 cm), the window around it
-  analysis::WindowMean load_19;
-  if (final_disp >= kPaperEnd_m - 1e-9)
-    load_19 = analysis::window_mean(curve_d_, curve_load_, kPaperEnd_m - kLoadHalfWindow_m,
-                                    kPaperEnd_m + kLoadHalfWindow_m);
   // where a crack lies across the plate: in the axial part (|x| <= a quarter of the plate
   // width), at an edge (within a quarter of the width of x = +-w/2), or beyond
   const double w = spec_.plate_width;
-  auto place = [&](double x) {
-    const double ax = std::abs(x);
-    return ax <= 0.25 * w ? "axial" : ax <= 0.75 * w ? "edge" : "beyond";
-  };
+  auto place = [&](double x) { return place_across(x, w); };
   const double thick = top - bottom;
   std::map<int, std::pair<double, int>> crack_x;  // crack -> (sum of x, failures)
   for (size_t k = 0; k < f.size(); ++k)
@@ -399,20 +500,10 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
       {"first_crack_face",
        fc ? json(top - fc->y < fc->y - bottom ? "top" : "bottom") : json(nullptr)},
       {"first_crack_depth_ratio", fc ? json((top - fc->y) / thick) : json(nullptr)},
-      {"load_at_19_cm_kPa", load_19.n ? json(load_19.mean) : json(nullptr)},
-      {"load_at_19_cm_sd_kPa", load_19.n ? json(load_19.sd) : json(nullptr)},
       {"cracks_axial", n_axial},
       {"cracks_at_plate_edges", n_edge},
       {"cracks_beyond_plate", n_beyond},
       {"first_failure_displacement_m", f.empty() ? json(nullptr) : json(f[0].disp)},
-      {"weight_load_kPa", weight_kPa_},
-      {"final_load_kPa", final_load.mean},
-      {"final_load_sd_kPa", final_load.sd},
-      {"final_displacement_m", final_disp},
-      {"max_load_kPa", max_load.mean},
-      {"max_load_sd_kPa", max_load.sd},
-      {"displacement_at_max_load_m", max_load.centre},
-      {"load_window_half_width_m", kLoadHalfWindow_m},
       {"broken_bonds_tensile", tensile},
       {"broken_bonds_shear", shear},
       {"broken_bonds_in_sand", in_sand},
@@ -432,23 +523,8 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
          {{"first_crack_m", kPaperFirstCrack_m},
           {"final_load_kPa", kPaperFinalLoad_kPa},
           {"end_displacement_m", kPaperEnd_m}}}}}};
-  // shear damage at the end, by place across the moving base: the clay bonds that broke in
-  // shear, and those kept but sliding at their shear limit (yielded), at their pair's
-  // reference midpoint
-  {
-    json sh = {{"axial", 0}, {"edge", 0}, {"beyond", 0}}, yd = sh;
-    for (const auto& fk : f)
-      if (!fk.tensile) sh[place(fk.x)] = sh[place(fk.x)].get<int>() + 1;
-    const auto& c = sim.contacts;
-    for (size_t k = 0; k < c.size(); ++k) {
-      const uint8_t fl = c.flags[k];
-      if (!(fl & contact::kBonded) || !(fl & contact::kYielded)) continue;
-      if (p.material[c.i[k]] != spec_.clay || p.material[c.j[k]] != spec_.clay) continue;
-      const double x = 0.5 * (ref_x_[p.id[c.i[k]]] + ref_x_[p.id[c.j[k]]]);
-      yd[place(x)] = yd[place(x)].get<int>() + 1;
-    }
-    out["shear_damage"] = {{"broken_in_shear", sh}, {"yielded_in_shear", yd}};
-  }
+  out.update(load_figures());
+  out["shear_damage"] = shear_damage(sim, f);
   out["movement"] = names.mode;
   out["movement_width_m"] = w;
   if (!plate) {  // the paper's and the field's figures are the plate test's
@@ -457,56 +533,7 @@ nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& 
     out["reference"] = {{"centrifuge", {{"limiting_distortion", kCentrifugeDistortion}}}};
   }
   // the barrier's tightness at the end, and where it stopped sealing (history.csv's rows)
-  std::string barrier_line;
-  {
-    if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
-    const BarrierTightness::Reading final = flow_.read(sim, true, true);
-    const io::Table h = io::read_csv(dir_.path("history.csv"));
-    const json b = flow_.summary(final, h, barrier_line);
-    for (auto it = b.begin(); it != b.end(); ++it) out[it.key()] = it.value();
-    const std::vector<double> q = flow_.segment_flows(final);
-    out["crack_list"] = flow_.crack_list(final, cr.crack_of, q);
-    // the barrier at each snapshot of frames/: the first history row of the lift at or past
-    // the frame's displacement
-    json at_frames = json::array();
-    if (h.has("stage") && h.has("k_eq_m_per_s")) {
-      const auto& stage = h.text_col("stage");
-      const auto& d = h.col(names.column);
-      size_t r = 0;
-      for (const auto& [fd, name] : frames_) {
-        while (r < h.rows() && (stage[r] != spec_.lift_stage || d[r] < fd - 1e-12)) ++r;
-        if (r >= h.rows()) break;
-        at_frames.push_back(
-            {{"frame", name},
-             {names.column, d[r]},
-             {"k_eq_m_per_s", h.col("k_eq_m_per_s")[r]},
-             {"open_crack_segments", static_cast<int>(h.col("open_crack_segments")[r])},
-             {"largest_aperture_m", h.col("largest_aperture_m")[r]},
-             {"largest_aperture_top_face_m", h.col("largest_aperture_top_face_m")[r]},
-             {"largest_aperture_bottom_face_m", h.col("largest_aperture_bottom_face_m")[r]},
-             {"seal_ligament_m", h.col("seal_ligament_m")[r]},
-             {"seal_ligament_grains", h.col("seal_ligament_m")[r] / flow_.grain()},
-             {"k_eq_without_ligament_m_per_s",
-              std::isfinite(h.col("k_eq_without_ligament_m_per_s")[r])
-                  ? json(h.col("k_eq_without_ligament_m_per_s")[r])
-                  : json(nullptr)}});
-      }
-    }
-    out["barrier_at_frames"] = at_frames;
-    if (!plate) {  // distortion = settlement / half the width of the settling base
-      auto distortion = [&](const char* key) {
-        return out.contains(key) && out[key].is_number() ? json(out[key].get<double>() / (0.5 * w))
-                                                         : json(nullptr);
-      };
-      out["settlement_at_first_crack_m"] = out["first_crack_displacement_m"];
-      out["distortion_at_first_crack"] = distortion("first_crack_displacement_m");
-      out["distortion_at_through_crack"] = distortion("through_crack_displacement_m");
-      out["distortion_at_loss_of_tightness"] = distortion("tightness_lost_displacement_m");
-      out["final_distortion"] = distortion("final_displacement_m");
-    }
-    io::write_file_atomic(dir_.path("crack_segments.csv"),
-                          flow_.segments_csv(final, cr.crack_of, q));
-  }
+  const std::string barrier_line = barrier_figures(sim, cr.crack_of, out);
   // the load curve (per millimetre of lift) and its plot, the paper's Figure 7, drawn from
   // the file as `claydem plot` redraws it
   {

@@ -85,6 +85,13 @@ class CapCoverReport : public StageObserver, public HistoryColumns {
   // kCandidates states taken when clay bonds broke, one per half millimetre, until a crack
   // is confirmed); its displacement, or -1 when none was drawn
   void take_first_crack_candidate(const step::Simulation& sim, double d);
+  void write_cracks_csv(const std::vector<analysis::Failure>& f,
+                        const std::vector<int>& crack_of) const;
+  nlohmann::json load_figures() const;
+  nlohmann::json shear_damage(const step::Simulation& sim,
+                              const std::vector<analysis::Failure>& f) const;
+  std::string barrier_figures(const step::Simulation& sim, const std::vector<int>& crack_of,
+                              nlohmann::json& out);
   double draw_first_crack(const step::Simulation& sim, const analysis::Cracks& cr,
                           const std::vector<analysis::Failure>& f,
                           const std::vector<size_t>& event_of);
