@@ -1,7 +1,7 @@
 // The virtual laboratory end to end on reduced samples (tests/data/lab/): each lab test
 // runs, its controls hold (servo pressure, quasi-static rate, stress measures agree) and
 // its figures stay within the bands stated in tests/data/lab/reference.json around the
-// stored reference (regenerate it with scripts/lab_reference.py after a deliberate
+// stored reference (regenerate it with docs/scripts/lab_reference.py after a deliberate
 // change of the physics, and say why in the commit).
 #include <gtest/gtest.h>
 

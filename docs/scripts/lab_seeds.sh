@@ -4,10 +4,10 @@
 # (n - 1) and the largest deviation from a target, as a Markdown table and
 # OUTDIR/lab_seeds.csv. Two runs at a time, one thread each; a seed whose
 # OUTDIR/seedN/summary.json exists is not run again.
-# Usage: bash scripts/lab_seeds.sh SCENARIO OUTDIR SEED...
-#   bash scripts/lab_seeds.sh scenarios/paper/clay_table1.toml results/clay_table1_seeds 1 2 3 4 5 6 7 8 9 10
+# Usage: bash docs/scripts/lab_seeds.sh SCENARIO OUTDIR SEED...
+#   bash docs/scripts/lab_seeds.sh scenarios/paper/clay_table1.toml results/clay_table1_seeds 1 2 3 4 5 6 7 8 9 10
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 scen=$1 out=$2
 shift 2
 mkdir -p "$out"

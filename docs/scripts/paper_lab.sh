@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Runs the paper's laboratory scenarios (scenarios/paper/) into results/paper/, two runs
 # at a time with one thread each, then writes docs/validation.md from their summary.json
-# files (scripts/validation.py). Takes about an hour on 2 cores.
-#   bash scripts/paper_lab.sh            all runs (Table 4: seeds 1, 2, 3)
-#   CLAYDEM=path/to/claydem bash scripts/paper_lab.sh
+# files (docs/scripts/validation.py). Takes about an hour on 2 cores.
+#   bash docs/scripts/paper_lab.sh            all runs (Table 4: seeds 1, 2, 3)
+#   CLAYDEM=path/to/claydem bash docs/scripts/paper_lab.sh
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 CLAYDEM=${CLAYDEM:-build/claydem}
 [ -x "$CLAYDEM" ] || { bash scripts/setup.sh && cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null && ninja -C build claydem; }
 OUT=${OUT:-results/paper}
@@ -32,4 +32,4 @@ for j in "${jobs[@]}"; do
   if [ $running -ge 2 ]; then wait -n || true; running=$((running - 1)); fi
 done
 wait || true
-[ -n "${SKIP_VALIDATION:-}" ] || /usr/bin/python3 scripts/validation.py "$OUT"
+[ -n "${SKIP_VALIDATION:-}" ] || /usr/bin/python3 docs/scripts/validation.py "$OUT"

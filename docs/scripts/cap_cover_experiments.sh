@@ -3,9 +3,9 @@
 # moves the first crack to the axis"): each changes one thing of scenarios/cover_plate_small.toml
 # (the plate's corners eased, the plate replaced by a cosine dome, the plate's speed) and runs
 # seeds 1, 101 and 202; a table of the like-for-like figures at the end.
-#   bash scripts/cap_cover_experiments.sh [OUT_DIR] [BUILD_DIR]   (default results/cap_cover_experiments, build)
+#   bash docs/scripts/cap_cover_experiments.sh [OUT_DIR] [BUILD_DIR]   (default results/cap_cover_experiments, build)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 out=${1:-results/cap_cover_experiments}
 bin=${2:-build}/claydem
 mkdir -p "$out"

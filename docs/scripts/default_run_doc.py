@@ -4,7 +4,7 @@ take the default run's figures from (time, first crack, loads, the barrier).
 
     claydem study scenarios/studies/cap_cover_geometry_full.toml --threads 2
     claydem run --threads 2 --quiet --out results/cap_cover
-    python3 scripts/default_run_doc.py results/cap_cover_geometry_full results/cap_cover \
+    python3 docs/scripts/default_run_doc.py results/cap_cover_geometry_full results/cap_cover \
         > docs/default_run.md
 
 The study runs scenarios/cover_plate_sized.toml at the default's thicknesses, the same model
@@ -73,7 +73,7 @@ def main():
     print()
     print("    claydem study scenarios/studies/cap_cover_geometry_full.toml --threads 2")
     print("    claydem run --threads 2 --quiet --out results/cap_cover")
-    print("    python3 scripts/default_run_doc.py results/cap_cover_geometry_full results/cap_cover \\")
+    print("    python3 docs/scripts/default_run_doc.py results/cap_cover_geometry_full results/cap_cover \\")
     print("        > docs/default_run.md")
     print()
     print("(the study runs `scenarios/cover_plate_sized.toml` at the default's thicknesses: the")

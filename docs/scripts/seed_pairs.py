@@ -1,11 +1,11 @@
 #!/usr/bin/python3
 """Pair-by-pair comparison of two sets of cap-cover runs over the same seeds.
 
-    /usr/bin/python3 scripts/seed_pairs.py DIR_A DIR_B
+    /usr/bin/python3 docs/scripts/seed_pairs.py DIR_A DIR_B
 
-DIR_A and DIR_B hold seed<N>/summary.json folders, as scripts/cap_cover_seeds.sh writes them,
+DIR_A and DIR_B hold seed<N>/summary.json folders, as docs/scripts/cap_cover_seeds.sh writes them,
 for two variants of one scenario (a timestep, say: RUN_ARGS="--set
-simulation.timestep_safety=0.4" bash scripts/cap_cover_seeds.sh DIR_B $(seq 1 16)). Since the
+simulation.timestep_safety=0.4" bash docs/scripts/cap_cover_seeds.sh DIR_B $(seq 1 16)). Since the
 seed fixes the ERDF samples (the generation keeps its own timestep), a seed's two runs start
 from the same sample and their difference is the variant's effect plus that run's chaos; the
 mean over the seeds present in both folders, with its standard error and t, says whether the

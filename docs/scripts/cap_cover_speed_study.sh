@@ -2,9 +2,9 @@
 # Plate-speed study on the reduced cap-cover model (scenarios/cap_cover_small.toml):
 # the same model lifted at 0.1, 0.05 and 0.025 m/s (ramps 0.05 / 0.2 / 0.2 s), the load on
 # the plate at 0.2, 0.5, 1, 2 and 3 cm of lift. Quasi-static means the curve no longer
-# changes when the speed is lowered. Usage: bash scripts/cap_cover_speed_study.sh [OUTDIR]
+# changes when the speed is lowered. Usage: bash docs/scripts/cap_cover_speed_study.sh [OUTDIR]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 out=${1:-results/speed_study}
 mkdir -p "$out"
 src=scenarios/cap_cover_small.toml

@@ -1,5 +1,5 @@
 """Rc / Rt against each contact term's parameter, one curve per term, with the direct and
-the Brazilian tensile strength (scripts/rc_rt_map.sh)."""
+the Brazilian tensile strength (docs/scripts/rc_rt_map.sh)."""
 import csv
 import sys
 

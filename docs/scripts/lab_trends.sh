@@ -5,10 +5,10 @@
 #   a_s x {0.5, 1, 2} (Rt independent of a_s? Rc?), mu {0.1, 0.2, 0.4} (Rc?);
 #   and the stiffness convention: kn = ks = 1e7 N/m as the contact stiffness instead of
 #   the particle stiffness (series: contact 5e6 N/m).
-# Results in results/trends/<name>/; scripts/validation.py tabulates and plots them.
-#   bash scripts/lab_trends.sh        (about 15 minutes on 2 cores)
+# Results in results/trends/<name>/; docs/scripts/validation.py tabulates and plots them.
+#   bash docs/scripts/lab_trends.sh        (about 15 minutes on 2 cores)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 CLAYDEM=${CLAYDEM:-build/claydem}
 OUT=${OUT:-results/trends}
 mkdir -p "$OUT/scenarios"

@@ -1,6 +1,6 @@
 """Side by side: the headline figures of cap-cover results folders (one column each).
 
-  python3 scripts/compare_cap_cover.py results/cap_cover_s1 results/cap_cover_table1_clay_s1 ...
+  python3 docs/scripts/compare_cap_cover.py results/cap_cover_s1 results/cap_cover_table1_clay_s1 ...
 
 First crack (displacement, position across the plate, mode), the load at 19 cm (the paper's
 DEM end, interpolated in history.csv) and at the end, the largest load, the bonds broken in

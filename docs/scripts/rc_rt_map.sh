@@ -16,9 +16,9 @@
 #   bond_range     bond_range
 # Writes $OUT/rc_rt_map.csv and $OUT/rc_rt_map.png. COUNT=2000 (the run in
 # docs/calibration.md) takes about 30 minutes on 2 cores; the 5000-disc default longer.
-#   COUNT=2000 bash scripts/rc_rt_map.sh
+#   COUNT=2000 bash docs/scripts/rc_rt_map.sh
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 CLAYDEM=${CLAYDEM:-build/claydem}
 OUT=${OUT:-results/rc_rt_map}
 COUNT=${COUNT:-5000}
@@ -71,4 +71,4 @@ for v in 0.3 0.5 0.8; do KS=2.5e6 run_point rolling_held mu $v $v "rolling_frict
 for v in 0.5 1 2; do run_point flat_joint flat_joint_radius $v 0.2 'bond_model="flat_joint"' "flat_joint_radius=$v"; done
 for v in 0.25 0.5 1; do run_point bond_range bond_range $v 0.2 "bond_range=$v"; done
 mv "$csv" "$OUT/rc_rt_map.csv"
-/usr/bin/python3 scripts/plot_rc_rt_map.py "$OUT/rc_rt_map.csv" "$OUT/rc_rt_map.png"
+/usr/bin/python3 docs/scripts/plot_rc_rt_map.py "$OUT/rc_rt_map.csv" "$OUT/rc_rt_map.png"

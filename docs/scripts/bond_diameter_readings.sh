@@ -5,9 +5,9 @@
 # and direct tension) and Table 4 (the same, biaxial 20/40/80 kPa, and the Brazilian test)
 # under the "sample" reading, seed 1, and prints both readings side by side (the "pair"
 # runs too; READINGS=sample runs only the "sample" ones).
-#   bash scripts/bond_diameter_readings.sh
+#   bash docs/scripts/bond_diameter_readings.sh
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 CLAYDEM=${CLAYDEM:-build/claydem}
 OUT=${OUT:-results/bond_diameter}
 mkdir -p "$OUT"

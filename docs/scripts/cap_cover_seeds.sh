@@ -2,19 +2,19 @@
 # The cap-cover test (scenarios/cap_cover.toml, or $SCENARIO) for several seeds, and a
 # Markdown table of the headline figures against the paper and the field, with mean and
 # spread. A seed whose OUTDIR/seedN/summary.json exists is not run again.
-# Usage: [SCENARIO=FILE] [RUN_ARGS="--set KEY=VALUE ..."] bash scripts/cap_cover_seeds.sh
+# Usage: [SCENARIO=FILE] [RUN_ARGS="--set KEY=VALUE ..."] bash docs/scripts/cap_cover_seeds.sh
 #        [OUTDIR] [SEED ...]   (seeds 1 2 3; RUN_ARGS go to every `claydem run`, e.g.
 #        RUN_ARGS="--set simulation.timestep_safety=0.4 --threads 1" for a timestep study)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 out=${1:-results/cap_cover_seeds}
 shift || true
 seeds=${*:-1 2 3}
 mkdir -p "$out"
 for s in $seeds; do
-  sed "s/^seed = 1$/seed = $s/" "${SCENARIO:-scenarios/cap_cover.toml}" > "$out/seed$s.toml"
   # shellcheck disable=SC2086  # (RUN_ARGS: words on purpose)
-  [ -f "$out/seed$s/summary.json" ] || ./build/claydem run "$out/seed$s.toml" --out "$out/seed$s" --quiet ${RUN_ARGS:-}
+  [ -f "$out/seed$s/summary.json" ] || ./build/claydem run "${SCENARIO:-scenarios/cap_cover.toml}" \
+    --seed "$s" --out "$out/seed$s" --quiet ${RUN_ARGS:-}
 done
 python3 - "$out" $seeds <<'PY'
 # Up to three seeds: every seed's value; more: the first three, then mean ± sd and range

@@ -5,21 +5,20 @@
 # timestep, fewer steps for the same lift, change the answer? Compares the load at 1, 2, 4
 # and 8 cm of lift, the first crack and the broken bonds, seed by seed, and the steps of
 # the settling and the lift (the ERDF generation keeps its own timestep, safety 0.2).
-# Usage: bash scripts/timestep_study.sh [OUTDIR] [CLAYDEM]   (default results/timestep_study,
+# Usage: bash docs/scripts/timestep_study.sh [OUTDIR] [CLAYDEM]   (default results/timestep_study,
 #        build/claydem)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 out=${1:-results/timestep_study}
 exe=${2:-./build/claydem}
 mkdir -p "$out"
 src=scenarios/cap_cover_small.toml
-grep -q '^timestep_safety = 0.2$' "$src" || { echo "timestep_study: $src has no 'timestep_safety = 0.2' line"; exit 1; }
 if [ "${REPORT_ONLY:-0}" != 1 ]; then  # REPORT_ONLY=1: tabulate the runs already in OUTDIR
   for s in 0.2 0.3 0.4; do
-    sed -e "s/^timestep_safety = 0.2$/timestep_safety = $s/" "$src" > "$out/safety_$s.toml"
     for seed in 1 2 3; do
       rm -rf "$out/safety_${s}_seed$seed"
-      "$exe" run "$out/safety_$s.toml" --seed "$seed" --quiet --out "$out/safety_${s}_seed$seed"
+      "$exe" run "$src" --set simulation.timestep_safety="$s" --seed "$seed" --quiet \
+        --out "$out/safety_${s}_seed$seed"
     done
   done
 fi

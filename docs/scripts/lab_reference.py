@@ -2,10 +2,10 @@
 """Regenerates tests/data/lab/reference.json: runs the reduced lab scenarios of
 tests/data/lab/ and stores their macro figures with the bands the integration test
 (tests/integration/lab_test.cpp) allows around them. Run after a deliberate change of the
-physics and say why in the commit:  python3 scripts/lab_reference.py [build/claydem]"""
+physics and say why in the commit:  python3 docs/scripts/lab_reference.py [build/claydem]"""
 import json, os, subprocess, sys, tempfile
 
-root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 claydem = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "build", "claydem")
 # figure -> (relative band, absolute floor): the change a refactoring, another compiler
 # (another order of floating-point sums) or a minor model fix may bring to a sample of a

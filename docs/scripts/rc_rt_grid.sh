@@ -5,9 +5,9 @@
 # from 0.2 to 3 (a_n 100, a_s 400 kN/m as Table 4, so that no bond reaches its shear
 # strength first). Table 1 asks for Rc / Rt = 170 / 10 = 17 (docs/calibration.md).
 # Prints a table and writes $OUT/rc_rt_grid.csv; about 2 minutes on 2 cores.
-#   bash scripts/rc_rt_grid.sh
+#   bash docs/scripts/rc_rt_grid.sh
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 CLAYDEM=${CLAYDEM:-build/claydem}
 OUT=${OUT:-results/rc_rt_grid}
 mkdir -p "$OUT"
