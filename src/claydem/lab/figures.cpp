@@ -48,6 +48,59 @@ std::string path_in(const std::string& folder, const std::string& name) {
   return (fs::path(folder) / name).string();
 }
 
+struct Biax {
+  double pressure, s1, s3;
+  io::Table t;
+};
+
+// The biaxial series' figures: the deviator curves (Figure 4), the volumetric strains, the
+// Mohr circles at failure with the Mohr-Coulomb envelope (Figure 5).
+std::vector<std::pair<io::Plot, std::string>> biaxial_figures(const std::vector<Biax>& biax,
+                                                              const json& summary) {
+  io::Plot q{"Biaxial tests: deviator stress (Figure 4)",
+             "axial strain (%)",
+             "sigma1 - sigma3 (kPa)",
+             {},
+             {}};
+  io::Plot v{"Biaxial tests: volumetric strain (compression > 0)",
+             "axial strain (%)",
+             "volumetric strain (%)",
+             {},
+             {}};
+  io::Plot m{"Mohr circles at failure and Mohr-Coulomb envelope (Figure 5)",
+             "normal stress (kPa)",
+             "shear stress (kPa)",
+             {},
+             {}};
+  m.equal_aspect = true;
+  double smax = 0.0;
+  int k = 0;
+  for (const auto& b : biax) {
+    const std::string label = "P = " + io::human(b.pressure) + " kPa";
+    const auto ea = scaled(b.t.col("axial_strain"), 100);
+    q.series.push_back(series(label, ea, b.t.col("deviator_kPa"), k));
+    v.series.push_back(series(label, ea, scaled(b.t.col("volumetric_strain"), 100), k));
+    const double cx = 0.5 * (b.s1 + b.s3), rr = 0.5 * (b.s1 - b.s3);
+    std::vector<double> x, y;
+    for (int a = 0; a <= 90; ++a) {
+      const double th = std::numbers::pi * a / 90.0;
+      x.push_back(cx + rr * std::cos(th));
+      y.push_back(rr * std::sin(th));
+    }
+    m.series.push_back(series(label, x, y, k));
+    smax = std::max(smax, b.s1);
+    ++k;
+  }
+  const double phi = num(summary, "friction_angle_deg"), c = num(summary, "cohesion_kPa");
+  if (std::isfinite(phi) && std::isfinite(c)) {
+    const double t = std::tan(phi * std::numbers::pi / 180.0);
+    m.series.push_back(
+        series("tau = " + io::human(c) + " kPa + sigma tan " + io::human(phi) + " deg", {0.0, smax},
+               {c, c + t * smax}, 4));
+  }
+  return {{q, "biaxial_curves.png"}, {v, "biaxial_volumetric.png"}, {m, "mohr.png"}};
+}
+
 }  // namespace
 
 std::vector<std::string> draw_lab_figures(const std::string& folder, const json& summary) {
@@ -55,10 +108,6 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
   auto draw = [&](const io::Plot& p, const std::string& name) {
     io::plot_png(p, path_in(folder, name));
     drawn.push_back(name);
-  };
-  struct Biax {
-    double pressure, s1, s3;
-    io::Table t;
   };
   std::vector<Biax> biax;
   const io::Table* ucs = nullptr;
@@ -115,52 +164,8 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const json&
     }
     draw(plot, f + "/stress_strain.png");
   }
-  if (!biax.empty()) {
-    io::Plot q{"Biaxial tests: deviator stress (Figure 4)",
-               "axial strain (%)",
-               "sigma1 - sigma3 (kPa)",
-               {},
-               {}};
-    io::Plot v{"Biaxial tests: volumetric strain (compression > 0)",
-               "axial strain (%)",
-               "volumetric strain (%)",
-               {},
-               {}};
-    io::Plot m{"Mohr circles at failure and Mohr-Coulomb envelope (Figure 5)",
-               "normal stress (kPa)",
-               "shear stress (kPa)",
-               {},
-               {}};
-    m.equal_aspect = true;
-    double smax = 0.0;
-    int k = 0;
-    for (const auto& b : biax) {
-      const std::string label = "P = " + io::human(b.pressure) + " kPa";
-      const auto ea = scaled(b.t.col("axial_strain"), 100);
-      q.series.push_back(series(label, ea, b.t.col("deviator_kPa"), k));
-      v.series.push_back(series(label, ea, scaled(b.t.col("volumetric_strain"), 100), k));
-      const double cx = 0.5 * (b.s1 + b.s3), rr = 0.5 * (b.s1 - b.s3);
-      std::vector<double> x, y;
-      for (int a = 0; a <= 90; ++a) {
-        const double th = std::numbers::pi * a / 90.0;
-        x.push_back(cx + rr * std::cos(th));
-        y.push_back(rr * std::sin(th));
-      }
-      m.series.push_back(series(label, x, y, k));
-      smax = std::max(smax, b.s1);
-      ++k;
-    }
-    const double phi = num(summary, "friction_angle_deg"), c = num(summary, "cohesion_kPa");
-    if (std::isfinite(phi) && std::isfinite(c)) {
-      const double t = std::tan(phi * std::numbers::pi / 180.0);
-      m.series.push_back(
-          series("tau = " + io::human(c) + " kPa + sigma tan " + io::human(phi) + " deg",
-                 {0.0, smax}, {c, c + t * smax}, 4));
-    }
-    draw(q, "biaxial_curves.png");
-    draw(v, "biaxial_volumetric.png");
-    draw(m, "mohr.png");
-  }
+  if (!biax.empty())
+    for (const auto& [p, name] : biaxial_figures(biax, summary)) draw(p, name);
   if (ucs && ten) {  // the paper's Figure 6: compression and tension on one plot
     io::Plot p{"Unconfined compression and direct tension (Figure 6)",
                "strain (%)",
