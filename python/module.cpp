@@ -199,15 +199,7 @@ py::dict read_csv(const std::string& path) {
   return out;
 }
 
-}  // namespace
-
-PYBIND11_MODULE(claydem, m) {
-  m.doc() = "claydem: discrete element engine and virtual laboratory for cohesive soils";
-  m.attr("__version__") = core::kVersion;
-
-  py::register_exception<spec::InputError>(m, "InputError", PyExc_ValueError);
-  py::register_exception<lab::RunError>(m, "RunError", PyExc_RuntimeError);
-
+void bind_scenario(py::module_& m) {
   py::class_<spec::Scenario>(m, "Scenario", "A validated scenario (claydem.read_scenario).")
       .def_readonly("file", &spec::Scenario::file)
       .def_readonly("title", &spec::Scenario::title)
@@ -246,7 +238,7 @@ PYBIND11_MODULE(claydem, m) {
             c["movement_m"] = s.cover.movement_end;
             c["surcharge_kPa"] = 1e-3 * s.cover.surcharge_Pa;
             c["layers"] = layers;
-            return std::move(c);
+            return c;
           },
           "The [cover] as generated (mode, widths, surcharge, layers bottom-up), or None.")
       .def_property_readonly("stages",
@@ -260,7 +252,10 @@ PYBIND11_MODULE(claydem, m) {
         for (const auto& mt : s.materials) n.push_back(mt.name);
         return n;
       });
+}
 
+// Reading and running scenarios, lab series and their results.
+void bind_runs(py::module_& m) {
   m.def("read_scenario", &load, py::arg("path"), py::arg("seed") = py::none(),
         py::arg("overrides") = py::none(),
         "Reads and validates a scenario file (raises claydem.InputError with file, line, key). "
@@ -327,7 +322,10 @@ PYBIND11_MODULE(claydem, m) {
       "read too): its scenario, seeds, outputs and grid points, each with its axis values and "
       "the --set overrides of its runs. One run of the study in Python: "
       "run(read_scenario(s['scenario'], seed, s['points'][k]['overrides']), out).");
+}
 
+// The barrier flow model and its pieces.
+void bind_flow(py::module_& m) {
   m.def(
       "barrier_flow",
       [](py::sequence box, int nx, int ny, double k_clay, const py::dict& cracks,
@@ -424,10 +422,16 @@ PYBIND11_MODULE(claydem, m) {
   m.def(
       "set_threads", [](int n) { omp_set_num_threads(n); }, py::arg("n"),
       "OpenMP threads for the following runs and steps.");
+}
 
-  py::class_<Model>(m, "Model",
-                    "A built model (particles generated, walls placed) to step and inspect.")
-      .def(py::init<spec::Scenario, bool>(), py::arg("scenario"), py::arg("quiet") = true)
+void bind_model_contacts(py::class_<Model>& model);
+void bind_model_events(py::class_<Model>& model);
+
+// Model: its construction, state, stages and particles.
+void bind_model(py::module_& m) {
+  py::class_<Model> model(m, "Model",
+                          "A built model (particles generated, walls placed) to step and inspect.");
+  model.def(py::init<spec::Scenario, bool>(), py::arg("scenario"), py::arg("quiet") = true)
       .def_property_readonly("scenario", &Model::scenario)
       .def_property_readonly("time", [](Model& s) { return s.sim().time; })
       .def_property_readonly("step_count", [](Model& s) { return s.sim().step_count; })
@@ -473,64 +477,74 @@ PYBIND11_MODULE(claydem, m) {
             return d;
           },
           "The particle arrays as numpy views (no copy): x, y, vx, vy, theta, omega, fx, fy, r, "
-          "material, cluster (-1: free disc), id (the last three read-only).")
-      .def(
-          "contacts",
-          [](Model& s) {
-            const auto& c = s.sim().contacts;
-            const auto& id = s.sim().particles.id;
-            std::vector<int32_t> ii(c.size()), jj(c.size());
-            std::vector<uint8_t> bonded(c.size()), touching(c.size());
-            for (size_t k = 0; k < c.size(); ++k) {
-              ii[k] = id[c.i[k]];
-              jj[k] = id[c.j[k]];
-              bonded[k] = (c.flags[k] & contact::kBonded) != 0;
-              touching[k] = (c.flags[k] & contact::kTouching) != 0;
-            }
-            py::dict d;
-            d["id_i"] = copy(ii);
-            d["id_j"] = copy(jj);
-            d["fn"] = copy(c.fn);
-            d["fs"] = copy(c.fs);
-            std::vector<double> fx(c.size()), fy(c.size());
-            for (size_t k = 0; k < c.size(); ++k) {
-              fx[k] = c.force[k].fx;
-              fy[k] = c.force[k].fy;
-            }
-            d["fx"] = copy(fx);
-            d["fy"] = copy(fy);
-            d["bonded"] = copy(bonded).attr("astype")("bool");
-            d["touching"] = copy(touching).attr("astype")("bool");
-            // the extended laws' state (contact/extended_law.h): the moment on i, a flat
-            // joint's intact elements (-1: not a flat joint); zeros and -1 without them
-            std::vector<double> moment(c.size(), 0.0);
-            std::vector<int32_t> elements(c.size(), -1);
-            if (c.ext_stride > 0)
-              for (size_t k = 0; k < c.size(); ++k) {
-                const double* row = c.ext_row(k);
-                const uint32_t mask = contact::ext_mask(row);
-                moment[k] = c.moment[k];
-                if (mask & contact::kFjActive)
-                  elements[k] = std::popcount(mask & ~contact::kFjActive);
-              }
-            d["moment"] = copy(moment);
-            d["bonded_elements"] = copy(elements);
-            // a broken bond's opening between the two disc surfaces (0: intact, never bonded
-            // or touching again)
-            const auto& p = s.sim().particles;
-            std::vector<double> aperture(c.size(), 0.0);
-            for (size_t k = 0; k < c.size(); ++k)
-              if ((c.flags[k] & contact::kWasBonded) && !(c.flags[k] & contact::kBonded)) {
-                const int32_t i = c.i[k], j = c.j[k];
-                aperture[k] =
-                    std::max(0.0, std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]) - p.r[i] - p.r[j]);
-              }
-            d["aperture"] = copy(aperture);
-            return d;
-          },
-          "The candidate contacts (copies): particle ids, elastic normal force fn (compression > "
-          "0), shear force fs, force on i (fx, fy), bonded, touching, moment, bonded_elements, "
-          "aperture (a broken bond's opening between the disc surfaces, m).")
+          "material, cluster (-1: free disc), id (the last three read-only).");
+  bind_model_contacts(model);
+  bind_model_events(model);
+}
+
+// Model: its contacts.
+void bind_model_contacts(py::class_<Model>& model) {
+  model.def(
+      "contacts",
+      [](Model& s) {
+        const auto& c = s.sim().contacts;
+        const auto& id = s.sim().particles.id;
+        std::vector<int32_t> ii(c.size()), jj(c.size());
+        std::vector<uint8_t> bonded(c.size()), touching(c.size());
+        for (size_t k = 0; k < c.size(); ++k) {
+          ii[k] = id[c.i[k]];
+          jj[k] = id[c.j[k]];
+          bonded[k] = (c.flags[k] & contact::kBonded) != 0;
+          touching[k] = (c.flags[k] & contact::kTouching) != 0;
+        }
+        py::dict d;
+        d["id_i"] = copy(ii);
+        d["id_j"] = copy(jj);
+        d["fn"] = copy(c.fn);
+        d["fs"] = copy(c.fs);
+        std::vector<double> fx(c.size()), fy(c.size());
+        for (size_t k = 0; k < c.size(); ++k) {
+          fx[k] = c.force[k].fx;
+          fy[k] = c.force[k].fy;
+        }
+        d["fx"] = copy(fx);
+        d["fy"] = copy(fy);
+        d["bonded"] = copy(bonded).attr("astype")("bool");
+        d["touching"] = copy(touching).attr("astype")("bool");
+        // the extended laws' state (contact/extended_law.h): the moment on i, a flat
+        // joint's intact elements (-1: not a flat joint); zeros and -1 without them
+        std::vector<double> moment(c.size(), 0.0);
+        std::vector<int32_t> elements(c.size(), -1);
+        if (c.ext_stride > 0)
+          for (size_t k = 0; k < c.size(); ++k) {
+            const double* row = c.ext_row(k);
+            const uint32_t mask = contact::ext_mask(row);
+            moment[k] = c.moment[k];
+            if (mask & contact::kFjActive) elements[k] = std::popcount(mask & ~contact::kFjActive);
+          }
+        d["moment"] = copy(moment);
+        d["bonded_elements"] = copy(elements);
+        // a broken bond's opening between the two disc surfaces (0: intact, never bonded
+        // or touching again)
+        const auto& p = s.sim().particles;
+        std::vector<double> aperture(c.size(), 0.0);
+        for (size_t k = 0; k < c.size(); ++k)
+          if ((c.flags[k] & contact::kWasBonded) && !(c.flags[k] & contact::kBonded)) {
+            const int32_t i = c.i[k], j = c.j[k];
+            aperture[k] =
+                std::max(0.0, std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]) - p.r[i] - p.r[j]);
+          }
+        d["aperture"] = copy(aperture);
+        return d;
+      },
+      "The candidate contacts (copies): particle ids, elastic normal force fn (compression > "
+      "0), shear force fs, force on i (fx, fy), bonded, touching, moment, bonded_elements, "
+      "aperture (a broken bond's opening between the disc surfaces, m).");
+}
+
+// Model: its bond failures, energies and checks.
+void bind_model_events(py::class_<Model>& model) {
+  model
       .def(
           "events",
           [](Model& s) {
@@ -611,4 +625,18 @@ PYBIND11_MODULE(claydem, m) {
       .def("bonds_intact", [](Model& s) { return s.sim().bonds_intact(); })
       .def("broken_bonds", [](Model& s) { return s.sim().broken_tensile + s.sim().broken_shear; })
       .def("state_hash", [](Model& s) { return s.sim().state_hash(); });
+}
+
+}  // namespace
+
+PYBIND11_MODULE(claydem, m) {
+  m.doc() = "claydem: discrete element engine and virtual laboratory for cohesive soils";
+  m.attr("__version__") = core::kVersion;
+
+  py::register_exception<spec::InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<lab::RunError>(m, "RunError", PyExc_RuntimeError);
+  bind_scenario(m);
+  bind_runs(m);
+  bind_flow(m);
+  bind_model(m);
 }
