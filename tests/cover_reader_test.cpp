@@ -100,7 +100,9 @@ TEST(Cover, HeaveRisesAlongTheProfile) {
     const core::Wall& seg = sc.walls[w.wall];
     const double x = 0.5 * (seg.p0.x + seg.p1.x);
     EXPECT_NEAR(w.velocity.y, 0.05 * io::trough_shape("plateau", 2.0, x, 0.25), 1e-15);
-    if (std::abs(x) < 0.7) EXPECT_EQ(w.velocity.y, 0.05);
+    if (std::abs(x) < 0.7) {
+      EXPECT_EQ(w.velocity.y, 0.05);
+    }
   }
   EXPECT_TRUE(spec::base_rises(sc.cap_cover.movement));
   EXPECT_NE(error_of(kCover, {"cover.profile=\"plateau\""}).find("edge_ramp_m"), std::string::npos);

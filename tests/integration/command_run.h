@@ -82,7 +82,9 @@ inline void expect_summary_keys_listed(const nlohmann::json& summary, const std:
     EXPECT_NE(std::find(listed.begin(), listed.end(), it.key()), listed.end())
         << it.key() << " is in the summary, not in claydem keys --summary";
   for (const auto& k : listed)
-    if (k != "vtk_frames") EXPECT_TRUE(summary.contains(k)) << k << " listed, not in the summary";
+    if (k != "vtk_frames") {
+      EXPECT_TRUE(summary.contains(k)) << k << " listed, not in the summary";
+    }
 }
 
 }  // namespace claydem_test

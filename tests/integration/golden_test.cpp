@@ -137,7 +137,9 @@ TEST_P(Golden, SameStateHashForOneAndTwoThreads) {
     const json j = run_case(c, threads, skip);
     if (!skip.empty()) GTEST_SKIP() << skip;
     ASSERT_FALSE(j.is_null()) << c.command << " wrote no results";
-    if (j.contains("threads")) EXPECT_EQ(j["threads"].get<int>(), threads) << c.name;
+    if (j.contains("threads")) {
+      EXPECT_EQ(j["threads"].get<int>(), threads) << c.name;
+    }
     for (const Row& r : c.rows) {
       const std::string expected = regen && threads == 2 ? value_at(first, r.field) : r.hash;
       if (regen && threads == 1) continue;

@@ -1,5 +1,7 @@
 #include "claydem/io/scenario_checks.h"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -84,7 +86,9 @@ void check_supported(const spec::Scenario& sc) {
   const double g = std::hypot(sc.gravity.x, sc.gravity.y);
   if (g == 0.0 || sc.lab.enabled) return;
   const core::Vec2 u{sc.gravity.x / g, sc.gravity.y / g};
-  const std::string gravity = "[" + fmt(sc.gravity.x) + ", " + fmt(sc.gravity.y) + "]";
+  std::ostringstream gravity_text;  // (a stream: GCC 12 warns falsely on the concatenation)
+  gravity_text << "[" << fmt(sc.gravity.x) << ", " << fmt(sc.gravity.y) << "]";
+  const std::string gravity = gravity_text.str();
   const std::string advice =
       "; add a [[wall]] under it, or set [simulation] gravity_m_per_s2 = "
       "[0, 0] (walls that do not close the sample)";

@@ -402,10 +402,7 @@ inline const std::vector<std::string>& erdf_generation_keys() {
       "stable_ratio",   "stabilise_steps"};
   return k;
 }
-// The seed of the k-th generated sample of a scenario of seed `seed`.
-inline uint64_t erdf_seed(uint64_t seed, size_t k) {
-  return seed * 1000003ull + 7919ull * (k + 1);
-}
+// (erdf_seed: spec/scenario.h)
 
 // A summary.json path of a study's output or a calibration's target (`key` of `s`): its
 // first part must be a key the runs of `sc` write (spec/summary_keys.h), else the nearest

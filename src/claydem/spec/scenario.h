@@ -60,6 +60,11 @@ struct ErdfLayerSpec {
   std::string where;  // "FILE:LINE: erdf[k]" for messages
 };
 
+// The seed of the k-th generated sample of a scenario of seed `seed`.
+inline uint64_t erdf_seed(uint64_t seed, size_t k) {
+  return seed * 1000003ull + 7919ull * (k + 1);
+}
+
 struct BondSpec {
   int32_t a = -1, b = -1;  // materials, -1 = any
   double gap_tolerance = 0.0;
@@ -172,6 +177,14 @@ struct CoverSpec {
   double speed = 0.0;                  // m/s of the plate, trapdoor or trough centre
   int64_t segments = 0;                // trough segments
   std::vector<CoverLayerSpec> layers;  // bottom-up (the ballast not included)
+  int32_t barrier = -1;                // the layer that is the barrier
+  int32_t base_material = 0, side_material = 0;
+  double ramp = 0.0;   // s, the base's speed ramp
+  double skirt = 0.0;  // m, the plate's skirts or the trapdoor's pit walls
+  double local_damping = 0.0;
+  int64_t settle_max_steps = 0, settle_min_steps = 0, history_every = 0;
+  double settle_unbalanced_ratio = 0.0;
+  std::string where;  // "FILE:LINE" of the [cover] table, for messages
 };
 
 struct Scenario {

@@ -1,0 +1,186 @@
+#include "claydem/spec/cover_build.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+namespace claydem::spec {
+
+double trough_shape(const std::string& profile, double w, double x, double ramp) {
+  if (std::abs(x) > 0.5 * w) return 0.0;
+  if (profile == "plateau") {
+    const double flat = 0.5 * w - ramp;
+    if (std::abs(x) <= flat) return 1.0;
+    return 0.5 * (1.0 + std::cos(std::numbers::pi * (std::abs(x) - flat) / ramp));
+  }
+  if (profile == "gaussian") {
+    const double i = w / 6.0;
+    return std::exp(-x * x / (2.0 * i * i));
+  }
+  return 0.5 * (1.0 + std::cos(2.0 * std::numbers::pi * x / w));
+}
+
+namespace {
+
+// A number for a title: three significant digits.
+std::string three_digits(double m) {
+  std::ostringstream o;
+  o.precision(3);
+  o << m;
+  return o.str();
+}
+
+// the surcharge: a ballast of loose grains on the top face, three of the top layer's
+// mean diameters thick, its grains dense enough to weigh surcharge_kPa
+void add_ballast(Scenario& sc) {
+  const CoverSpec& c = sc.cover;
+  double y = 0.0;
+  for (const auto& l : c.layers) y += l.thickness;
+  {
+    const ErdfLayerSpec& topl = sc.erdf.back();
+    const double a = (topl.spec.hi.x - topl.spec.lo.x) * (topl.spec.hi.y - topl.spec.lo.y);
+    const double d =
+        std::sqrt((1.0 - topl.spec.porosity) * a / static_cast<double>(topl.spec.count) /
+                  generate::mean_particle_area(topl.spec, 1.0));
+    ErdfLayerSpec e = topl;
+    e.where = c.where + ": cover (surcharge ballast)";
+    e.spec.clusters = false;
+    e.spec.diameter_ratio = 2.0;
+    e.spec.porosity = 0.25;
+    e.spec.porosity_tolerance = 0.0;
+    const double tb = 3.0 * d;
+    e.spec.lo = {-0.5 * c.width, y};
+    e.spec.hi = {0.5 * c.width, y + tb};
+    e.spec.count = std::max<int64_t>(1, std::llround((1.0 - e.spec.porosity) * c.width * tb /
+                                                     generate::mean_particle_area(e.spec, d)));
+    e.spec.seed = erdf_seed(sc.seed, sc.erdf.size());
+    core::Material m = sc.materials[topl.material];
+    m.name = "ballast";
+    m.density = c.surcharge_Pa / (-sc.gravity.y * tb * (1.0 - e.spec.porosity));  // estimate
+    e.weight_N_per_m = c.surcharge_Pa * c.width;  // exact: set on the generated grains
+    e.material = static_cast<int32_t>(sc.materials.size());
+    sc.materials.push_back(m);
+    sc.erdf.push_back(e);
+  }
+}
+
+// Walls: ground, the moving part with its skirts or pit walls, ground, the two sides;
+// returns the moving walls with their speed factors (vertical).
+std::vector<std::pair<int32_t, double>> add_walls(Scenario& sc) {
+  const CoverSpec& c = sc.cover;
+  const bool profiled = c.movement == BaseMovement::kTrough || c.movement == BaseMovement::kHeave;
+  const int32_t base = c.base_material, side = c.side_material;
+  const double skirt = c.skirt;
+  const double W = 0.5 * c.width, w = 0.5 * c.movement_width;
+  auto& walls = sc.walls;
+  walls.push_back(core::segment_wall("ground_left", {-W, 0.0}, {-w, 0.0}, base));
+  std::vector<std::pair<int32_t, double>> moving;  // wall, speed factor (vertical)
+  if (profiled) {
+    const double up = c.movement == BaseMovement::kHeave ? 1.0 : -1.0;
+    const double h = c.movement_width / static_cast<double>(c.segments);
+    for (int64_t k = 0; k < c.segments; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, up > 0.0 ? "heave_%03lld" : "trough_%03lld",
+                    static_cast<long long>(k));
+      const double x0 = -w + h * static_cast<double>(k), x1 = k + 1 == c.segments ? w : x0 + h;
+      moving.push_back(
+          {static_cast<int32_t>(walls.size()),
+           up * trough_shape(c.profile, c.movement_width, 0.5 * (x0 + x1), c.edge_ramp)});
+      walls.push_back(core::segment_wall(name, {x0, 0.0}, {x1, 0.0}, base));
+    }
+    sc.cap_cover.plate_wall = moving[c.segments / 2].first;
+  } else {
+    const bool plate = c.movement == BaseMovement::kPlate;
+    const char* centre = plate ? "plate" : "trapdoor";
+    sc.cap_cover.plate_wall = static_cast<int32_t>(walls.size());
+    moving.push_back({static_cast<int32_t>(walls.size()), plate ? 1.0 : -1.0});
+    walls.push_back(core::segment_wall(centre, {-w, 0.0}, {w, 0.0}, base));
+    const std::string edge = plate ? "skirt" : "pit";
+    const size_t left = walls.size();
+    walls.push_back(core::segment_wall(edge + "_left", {-w, 0.0}, {-w, -skirt}, base));
+    walls.push_back(core::segment_wall(edge + "_right", {w, -skirt}, {w, 0.0}, base));
+    if (plate) {  // the skirts rise with the plate
+      moving.push_back({static_cast<int32_t>(left), 1.0});
+      moving.push_back({static_cast<int32_t>(left + 1), 1.0});
+    }
+  }
+  walls.push_back(core::segment_wall("ground_right", {w, 0.0}, {W, 0.0}, base));
+  walls.push_back(core::line_wall("side_left", {-W, 0.0}, {1.0, 0.0}, side));
+  walls.push_back(core::line_wall("side_right", {W, 0.0}, {-1.0, 0.0}, side));
+  return moving;
+}
+
+// Stages: settle under gravity with the base fixed, then bond and move the base.
+void add_stages(Scenario& sc, const std::vector<std::pair<int32_t, double>>& moving) {
+  const CoverSpec& c = sc.cover;
+  const double damping = c.local_damping, ramp = c.ramp;
+  StageSpec settle;
+  settle.name = "settle";
+  settle.local_damping = damping;
+  settle.max_steps = c.settle_max_steps;
+  settle.min_steps = c.settle_min_steps;
+  settle.stop_unbalanced_ratio = c.settle_unbalanced_ratio;
+  settle.history_every = c.history_every;
+  StageSpec move;
+  move.name = base_rises(c.movement) ? "lift" : "settlement";
+  move.local_damping = damping;
+  move.max_time = 0.5 * ramp + c.movement_end / c.speed;
+  move.history_every = settle.history_every;
+  std::set<int32_t> bonded;
+  for (const auto& l : c.layers)
+    if (l.bonded && bonded.insert(l.material).second)
+      move.bonds.push_back({l.material, l.material, 0.0});
+  for (const auto& [wall, factor] : moving) {
+    WallControlSpec wc;
+    wc.wall = wall;
+    wc.velocity = {0.0, c.speed * factor};
+    wc.ramp = ramp;
+    move.walls.push_back(wc);
+  }
+  sc.stages = {settle, move};
+}
+
+// The analysis' geometry ([cap_cover]), and a title when the scenario has none.
+void set_analysis(Scenario& sc, const std::vector<std::pair<int32_t, double>>& moving) {
+  const CoverSpec& c = sc.cover;
+  const bool profiled = c.movement == BaseMovement::kTrough || c.movement == BaseMovement::kHeave;
+  const int32_t barrier = c.barrier;
+  auto& a = sc.cap_cover;
+  a.movement = c.movement;
+  a.plate_width = c.movement_width;
+  a.clay = c.layers[barrier].material;
+  a.sand = barrier > 0 ? c.layers[barrier - 1].material : -1;
+  a.lift_stage = sc.stages.back().name;
+  a.moving_walls.clear();
+  if (profiled)
+    for (const auto& [wall, factor] : moving) a.moving_walls.push_back(wall);
+  if (sc.title.empty()) {
+    std::string t = "cover, ";
+    t += c.movement == BaseMovement::kPlate      ? "plate lifted "
+         : c.movement == BaseMovement::kTrapdoor ? "trapdoor lowered "
+         : c.movement == BaseMovement::kHeave    ? c.profile + " heave rising "
+                                                 : c.profile + " trough settling ";
+    t += three_digits(c.movement_end) + " m over " + three_digits(c.movement_width) + " m (" +
+         three_digits(c.width) + " m profile): ";
+    for (size_t k = 0; k < c.layers.size(); ++k)
+      t += (k ? ", " : "") + three_digits(c.layers[k].thickness) + " m " + c.layers[k].name;
+    if (c.surcharge_Pa > 0.0) t += ", surcharge " + three_digits(1e-3 * c.surcharge_Pa) + " kPa";
+    sc.title = t;
+  }
+}
+
+}  // namespace
+
+void build_cover(Scenario& sc) {
+  if (sc.cover.surcharge_Pa > 0.0) add_ballast(sc);
+  const std::vector<std::pair<int32_t, double>> moving = add_walls(sc);
+  add_stages(sc, moving);
+  set_analysis(sc, moving);
+}
+
+}  // namespace claydem::spec
