@@ -286,8 +286,7 @@ void bind_runs(py::module_& m) {
           py::gil_scoped_release release;
           rep = sc.lab.enabled ? lab::run_lab(sc, opt) : lab::run_stages(sc, opt);
         }
-        std::ifstream in(rep.summary_path);
-        return json_to_py(nlohmann::json::parse(in));
+        return json_to_py(rep.summary);
       },
       py::arg("scenario"), py::arg("out"), py::arg("threads") = 0, py::arg("quiet") = true,
       py::arg("vtk_every") = 0,

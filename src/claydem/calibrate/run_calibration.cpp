@@ -638,6 +638,7 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   r.wall_seconds = wall;
   r.steps = static_cast<int64_t>(res.evaluations.size());
   r.summary_path = (dir.target() / "summary.json").string();
+  r.summary = summary;
   return r;
 }
 

@@ -386,6 +386,7 @@ RunReport run_lab(const spec::Scenario& sc, const RunOptions& opt) {
   rep.wall_seconds = wall;
   rep.steps = summary["steps"].get<int64_t>();
   rep.summary_path = (dir.target() / "summary.json").string();
+  rep.summary = summary;
   return rep;
 }
 

@@ -2,6 +2,7 @@
 // interruption with a checkpoint (Interrupted), or a failure it cannot go on from (RunError).
 #pragma once
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -38,6 +39,7 @@ struct RunReport {
   double wall_seconds = 0.0;
   int64_t steps = 0;
   std::string summary_path;
+  nlohmann::json summary;  // what summary_path holds
 };
 
 }  // namespace claydem::lab

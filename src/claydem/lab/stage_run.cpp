@@ -331,6 +331,7 @@ class StageRun {
     rep.wall_seconds = wall;
     rep.steps = pr_.total_steps;
     rep.summary_path = (dir.target() / "summary.json").string();
+    rep.summary = summary;
     return rep;
   }
 
