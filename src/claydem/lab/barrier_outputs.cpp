@@ -109,26 +109,12 @@ nlohmann::json BarrierTightness::seal_json(const Reading& r) const {
                                  spec_.seal_min_grains * dmean_)}};
 }
 
-nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& history,
-                                         std::string& report_line) const {
-  using nlohmann::json;
-  // the first history row of the lift at which k_eq passed the threshold
-  double lost = -1.0, end = 0.0;
-  const char* column = movement_names(spec_.movement).column;
-  if (history.has("k_eq_m_per_s") && history.has(column) && history.has("stage")) {
-    const auto& k = history.col("k_eq_m_per_s");
-    const auto& d = history.col(column);
-    const auto& stage = history.text_col("stage");
-    for (size_t r = 0; r < k.size(); ++r) {
-      if (stage[r] != spec_.lift_stage) continue;
-      end = d[r];
-      if (lost < 0.0 && k[r] > spec_.tightness_threshold) lost = d[r];
-    }
-  }
-  const double H = grid_.y1 - grid_.y0, W = grid_.x1 - grid_.x0;
+// report.txt's lines of the barrier: k_eq against the threshold, where it stopped sealing,
+// the seal's ligament and its longest stretch, k_eq without it, the resolution's limit.
+std::string BarrierTightness::report_lines(const Reading& final, double lost, double end,
+                                           const std::string& verdict) const {
+  const double H = grid_.y1 - grid_.y0;
   const double thr = spec_.tightness_threshold, k = final.flow.k_eq;
-  const json seal = seal_json(final);
-  const std::string verdict = seal["verdict"];
   const auto& lig = final.seal;
   std::ostringstream t;
   char line[512];
@@ -182,8 +168,15 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
       t << line;
     }
   }
-  report_line = t.str();
-  // the verdict under other aperture laws
+  return t.str();
+}
+
+// k_eq at the end and the verdict under other aperture laws: as set, caps of 1 mm, 10 and
+// 100 micrometres, closure at 100 kPa.
+nlohmann::json BarrierTightness::aperture_law_sensitivity(const Reading& final) const {
+  using nlohmann::json;
+  const double thr = spec_.tightness_threshold, k = final.flow.k_eq;
+  const auto& lig = final.seal;
   json laws = json::array();
   const analysis::HydraulicApertureLaw base = spec_.aperture;
   const std::pair<const char*, analysis::HydraulicApertureLaw> variants[] = {
@@ -203,6 +196,32 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
          {"k_eq_final_m_per_s", kl},
          {"verdict", verdict_of(kl, thr, lig.length_m, spec_.seal_min_grains * dmean_)}});
   }
+  return laws;
+}
+
+nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& history,
+                                         std::string& report_line) const {
+  using nlohmann::json;
+  // the first history row of the lift at which k_eq passed the threshold
+  double lost = -1.0, end = 0.0;
+  const char* column = movement_names(spec_.movement).column;
+  if (history.has("k_eq_m_per_s") && history.has(column) && history.has("stage")) {
+    const auto& k = history.col("k_eq_m_per_s");
+    const auto& d = history.col(column);
+    const auto& stage = history.text_col("stage");
+    for (size_t r = 0; r < k.size(); ++r) {
+      if (stage[r] != spec_.lift_stage) continue;
+      end = d[r];
+      if (lost < 0.0 && k[r] > spec_.tightness_threshold) lost = d[r];
+    }
+  }
+  const double H = grid_.y1 - grid_.y0, W = grid_.x1 - grid_.x0;
+  const double thr = spec_.tightness_threshold, k = final.flow.k_eq;
+  const json seal = seal_json(final);
+  const std::string verdict = seal["verdict"];
+  report_line = report_lines(final, lost, end, verdict);
+  const analysis::HydraulicApertureLaw base = spec_.aperture;
+  const json laws = aperture_law_sensitivity(final);
   json out = {
       {"lift_stage", spec_.lift_stage},
       {"clay_conductivity_m_per_s", spec_.clay_conductivity},

@@ -86,6 +86,9 @@ class BarrierTightness {
   // The seal of a reading: its ligament (m, in grains, its stretches), k_eq without it and
   // the verdict ("sealing", "not sealing", "limited by resolution").
   nlohmann::json seal_json(const Reading& r) const;
+  std::string report_lines(const Reading& final, double lost, double end,
+                           const std::string& verdict) const;
+  nlohmann::json aperture_law_sensitivity(const Reading& final) const;
 
  private:
   spec::CapCoverSpec spec_;
