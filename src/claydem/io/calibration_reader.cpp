@@ -173,6 +173,106 @@ void read_stage_mode(const std::string& path, toml::table& root, Section& top, t
   }
 }
 
+// A [[target]] of a [lab] calibration: a macro parameter its tests measure.
+void read_lab_target(Section& s, CalibrationSpec& c) {
+  const auto& tests = c.scenario.lab.tests;
+  auto has = [&](LabTest t) { return std::find(tests.begin(), tests.end(), t) != tests.end(); };
+  CalibrationTargetSpec t;
+  t.line = s.table_line();
+  if (s.has("scale"))
+    s.fail("scale", "applies to a stage scenario only; a [lab] calibration's misfit is relative");
+  t.quantity = s.string("quantity");
+  bool measurable = false;
+  if (t.quantity == "young_modulus_MPa" || t.quantity == "poisson_ratio" ||
+      t.quantity == "peak_stress_kPa")
+    measurable = has(LabTest::kUnconfined) || has(LabTest::kBiaxial);
+  else if (t.quantity == "tensile_strength_kPa")
+    measurable = has(LabTest::kTension) || has(LabTest::kBrazilian);
+  else if (t.quantity == "brazilian_tensile_strength_kPa")
+    measurable = has(LabTest::kBrazilian);
+  else if (t.quantity == "cohesion_kPa" || t.quantity == "friction_angle_deg")
+    measurable = has(LabTest::kBiaxial);
+  else
+    s.fail("quantity",
+           "unknown; allowed: young_modulus_MPa, poisson_ratio, peak_stress_kPa, "
+           "tensile_strength_kPa, brazilian_tensile_strength_kPa, cohesion_kPa, "
+           "friction_angle_deg");
+  if (!measurable)
+    s.fail("quantity",
+           "the scenario's [lab] tests do not measure it (add the test to "
+           "lab.tests of " +
+               c.scenario.file + ")");
+  t.value = s.number("value");
+  if (t.value == 0.0) s.fail("value", "must not be 0 (the misfit is relative)");
+  t.weight = s.number("weight");
+  t.tolerance = s.number("tolerance");
+  for (const auto& o : c.targets)
+    if (o.quantity == t.quantity) s.fail("quantity", "given twice");
+  c.targets.push_back(t);
+}
+
+// A [[free]] of a [lab] calibration: a micro parameter the calibrated pair has switched on.
+void read_lab_free(Section& s, CalibrationSpec& c) {
+  CalibrationFreeSpec f;
+  f.line = s.table_line();
+  if (s.has("start"))
+    s.fail("start",
+           "applies to a stage scenario only; a [lab] calibration starts from the "
+           "scenario's values");
+  f.parameter = s.string("parameter");
+  static const char* const kFree[] = {"kn",
+                                      "ks",
+                                      "an",
+                                      "as",
+                                      "mu",
+                                      "rolling_friction",
+                                      "rolling_stiffness",
+                                      "bond_range",
+                                      "flat_joint_radius"};
+  if (std::find(std::begin(kFree), std::end(kFree), f.parameter) == std::end(kFree))
+    s.fail("parameter",
+           "unknown; allowed: kn, ks, an, as, mu, rolling_friction, "
+           "rolling_stiffness, bond_range, flat_joint_radius");
+  // a pair key: the calibrated pair must have it switched on (its range is the key's own)
+  const spec::PairSpec* pr = c.pair >= 0 ? &c.scenario.pairs[c.pair] : nullptr;
+  if (f.parameter == "rolling_friction" || f.parameter == "rolling_stiffness") {
+    if (!pr || !(pr->rolling_friction > 0.0))
+      s.fail("parameter",
+             "rolling resistance needs rolling_friction > 0 in the calibrated "
+             "[[pair]] of " +
+                 c.scenario.file);
+  }
+  if (f.parameter == "bond_range" && (!pr || pr->rule == contact::BondRule::kNone))
+    s.fail("parameter",
+           "an interaction range needs a [[pair]] with a bond_rule for the "
+           "calibrated pair in " +
+               c.scenario.file);
+  if (f.parameter == "flat_joint_radius" && (!pr || pr->flat_joint_elements == 0))
+    s.fail("parameter",
+           "a flat joint's radius needs bond_model = \"flat_joint\" in the "
+           "calibrated [[pair]] of " +
+               c.scenario.file);
+  if ((f.parameter == "an" || f.parameter == "as") &&
+      (c.pair < 0 || c.scenario.pairs[c.pair].rule == contact::BondRule::kNone))
+    s.fail("parameter",
+           "a bond strength needs a [[pair]] with a bond_rule for the "
+           "calibrated pair in " +
+               c.scenario.file);
+  if ((f.parameter == "kn" || f.parameter == "ks") && c.pair >= 0 &&
+      c.scenario.pairs[c.pair].contact_stiffness)
+    s.fail("parameter",
+           "the pair gives contact stiffnesses (stiffness = \"contact\"): "
+           "calibrating the material's kn would not change them");
+  f.lo = s.number("lo");
+  f.hi = s.number("hi");
+  if (!(f.hi > f.lo)) s.fail("hi", "must be above lo = " + fmt(f.lo));
+  if (const KeySpec* k = find_key("pair", f.parameter); k && f.hi > k->hi)
+    s.fail("hi", "above the largest " + f.parameter + " of a [[pair]]; allowed " + range_text(*k));
+  for (const auto& o : c.free)
+    if (o.parameter == f.parameter) s.fail("parameter", "given twice");
+  c.free.push_back(f);
+}
+
 }  // namespace
 
 CalibrationSpec read_calibration_file(const std::string& path) {
@@ -236,105 +336,12 @@ CalibrationSpec read_calibration_file(const std::string& path) {
       }
     s.finish();
   }
-  const auto& tests = c.scenario.lab.tests;
-  auto has = [&](LabTest t) { return std::find(tests.begin(), tests.end(), t) != tests.end(); };
   if (!root.get("target")) top.fail_at(1, "missing required section [[target]]");
-  each_table(top, root, "target", "target", [&](Section& s, const toml::table&, size_t) {
-    CalibrationTargetSpec t;
-    t.line = s.table_line();
-    if (s.has("scale"))
-      s.fail("scale", "applies to a stage scenario only; a [lab] calibration's misfit is relative");
-    t.quantity = s.string("quantity");
-    bool measurable = false;
-    if (t.quantity == "young_modulus_MPa" || t.quantity == "poisson_ratio" ||
-        t.quantity == "peak_stress_kPa")
-      measurable = has(LabTest::kUnconfined) || has(LabTest::kBiaxial);
-    else if (t.quantity == "tensile_strength_kPa")
-      measurable = has(LabTest::kTension) || has(LabTest::kBrazilian);
-    else if (t.quantity == "brazilian_tensile_strength_kPa")
-      measurable = has(LabTest::kBrazilian);
-    else if (t.quantity == "cohesion_kPa" || t.quantity == "friction_angle_deg")
-      measurable = has(LabTest::kBiaxial);
-    else
-      s.fail("quantity",
-             "unknown; allowed: young_modulus_MPa, poisson_ratio, peak_stress_kPa, "
-             "tensile_strength_kPa, brazilian_tensile_strength_kPa, cohesion_kPa, "
-             "friction_angle_deg");
-    if (!measurable)
-      s.fail("quantity",
-             "the scenario's [lab] tests do not measure it (add the test to "
-             "lab.tests of " +
-                 c.scenario.file + ")");
-    t.value = s.number("value");
-    if (t.value == 0.0) s.fail("value", "must not be 0 (the misfit is relative)");
-    t.weight = s.number("weight");
-    t.tolerance = s.number("tolerance");
-    for (const auto& o : c.targets)
-      if (o.quantity == t.quantity) s.fail("quantity", "given twice");
-    c.targets.push_back(t);
-  });
+  each_table(top, root, "target", "target",
+             [&](Section& s, const toml::table&, size_t) { read_lab_target(s, c); });
   if (!root.get("free")) top.fail_at(1, "missing required section [[free]]");
-  each_table(top, root, "free", "free", [&](Section& s, const toml::table&, size_t) {
-    CalibrationFreeSpec f;
-    f.line = s.table_line();
-    if (s.has("start"))
-      s.fail("start",
-             "applies to a stage scenario only; a [lab] calibration starts from the "
-             "scenario's values");
-    f.parameter = s.string("parameter");
-    static const char* const kFree[] = {"kn",
-                                        "ks",
-                                        "an",
-                                        "as",
-                                        "mu",
-                                        "rolling_friction",
-                                        "rolling_stiffness",
-                                        "bond_range",
-                                        "flat_joint_radius"};
-    if (std::find(std::begin(kFree), std::end(kFree), f.parameter) == std::end(kFree))
-      s.fail("parameter",
-             "unknown; allowed: kn, ks, an, as, mu, rolling_friction, "
-             "rolling_stiffness, bond_range, flat_joint_radius");
-    // a pair key: the calibrated pair must have it switched on (its range is the key's own)
-    const spec::PairSpec* pr = c.pair >= 0 ? &c.scenario.pairs[c.pair] : nullptr;
-    if (f.parameter == "rolling_friction" || f.parameter == "rolling_stiffness") {
-      if (!pr || !(pr->rolling_friction > 0.0))
-        s.fail("parameter",
-               "rolling resistance needs rolling_friction > 0 in the calibrated "
-               "[[pair]] of " +
-                   c.scenario.file);
-    }
-    if (f.parameter == "bond_range" && (!pr || pr->rule == contact::BondRule::kNone))
-      s.fail("parameter",
-             "an interaction range needs a [[pair]] with a bond_rule for the "
-             "calibrated pair in " +
-                 c.scenario.file);
-    if (f.parameter == "flat_joint_radius" && (!pr || pr->flat_joint_elements == 0))
-      s.fail("parameter",
-             "a flat joint's radius needs bond_model = \"flat_joint\" in the "
-             "calibrated [[pair]] of " +
-                 c.scenario.file);
-    if ((f.parameter == "an" || f.parameter == "as") &&
-        (c.pair < 0 || c.scenario.pairs[c.pair].rule == contact::BondRule::kNone))
-      s.fail("parameter",
-             "a bond strength needs a [[pair]] with a bond_rule for the "
-             "calibrated pair in " +
-                 c.scenario.file);
-    if ((f.parameter == "kn" || f.parameter == "ks") && c.pair >= 0 &&
-        c.scenario.pairs[c.pair].contact_stiffness)
-      s.fail("parameter",
-             "the pair gives contact stiffnesses (stiffness = \"contact\"): "
-             "calibrating the material's kn would not change them");
-    f.lo = s.number("lo");
-    f.hi = s.number("hi");
-    if (!(f.hi > f.lo)) s.fail("hi", "must be above lo = " + fmt(f.lo));
-    if (const KeySpec* k = find_key("pair", f.parameter); k && f.hi > k->hi)
-      s.fail("hi",
-             "above the largest " + f.parameter + " of a [[pair]]; allowed " + range_text(*k));
-    for (const auto& o : c.free)
-      if (o.parameter == f.parameter) s.fail("parameter", "given twice");
-    c.free.push_back(f);
-  });
+  each_table(top, root, "free", "free",
+             [&](Section& s, const toml::table&, size_t) { read_lab_free(s, c); });
   top.finish();
   return c;
 }
