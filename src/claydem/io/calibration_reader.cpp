@@ -35,6 +35,77 @@ bool dotted_path(const std::string& p) {
   return true;
 }
 
+// A [[free]] of a back-analysis: a --set address of the scenario, its bounds and start.
+void read_stage_free(Section& f, const toml::table& ft, size_t k, CalibrationSpec& c) {
+  CalibrationFreeSpec x;
+  x.line = f.table_line();
+  x.parameter = f.string("parameter");
+  if (!dotted_path(x.parameter))
+    f.fail("parameter",
+           "not a --set address; allowed: dotted keys of the scenario (an array of tables' "
+           "entry by its name or index), e.g. cover.layer.sand.thickness_m");
+  if (x.parameter == "simulation.seed")
+    f.fail("parameter", "the seed is not a free parameter: give [calibration] seeds = [...]");
+  for (const auto& o : c.sets)
+    if (o.compare(0, x.parameter.size() + 1, x.parameter + "=") == 0)
+      f.fail("parameter", "fixed by [calibration] set (\"" + o + "\"); allowed: a key not set");
+  if (const toml::node* lo = ft.get("lo"); lo && lo->is_number() && !(as_double(*lo) > 0.0))
+    f.fail("lo",
+           "must be > 0: a free parameter is searched in the logarithm of its value; "
+           "allowed (0, 1e+15]");
+  x.lo = f.number("lo");
+  x.hi = f.number("hi");
+  if (!(x.hi > x.lo)) f.fail("hi", "must be above lo = " + fmt(x.lo));
+  if (!f.has("start"))
+    f.fail_at(f.table_line(), "missing required key 'free[" + std::to_string(k) +
+                                  "].start' (a stage scenario's calibration starts from it; "
+                                  "allowed [lo, hi] = [" +
+                                  fmt(x.lo) + ", " + fmt(x.hi) + "])");
+  x.start = f.number("start");
+  if (!(x.start >= x.lo && x.start <= x.hi))
+    f.fail("start",
+           "outside the bounds; allowed [lo, hi] = [" + fmt(x.lo) + ", " + fmt(x.hi) + "]");
+  for (const auto& o : c.free)
+    if (o.parameter == x.parameter) f.fail("parameter", "given twice");
+  c.free.push_back(x);
+}
+
+// The scenario at the start point and at both corners of the bounds, before any run: the
+// first the scenario refuses names the free parameter it refuses (at its line).
+void check_corners(const std::string& path, int cal_line, const CalibrationSpec& c) {
+  const std::string scen = c.scenario.file;
+  for (const char* which : {"start", "lo", "hi"}) {
+    std::vector<double> x;
+    for (const auto& f : c.free)
+      x.push_back(which[0] == 's' ? f.start : which[0] == 'l' ? f.lo : f.hi);
+    const std::vector<std::string> ov = calibration_overrides(c, x);
+    try {
+      read_scenario_file(scen, c.seeds[0], ov);
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      int named = -1;
+      for (size_t k = 0; k < c.free.size(); ++k)
+        if (msg.find(std::string(kOverridePrefix) + c.free[k].parameter + "=") != std::string::npos)
+          named = static_cast<int>(k);
+      if (named < 0 && c.free.size() == 1) named = 0;
+      const std::string point =
+          std::string(which[0] == 's' ? "the start point" : "the corner of ") +
+          (which[0] == 's' ? "" : std::string("all ") + which);
+      if (named >= 0) {
+        const CalibrationFreeSpec& f = c.free[named];
+        throw InputError(path + ":" + std::to_string(f.line) + ": free[" + std::to_string(named) +
+                         "] parameter = \"" + f.parameter + "\", " + which + " " +
+                         override_number(x[named]) + " (" + point +
+                         "): the scenario refuses it: " + msg);
+      }
+      std::string all;
+      for (size_t k = c.sets.size(); k < ov.size(); ++k) all += (all.empty() ? "" : ", ") + ov[k];
+      throw InputError(path + ":" + std::to_string(cal_line) + ": " + point + " (" + all +
+                       "): the scenario refuses it: " + msg);
+    }
+  }
+}
+
 // The rest of a targets file whose scenario is a stage scenario: [calibration]'s stage keys,
 // the [[target]] summary keys, the [[free]] --set addresses, then the scenario read at the
 // start point and at both corners of the bounds.
@@ -104,73 +175,10 @@ void read_stage_mode(const std::string& path, toml::table& root, Section& top, t
     c.targets.push_back(x);
   });
   if (!root.get("free")) top.fail_at(1, "missing required section [[free]]");
-  each_table(top, root, "free", "free", [&](Section& f, const toml::table& ft, size_t k) {
-    CalibrationFreeSpec x;
-    x.line = f.table_line();
-    x.parameter = f.string("parameter");
-    if (!dotted_path(x.parameter))
-      f.fail("parameter",
-             "not a --set address; allowed: dotted keys of the scenario (an array of tables' "
-             "entry by its name or index), e.g. cover.layer.sand.thickness_m");
-    if (x.parameter == "simulation.seed")
-      f.fail("parameter", "the seed is not a free parameter: give [calibration] seeds = [...]");
-    for (const auto& o : c.sets)
-      if (o.compare(0, x.parameter.size() + 1, x.parameter + "=") == 0)
-        f.fail("parameter", "fixed by [calibration] set (\"" + o + "\"); allowed: a key not set");
-    if (const toml::node* lo = ft.get("lo"); lo && lo->is_number() && !(as_double(*lo) > 0.0))
-      f.fail("lo",
-             "must be > 0: a free parameter is searched in the logarithm of its value; "
-             "allowed (0, 1e+15]");
-    x.lo = f.number("lo");
-    x.hi = f.number("hi");
-    if (!(x.hi > x.lo)) f.fail("hi", "must be above lo = " + fmt(x.lo));
-    if (!f.has("start"))
-      f.fail_at(f.table_line(), "missing required key 'free[" + std::to_string(k) +
-                                    "].start' (a stage scenario's calibration starts from it; "
-                                    "allowed [lo, hi] = [" +
-                                    fmt(x.lo) + ", " + fmt(x.hi) + "])");
-    x.start = f.number("start");
-    if (!(x.start >= x.lo && x.start <= x.hi))
-      f.fail("start",
-             "outside the bounds; allowed [lo, hi] = [" + fmt(x.lo) + ", " + fmt(x.hi) + "]");
-    for (const auto& o : c.free)
-      if (o.parameter == x.parameter) f.fail("parameter", "given twice");
-    c.free.push_back(x);
-  });
+  each_table(top, root, "free", "free",
+             [&](Section& f, const toml::table& ft, size_t k) { read_stage_free(f, ft, k, c); });
   top.finish();
-
-  // the scenario at the start point and at both corners of the bounds, before any run
-  const std::string scen = c.scenario.file;
-  for (const char* which : {"start", "lo", "hi"}) {
-    std::vector<double> x;
-    for (const auto& f : c.free)
-      x.push_back(which[0] == 's' ? f.start : which[0] == 'l' ? f.lo : f.hi);
-    const std::vector<std::string> ov = calibration_overrides(c, x);
-    try {
-      read_scenario_file(scen, c.seeds[0], ov);
-    } catch (const InputError& e) {
-      const std::string msg = e.what();
-      int named = -1;
-      for (size_t k = 0; k < c.free.size(); ++k)
-        if (msg.find(std::string(kOverridePrefix) + c.free[k].parameter + "=") != std::string::npos)
-          named = static_cast<int>(k);
-      if (named < 0 && c.free.size() == 1) named = 0;
-      const std::string point =
-          std::string(which[0] == 's' ? "the start point" : "the corner of ") +
-          (which[0] == 's' ? "" : std::string("all ") + which);
-      if (named >= 0) {
-        const CalibrationFreeSpec& f = c.free[named];
-        throw InputError(path + ":" + std::to_string(f.line) + ": free[" + std::to_string(named) +
-                         "] parameter = \"" + f.parameter + "\", " + which + " " +
-                         override_number(x[named]) + " (" + point +
-                         "): the scenario refuses it: " + msg);
-      }
-      std::string all;
-      for (size_t k = c.sets.size(); k < ov.size(); ++k) all += (all.empty() ? "" : ", ") + ov[k];
-      throw InputError(path + ":" + std::to_string(cal_line) + ": " + point + " (" + all +
-                       "): the scenario refuses it: " + msg);
-    }
-  }
+  check_corners(path, cal_line, c);
 }
 
 // A [[target]] of a [lab] calibration: a macro parameter its tests measure.
