@@ -145,6 +145,56 @@ const step::Simulation& Laboratory::sample() const {
   return impl_->base;
 }
 
+namespace {
+
+// The series' macro parameters from its tests: E, nu, the peak (the unconfined test's, else
+// the first biaxial's), the tensile strengths, and the Mohr-Coulomb fit of the biaxial
+// circles (with a warning when it rests on fewer than three).
+json macro_parameters(const json& tests, const std::vector<BiaxialResult>& biax, Lab& lab) {
+  json macro = json::object();
+  const json* ucs = nullptr;
+  const json* ten = nullptr;
+  const json* bra = nullptr;
+  for (const auto& t : tests) {
+    if (t["test"] == "unconfined") ucs = &t;
+    if (t["test"] == "tension") ten = &t;
+    if (t["test"] == "brazilian") bra = &t;
+  }
+  const json* stiff =
+      ucs ? ucs : (tests.empty() || tests[0]["test"] != "biaxial" ? nullptr : &tests[0]);
+  if (stiff) {
+    for (const char* k :
+         {"young_modulus_MPa", "poisson_ratio", "peak_stress_kPa", "strain_at_peak"})
+      macro[k] = (*stiff)[k];
+    macro["stiffness_and_peak_from"] = (*stiff)["folder"];
+  }
+  if (ten) macro["tensile_strength_kPa"] = (*ten)["tensile_strength_kPa"];
+  if (bra) {
+    macro["brazilian_tensile_strength_kPa"] = (*bra)["tensile_strength_kPa"];
+    if (!ten) macro["tensile_strength_kPa"] = (*bra)["tensile_strength_kPa"];
+  }
+  std::unique_ptr<analysis::MohrCoulombFit> fit;
+  if (!biax.empty()) {
+    std::vector<analysis::MohrCircle> circles;
+    for (const auto& b : biax) circles.push_back({b.s3, b.s1});
+    try {
+      fit = std::make_unique<analysis::MohrCoulombFit>(analysis::fit_mohr_coulomb(circles));
+      macro["friction_angle_deg"] = fit->friction_angle_deg;
+      macro["cohesion_kPa"] = fit->cohesion_Pa / 1e3;
+      macro["mohr_coulomb_rms_residual_kPa"] = fit->rms_residual_Pa / 1e3;
+      macro["mohr_coulomb_circles"] = circles.size();
+      if (circles.size() < 3)
+        lab.warn("Mohr-Coulomb fit from " + std::to_string(circles.size()) +
+                 " circles: give three or more confining pressures for a meaningful fit");
+    } catch (const std::invalid_argument& e) {
+      lab.warn(std::string("no Mohr-Coulomb fit: ") + e.what());
+    }
+  }
+  return macro;
+}
+
+}  // namespace
+
 json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
                            const std::string& prefix) const {
   const spec::Scenario& sc = impl_->sc;
@@ -285,45 +335,7 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
                io::human(t["inertial_number"].get<double>()) + " above the quasi-static bound " +
                io::human(kQuasiStaticInertialNumber));
   // top-level macro parameters
-  json macro = json::object();
-  const json* ucs = nullptr;
-  const json* ten = nullptr;
-  const json* bra = nullptr;
-  for (const auto& t : tests) {
-    if (t["test"] == "unconfined") ucs = &t;
-    if (t["test"] == "tension") ten = &t;
-    if (t["test"] == "brazilian") bra = &t;
-  }
-  const json* stiff =
-      ucs ? ucs : (tests.empty() || tests[0]["test"] != "biaxial" ? nullptr : &tests[0]);
-  if (stiff) {
-    for (const char* k :
-         {"young_modulus_MPa", "poisson_ratio", "peak_stress_kPa", "strain_at_peak"})
-      macro[k] = (*stiff)[k];
-    macro["stiffness_and_peak_from"] = (*stiff)["folder"];
-  }
-  if (ten) macro["tensile_strength_kPa"] = (*ten)["tensile_strength_kPa"];
-  if (bra) {
-    macro["brazilian_tensile_strength_kPa"] = (*bra)["tensile_strength_kPa"];
-    if (!ten) macro["tensile_strength_kPa"] = (*bra)["tensile_strength_kPa"];
-  }
-  std::unique_ptr<analysis::MohrCoulombFit> fit;
-  if (!biax.empty()) {
-    std::vector<analysis::MohrCircle> circles;
-    for (const auto& b : biax) circles.push_back({b.s3, b.s1});
-    try {
-      fit = std::make_unique<analysis::MohrCoulombFit>(analysis::fit_mohr_coulomb(circles));
-      macro["friction_angle_deg"] = fit->friction_angle_deg;
-      macro["cohesion_kPa"] = fit->cohesion_Pa / 1e3;
-      macro["mohr_coulomb_rms_residual_kPa"] = fit->rms_residual_Pa / 1e3;
-      macro["mohr_coulomb_circles"] = circles.size();
-      if (circles.size() < 3)
-        lab.warn("Mohr-Coulomb fit from " + std::to_string(circles.size()) +
-                 " circles: give three or more confining pressures for a meaningful fit");
-    } catch (const std::invalid_argument& e) {
-      lab.warn(std::string("no Mohr-Coulomb fit: ") + e.what());
-    }
-  }
+  const json macro = macro_parameters(tests, biax, lab);
   json summary = {{"claydem_version", core::kVersion},
                   {"scenario", sc.file},
                   {"title", sc.title},
