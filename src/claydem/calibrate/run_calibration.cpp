@@ -207,6 +207,40 @@ struct ReleaseWorkers {
   }
 };
 
+// calibrated.toml: the calibrated material and pair as a ready [[material]] and [[pair]]
+// block, the extended terms the pair switches on included.
+std::string calibrated_toml(const spec::CalibrationSpec& spec, const spec::Scenario& cal,
+                            int64_t evaluation, double misfit, bool refined) {
+  const core::Material& m = cal.materials[spec.material];
+  std::ostringstream t;
+  t << "# Calibrated by claydem calibrate " << spec.file << " (evaluation " << evaluation
+    << ", misfit " << misfit
+    << (refined ? "; proportional parameters refined on the fresh samples' mean" : "") << ")\n"
+    << "[[material]]\nname = \"" << m.name << "\"\ndensity_kg_per_m3 = " << g17(m.density)
+    << "\nkn_N_per_m = " << g17(m.kn) << "\nks_N_per_m = " << g17(m.ks) << "\nmu = " << g17(m.mu)
+    << "\n";
+  if (spec.pair >= 0) {
+    const spec::PairSpec& p = cal.pairs[spec.pair];
+    const char* rules[] = {"none", "pfc", "law1", "law2", "law3"};
+    t << "\n[[pair]]\nmaterials = [\"" << cal.materials[p.a].name << "\", \""
+      << cal.materials[p.b].name << "\"]\nbond_rule = \"" << rules[static_cast<int>(p.rule)]
+      << "\"\nan_N_per_m = " << g17(p.an) << "\nas_N_per_m = " << g17(p.as) << "\n";
+    if (p.mu) t << "mu = " << g17(*p.mu) << "\n";
+    if (p.damping_ratio > 0.0) t << "damping_ratio = " << g17(p.damping_ratio) << "\n";
+    // the extended terms the pair switches on (contact/extended_law.h)
+    if (p.rolling_friction > 0.0)
+      t << "rolling_friction = " << g17(p.rolling_friction)
+        << "\nrolling_stiffness = " << g17(p.rolling_stiffness) << "\nrolling_contacts = \""
+        << (p.rolling_on == contact::RollingOn::kAll ? "all" : "unbonded") << "\"\n";
+    if (p.bond_range > 0.0) t << "bond_range = " << g17(p.bond_range) << "\n";
+    if (p.flat_joint_elements > 0)
+      t << "bond_model = \"flat_joint\"\nflat_joint_elements = " << p.flat_joint_elements
+        << "\nflat_joint_radius = " << g17(p.flat_joint_radius) << "\n";
+    if (p.bond_sample_diameter) t << "bond_diameter = \"sample\"\n";
+  }
+  return t.str();
+}
+
 }  // namespace
 
 std::vector<Target> lab_targets(const spec::CalibrationSpec& spec) {
@@ -501,36 +535,8 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   // calibrated.toml
   const bool refined = refinement.is_object() && refinement["adopted"].get<bool>();
   const spec::Scenario cal = apply(spec, spec.scenario, final_params);
-  {
-    const core::Material& m = cal.materials[spec.material];
-    std::ostringstream t;
-    t << "# Calibrated by claydem calibrate " << spec.file << " (evaluation " << best.index
-      << ", misfit " << best.objective
-      << (refined ? "; proportional parameters refined on the fresh samples' mean" : "") << ")\n"
-      << "[[material]]\nname = \"" << m.name << "\"\ndensity_kg_per_m3 = " << g17(m.density)
-      << "\nkn_N_per_m = " << g17(m.kn) << "\nks_N_per_m = " << g17(m.ks) << "\nmu = " << g17(m.mu)
-      << "\n";
-    if (spec.pair >= 0) {
-      const spec::PairSpec& p = cal.pairs[spec.pair];
-      const char* rules[] = {"none", "pfc", "law1", "law2", "law3"};
-      t << "\n[[pair]]\nmaterials = [\"" << cal.materials[p.a].name << "\", \""
-        << cal.materials[p.b].name << "\"]\nbond_rule = \"" << rules[static_cast<int>(p.rule)]
-        << "\"\nan_N_per_m = " << g17(p.an) << "\nas_N_per_m = " << g17(p.as) << "\n";
-      if (p.mu) t << "mu = " << g17(*p.mu) << "\n";
-      if (p.damping_ratio > 0.0) t << "damping_ratio = " << g17(p.damping_ratio) << "\n";
-      // the extended terms the pair switches on (contact/extended_law.h)
-      if (p.rolling_friction > 0.0)
-        t << "rolling_friction = " << g17(p.rolling_friction)
-          << "\nrolling_stiffness = " << g17(p.rolling_stiffness) << "\nrolling_contacts = \""
-          << (p.rolling_on == contact::RollingOn::kAll ? "all" : "unbonded") << "\"\n";
-      if (p.bond_range > 0.0) t << "bond_range = " << g17(p.bond_range) << "\n";
-      if (p.flat_joint_elements > 0)
-        t << "bond_model = \"flat_joint\"\nflat_joint_elements = " << p.flat_joint_elements
-          << "\nflat_joint_radius = " << g17(p.flat_joint_radius) << "\n";
-      if (p.bond_sample_diameter) t << "bond_diameter = \"sample\"\n";
-    }
-    io::write_file_atomic(dir.path("calibrated.toml"), t.str());
-  }
+  io::write_file_atomic(dir.path("calibrated.toml"),
+                        calibrated_toml(spec, cal, best.index, best.objective, refined));
   // summary, report
   json jt = json::array();
   std::ostringstream rep;
