@@ -11,7 +11,7 @@ namespace claydem::calibrate {
 
 namespace {
 Ranks g_ranks;
-bool g_started = false;
+[[maybe_unused]] bool g_started = false;  // (used with MPI only)
 }  // namespace
 
 const Ranks& ranks() {
