@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "claydem/io/number_text.h"
 #include "claydem/spec/input_error.h"
 
 namespace claydem::io {
@@ -38,14 +39,7 @@ spec::ReferenceCurve read_reference_curve(const std::string& path, const std::st
     for (int k = 0; k < 2; ++k) {
       if (!std::getline(ss, f[k], ','))
         bad("expected two numbers, displacement (m) and load (kN/m2): '" + line + "'");
-      size_t used = 0;
-      try {
-        v[k] = std::stod(f[k], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || f[k].find_first_not_of(" \t", used) != std::string::npos ||
-          !std::isfinite(v[k]))
+      if (!parse_finite(f[k], v[k]))
         bad(std::string(k == 0 ? "displacement" : "load") + " = '" + f[k] +
             "' is not a finite number");
     }

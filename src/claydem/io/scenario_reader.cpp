@@ -14,6 +14,7 @@
 #include "claydem/generate/lattice.h"
 #include "claydem/io/cover_reader.h"
 #include "claydem/io/keys.h"
+#include "claydem/io/number_text.h"
 #include "claydem/io/reference_curve.h"
 #include "claydem/io/scenario_checks.h"
 #include "claydem/io/toml_section.h"
@@ -95,14 +96,7 @@ void read_csv(Scenario& sc, Section& s, const std::string& rel, const std::strin
     if (std::getline(ss, extra, ',')) bad("more than 4 fields: '" + line + "'");
     double v[3];
     for (int k = 0; k < 3; ++k) {
-      size_t used = 0;
-      try {
-        v[k] = std::stod(f[k], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || f[k].find_first_not_of(" \t", used) != std::string::npos ||
-          !std::isfinite(v[k]))
+      if (!parse_finite(f[k], v[k]))
         bad(std::string("field ") + "xyr"[k] + " = '" + f[k] + "' is not a finite number");
     }
     for (int k = 0; k < 2; ++k)
