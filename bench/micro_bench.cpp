@@ -195,11 +195,11 @@ void BM_PairKernel(benchmark::State& st) {
   auto pb = warmed_p3();
   auto& s = pb.sim;
   contact::PairLaw& L = s.law(0, 0);
-  if (variant == 2) L.rolling_mu = 0.1;
+  if (variant == 2) L.rolling.friction = 0.1;
   if (variant >= 3) {
     L.rule = contact::BondRule::kPfc;
     L.an = L.as = 1e12;  // (the bed does not break within the benchmark)
-    if (variant == 4) L.fj_elements = 4;
+    if (variant == 4) L.flat_joint.elements = 4;
     s.install_bonds(0, 0, 0.0);
   }
   s.run(20);  // the extended rows sized and filled by the engine's own pass

@@ -92,7 +92,7 @@ TEST(BondLaw, Law3PlateauSumBondKept) {
 
 TEST(BondLaw, TensileNormalForceLowersSumLimitNeverBelowZero) {
   // law3 at a tensile normal force: limit Cs + mu Fn, clipped at zero.
-  contact::PairLaw L{1e7, 1e7, 0.5, BondRule::kLaw3, 1e9, 100.0 / 0.01, 0.0};
+  contact::PairLaw L{{1e7, 1e7, 0.5, BondRule::kLaw3, 1e9, 100.0 / 0.01, 0.0}, {}};
   double fs = 0.0;
   uint8_t flags = contact::kBonded;
   contact::apply_law(L, -50.0 / 1e7, 0.0, 1.0, 1.0, 1.0, 0.01, fs, flags);  // Fn = -50
@@ -103,7 +103,7 @@ TEST(BondLaw, TensileNormalForceLowersSumLimitNeverBelowZero) {
 }
 
 TEST(BondLaw, UnbondedContactHasNoTension) {
-  contact::PairLaw L{1e7, 1e7, 0.5, BondRule::kPfc, 1e5, 1e5, 0.0};
+  contact::PairLaw L{{1e7, 1e7, 0.5, BondRule::kPfc, 1e5, 1e5, 0.0}, {}};
   double fs = 3.0;
   uint8_t flags = 0;
   const auto res = contact::apply_law(L, -1e-6, 0.0, 0.0, 1e-5, 1.0, 0.01, fs, flags);

@@ -96,7 +96,7 @@ TEST(CalibrationReader, TheTable1ClayFileReadsWithItsSamplesAndStructure) {
   EXPECT_EQ(m["young_modulus_MPa"], "kn");
   EXPECT_EQ(m["tensile_strength_kPa"], "an");
   EXPECT_EQ(m["peak_stress_kPa"], "mu");
-  c.scenario.pairs[c.pair].rolling_friction = 0.0;  // point bonds: Rc is not mu's
+  c.scenario.pairs[c.pair].terms.rolling.friction = 0.0;  // point bonds: Rc is not mu's
   m = proportional(claydem::calibrate::lab_targets(c));
   EXPECT_EQ(m["peak_stress_kPa"], "");
   EXPECT_EQ(m["young_modulus_MPa"], "kn");

@@ -25,9 +25,9 @@ contact::PairLaw rolling_law(double mu_r, contact::RollingOn on = contact::Rolli
   L.kn = 1e7;
   L.ks = 1e7;
   L.mu = 0.5;
-  L.rolling_mu = mu_r;
-  L.rolling_stiffness = 1.0;
-  L.rolling_on = on;
+  L.rolling.friction = mu_r;
+  L.rolling.stiffness = 1.0;
+  L.rolling.contacts = on;
   return L;
 }
 
@@ -99,14 +99,14 @@ contact::PairLaw flat_joint_law(int n, BondRule rule = BondRule::kPfc) {
   L.rule = rule;
   L.an = 1e5;
   L.as = 4e5;
-  L.fj_elements = n;
-  L.fj_radius = 1.0;
+  L.flat_joint.elements = n;
+  L.flat_joint.radius = 1.0;
   return L;
 }
 
 void bond_flat_joint(const contact::PairLaw& L, double* row) {
   for (int q = 0; q < kStride; ++q) row[q] = 0.0;
-  contact::set_ext_mask(row, ((1u << L.fj_elements) - 1u) | contact::kFjActive);
+  contact::set_ext_mask(row, ((1u << L.flat_joint.elements) - 1u) | contact::kFjActive);
 }
 
 // Pure relative rotation at zero mean opening: each element's opening theta s_e; the
@@ -128,7 +128,7 @@ TEST(FlatJoint, OpensElementByElementUnderAGrowingMoment) {
   for (int k = 1; k <= 20000; ++k) {
     const double theta = domega * dt * k;
     const contact::ExtResult res =
-        contact::flat_joint(L, 0.0, 0.0, 0.0, domega, dt, 1.0, r, r, fs, flags, row, mom);
+        L.flat_joint.step(L, 0.0, 0.0, 0.0, domega, dt, 1.0, r, r, fs, flags, row, mom);
     double expected = 0.0;
     for (int e = 0; e < n; ++e) {
       const double s = contact::fj_position(h, n, e);
@@ -159,7 +159,7 @@ TEST(FlatJoint, RotationalStiffnessMatchesTheClosedForm) {
     double fs = 0.0, mom = 0.0;
     uint8_t flags = contact::kBonded;
     const contact::ExtResult res =
-        contact::flat_joint(L, 1e-6, 0.0, 0.0, domega, dt, 1.0, r, r, fs, flags, row, mom);
+        L.flat_joint.step(L, 1e-6, 0.0, 0.0, domega, dt, 1.0, r, r, fs, flags, row, mom);
     double sum_s2 = 0.0;
     for (int e = 0; e < n; ++e) sum_s2 += std::pow(contact::fj_position(h, n, e), 2);
     const double theta = domega * dt;
@@ -182,10 +182,10 @@ TEST(FlatJoint, UniformTensionBreaksLikeThePointBond) {
   uint8_t flags = contact::kBonded | contact::kWasBonded;
   const double below = -0.999 * cn / L.kn, above = -1.001 * cn / L.kn;
   contact::ExtResult res =
-      contact::flat_joint(L, below, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row, mom);
+      L.flat_joint.step(L, below, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row, mom);
   EXPECT_NEAR(res.law.fn_elastic, -0.999 * cn, 1e-9 * cn);
   EXPECT_TRUE(flags & contact::kBonded);
-  res = contact::flat_joint(L, above, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row, mom);
+  res = L.flat_joint.step(L, above, 0.0, 0.0, 0.0, 1e-6, 1.0, r, r, fs, flags, row, mom);
   EXPECT_FALSE(flags & contact::kBonded);
   EXPECT_TRUE(flags & contact::kEventTensile);
   EXPECT_NEAR(res.law.released, 0.5 * std::pow(1.001 * cn, 2) / L.kn, 1e-9 * cn * cn / L.kn);
@@ -204,21 +204,21 @@ TEST(FlatJoint, SwappedRowGivesTheMirroredContact) {
   double fa = 0.0, fb = 0.0, ma = 0.0, mb = 0.0;
   uint8_t ga = contact::kBonded, gb = contact::kBonded;
   for (int k = 0; k < 300; ++k)  // damage one side, shear it
-    contact::flat_joint(L, -2e-5, 0.0, 0.2, 3.0, 1e-5, 1.0, r, r, fa, ga, a, ma);
+    L.flat_joint.step(L, -2e-5, 0.0, 0.2, 3.0, 1e-5, 1.0, r, r, fa, ga, a, ma);
   std::copy(a, a + static_cast<int>(kStride), b);
   mb = ma;
-  contact::swap_ext_row(b, L.fj_elements, mb);
+  contact::swap_ext_row(b, L.flat_joint.elements, mb);
   EXPECT_EQ(mb, -ma);
   fb = fa;
   gb = ga;
   for (int k = 0; k < 50; ++k) {
-    const auto ra = contact::flat_joint(L, -2e-5, 0.0, 0.2, 2.0, 1e-5, 1.0, r, r, fa, ga, a, ma);
-    const auto rb = contact::flat_joint(L, -2e-5, 0.0, 0.2, -2.0, 1e-5, 1.0, r, r, fb, gb, b, mb);
+    const auto ra = L.flat_joint.step(L, -2e-5, 0.0, 0.2, 2.0, 1e-5, 1.0, r, r, fa, ga, a, ma);
+    const auto rb = L.flat_joint.step(L, -2e-5, 0.0, 0.2, -2.0, 1e-5, 1.0, r, r, fb, gb, b, mb);
     EXPECT_NEAR(ra.moment, -rb.moment, 1e-12 * (1.0 + std::abs(ra.moment)));
     EXPECT_NEAR(fa, fb, 1e-9 * (1.0 + std::abs(fa)));
     EXPECT_EQ(ga, gb);
   }
-  contact::swap_ext_row(b, L.fj_elements, mb);
+  contact::swap_ext_row(b, L.flat_joint.elements, mb);
   for (int q = 0; q < kStride; ++q) EXPECT_NEAR(a[q], b[q], 1e-9 * (1.0 + std::abs(a[q])));
   EXPECT_NEAR(ma, mb, 1e-12 * (1.0 + std::abs(ma)));
 }
@@ -233,7 +233,7 @@ TEST(BondRange, BondsOnAHexLatticeAgainstTheRange) {
     contact::PairLaw& L = s.law(0, 0);
     L.rule = BondRule::kPfc;
     L.an = L.as = 1e5;
-    L.bond_range = range;
+    L.bond_range.factor = range;
     const double r = 0.005;
     const int nx = 30, ny = 30;
     for (const auto& d : generate::hex_block({0.0, 0.0}, nx, ny, r))
@@ -271,7 +271,7 @@ TEST(BondDiameter, SampleReadingUsesTheSmallestDiscOfTheSample) {
     L.rule = BondRule::kPfc;
     L.an = 1e5;
     L.as = 1e9;
-    L.bond_sample_diameter = sample;
+    L.bond_diameter.sample = sample;
     s.particles.add_disc(0.0, 0.0, 0.01, 2000.0, 0);
     s.particles.add_disc(0.02, 0.0, 0.01, 2000.0, 0);
     s.particles.add_disc(1.0, 0.0, 0.004, 2000.0, 0);  // the sample's smallest disc, apart
@@ -279,7 +279,7 @@ TEST(BondDiameter, SampleReadingUsesTheSmallestDiscOfTheSample) {
     ASSERT_EQ(s.install_bonds(0, 0, 0.0), 1);
     // laws installed again after the bonds (as the laboratory does for each test) lose
     // the radius; the next step finds it again
-    s.law(0, 0).bond_radius = 0.0;
+    s.law(0, 0).bond_diameter.radius = 0.0;
     // pull the pair apart slowly; the force at failure is the strength
     s.particles.vx[0] = -1e-3;
     s.particles.vx[1] = 1e-3;
@@ -305,9 +305,9 @@ step::Simulation extended_box(double mu_r, int fj, double range, int nx = 16, in
   L.rule = BondRule::kLaw2;
   L.an = 2e4;
   L.as = 4e4;
-  L.rolling_mu = mu_r;
-  L.fj_elements = fj;
-  L.bond_range = range;
+  L.rolling.friction = mu_r;
+  L.flat_joint.elements = fj;
+  L.bond_range.factor = range;
   const double r = 0.005;
   auto discs = generate::hex_block({0.0, 0.0}, nx, ny, r, jitter, 11);
   for (const auto& d : discs) s.particles.add_disc(d.centre.x, d.centre.y, d.r, 2000.0, 0);
@@ -427,8 +427,8 @@ TEST(ExtendedDeterminism, RollingVectorKernelGivesTheScalarBits) {
         L.rule = BondRule::kLaw1;
         L.an = 2e4;
         L.as = 2e4;
-        L.rolling_mu = 0.2;
-        L.rolling_on = contact::RollingOn::kUnbonded;
+        L.rolling.friction = 0.2;
+        L.rolling.contacts = contact::RollingOn::kUnbonded;
         for (size_t k = 0; k < s.particles.size(); k += 3) s.particles.material[k] = 1;
         s.rebuild();
         s.install_bonds(0, 0, 0.03 * 0.005);

@@ -157,13 +157,13 @@ bond_diameter = "sample"
 )";
   const auto sim = lab::build_simulation(io::read_scenario_text(text, "t.toml"));
   const auto& L = sim.law(0, 0);
-  EXPECT_DOUBLE_EQ(L.rolling_mu, 0.4);
-  EXPECT_DOUBLE_EQ(L.rolling_stiffness, 3.0);
-  EXPECT_EQ(L.rolling_on, contact::RollingOn::kUnbonded);
-  EXPECT_DOUBLE_EQ(L.bond_range, 0.5);
-  EXPECT_EQ(L.fj_elements, 6);
-  EXPECT_DOUBLE_EQ(L.fj_radius, 1.5);
-  EXPECT_TRUE(L.bond_sample_diameter);
+  EXPECT_DOUBLE_EQ(L.rolling.friction, 0.4);
+  EXPECT_DOUBLE_EQ(L.rolling.stiffness, 3.0);
+  EXPECT_EQ(L.rolling.contacts, contact::RollingOn::kUnbonded);
+  EXPECT_DOUBLE_EQ(L.bond_range.factor, 0.5);
+  EXPECT_EQ(L.flat_joint.elements, 6);
+  EXPECT_DOUBLE_EQ(L.flat_joint.radius, 1.5);
+  EXPECT_TRUE(L.bond_diameter.sample);
   EXPECT_TRUE(L.extended());
   EXPECT_FALSE(sim.law(0, 1).extended());  // the other pairs keep the paper's law
 }

@@ -22,6 +22,7 @@
 #include "claydem/calibrate/calibration_plots.h"
 #include "claydem/calibrate/calibrator.h"
 #include "claydem/calibrate/scenario_calibration.h"
+#include "claydem/contact/term_params.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/laboratory.h"
@@ -57,14 +58,8 @@ spec::Scenario apply(const spec::CalibrationSpec& spec, const spec::Scenario& ba
       s.pairs[spec.pair].an = v;
     } else if (p == "as") {
       s.pairs[spec.pair].as = v;
-    } else if (p == "rolling_friction") {
-      s.pairs[spec.pair].rolling_friction = v;
-    } else if (p == "rolling_stiffness") {
-      s.pairs[spec.pair].rolling_stiffness = v;
-    } else if (p == "bond_range") {
-      s.pairs[spec.pair].bond_range = v;
-    } else if (p == "flat_joint_radius") {
-      s.pairs[spec.pair].flat_joint_radius = v;
+    } else {  // a law term's parameter (the reader allows only those)
+      contact::set_term_param(s.pairs[spec.pair].terms, p, v);
     }
   }
   return s;
@@ -78,11 +73,7 @@ double start_value(const spec::CalibrationSpec& spec, const std::string& p) {
   if (p == "mu") return pr && pr->mu ? *pr->mu : m.mu;
   if (p == "an") return pr ? pr->an : 0.0;
   if (p == "as") return pr ? pr->as : 0.0;
-  if (p == "rolling_friction") return pr ? pr->rolling_friction : 0.0;
-  if (p == "rolling_stiffness") return pr ? pr->rolling_stiffness : 0.0;
-  if (p == "bond_range") return pr ? pr->bond_range : 0.0;
-  if (p == "flat_joint_radius") return pr ? pr->flat_joint_radius : 0.0;
-  return 0.0;
+  return pr ? contact::term_param(pr->terms, p).value_or(0.0) : 0.0;
 }
 
 Figures figures_of(const json& s, const std::vector<Target>& targets) {
@@ -227,16 +218,20 @@ std::string calibrated_toml(const spec::CalibrationSpec& spec, const spec::Scena
       << "\"\nan_N_per_m = " << g17(p.an) << "\nas_N_per_m = " << g17(p.as) << "\n";
     if (p.mu) t << "mu = " << g17(*p.mu) << "\n";
     if (p.damping_ratio > 0.0) t << "damping_ratio = " << g17(p.damping_ratio) << "\n";
-    // the extended terms the pair switches on (contact/extended_law.h)
-    if (p.rolling_friction > 0.0)
-      t << "rolling_friction = " << g17(p.rolling_friction)
-        << "\nrolling_stiffness = " << g17(p.rolling_stiffness) << "\nrolling_contacts = \""
-        << (p.rolling_on == contact::RollingOn::kAll ? "all" : "unbonded") << "\"\n";
-    if (p.bond_range > 0.0) t << "bond_range = " << g17(p.bond_range) << "\n";
-    if (p.flat_joint_elements > 0)
-      t << "bond_model = \"flat_joint\"\nflat_joint_elements = " << p.flat_joint_elements
-        << "\nflat_joint_radius = " << g17(p.flat_joint_radius) << "\n";
-    if (p.bond_sample_diameter) t << "bond_diameter = \"sample\"\n";
+    // the terms the pair switches on, every key each declares (contact/law_term.h)
+    contact::for_each_term(p.terms, [&](const auto& term) {
+      if (!term.active()) return;
+      for (const auto& k : term.params()) {
+        const double v = k.get(term);
+        t << k.key << " = ";
+        if (k.kind == contact::ParamKind::kChoice)
+          t << '"' << k.choices[static_cast<size_t>(v)] << "\"\n";
+        else if (k.kind == contact::ParamKind::kInteger)
+          t << static_cast<int64_t>(v) << "\n";
+        else
+          t << g17(v) << "\n";
+      }
+    });
   }
   return t.str();
 }
@@ -264,16 +259,19 @@ std::vector<Target> lab_targets(const spec::CalibrationSpec& spec) {
     }
     targets.push_back(x);
   }
-  // With rolling resistance on the calibrated pair, the rotations held, the contact
-  // friction sets Rc / Rt (docs/calibration.md, "How far each term moves Rc / Rt"): Rc is
-  // steered by mu, to first order as a proportion (the secant of the structure rounds
-  // corrects it), unless the friction angle already is.
-  bool mu_taken = false;
-  for (const auto& t : targets) mu_taken = mu_taken || t.proportional_to == "mu";
-  if (is_free("mu") && !mu_taken && spec.pair >= 0 &&
-      spec.scenario.pairs[spec.pair].rolling_friction > 0.0)
-    for (auto& t : targets)
-      if (t.name == "peak_stress_kPa") t.proportional_to = "mu";
+  // An active term of the calibrated pair may steer a target by a parameter (law_term.h's
+  // SteeredTarget: the secant of the structure rounds corrects the first-order proportion),
+  // unless that parameter steers a target already.
+  if (spec.pair >= 0)
+    for (const contact::SteeredTarget& st :
+         contact::steered_targets(spec.scenario.pairs[spec.pair].terms)) {
+      const std::string par(st.parameter);
+      bool taken = false;
+      for (const auto& t : targets) taken = taken || t.proportional_to == par;
+      if (is_free(par) && !taken)
+        for (auto& t : targets)
+          if (t.name == st.target) t.proportional_to = par;
+    }
   return targets;
 }
 

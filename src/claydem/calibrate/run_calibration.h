@@ -34,8 +34,8 @@ struct CalibrationOptions {
 
 // The targets of a [lab] calibration with the structure the calibrator exploits: E
 // proportional to kn (ks following at its ratio), the tensile strengths to a_n, tan(phi)
-// to mu; with rolling resistance on the calibrated pair, Rc to mu (the contact friction
-// sets Rc / Rt once the rotations are held), unless the friction angle claims mu.
+// to mu; and the targets the calibrated pair's active terms steer (contact/law_term.h's
+// SteeredTarget), unless another target claims their parameter.
 std::vector<Target> lab_targets(const spec::CalibrationSpec& spec);
 
 lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt);

@@ -35,10 +35,9 @@ struct ContactList {
   // materials (else empty): derived from the pairs and the particles' materials at each
   // neighbour rebuild (Simulation::refresh_pair_laws), not part of the history.
   std::vector<uint16_t> law;
-  // The extended laws' per-contact state (contact/extended_law.h: rolling moment, a bond's
-  // rest overlap, the flat joint's rotation and elements), ext_stride doubles a contact;
+  // The law terms' per-contact state (contact/term_row.h), ext_stride doubles a contact;
   // stride 0 and no rows where no law of the model is extended. History, carried like fs.
-  // With rows, each contact's moment too (extended_law.h: on i, -moment on j).
+  // With rows, each contact's moment too (on i, -moment on j).
   int32_t ext_stride = 0;
   std::vector<double> ext, moment;
 

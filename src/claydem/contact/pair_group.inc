@@ -7,21 +7,41 @@
 //   the flags load_flags store_flags has_bits seli ior iand,
 //   the loads First first_members load_first loadj load_masks read_laws,
 //   and the outputs store_forces add_lanes.
-// Every lane does the IEEE operations of apply_law() (laws.h) in the same order, every
-// branch a mask; sums are added in pair order (see pair_kernel.h).
+// Every lane does the IEEE operations of apply_law() (linear_law.h) in the same order,
+// every branch a mask; sums are added in pair order (see pair_kernel.h).
+
+// What the lane term (laws.h's LaneTerm) sees of kLanes contacts after the linear law,
+// and what it gives back: its slip and released energy, the contacts' moments (on i) and
+// the torques on i and j (in: the linear law's).
+struct TermLanesIn {
+  V ri, rj, kn, an, rmin, fn_elastic, wi, wj;
+  VI flags;  // after the linear law
+  M live;
+  double dt;
+  V moment;  // the contacts' moments at the last step
+};
+struct TermLanesOut {
+  V slip, released, moment, ti, tj;
+};
+// The lane term's lane kernel: Lanes<LaneTerm>, defined by its header's lane part.
+template <class Term>
+struct Lanes;
+#define CLAYDEM_TERM_LANES
+#include CLAYDEM_LANE_TERM_HEADER
+#undef CLAYDEM_TERM_LANES
 
 // The laws of a one-material model, loaded once per block.
 struct OneLaw {
   V kn, ks, mu, an, as, beta;
   M max_form, breaks;
-  V roll_mu, roll_k;  // rolling resistance (kRoll)
-  M roll_all;
+  Lanes<LaneTerm> term;  // (kTerm)
 };
 
 // kLanes live-or-open pairs k.. whose geometry is computed: the law, the history and the
 // force records. kBonds: some lane is bonded (else every bond branch is left out);
-// kOneLaw: the model has one material; kBeta: some law has viscous damping.
-template <bool kBonds, bool kOneLaw, bool kBeta, bool kRoll>
+// kOneLaw: the model has one material; kBeta: some law has viscous damping; kTerm: some
+// law has the lane term.
+template <bool kBonds, bool kOneLaw, bool kBeta, bool kTerm>
 CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, const First& fi, V dx,
                             V dy, V d2, V rsum, V ri, V rj, VI fl, M bonded, M live, V m_row,
                             double& slip, double& visc, double& released, int64_t& events) {
@@ -41,16 +61,14 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
   const V rvy = add(sub(vyj, vyi), mul(spin, ty));
   const V closing = neg(add(mul(rvx, nx), mul(rvy, ny)));
   const V vs = add(mul(rvx, tx), mul(rvy, ty));
-  // the pair laws, per lane; the rolling spring's parameters too (kRoll; 0 where a lane's
-  // law has none)
+  // the pair laws, per lane; the lane term's parameters too (kTerm)
   V kn, ks, mu, an = zero, as = zero, beta;
   M max_form = mask_of(false), breaks = mask_of(false);
-  V roll_mu = zero, roll_k = zero;
-  M roll_all = mask_of(false);
+  Lanes<LaneTerm> term;
   if constexpr (kOneLaw) {
     kn = L1.kn, ks = L1.ks, mu = L1.mu, an = L1.an, as = L1.as, beta = L1.beta;
     max_form = L1.max_form, breaks = L1.breaks;
-    if constexpr (kRoll) roll_mu = L1.roll_mu, roll_k = L1.roll_k, roll_all = L1.roll_all;
+    if constexpr (kTerm) term = L1.term;
   } else {
     alignas(64) int32_t law[kLanes];
     const LawColumns& col = *a.columns;
@@ -79,11 +97,7 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
         breaks = load_masks(col.breaks.data(), law);
       }
     }
-    if constexpr (kRoll) {
-      roll_mu = loadj(col.rolling_mu.data(), law);
-      roll_k = loadj(col.rolling_k.data(), law);
-      roll_all = load_masks(col.roll_all.data(), law);
-    }
+    if constexpr (kTerm) term = Lanes<LaneTerm>::gather(col.lane_term, law);
   }
   const V rmin = vmin(rj, ri);  // std::min(ri, rj): rj < ri ? rj : ri
   // apply_law, every branch a mask
@@ -167,41 +181,17 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
     fl_out = seli(m_tensile, ior(iand(fl, ~int64_t{kBonded | kTouching}), kEventTensile), fl_out);
   fl_out = seli(bor(m_open, dead), iand(fl, ~int64_t{kTouching}), fl_out);
   events += count(band(has_bits(fl_out, kEventTensile | kEventShear), live));
-  // the rolling spring (extended_law.h's apply_extended, every branch a mask)
-  V roll_slip = zero, roll_rel = zero, m_out = m_row;
-  if constexpr (kRoll) {
-    const M has_roll = gt(roll_mu, zero);
-    const M bonded_now = has_bits(fl_out, kBonded);
-    const M on = band(band(has_roll, has_bits(fl_out, kTouching | kBonded)),
-                      bor(roll_all, mnot(bonded_now)));
-    const V rroll = dvd(mul(ri, rj), add(ri, rj));
-    const V kr = mul(mul(mul(roll_k, kn), rroll), rroll);
-    const M spring = band(on, gt(kr, zero));
-    const V domega = sub(wj, wi);
-    const V m0 = m_row;
-    const V m1 = add(m0, mul(mul(kr, domega), splat(a.dt)));
-    const V hold = add(fn_el, sel(bonded_now, mul(an, rmin), zero));
-    const V limit = mul(mul(roll_mu, rroll), sel(lt(hold, zero), zero, hold));
-    const M over = band(spring, gt(vabs(m1), limit));
-    const M m0_nonzero = mnot(band(le(m0, zero), le(neg(m0), zero)));
-    V m_new = sel(spring, m1, sel(m0_nonzero, zero, m0));
-    if (any(over)) {
-      const V held = mul(sel(lt(m1, zero), mone, one), limit);
-      const V w =
-          dvd(sub(sub(mul(m0, m1), mul(mul(half, m0), m0)), mul(mul(half, held), held)), kr);
-      roll_slip = sel(over, w, zero);
-      m_new = sel(over, held, m_new);
-    }
-    // a spring lost with its contact or its bond's start: released
-    const M lost = andnot(spring, band(has_roll, m0_nonzero));
-    if (any(lost)) {
-      const V rel = add(dvd(mul(mul(half, m0), m0), kr), mul(mul(m0, domega), splat(a.dt)));
-      roll_rel = sel(band(lost, gt(kr, zero)), rel, zero);
-    }
-    m_out = sel(band(live, has_roll), m_new, m_row);
-    ti_l = sel(has_roll, add(ti_l, m_out), ti_l);
-    tj_l = sel(has_roll, sub(tj_l, m_out), tj_l);
-    storeu(a.moment + k, m_out);
+  // the lane term (its moment_step, every branch a mask)
+  V term_slip = zero, term_rel = zero;
+  if constexpr (kTerm) {
+    const TermLanesIn in{ri, rj, kn, an, rmin, fn_el, wi, wj, fl_out, live, a.dt, m_row};
+    TermLanesOut out{zero, zero, m_row, ti_l, tj_l};
+    term.apply(in, out);
+    term_slip = out.slip;
+    term_rel = out.released;
+    ti_l = out.ti;
+    tj_l = out.tj;
+    storeu(a.moment + k, out.moment);
   }
   const V ti = sel(dead, zero, ti_l);
   const V tj = sel(dead, zero, tj_l);
@@ -211,10 +201,10 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
   store_flags(a.flags + k, fl_out);
   store_forces(a.force + k, fx, fy, ti, tj);
   // the block's sums, in pair order
-  if constexpr (kRoll) {
-    add_lanes(slip, add(sel(nothing, zero, slip2), roll_slip));
+  if constexpr (kTerm) {
+    add_lanes(slip, add(sel(nothing, zero, slip2), term_slip));
     if constexpr (kBeta) add_lanes(visc, sel(nothing, zero, vwork));
-    add_lanes(released, add(rel_out, roll_rel));
+    add_lanes(released, add(rel_out, term_rel));
   } else {
     add_lanes(slip, sel(nothing, zero, slip2));
     if constexpr (kBeta) add_lanes(visc, sel(nothing, zero, vwork));
@@ -224,7 +214,7 @@ CLAYDEM_SIMD void law_group(const PairArgs& a, const OneLaw& L1, int64_t k, cons
 
 // Pairs [lo, end) kLanes at a time, end the last multiple of kLanes from lo not past hi;
 // returns end.
-template <bool kOneLaw, bool kBeta, bool kRoll>
+template <bool kOneLaw, bool kBeta, bool kTerm>
 CLAYDEM_SIMD_OUTER int64_t pair_groups(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
   OneLaw L1;
   const PairLaw& L0 = a.laws[0];
@@ -234,11 +224,9 @@ CLAYDEM_SIMD_OUTER int64_t pair_groups(const PairArgs& a, int64_t lo, int64_t hi
   L1.an = splat(L0.an);
   L1.as = splat(L0.as);
   L1.beta = splat(L0.beta);
-  L1.max_form = mask_of(L0.rule == BondRule::kPfc || L0.rule == BondRule::kLaw2);
-  L1.breaks = mask_of(L0.rule == BondRule::kPfc || L0.rule == BondRule::kLaw1);
-  L1.roll_mu = splat(L0.rolling_mu);
-  L1.roll_k = splat(L0.rolling_stiffness);
-  L1.roll_all = mask_of(L0.rolling_on == RollingOn::kAll);
+  L1.max_form = mask_of(L0.max_form());
+  L1.breaks = mask_of(L0.breaks_in_shear());
+  L1.term = Lanes<LaneTerm>::one(L0.lane_term());
   double slip = s.slip, visc = s.visc, released = s.released;
   int64_t live_n = 0, events = 0;
   int64_t k = lo;
@@ -254,9 +242,9 @@ CLAYDEM_SIMD_OUTER int64_t pair_groups(const PairArgs& a, int64_t lo, int64_t hi
     const VI fl = load_flags(a.flags + k);
     const M bonded = has_bits(fl, kBonded);
     M live = bor(bonded, lt(d2, mul(rsum, rsum)));
-    // a rolling spring still loaded keeps its pair live (to be released)
+    // a moment still loaded keeps its pair live (to be released)
     V m_row = vzero();
-    if constexpr (kRoll) {
+    if constexpr (kTerm) {
       m_row = loadu(a.moment + k);
       live = bor(live, mnot(band(le(m_row, vzero()), le(neg(m_row), vzero()))));
     }
@@ -269,10 +257,10 @@ CLAYDEM_SIMD_OUTER int64_t pair_groups(const PairArgs& a, int64_t lo, int64_t hi
     }
     live_n += count(live);
     if (any(bonded))
-      law_group<true, kOneLaw, kBeta, kRoll>(a, L1, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded,
+      law_group<true, kOneLaw, kBeta, kTerm>(a, L1, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded,
                                              live, m_row, slip, visc, released, events);
     else
-      law_group<false, kOneLaw, kBeta, kRoll>(a, L1, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded,
+      law_group<false, kOneLaw, kBeta, kTerm>(a, L1, k, fi, dx, dy, d2, rsum, ri, rj, fl, bonded,
                                               live, m_row, slip, visc, released, events);
   }
   s.slip = slip;

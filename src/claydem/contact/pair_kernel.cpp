@@ -29,19 +29,13 @@ void LawColumns::assign(const std::vector<PairLaw>& laws) {
   breaks.resize(n);
   any_beta = false;
   any_extended = false;
-  rolling_only = true;
-  rolling_mu.resize(n);
-  rolling_k.resize(n);
-  roll_all.resize(n);
+  lane_term_only = true;
+  lane_term.resize(n);
   for (size_t k = 0; k < n; ++k) {
     const PairLaw& L = laws[k];
     any_extended |= L.extended();
-    if (L.extended())
-      rolling_only &= L.rolling_mu > 0.0 && L.fj_elements == 0 && L.bond_range == 0.0 &&
-                      L.bond_radius == 0.0 && !L.bond_sample_diameter;
-    rolling_mu[k] = L.rolling_mu;
-    rolling_k[k] = L.rolling_stiffness;
-    roll_all[k] = L.rolling_on == RollingOn::kAll ? ~uint64_t{0} : 0;
+    if (L.extended()) lane_term_only &= L.lane_term_only();
+    lane_term.set(k, L.lane_term());
     kn[k] = L.kn;
     ks[k] = L.ks;
     mu[k] = L.mu;
@@ -49,8 +43,8 @@ void LawColumns::assign(const std::vector<PairLaw>& laws) {
     as[k] = L.as;
     beta[k] = L.beta;
     any_beta |= L.beta > 0.0;
-    max_form[k] = (L.rule == BondRule::kPfc || L.rule == BondRule::kLaw2) ? ~uint64_t{0} : 0;
-    breaks[k] = (L.rule == BondRule::kPfc || L.rule == BondRule::kLaw1) ? ~uint64_t{0} : 0;
+    max_form[k] = L.max_form() ? ~uint64_t{0} : 0;
+    breaks[k] = L.breaks_in_shear() ? ~uint64_t{0} : 0;
   }
 }
 
@@ -591,34 +585,34 @@ bool cpu_has_avx512() {
   return has;
 }
 
-template <int kLanes, bool kRoll>
+template <int kLanes, bool kTerm>
 int64_t groups_of(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
   const bool beta = a.columns->any_beta, one = a.nm == 1;
   if constexpr (kLanes == 8) {
     if (one)
-      return beta ? w8::pair_groups<true, true, kRoll>(a, lo, hi, s)
-                  : w8::pair_groups<true, false, kRoll>(a, lo, hi, s);
-    return beta ? w8::pair_groups<false, true, kRoll>(a, lo, hi, s)
-                : w8::pair_groups<false, false, kRoll>(a, lo, hi, s);
+      return beta ? w8::pair_groups<true, true, kTerm>(a, lo, hi, s)
+                  : w8::pair_groups<true, false, kTerm>(a, lo, hi, s);
+    return beta ? w8::pair_groups<false, true, kTerm>(a, lo, hi, s)
+                : w8::pair_groups<false, false, kTerm>(a, lo, hi, s);
   } else {
     if (one)
-      return beta ? w4::pair_groups<true, true, kRoll>(a, lo, hi, s)
-                  : w4::pair_groups<true, false, kRoll>(a, lo, hi, s);
-    return beta ? w4::pair_groups<false, true, kRoll>(a, lo, hi, s)
-                : w4::pair_groups<false, false, kRoll>(a, lo, hi, s);
+      return beta ? w4::pair_groups<true, true, kTerm>(a, lo, hi, s)
+                  : w4::pair_groups<true, false, kTerm>(a, lo, hi, s);
+    return beta ? w4::pair_groups<false, true, kTerm>(a, lo, hi, s)
+                : w4::pair_groups<false, false, kTerm>(a, lo, hi, s);
   }
 }
 
 // Pairs [lo, hi): eight at a time where the processor has AVX-512 and lanes allow it, then
 // four at a time, then the rest (fewer than four) by the scalar kernel; in pair order.
-// kRoll: a model whose extended laws are rolling resistance alone (its tail by the
-// scalar extended kernel, the same bits).
-template <bool kRoll>
+// kTerm: a model whose extended laws have the lane term alone (its tail by the scalar
+// extended kernel, the same bits).
+template <bool kTerm>
 void pair_block_vector(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s, int lanes) {
-  if (lanes >= 8) lo = groups_of<8, kRoll>(a, lo, hi, s);
-  lo = groups_of<4, kRoll>(a, lo, hi, s);
+  if (lanes >= 8) lo = groups_of<8, kTerm>(a, lo, hi, s);
+  lo = groups_of<4, kTerm>(a, lo, hi, s);
   if (lo < hi) {
-    if constexpr (kRoll)
+    if constexpr (kTerm)
       pair_block_extended(a, lo, hi, s);
     else
       pair_block_scalar(a, lo, hi, s);
@@ -661,7 +655,7 @@ void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
       pair_block_vector<false>(a, lo, hi, s, lanes);
       return;
     }
-    if (a.columns->rolling_only) {
+    if (a.columns->lane_term_only) {
       pair_block_vector<true>(a, lo, hi, s, lanes);
       return;
     }

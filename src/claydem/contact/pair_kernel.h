@@ -32,11 +32,10 @@ struct LawColumns {
   std::vector<uint64_t> breaks;    // all ones: pfc/law1 (the bond is lost in shear)
   bool any_beta = false;           // some law has viscous damping
   bool any_extended = false;       // some law is extended (extended_law.h)
-  // rolling resistance per law (mu_r, rolling_stiffness, all contacts or unbonded only),
-  // and whether every extended law is rolling resistance alone (the vector kernel has it)
-  std::vector<double> rolling_mu, rolling_k;
-  std::vector<uint64_t> roll_all;
-  bool rolling_only = false;
+  // the lane term's parameters per law (laws.h's LaneTerm), and whether the only active
+  // term of every extended law is that one (the vector kernel runs such a model)
+  LaneTerm::Columns lane_term;
+  bool lane_term_only = false;
   void assign(const std::vector<PairLaw>& laws);
 };
 

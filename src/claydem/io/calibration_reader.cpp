@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "claydem/contact/term_params.h"
 #include "claydem/io/override_text.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/toml_section.h"
@@ -228,38 +229,25 @@ void read_lab_free(Section& s, CalibrationSpec& c) {
            "applies to a stage scenario only; a [lab] calibration starts from the "
            "scenario's values");
   f.parameter = s.string("parameter");
-  static const char* const kFree[] = {"kn",
-                                      "ks",
-                                      "an",
-                                      "as",
-                                      "mu",
-                                      "rolling_friction",
-                                      "rolling_stiffness",
-                                      "bond_range",
-                                      "flat_joint_radius"};
-  if (std::find(std::begin(kFree), std::end(kFree), f.parameter) == std::end(kFree))
-    s.fail("parameter",
-           "unknown; allowed: kn, ks, an, as, mu, rolling_friction, "
-           "rolling_stiffness, bond_range, flat_joint_radius");
-  // a pair key: the calibrated pair must have it switched on (its range is the key's own)
-  const spec::PairSpec* pr = c.pair >= 0 ? &c.scenario.pairs[c.pair] : nullptr;
-  if (f.parameter == "rolling_friction" || f.parameter == "rolling_stiffness") {
-    if (!pr || !(pr->rolling_friction > 0.0))
-      s.fail("parameter",
-             "rolling resistance needs rolling_friction > 0 in the calibrated "
-             "[[pair]] of " +
-                 c.scenario.file);
+  std::vector<std::string> allowed = {"kn", "ks", "an", "as", "mu"};
+  const std::vector<std::string_view> term_keys = contact::calibratable_term_keys();
+  allowed.insert(allowed.end(), term_keys.begin(), term_keys.end());
+  if (std::find(allowed.begin(), allowed.end(), f.parameter) == allowed.end()) {
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    s.fail("parameter", "unknown; allowed: " + list);
   }
-  if (f.parameter == "bond_range" && (!pr || pr->rule == contact::BondRule::kNone))
-    s.fail("parameter",
-           "an interaction range needs a [[pair]] with a bond_rule for the "
-           "calibrated pair in " +
-               c.scenario.file);
-  if (f.parameter == "flat_joint_radius" && (!pr || pr->flat_joint_elements == 0))
-    s.fail("parameter",
-           "a flat joint's radius needs bond_model = \"flat_joint\" in the "
-           "calibrated [[pair]] of " +
-               c.scenario.file);
+  // a term's key: the calibrated pair must have the term switched on (its range is the
+  // key's own)
+  const spec::PairSpec* pr = c.pair >= 0 ? &c.scenario.pairs[c.pair] : nullptr;
+  if (std::find(term_keys.begin(), term_keys.end(), f.parameter) != term_keys.end()) {
+    const std::string need =
+        pr ? contact::term_param_requirement(pr->terms, f.parameter,
+                                             pr->rule != contact::BondRule::kNone)
+           : contact::term_param_requirement(contact::LawTerms{}, f.parameter, false);
+    if (!need.empty())
+      s.fail("parameter", need + " in the calibrated [[pair]] of " + c.scenario.file);
+  }
   if ((f.parameter == "an" || f.parameter == "as") &&
       (c.pair < 0 || c.scenario.pairs[c.pair].rule == contact::BondRule::kNone))
     s.fail("parameter",

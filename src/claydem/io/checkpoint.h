@@ -17,9 +17,11 @@
 namespace claydem::io {
 
 // Version 3 adds the extended pair laws (contact/extended_law.h) and the contacts' rows
-// of extended state to the model state; older files are refused with that message.
-constexpr uint32_t kCheckpointVersion = 3;
-constexpr uint32_t kCheckpointOldestVersion = 3;
+// of extended state to the model state; version 4 writes each law term's state as the
+// term declares it (contact/law_term.h), a double a field. Older files are refused with
+// that message.
+constexpr uint32_t kCheckpointVersion = 4;
+constexpr uint32_t kCheckpointOldestVersion = 4;
 
 class CheckpointError : public spec::InputError {
  public:

@@ -2,6 +2,10 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <vector>
+
+#include "claydem/contact/term_params.h"
 
 namespace claydem::io {
 
@@ -98,28 +102,6 @@ constexpr KeySpec kKeys[] = {
    "Shear adherence a_s (N/m): shear strength Cs = a_s Dmin/2."},
   {"pair", "damping_ratio", T::kNumber, false, 0, 1, false, false, 0, "0",
    "Viscous normal damping, fraction of critical."},
-  {"pair", "rolling_friction", T::kNumber, false, 0, 10, false, false, 0, "0",
-   "Rolling resistance mu_r (docs/contact_laws.md): a rolling spring whose moment is held "
-   "at mu_r R_r fn, R_r = ri rj/(ri + rj); 0: none."},
-  {"pair", "rolling_stiffness", T::kNumber, false, 0, 1e3, true, false, 1, "1",
-   "Rolling stiffness k_r as a multiple of kn R_r^2, with rolling_friction > 0."},
-  {"pair", "rolling_contacts", T::kString, false, 0, 0, false, false, 0, "\"all\"",
-   "Contacts with the rolling spring, with rolling_friction > 0: \"all\" (touching or "
-   "bonded) or \"unbonded\" (without an intact bond: switched on when a bond breaks)."},
-  {"pair", "bond_range", T::kNumber, false, 0, 5, false, false, 0, "0",
-   "Interaction range: bonds are also installed across gaps below bond_range x the mean "
-   "radius (ri + rj)/2, at rest (their gap is their rest length); needs a bond_rule."},
-  {"pair", "bond_model", T::kString, false, 0, 0, false, false, 0, "\"point\"",
-   "\"point\": the paper's contact bond; \"flat_joint\": an interface of "
-   "flat_joint_elements elements that breaks element by element and carries a moment "
-   "(docs/contact_laws.md); needs a bond_rule."},
-  {"pair", "flat_joint_elements", T::kInteger, false, 1, 16, false, false, 4, "4",
-   "Elements of a flat joint, with bond_model = \"flat_joint\"."},
-  {"pair", "flat_joint_radius", T::kNumber, false, 0, 2, true, false, 1, "1",
-   "Half-width of a flat joint's interface as a multiple of the smaller radius."},
-  {"pair", "bond_diameter", T::kString, false, 0, 0, false, false, 0, "\"pair\"",
-   "D_min in Cn = a_n Dmin/2, Cs = a_s Dmin/2: \"pair\" (the smaller disc of the pair) or "
-   "\"sample\" (the smallest disc of the pair's materials, the paper's D_min)."},
   // disc
   {"disc", "x_m", T::kNumber, true, -1e9, 1e9, false, false, 0, "", "Centre x (m)."},
   {"disc", "y_m", T::kNumber, true, -1e9, 1e9, false, false, 0, "", "Centre y (m)."},
@@ -392,9 +374,8 @@ constexpr KeySpec kKeys[] = {
    "value = 0."},
   {"free", "parameter", T::kString, true, 0, 0, false, false, 0, "",
    "kn (ks follows at the scenario's ks/kn unless ks is free too), ks, an, as, mu, or one of "
-   "the calibrated [[pair]]'s extended terms it switches on: rolling_friction, "
-   "rolling_stiffness, bond_range, flat_joint_radius; a stage scenario: a number key as --set "
-   "addresses it (e.g. cover.layer.sand.thickness_m)."},
+   "the calibrated [[pair]]'s extended terms it switches on: {terms}; a stage scenario: a "
+   "number key as --set addresses it (e.g. cover.layer.sand.thickness_m)."},
   {"free", "lo", T::kNumber, true, 0, 1e15, true, false, 0, "",
    "Lower bound (> 0: searched in the logarithm of the value)."},
   {"free", "hi", T::kNumber, true, 0, 1e15, true, false, 0, "", "Upper bound (> lo)."},
@@ -501,17 +482,50 @@ std::string_view type_name(KeyType t) {
   }
   return "?";
 }
+
+// The [[pair]] rows of the law terms' declared parameters (contact/law_term.h), after the
+// linear law's, and the calibratable ones named in [[free]]'s parameter.
+std::vector<KeySpec> build_key_table() {
+  std::vector<KeySpec> rows;
+  static std::string free_doc;
+  std::string names;
+  for (std::string_view k : contact::calibratable_term_keys())
+    names += (names.empty() ? "" : ", ") + std::string(k);
+  for (const KeySpec& k : kKeys) {
+    if (k.section == "free" && k.key == "parameter") {
+      free_doc = std::string(k.doc);
+      free_doc.replace(free_doc.find("{terms}"), 7, names);
+      KeySpec f = k;
+      f.doc = free_doc;
+      rows.push_back(f);
+      continue;
+    }
+    rows.push_back(k);
+    if (k.section != "pair" || k.key != "damping_ratio") continue;
+    const contact::LawTerms terms;
+    contact::for_each_term_param(terms, [&](const auto&, const auto& p) {
+      const KeyType type = p.kind == contact::ParamKind::kNumber    ? T::kNumber
+                           : p.kind == contact::ParamKind::kInteger ? T::kInteger
+                                                                    : T::kString;
+      rows.push_back(
+          {"pair", p.key, type, false, p.lo, p.hi, p.lo_open, p.hi_open, p.def, p.def_text, p.doc});
+    });
+  }
+  return rows;
+}
 }  // namespace
 
 std::span<const KeySpec> key_table() {
-  return kKeys;
+  static const std::vector<KeySpec> table = build_key_table();
+  return table;
 }
+
 std::span<const SectionSpec> section_table() {
   return kSections;
 }
 
 const KeySpec* find_key(std::string_view section, std::string_view key) {
-  for (const auto& k : kKeys)
+  for (const auto& k : key_table())
     if (k.section == section && k.key == key) return &k;
   return nullptr;
 }
@@ -526,7 +540,8 @@ std::string key_reference_markdown() {
   std::ostringstream o;
   o << "# Scenario reference\n\n"
        "Generated by `claydem keys` from the reader's own key table "
-       "(src/claydem/io/keys.cpp); do not edit by hand.\n"
+       "(src/claydem/io/keys.cpp, with the pair laws' terms as src/claydem/contact/terms/ "
+       "declares them); do not edit by hand.\n"
        "Units are SI and part of the key names. Any key not listed is an error.\n";
   for (const auto& s : kSections) {
     o << "\n## "
@@ -535,7 +550,7 @@ std::string key_reference_markdown() {
       << (s.required ? " (required)" : "") << "\n\n"
       << s.doc << "\n\n| key | type | required | range | default | meaning |\n"
       << "|---|---|---|---|---|---|\n";
-    for (const auto& k : kKeys) {
+    for (const auto& k : key_table()) {
       if (k.section != s.name) continue;
       const bool numeric = k.type == T::kNumber || k.type == T::kInteger ||
                            k.type == T::kNumberList || k.type == T::kIntegerList;

@@ -27,33 +27,54 @@ namespace {
 
 using namespace toml_read;
 
+// One key of a law term (contact/law_term.h): its range and default from the key table,
+// which holds the term's declarations.
+template <class Term>
+void read_term_param(Section& s, Term& t, const contact::TermParam<Term>& p) {
+  switch (p.kind) {
+    case contact::ParamKind::kNumber:
+      p.set(t, s.number(p.key));
+      return;
+    case contact::ParamKind::kInteger:
+      p.set(t, static_cast<double>(s.integer(p.key)));
+      return;
+    case contact::ParamKind::kChoice: {
+      std::string def(p.def_text);
+      if (def.size() >= 2 && def.front() == '"') def = def.substr(1, def.size() - 2);
+      const std::string v = s.string(p.key, def);
+      std::string allowed;
+      for (size_t k = 0; k < p.choices.size(); ++k) {
+        if (v == p.choices[k]) {
+          p.set(t, static_cast<double>(k));
+          return;
+        }
+        allowed += (k ? ", \"" : "\"") + std::string(p.choices[k]) + "\"";
+      }
+      s.fail(p.key, "allowed values: " + allowed);
+    }
+  }
+}
+
+// A term of the pair's law: its switch (the first key), then its other keys while it is
+// active.
+template <class Term>
+void read_term(Section& s, Term& t, bool bonds) {
+  const auto params = Term::params();
+  read_term_param(s, t, params[0]);
+  const bool on = t.active();
+  if (on && Term::kNeedsBond && !bonds)
+    s.fail(params[0].key, "a " + std::string(Term::kName) + " needs a bond_rule");
+  for (size_t k = 1; k < params.size(); ++k) {
+    if (on)
+      read_term_param(s, t, params[k]);
+    else if (s.has(params[k].key))
+      s.fail(params[k].key, "only with " + std::string(Term::kOnText));
+  }
+}
+
 void read_extended_terms(Section& s, PairSpec& p) {
   const bool bonds = p.rule != contact::BondRule::kNone;
-  p.rolling_friction = s.number("rolling_friction");
-  p.rolling_stiffness = s.number("rolling_stiffness");
-  const std::string on = s.string("rolling_contacts", "all");
-  if (on != "all" && on != "unbonded")
-    s.fail("rolling_contacts", "allowed values: \"all\", \"unbonded\"");
-  p.rolling_on = on == "all" ? contact::RollingOn::kAll : contact::RollingOn::kUnbonded;
-  for (const char* k : {"rolling_stiffness", "rolling_contacts"})
-    if (s.has(k) && !(p.rolling_friction > 0.0)) s.fail(k, "only with rolling_friction > 0");
-  p.bond_range = s.number("bond_range");
-  if (p.bond_range > 0.0 && !bonds) s.fail("bond_range", "an interaction range needs a bond_rule");
-  const std::string model = s.string("bond_model", "point");
-  if (model != "point" && model != "flat_joint")
-    s.fail("bond_model", "allowed values: \"point\", \"flat_joint\"");
-  if (model == "flat_joint" && !bonds) s.fail("bond_model", "a flat joint needs a bond_rule");
-  if (model == "flat_joint") {
-    p.flat_joint_elements = static_cast<int32_t>(s.integer("flat_joint_elements"));
-    p.flat_joint_radius = s.number("flat_joint_radius");
-  } else {
-    for (const char* k : {"flat_joint_elements", "flat_joint_radius"})
-      if (s.has(k)) s.fail(k, "only with bond_model = \"flat_joint\"");
-  }
-  const std::string dmin = s.string("bond_diameter", "pair");
-  if (dmin != "pair" && dmin != "sample")
-    s.fail("bond_diameter", "allowed values: \"pair\", \"sample\"");
-  p.bond_sample_diameter = dmin == "sample";
+  contact::for_each_term(p.terms, [&](auto& t) { read_term(s, t, bonds); });
 }
 
 contact::BondRule parse_rule(Section& s, const std::string& v) {

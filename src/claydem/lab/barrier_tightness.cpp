@@ -126,7 +126,7 @@ void BarrierTightness::set_reference(const step::Simulation& sim, const std::vec
     f.gap_ref = d - (crs[e.a] + crs[e.b]);
     // an unbonded face opens a crack once it has opened by more than a bond between the two
     // discs would have stretched before breaking: Cn / kn
-    const double R = law.bond_radius > 0.0 ? law.bond_radius : std::min(crs[e.a], crs[e.b]);
+    const double R = law.bond_diameter.strength_radius(std::min(crs[e.a], crs[e.b]));
     f.stretch_max = law.bondable() && law.kn > 0.0 ? law.an * R / law.kn : 1e300;
     faces_.push_back(f);
   }

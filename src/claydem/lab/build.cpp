@@ -26,13 +26,7 @@ void install_laws(const spec::Scenario& sc, step::Simulation& s) {
       L.an = p.an;
       L.as = p.as;
       L.beta = p.damping_ratio;
-      L.rolling_mu = p.rolling_friction;
-      L.rolling_stiffness = p.rolling_stiffness;
-      L.rolling_on = p.rolling_on;
-      L.bond_range = p.bond_range;
-      L.fj_elements = p.flat_joint_elements;
-      L.fj_radius = p.flat_joint_radius;
-      L.bond_sample_diameter = p.bond_sample_diameter;
+      static_cast<contact::LawTerms&>(L) = p.terms;
     }
   }
 }

@@ -26,13 +26,7 @@ struct PairSpec {
   std::optional<double> mu;
   contact::BondRule rule = contact::BondRule::kNone;
   double an = 0.0, as = 0.0, damping_ratio = 0.0;
-  // the extended terms (contact/extended_law.h; defaults: off)
-  double rolling_friction = 0.0, rolling_stiffness = 1.0;
-  contact::RollingOn rolling_on = contact::RollingOn::kAll;
-  double bond_range = 0.0;
-  int32_t flat_joint_elements = 0;  // 0: the point bond
-  double flat_joint_radius = 1.0;
-  bool bond_sample_diameter = false;
+  contact::LawTerms terms;  // the law's opt-in terms (contact/laws.h; defaults: off)
   int line = 0;
 };
 

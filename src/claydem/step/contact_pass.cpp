@@ -39,7 +39,7 @@ void Simulation::refresh_pair_laws() {
 }
 
 // The paper's reading "C_n = a_n D_min / 2" with the sample's D_min: a law with
-// bond_sample_diameter and no bond radius yet (new, or laws installed again) gets the
+// the sample's bond diameter and no bond radius yet (new, or laws installed again) gets the
 // smallest radius of the particles of its two materials.
 void Simulation::refresh_bond_radius() {
   const size_t nm = materials.size();
@@ -47,12 +47,12 @@ void Simulation::refresh_bond_radius() {
   for (size_t a = 0; a < nm; ++a)
     for (size_t b = 0; b < nm; ++b) {
       contact::PairLaw& L = laws[a * nm + b];
-      if (!L.bond_sample_diameter || L.bond_radius > 0.0) continue;
+      if (!L.bond_diameter.sample || L.bond_diameter.radius > 0.0) continue;
       double rmin = 0.0;
       for (size_t k = 0; k < p.size(); ++k)
         if (p.material[k] == static_cast<int32_t>(a) || p.material[k] == static_cast<int32_t>(b))
           rmin = rmin > 0.0 ? std::min(rmin, p.r[k]) : p.r[k];
-      L.bond_radius = rmin;
+      L.bond_diameter.radius = rmin;
     }
 }
 
@@ -63,7 +63,7 @@ void Simulation::refresh_ext_rows() {
   int n_fj = 0;
   for (const auto& L : laws) {
     any |= L.extended();
-    n_fj = std::max(n_fj, static_cast<int>(L.fj_elements));
+    n_fj = std::max(n_fj, static_cast<int>(L.flat_joint.elements));
   }
   contacts.set_ext_stride(any ? contact::ext_stride_for(n_fj) : 0);
 }

@@ -27,14 +27,14 @@ int64_t Simulation::install_bonds(int32_t ma, int32_t mb, double gap_tolerance, 
     return (ma < 0 || a == ma || b == ma) && (mb < 0 || a == mb || b == mb) &&
            (ma < 0 || mb < 0 || (a == ma && b == mb) || (a == mb && b == ma));
   };
-  // A law's interaction range reaches bond_range times the largest radius at most.
+  // A law's interaction range reaches its bond range times the largest radius at most.
   double rmax = 0.0, reach = gap_tolerance;
   for (double r : p.r) rmax = std::max(rmax, r);
   const size_t nm = materials.size();
   for (size_t a = 0; a < nm; ++a)
     for (size_t b = 0; b < nm; ++b)
       if (match(static_cast<int32_t>(a), static_cast<int32_t>(b)) && laws[a * nm + b].bondable())
-        reach = std::max(reach, laws[a * nm + b].bond_range * rmax);
+        reach = std::max(reach, laws[a * nm + b].bond_range.factor * rmax);
   refresh_bond_radius();
   const double saved_skin = settings.skin;
   if (reach > settings.skin) settings.skin = reach * 1.01;
@@ -51,7 +51,7 @@ int64_t Simulation::install_bonds(int32_t ma, int32_t mb, double gap_tolerance, 
     if (!match(a, b) || !L.bondable()) continue;
     const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     const double gap = std::sqrt(dx * dx + dy * dy) - p.r[i] - p.r[j];
-    const double range = L.bond_range * 0.5 * (p.r[i] + p.r[j]);
+    const double range = L.bond_range.gap(p.r[i], p.r[j]);
     if (gap > gap_tolerance && !(gap < range)) continue;
     if (!(c.flags[k] & contact::kBonded)) {
       ++n;
@@ -62,12 +62,11 @@ int64_t Simulation::install_bonds(int32_t ma, int32_t mb, double gap_tolerance, 
       if (L.extended()) {
         double* row = c.ext_row(k);
         row[contact::kExtRest] = at_rest ? -gap : 0.0;
-        if (L.fj_elements > 0) {
+        if (const int n_fj = L.flat_joint.elements; n_fj > 0) {
           c.moment[k] = 0.0;
           row[contact::kExtTheta] = 0.0;
-          contact::set_ext_mask(row, ((1u << L.fj_elements) - 1u) | contact::kFjActive);
-          for (int e = 0; e < L.fj_elements; ++e)
-            row[contact::kExtElements + e] = c.fs[k] / L.fj_elements;
+          contact::set_ext_mask(row, ((1u << n_fj) - 1u) | contact::kFjActive);
+          for (int e = 0; e < n_fj; ++e) row[contact::kExtElements + e] = c.fs[k] / n_fj;
         }
       }
     }
@@ -140,7 +139,7 @@ Energies Simulation::energies() const {
   e.wall_work = wall_work_;
   e.bond_released = bond_released_;
   const auto& p = particles;
-  const auto spring = [](const contact::PairLaw& L, double fn, double fs) {
+  const auto spring = [](const contact::LinearLaw& L, double fn, double fs) {
     double u = 0.0;
     if (L.kn > 0.0) u += 0.5 * fn * fn / L.kn;
     if (L.ks > 0.0) u += 0.5 * fs * fs / L.ks;
@@ -150,20 +149,9 @@ Energies Simulation::energies() const {
   for (size_t k = 0; k < c.size(); ++k)
     if (c.flags[k] & contact::kTouching) {
       const contact::PairLaw& L = law(p.material[c.i[k]], p.material[c.j[k]]);
-      double u;
-      if (L.extended()) {
-        const int32_t i = c.i[k], j = c.j[k];
-        const double* row = c.ext_row(k);
-        const double ri = p.r[i], rj = p.r[j];
-        if (L.fj_elements > 0 && (contact::ext_mask(row) & contact::kFjActive)) {
-          u = contact::flat_joint_energy(L, std::min(ri, rj), row);
-        } else {
-          u = spring(L, c.fn[k], c.fs[k]) +
-              contact::rolling_energy(L, ri * rj / (ri + rj), c.moment[k]);
-        }
-      } else {
-        u = spring(L, c.fn[k], c.fs[k]);
-      }
+      const double u = L.extended() ? contact::extended_energy(L, p.r[c.i[k]], p.r[c.j[k]], c.fn[k],
+                                                               c.fs[k], c.moment[k], c.ext_row(k))
+                                    : spring(L, c.fn[k], c.fs[k]);
       e.strain += u;
       if (c.flags[k] & contact::kBonded) e.bond_strain += u;
     }

@@ -82,7 +82,7 @@ void Simulation::reorder() {
       std::copy_n(c.ext.data() + order[k] * st, st, row);
       moment[k] = c.moment[order[k]];
       if (swapped[order[k]])
-        contact::swap_ext_row(row, law(p.material[c.i[k]], p.material[c.j[k]]).fj_elements,
+        contact::swap_ext_row(row, law(p.material[c.i[k]], p.material[c.j[k]]).flat_joint.elements,
                               moment[k]);
     }
     c.ext.swap(rows);

@@ -73,11 +73,10 @@ core::Wall load_wall(core::ByteReader& r) {
 void save_law(core::ByteWriter& w, const contact::PairLaw& L) {
   for (double d : {L.kn, L.ks, L.mu, L.an, L.as, L.beta}) w.pod(d);
   w.pod(L.rule);
-  for (double d : {L.rolling_mu, L.rolling_stiffness, L.bond_range, L.fj_radius, L.bond_radius})
-    w.pod(d);
-  w.pod(L.rolling_on);
-  w.pod(L.fj_elements);
-  w.pod(static_cast<uint8_t>(L.bond_sample_diameter));
+  // each term's state, as it declares it (contact/law_term.h)
+  contact::for_each_term(L, [&](const auto& t) {
+    for (const auto& f : t.state()) w.pod(f.get(t));
+  });
 }
 contact::PairLaw load_law(core::ByteReader& r) {
   contact::PairLaw L;
@@ -85,15 +84,16 @@ contact::PairLaw load_law(core::ByteReader& r) {
   r.pod(L.rule);
   if (static_cast<uint8_t>(L.rule) > static_cast<uint8_t>(contact::BondRule::kLaw3))
     throw core::TruncatedError("inconsistent state: an unknown bond rule");
-  for (double* d :
-       {&L.rolling_mu, &L.rolling_stiffness, &L.bond_range, &L.fj_radius, &L.bond_radius})
-    r.pod(*d);
-  r.pod(L.rolling_on);
-  r.pod(L.fj_elements);
-  L.bond_sample_diameter = r.pod<uint8_t>() != 0;
-  if (static_cast<uint8_t>(L.rolling_on) > static_cast<uint8_t>(contact::RollingOn::kUnbonded) ||
-      L.fj_elements < 0 || L.fj_elements > contact::kMaxFjElements)
-    throw core::TruncatedError("inconsistent state: an unknown extended law");
+  contact::for_each_term(L, [&](auto& t) {
+    for (const auto& f : t.state()) {
+      const double v = r.pod<double>();
+      if (!std::isfinite(v))
+        throw core::TruncatedError("inconsistent state: a law term's " + std::string(f.name));
+      f.set(t, v);
+    }
+    if (!t.valid())
+      throw core::TruncatedError("inconsistent state: an unknown " + std::string(t.kName));
+  });
   return L;
 }
 void save_event(core::ByteWriter& w, const BondEvent& e) {

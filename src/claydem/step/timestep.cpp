@@ -7,9 +7,9 @@
 //                                             cluster, member offset + radius)
 // For a cluster of n discs the mass and inertia are shared among its n members
 // (m/n, I/n), since each member can carry its own contacts.
-// An extended law (contact/extended_law.h) adds its rotational springs to the rotation's:
-// dt_r = sqrt(I / (Ks l^2 + Kr)), Kr bounded by the disc's own radius r (R_r < r, the
-// flat joint's half-width fj_radius r at most): rolling_stiffness kn r^2, kn fj_radius^2 r^2.
+// A law's terms add their rotational springs to the rotation's (contact/extended_law.h's
+// rotational_stiffness, each term's bound per r^2 for the disc's own radius r):
+// dt_r = sqrt(I / (Ks l^2 + Kr)), Kr = rotational_stiffness r^2.
 // The critical timestep of one such oscillator under leapfrog is 2 sqrt(m/K); a disc in a
 // dense packing meets ~4-6 contacts at once, so the returned value, safety * min(dt),
 // with safety 0.2 by default (the peers' benchmark choice, 0.2 sqrt(m_min/kn)), leaves a
@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "claydem/step/simulation.h"
+
+#include "claydem/contact/extended_law.h"
 
 namespace claydem::step {
 
@@ -36,10 +38,7 @@ double Simulation::estimate_timestep(double safety) const {
         const contact::PairLaw& L = laws[a * nm + b];
         kmax[a] = std::max(kmax[a], L.kn);
         ksmax[a] = std::max(ksmax[a], L.ks);
-        double kr = 0.0;
-        if (L.rolling_mu > 0.0) kr += L.rolling_stiffness * L.kn;
-        if (L.fj_elements > 0) kr += L.fj_radius * L.fj_radius * L.kn;
-        krot[a] = std::max(krot[a], kr);
+        krot[a] = std::max(krot[a], contact::rotational_stiffness(L));
       }
   double dt = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < p.size(); ++i) {
