@@ -33,7 +33,7 @@
 #include "claydem/io/study_reader.h"
 #include "claydem/lab/figures.h"
 #include "claydem/lab/laboratory.h"
-#include "claydem/lab/stage_run.h"
+#include "claydem/lab/scenario_run.h"
 #include "claydem/study/study.h"
 
 namespace claydem::app {
@@ -214,7 +214,7 @@ int do_resume(const CommandLine& c) {
   ropt.quiet = c.quiet;
   ropt.out_dir = c.out_dir;  // empty: the interrupted run's folder
   const lab::RunReport rep =
-      lab::resume_stages(c.resume_path, ropt, [](const lab::SavedScenario& saved) {
+      lab::resume_scenario(c.resume_path, ropt, [](const lab::SavedScenario& saved) {
         return io::read_scenario_text(saved.text, saved.file, saved.base_dir, saved.seed,
                                       saved.overrides);
       });
@@ -245,7 +245,7 @@ int do_run(const CommandLine& c) {
                  e.c_str());
   for (const auto& w : sc.warnings) std::fprintf(stderr, "claydem: warning: %s\n", w.c_str());
   // a [lab] scenario runs the laboratory series; any other its [[stage]] list
-  const lab::RunReport rep = sc.lab.enabled ? lab::run_lab(sc, opt) : lab::run_stages(sc, opt);
+  const lab::RunReport rep = lab::run_scenario(sc, opt);
   if (!c.quiet) say_done(rep);
   return 0;
 }

@@ -30,8 +30,8 @@
 #include "claydem/lab/build.h"
 #include "claydem/lab/laboratory.h"
 #include "claydem/lab/sanity.h"
+#include "claydem/lab/scenario_run.h"
 #include "claydem/lab/stage_loop.h"
-#include "claydem/lab/stage_run.h"
 
 namespace py = pybind11;
 using namespace claydem;
@@ -132,7 +132,10 @@ class Model {
     current_ = stage_index(stage);
     step0_ = sim_.step_count;
     t0_ = sim_.time;
-    return lab::begin_stage(sc_, sc_.stages[current_], sim_);
+    double installed = 0.0;
+    const int64_t bonds = lab::begin_stage(sc_, sc_.stages[current_], sim_, &installed);
+    history_.bonds_installed(installed);
+    return bonds;
   }
 
   void step(int64_t n) {
@@ -167,13 +170,15 @@ class Model {
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();
       }
     } hooks(callback, self, every);
-    lab::SanityWatch sanity(sc_.file, region_, sim_.estimate_timestep(1.0), st.history_every,
-                            st.check_every);
+    const double stable_dt = sim_.estimate_timestep(1.0);
+    lab::SanityWatch sanity(sc_.file, region_, stable_dt, st.history_every, st.check_every);
+    // the energy balance's blow-up check, as the command's runs have it (no history.csv)
+    history_.set_stage(st.history_every, st.check_every, stable_dt);
     lab::StageLoop loop(sim_, st.name, sc_.file, quiet_);
-    loop.observe(sanity).observe(hooks).stop_when(lab::stage_stop_rule(st, t0_));
+    loop.observe(sanity).observe(history_).observe(hooks).stop_when(lab::stage_stop_rule(st, t0_));
     loop.budget(st.max_steps, st.max_time, st.stop_unbalanced_ratio > 0.0);
     py::gil_scoped_release release;
-    return loop.run().stop_reason;
+    return loop.run().stop.text;
   }
 
  private:
@@ -181,6 +186,7 @@ class Model {
   bool quiet_ = true;
   step::Simulation sim_;
   lab::Region region_{};
+  lab::History history_{sc_.file, {}};
   int current_ = -1;
   int64_t step0_ = 0;
   double t0_ = 0.0;
@@ -284,7 +290,7 @@ void bind_runs(py::module_& m) {
         lab::RunReport rep;
         {
           py::gil_scoped_release release;
-          rep = sc.lab.enabled ? lab::run_lab(sc, opt) : lab::run_stages(sc, opt);
+          rep = lab::run_scenario(sc, opt);
         }
         return json_to_py(rep.summary);
       },

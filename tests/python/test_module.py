@@ -220,3 +220,14 @@ def test_one_run_of_a_study(src, tmp_path):
     assert p["overrides"] == ["stage.settle.max_steps=600", "stage.lift.max_steps=400"]
     with pytest.raises(claydem.InputError):
         claydem.read_study(os.path.join(src, "tests", "data", "study", "bad", "no_axis.toml"))
+
+
+def test_a_stage_from_python_has_the_energy_check(src):
+    """Model.run_stage runs the command's energy-balance check: a timestep three times the
+    stable one is stopped early, naming the energy created, as `claydem run` does."""
+    path = os.path.join(src, "tests", "data", "bad", "blowup_large_timestep.toml")
+    model = claydem.Model(claydem.read_scenario(path))
+    with pytest.raises(claydem.RunError) as e:
+        model.run_stage("s")
+    assert "energy is created" in str(e.value) and "stable estimate" in str(e.value)
+    assert model.step_count < 2000

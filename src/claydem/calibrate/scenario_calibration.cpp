@@ -25,8 +25,8 @@
 #include "claydem/io/output_dir.h"
 #include "claydem/io/override_text.h"
 #include "claydem/io/scenario_reader.h"
+#include "claydem/lab/scenario_run.h"
 #include "claydem/lab/side_by_side.h"
-#include "claydem/lab/stage_run.h"
 
 namespace claydem::calibrate {
 
@@ -87,7 +87,7 @@ std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vec
       ro.out_dir = (fs::path(eval_dir) / seed_folder(r.seed)).string();
       ro.quiet = true;  // one progress line per evaluation instead
       ro.threads = 0;   // the thread count is the calibration's
-      const lab::RunReport rep = lab::run_stages(sc, ro);
+      const lab::RunReport rep = lab::run_scenario(sc, ro);
       std::ifstream in(rep.summary_path);
       const json summary = json::parse(in);
       for (size_t t = 0; t < spec.targets.size(); ++t)

@@ -447,7 +447,18 @@ nlohmann::json CapCoverReport::load_figures() const {
           {"load_window_half_width_m", kLoadHalfWindow_m}};
 }
 
-nlohmann::json CapCoverReport::finish(const step::Simulation& sim, std::string& text) {
+void CapCoverReport::finish(const step::Simulation& sim, RunEnd& end) {
+  const nlohmann::json cc = analyse(sim, end.report_text);
+  nlohmann::json& summary = end.summary;
+  for (auto it = cc.begin(); it != cc.end(); ++it) summary[it.key()] = it.value();
+  for (const char* f : {"load_displacement.png", "leakage.png", "barrier_flow.png", "report.txt",
+                        "cracks.csv", "crack_segments.csv", "load_curve.csv"})
+    summary["files"].push_back(f);
+  if (!summary["first_crack_picture_displacement_m"].is_null())
+    summary["files"].push_back("first_crack.png");
+}
+
+nlohmann::json CapCoverReport::analyse(const step::Simulation& sim, std::string& text) {
   using nlohmann::json;
   draw_frames();
   json out;

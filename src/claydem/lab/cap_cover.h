@@ -27,6 +27,7 @@
 #include "claydem/io/render_png.h"
 #include "claydem/lab/barrier_tightness.h"
 #include "claydem/lab/run_history.h"
+#include "claydem/lab/run_part.h"
 #include "claydem/lab/stage_loop.h"
 #include "claydem/spec/scenario.h"
 #include "claydem/step/simulation.h"
@@ -35,9 +36,20 @@ namespace claydem::lab {
 
 // An observer of the run's stages (the lift stage's start is the reference state; each step
 // samples the load and takes the crack frames) and a source of history.csv columns.
-class CapCoverReport : public StageObserver, public HistoryColumns {
+class CapCoverReport : public RunPart, public HistoryColumns {
  public:
   CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputDir& dir);
+  // As a part of a stage run (lab/run_part.h): an analysis, seeing each step first.
+  std::string_view name() const override { return "cap_cover"; }
+  const HistoryColumns* history_columns() const override { return this; }
+  void load_state(core::ByteReader& r, const step::Simulation& sim, const std::string& from_dir,
+                  std::string& missing) override {
+    load_state(r, from_dir, missing);
+    if (!consistent_with(sim)) throw core::TruncatedError("inconsistent cap-cover state");
+  }
+  void flush() override { draw_frames(); }
+  // The analysis' figures, files and report.txt into the run's summary and report.
+  void finish(const step::Simulation& sim, RunEnd& end) override;
   void stage_begins(StageView& v) override { stage_started(v.sim, v.name); }
   std::string after_step(StageView& v) override {
     observe(v.sim);
@@ -48,7 +60,7 @@ class CapCoverReport : public StageObserver, public HistoryColumns {
   void history_header(std::ostream& out) const override;
   void history_row(std::ostream& out, const step::Simulation& sim) const override;
   // Analysis, plots, report.txt; returns the figures for summary.json and the text report.
-  nlohmann::json finish(const step::Simulation& sim, std::string& text);
+  nlohmann::json analyse(const step::Simulation& sim, std::string& text);
   // Checkpoints: the analysis state (curve so far, reference positions, frames). Loading
   // copies the frames already drawn from the folder of the checkpoint (`from_dir`) into
   // this run's folder; a frame that is no longer there is reported in `missing`.
@@ -57,7 +69,7 @@ class CapCoverReport : public StageObserver, public HistoryColumns {
   // are taken as the run has threads, and before a checkpoint (whose frames must exist),
   // at a stage's start, by finish() and when a run fails (its last frames).
   void draw_frames();
-  void save_state(core::ByteWriter& w) const;
+  void save_state(core::ByteWriter& w) const override;
   void load_state(core::ByteReader& r, const std::string& from_dir, std::string& missing);
   // The loaded state fits the model: reference positions for every particle id (once the
   // lift started), event displacements no more than the events.

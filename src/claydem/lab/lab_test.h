@@ -103,8 +103,8 @@ struct Lab {
 
   // Runs a stage of a test through the stage loop until stop(sim, n) gives a reason (or
   // max_steps); before(sim) runs before each step (controllers). Logs it in `stages`.
-  std::string run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
-                        const std::function<void(step::Simulation&)>& before, const StopRule& stop);
+  StopReason run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
+                       const std::function<void(step::Simulation&)>& before, const StopRule& stop);
 
   // Steps the loading stage is expected to take, and the record interval for ~rows rows.
   int64_t record_every(const step::Simulation& sim, double max_strain) const {
@@ -120,10 +120,11 @@ struct Lab {
   // A relaxation is done when the unbalanced-force ratio is below 1e-3 (checked every
   // 100 steps, after 200) and `extra` holds.
   StopRule settled(std::function<bool(const step::Simulation&)> extra) const {
-    return [extra](const step::Simulation& s, int64_t n) -> std::string {
-      if (n < 200 || n % 100 != 0) return "";
-      if (!extra(s)) return "";
-      return s.unbalanced_ratio() < 1e-3 ? "unbalanced_ratio" : "";
+    return [extra](const step::Simulation& s, int64_t n) -> StopReason {
+      if (n < 200 || n % 100 != 0) return {};
+      if (!extra(s)) return {};
+      if (s.unbalanced_ratio() < 1e-3) return StopKind::kUnbalancedRatio;
+      return {};
     };
   }
 

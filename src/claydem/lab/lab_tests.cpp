@@ -14,9 +14,9 @@
 
 namespace claydem::lab::lab_test {
 
-std::string Lab::run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
-                           const std::function<void(step::Simulation&)>& before,
-                           const StopRule& stop) {
+StopReason Lab::run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
+                          const std::function<void(step::Simulation&)>& before,
+                          const StopRule& stop) {
   sim.settings.local_damping = L.local_damping;
   sim.settings.dt = scenario_timestep(sc, sim);
   const double stable_dt = sim.estimate_timestep(1.0);
@@ -33,15 +33,15 @@ std::string Lab::run_stage(step::Simulation& sim, const std::string& name, int64
   StageLoop loop(sim, name, sc.file, opt.quiet);
   loop.observe(control).observe(sanity).observe(cancel_watch);
   loop.budget(max_steps, 0.0, true);
-  loop.stop_when([&](const step::Simulation& s, int64_t n) -> std::string {
-    std::string r = stop(s, n);
-    if (r.empty() && n >= max_steps) r = "max_steps";
+  loop.stop_when([&](const step::Simulation& s, int64_t n) {
+    StopReason r = stop(s, n);
+    if (!r && n >= max_steps) r = StopKind::kMaxSteps;
     return r;
   });
   const StageRecord rec = loop.run();
   total_steps += rec.steps;
   stages.push_back(rec.to_json());
-  return rec.stop_reason;
+  return rec.stop;
 }
 
 // Side bands for the lateral strain without lateral walls: stable ids of the particles
@@ -108,9 +108,9 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
            std::abs(push(W[kLeft]) / height() - P) < tol &&
            std::abs(push(W[kRight]) / height() - P) < tol;
   };
-  const std::string r0 = lab.run_stage(sim, f + ": consolidate", lab.L.max_prepare_steps, all_servo,
-                                       lab.settled(at_pressure));
-  if (r0 == "max_steps")
+  const StopReason r0 = lab.run_stage(sim, f + ": consolidate", lab.L.max_prepare_steps, all_servo,
+                                      lab.settled(at_pressure));
+  if (r0 == StopKind::kMaxSteps)
     lab.warn(f + ": consolidation to P = " + io::human(P / 1e3) + " kPa did not settle within " +
              std::to_string(lab.L.max_prepare_steps) + " steps (max_prepare_steps)");
   const double H0 = height(), W0 = width();
@@ -133,8 +133,8 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
   if (lab.bonded(sim)) watch.watch_bonds(sim);
   double servo_err = 0.0, servo_err_pre = 0.0, servo_sq = 0.0;
   int servo_n = 0;
-  auto record = [&](const step::Simulation& s, int64_t n) -> std::string {
-    if (n % every != 0) return "";
+  auto record = [&](const step::Simulation& s, int64_t n) -> StopReason {
+    if (n % every != 0) return {};
     const double H = height(), Wd = width();
     const double ea = (H0 - H) / H0, el = (W0 - Wd) / W0, ev = 1.0 - H * Wd / (H0 * W0);
     const double s1 = 0.5 * (push(W[kTop]) + push(W[kBottom])) / Wd;
@@ -152,13 +152,14 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
       ++servo_n;
       if (s1 - s3 >= watch.peak) servo_err_pre = std::max(servo_err_pre, std::abs(s3 - P) / P);
     }
-    if (ea >= lab.L.max_axial_strain) return "max_axial_strain";
-    if (watch.past(ea, s1 - s3)) return "past_peak";
-    return "";
+    if (ea >= lab.L.max_axial_strain) return StopReason::custom("max_axial_strain");
+    if (watch.past(ea, s1 - s3)) return StopReason::custom("past_peak");
+    return {};
   };
   const std::string reason =
       lab.run_stage(sim, f + ": shear", lab.max_loading_steps(sim, lab.L.max_axial_strain),
-                    lateral_servo, record);
+                    lateral_servo, record)
+          .text;
   if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& ea = t.col("axial_strain");
   const auto q = scaled(t.col("deviator_kPa"), 1e3);
@@ -219,9 +220,10 @@ json unconfined(Lab& lab, const step::Simulation& base, Table& t) {
     return std::abs(push(W[kBottom]) / W0 - seat) < tol &&
            std::abs(push(W[kTop]) / W0 - seat) < tol;
   };
-  const std::string r0 = lab.run_stage(
+  const StopReason r0 = lab.run_stage(
       sim, f + ": relax", lab.L.max_prepare_steps, [](step::Simulation&) {}, lab.settled(seated));
-  if (r0 == "max_steps") lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
+  if (r0 == StopKind::kMaxSteps)
+    lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
   const double H0 = height(), width0 = sample_width(sim);
   const SideBands bands(sim, lab.d_max);
   const double v = 0.5 * lab.rate * H0;
@@ -230,20 +232,22 @@ json unconfined(Lab& lab, const step::Simulation& base, Table& t) {
   const int64_t every = lab.record_every(sim, lab.L.max_axial_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_axial_strain};
   if (lab.bonded(sim)) watch.watch_bonds(sim);
-  auto record = [&](const step::Simulation& s, int64_t n) -> std::string {
-    if (n % every != 0) return "";
+  auto record = [&](const step::Simulation& s, int64_t n) -> StopReason {
+    if (n % every != 0) return {};
     const double ea = (H0 - height()) / H0;
     const double st = 0.5 * (push(W[kTop]) + push(W[kBottom])) / width0;
     t.add({static_cast<double>(s.step_count), s.time, ea, bands.strain(s, width0), st / 1e3,
            static_cast<double>(s.bonds_intact()), static_cast<double>(s.broken_tensile),
            static_cast<double>(s.broken_shear)});
-    if (ea >= lab.L.max_axial_strain) return "max_axial_strain";
-    if (watch.past(ea, st)) return "past_peak";
-    return "";
+    if (ea >= lab.L.max_axial_strain) return StopReason::custom("max_axial_strain");
+    if (watch.past(ea, st)) return StopReason::custom("past_peak");
+    return {};
   };
-  const std::string reason = lab.run_stage(
-      sim, f + ": compress", lab.max_loading_steps(sim, lab.L.max_axial_strain),
-      [](step::Simulation&) {}, record);
+  const std::string reason =
+      lab.run_stage(
+             sim, f + ": compress", lab.max_loading_steps(sim, lab.L.max_axial_strain),
+             [](step::Simulation&) {}, record)
+          .text;
   if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& ea = t.col("axial_strain");
   const auto st = scaled(t.col("stress_kPa"), 1e3);
@@ -271,10 +275,11 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   // rest with no residual stress; then the bands are gripped.
   sim.walls.clear();
   sim.rebuild();
-  const std::string r0 = lab.run_stage(
+  const StopReason r0 = lab.run_stage(
       sim, f + ": relax", lab.L.max_prepare_steps, [](step::Simulation&) {},
       lab.settled([](const step::Simulation&) { return true; }));
-  if (r0 == "max_steps") lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
+  if (r0 == StopKind::kMaxSteps)
+    lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
   auto& p = sim.particles;
   double y0 = 1e300, y1 = -1e300;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -329,8 +334,8 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   const int64_t every = lab.record_every(sim, lab.L.max_tensile_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_tensile_strain};
   if (lab.bonded(sim)) watch.watch_bonds(sim);
-  auto record = [&](const step::Simulation& s, int64_t n) -> std::string {
-    if (n % every != 0) return "";
+  auto record = [&](const step::Simulation& s, int64_t n) -> StopReason {
+    if (n % every != 0) return {};
     double yt, yb, ft, fb;
     grip_state(s, 1, yt, ft);
     grip_state(s, -1, yb, fb);
@@ -339,12 +344,14 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
     t.add({static_cast<double>(s.step_count), s.time, e, bands.strain(s, width0), st / 1e3,
            static_cast<double>(s.bonds_intact()), static_cast<double>(s.broken_tensile),
            static_cast<double>(s.broken_shear)});
-    if (e >= lab.L.max_tensile_strain) return "max_tensile_strain";
-    if (watch.past(e, st)) return "past_peak";
-    return "";
+    if (e >= lab.L.max_tensile_strain) return StopReason::custom("max_tensile_strain");
+    if (watch.past(e, st)) return StopReason::custom("past_peak");
+    return {};
   };
-  const std::string reason = lab.run_stage(
-      sim, f + ": pull", lab.max_loading_steps(sim, lab.L.max_tensile_strain), grips, record);
+  const std::string reason =
+      lab.run_stage(sim, f + ": pull", lab.max_loading_steps(sim, lab.L.max_tensile_strain), grips,
+                    record)
+          .text;
   if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& e = t.col("strain");
   const auto st = scaled(t.col("stress_kPa"), 1e3);
@@ -412,10 +419,11 @@ json brazilian(Lab& lab, const step::Simulation& base) {
     loose = kept.size() - body.size();
     if (loose > 0) bonds = make(body);
   }
-  const std::string r0 = lab.run_stage(
+  const StopReason r0 = lab.run_stage(
       sim, f + ": relax", lab.L.max_prepare_steps, [](step::Simulation&) {},
       lab.settled([](const step::Simulation&) { return true; }));
-  if (r0 == "max_steps") lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
+  if (r0 == StopKind::kMaxSteps)
+    lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
   const auto& p = sim.particles;
   double ymin = 1e300, ymax = -1e300;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -435,21 +443,23 @@ json brazilian(Lab& lab, const step::Simulation& base) {
   const int64_t every = lab.record_every(sim, lab.L.max_brazilian_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_brazilian_strain};
   if (lab.bonded(sim)) watch.watch_bonds(sim);
-  auto record = [&](const step::Simulation& s, int64_t n) -> std::string {
-    if (n % every != 0) return "";
+  auto record = [&](const step::Simulation& s, int64_t n) -> StopReason {
+    if (n % every != 0) return {};
     const double e = (D - (W[kTop].p0.y - W[kBottom].p0.y)) / D;
     const double F = 0.5 * (push(W[kTop]) + push(W[kBottom]));
     const double st = 2.0 * F / (std::numbers::pi * D);
     t.add({static_cast<double>(s.step_count), s.time, e, F, st / 1e3,
            static_cast<double>(s.bonds_intact()), static_cast<double>(s.broken_tensile),
            static_cast<double>(s.broken_shear)});
-    if (e >= lab.L.max_brazilian_strain) return "max_brazilian_strain";
-    if (watch.past(e, st)) return "past_peak";
-    return "";
+    if (e >= lab.L.max_brazilian_strain) return StopReason::custom("max_brazilian_strain");
+    if (watch.past(e, st)) return StopReason::custom("past_peak");
+    return {};
   };
-  const std::string reason = lab.run_stage(
-      sim, f + ": squeeze", lab.max_loading_steps(sim, lab.L.max_brazilian_strain),
-      [](step::Simulation&) {}, record);
+  const std::string reason =
+      lab.run_stage(
+             sim, f + ": squeeze", lab.max_loading_steps(sim, lab.L.max_brazilian_strain),
+             [](step::Simulation&) {}, record)
+          .text;
   if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& e = t.col("strain");
   const auto st = scaled(t.col("stress_kPa"), 1e3);

@@ -3,8 +3,8 @@
 //   "claydem-run", the scenario (its TOML text, file name, base folder, --seed, --set
 //   overrides: a resumed run parses the very same scenario), the results folder, Progress,
 //   the stage records so far (JSON), history.csv so far, the model (Simulation::save_state),
-//   the cap-cover analysis' state (a flag, then CapCoverReport::save_state), the VTK series
-//   (VtkSeries::save_state), "end".
+//   the run parts' states (lab/run_part.h: their count, then each part's name and
+//   RunPart::save_state), the VTK series (VtkSeries::save_state), "end".
 #pragma once
 #include <cstdint>
 #include <functional>

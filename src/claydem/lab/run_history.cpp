@@ -55,6 +55,7 @@ void History::header(const step::Simulation& s) {
 }
 
 void History::row(const step::Simulation& s, const std::string& stage, const step::Energies& e) {
+  if (!out_.is_open()) return;  // (the balance check alone: no file)
   balance.update(e);
   out_ << s.step_count << "," << s.time << "," << stage << "," << s.settings.dt << "," << e.kinetic
        << "," << e.strain << "," << e.potential << "," << e.damping << "," << e.friction << ","

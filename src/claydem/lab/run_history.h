@@ -49,7 +49,8 @@ class History : public StageObserver {
   History(std::string where, std::vector<const HistoryColumns*> extra)
       : where_(std::move(where)), extra_(std::move(extra)) {}
   // Opens `path`: a fresh file with its header, or one holding `earlier` (a resumed run's
-  // rows so far).
+  // rows so far). Never opened, it writes no rows and checks the balance only (the Python
+  // module's stages).
   void open(const std::string& path, const step::Simulation& sim, const std::string& earlier);
   // The stage's intervals; `stable_dt` for the blow-up message.
   void set_stage(int64_t history_every, int64_t check_every, double stable_dt) {
@@ -61,7 +62,7 @@ class History : public StageObserver {
     if (balance.have_e0) balance.e0 += energy;
   }
   std::string after_step(StageView& v) override;
-  void stage_ends(StageView& v, const std::string&) override {
+  void stage_ends(StageView& v, const StopReason&) override {
     if (v.n % every_ != 0) row(v.sim, v.name, v.energies());
   }
   // Flushes (throws naming the file when it cannot be written) and returns the file so far.

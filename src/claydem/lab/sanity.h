@@ -39,7 +39,7 @@ class SanityWatch : public StageObserver {
     if (v.n % every_ == 0 || v.n % every2_ == 0) check(v);
     return {};
   }
-  void stage_ends(StageView& v, const std::string&) override { check(v); }
+  void stage_ends(StageView& v, const StopReason&) override { check(v); }
 
  private:
   void check(StageView& v) const;

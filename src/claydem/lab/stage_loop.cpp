@@ -19,13 +19,30 @@ double seconds_since(Clock::time_point t) {
 
 }  // namespace
 
+StopReason::StopReason(StopKind k) : kind(k) {
+  switch (k) {
+    case StopKind::kUnbalancedRatio:
+      text = "unbalanced_ratio";
+      break;
+    case StopKind::kMaxSteps:
+      text = "max_steps";
+      break;
+    case StopKind::kMaxTime:
+      text = "max_time";
+      break;
+    case StopKind::kNone:
+    case StopKind::kCustom:
+      break;
+  }
+}
+
 nlohmann::json StageRecord::to_json() const {
   nlohmann::json j = {{"name", name},
                       {"steps", steps},
                       {"simulated_time_s", simulated_time_s},
                       {"wall_time_s", wall_time_s},
                       {"timestep_s", timestep_s},
-                      {"stop_reason", stop_reason},
+                      {"stop_reason", stop.text},
                       {"unbalanced_ratio", unbalanced_ratio}};
   if (bonds_installed) j["bonds_installed"] = *bonds_installed;
   return j;
@@ -44,7 +61,7 @@ StageRecord StageLoop::go(int64_t step0, double t0, double wall_before, bool res
   StageProgress progress(name_, max_steps_, max_time_, early_, v.n, sim_.time - t0, wall0_);
   if (!resumed)
     for (StageObserver* o : observers_) o->stage_begins(v);
-  std::string reason;
+  StopReason reason;
   for (;;) {
     for (StageObserver* o : observers_) o->before_step(v);
     try {
@@ -54,11 +71,14 @@ StageRecord StageLoop::go(int64_t step0, double t0, double wall_before, bool res
     }
     v.n = sim_.step_count - step0;
     for (StageObserver* o : observers_) {
-      reason = o->after_step(v);
-      if (!reason.empty()) break;
+      std::string why = o->after_step(v);
+      if (!why.empty()) {
+        reason = StopReason::custom(std::move(why));
+        break;
+      }
     }
-    if (reason.empty() && stop_) reason = stop_(sim_, v.n);
-    if (!reason.empty()) break;
+    if (!reason && stop_) reason = stop_(sim_, v.n);
+    if (reason) break;
     if (!quiet_ && (v.n & 255) == 0) {
       std::string extra;
       for (const StageObserver* o : observers_) {
@@ -72,13 +92,13 @@ StageRecord StageLoop::go(int64_t step0, double t0, double wall_before, bool res
   for (StageObserver* o : observers_) o->stage_ends(v, reason);
   StageRecord rec;
   rec.name = name_;
-  rec.stop_reason = reason;
+  rec.stop = reason;
   rec.steps = v.n;
   rec.simulated_time_s = sim_.time - t0;
   rec.wall_time_s = wall_seconds();
   rec.timestep_s = sim_.settings.dt;
   rec.unbalanced_ratio = sim_.unbalanced_ratio();
-  if (!quiet_) progress.done(rec.steps, rec.simulated_time_s, rec.wall_time_s, reason);
+  if (!quiet_) progress.done(rec.steps, rec.simulated_time_s, rec.wall_time_s, reason.text);
   return rec;
 }
 
@@ -110,15 +130,15 @@ int64_t begin_stage(const spec::Scenario& sc, const spec::StageSpec& st, step::S
   return bonds;
 }
 
-std::string stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n,
-                       double t0) {
+StopReason stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n,
+                      double t0) {
   if (n % st.check_every == 0 && st.stop_unbalanced_ratio > 0.0 && n >= st.min_steps) {
     const double ratio = sim.unbalanced_ratio();
-    if (ratio > 0.0 && ratio < st.stop_unbalanced_ratio) return "unbalanced_ratio";
+    if (ratio > 0.0 && ratio < st.stop_unbalanced_ratio) return StopKind::kUnbalancedRatio;
   }
-  if (st.max_steps > 0 && n >= st.max_steps) return "max_steps";
-  if (st.max_time > 0.0 && sim.time - t0 >= st.max_time * (1.0 - 1e-12)) return "max_time";
-  return "";
+  if (st.max_steps > 0 && n >= st.max_steps) return StopKind::kMaxSteps;
+  if (st.max_time > 0.0 && sim.time - t0 >= st.max_time * (1.0 - 1e-12)) return StopKind::kMaxTime;
+  return {};
 }
 
 StopRule stage_stop_rule(const spec::StageSpec& st, double t0) {

@@ -53,6 +53,24 @@ class StageView {
   int64_t energies_step_ = -1;
 };
 
+// Why a stage ended: a scenario stage's criteria, or a reason of the caller's own (an
+// observer's, a lab test's peak, a Python callback), as summary.json's stop_reason names it.
+enum class StopKind : uint8_t { kNone, kUnbalancedRatio, kMaxSteps, kMaxTime, kCustom };
+struct StopReason {
+  StopKind kind = StopKind::kNone;
+  std::string text;  // "unbalanced_ratio", "max_steps", "max_time", or the observer's words
+  StopReason() = default;
+  StopReason(StopKind k);  // NOLINT(google-explicit-constructor): a criterion is its reason
+  static StopReason custom(std::string why) {
+    StopReason r;
+    r.kind = StopKind::kCustom;
+    r.text = std::move(why);
+    return r;
+  }
+  explicit operator bool() const { return kind != StopKind::kNone; }
+  bool operator==(StopKind k) const { return kind == k; }
+};
+
 class StageObserver {
  public:
   virtual ~StageObserver() = default;
@@ -60,20 +78,21 @@ class StageObserver {
   virtual void stage_begins(StageView&) {}
   // Before each step: controllers that steer walls or particles.
   virtual void before_step(StageView&) {}
-  // After each step: a non-empty reason ends the stage (the later observers and the stop
-  // rule are not asked then).
+  // After each step: a non-empty reason ends the stage (StopKind::kCustom; the later
+  // observers and the stop rule are not asked then).
   virtual std::string after_step(StageView&) { return {}; }
   // After each step that does not end the stage: outputs, checkpoints, interruptions.
   virtual void going_on(StageView&) {}
   // Words for the progress line (a cover's base movement); "" for none.
   virtual std::string progress(const StageView&) const { return {}; }
   // The stage has ended, for `reason`.
-  virtual void stage_ends(StageView&, const std::string& /*reason*/) {}
+  virtual void stage_ends(StageView&, const StopReason& /*reason*/) {}
 };
 
 // What a stage did: the entry of summary.json's "stages".
 struct StageRecord {
-  std::string name, stop_reason;
+  std::string name;
+  StopReason stop;
   int64_t steps = 0;
   double simulated_time_s = 0.0, wall_time_s = 0.0, timestep_s = 0.0, unbalanced_ratio = 0.0;
   std::optional<int64_t> bonds_installed;  // a scenario stage's bonds installed at its start
@@ -90,8 +109,8 @@ class BeforeEachStep : public StageObserver {
   std::function<void(step::Simulation&)> fn_;
 };
 
-// The stop rule of a stage: why it is over after its n-th step ("" to go on).
-using StopRule = std::function<std::string(const step::Simulation&, int64_t n)>;
+// The stop rule of a stage: why it is over after its n-th step (StopKind::kNone to go on).
+using StopRule = std::function<StopReason(const step::Simulation&, int64_t n)>;
 
 class StageLoop {
  public:
@@ -145,10 +164,9 @@ class StageLoop {
 // the strain energy of the bonds installed across a gap) ...
 int64_t begin_stage(const spec::Scenario& sc, const spec::StageSpec& st, step::Simulation& sim,
                     double* bond_energy = nullptr);
-// ... and its stop criteria as a StopRule: "unbalanced_ratio" (checked every check_every
-// steps after min_steps), "max_steps", "max_time" (from t0, the stage's start).
-std::string stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n,
-                       double t0);
+// ... and its stop criteria as a StopRule: the unbalanced ratio (checked every check_every
+// steps after min_steps), max_steps, max_time (from t0, the stage's start).
+StopReason stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n, double t0);
 StopRule stage_stop_rule(const spec::StageSpec& st, double t0);
 
 }  // namespace claydem::lab

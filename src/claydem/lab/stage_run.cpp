@@ -19,7 +19,6 @@
 #include "claydem/io/render_png.h"
 #include "claydem/io/results_csv.h"
 #include "claydem/lab/build.h"
-#include "claydem/lab/cap_cover.h"
 #include "claydem/lab/figures.h"
 #include "claydem/lab/report_html.h"
 #include "claydem/lab/run_summary.h"
@@ -94,13 +93,14 @@ struct Saved {
 
 class StageRun {
  public:
-  StageRun(const spec::Scenario& sc, const RunOptions& opt) : sc_(sc), opt_(opt), control_(*this) {}
+  StageRun(const spec::Scenario& sc, const RunOptions& opt, RunPartMaker make_parts)
+      : sc_(sc), opt_(opt), make_parts_(std::move(make_parts)), control_(*this) {}
 
   RunReport fresh() {
     sim_ = build_simulation(sc_, opt_.quiet);
     pr_.region = model_region(sim_);
     dir_.emplace(opt_.out_dir);
-    if (sc_.cap_cover.enabled) cap_.emplace(sc_.cap_cover, *dir_);
+    if (make_parts_) parts_ = make_parts_(sc_, *dir_);
     open_outputs("");
     return run();
   }
@@ -113,11 +113,18 @@ class StageRun {
     sim_.load_state(r);
     dir_.emplace(opt_.out_dir);
     std::string missing;
-    if (r.pod<uint8_t>()) {
-      if (!sc_.cap_cover.enabled) throw core::TruncatedError("cap-cover state without [cap_cover]");
-      cap_.emplace(sc_.cap_cover, *dir_);
-      cap_->load_state(r, saved.checkpoint_dir, missing);
-      if (!cap_->consistent_with(sim_)) throw core::TruncatedError("inconsistent cap-cover state");
+    if (make_parts_) parts_ = make_parts_(sc_, *dir_);
+    const uint32_t n_parts = r.pod<uint32_t>();
+    if (n_parts != parts_.size())
+      throw core::TruncatedError("the states of " + std::to_string(n_parts) +
+                                 " run parts where the scenario's run has " +
+                                 std::to_string(parts_.size()));
+    for (auto& p : parts_) {
+      const std::string name = r.str();
+      if (name != p->name())
+        throw core::TruncatedError("the state of '" + name + "' where the scenario's run has '" +
+                                   std::string(p->name()) + "'");
+      p->load_state(r, sim_, saved.checkpoint_dir, missing);
     }
     open_outputs(saved.history);
     vtk_->load_state(r, saved.checkpoint_dir, missing);
@@ -161,7 +168,8 @@ class StageRun {
 
   void open_outputs(const std::string& earlier_history) {
     std::vector<const HistoryColumns*> extra;
-    if (cap_) extra.push_back(&*cap_);
+    for (const auto& p : parts_)
+      if (const HistoryColumns* h = p->history_columns()) extra.push_back(h);
     hist_.emplace(sc_.file, extra);
     hist_->balance = pr_.balance;
     hist_->open(dir_->path("history.csv"), sim_, earlier_history);
@@ -172,7 +180,7 @@ class StageRun {
 
   // The run's state as a checkpoint payload (history.csv so far included).
   void checkpoint() {
-    if (cap_) cap_->draw_frames();  // (the checkpoint lists them: they must exist)
+    for (auto& p : parts_) p->flush();  // (the checkpoint lists their files: they must exist)
     const std::string history = hist_->text_so_far();
     pr_.balance = hist_->balance;
     Progress p = pr_;
@@ -186,8 +194,11 @@ class StageRun {
     w.str(stages_.dump());
     w.str(history);
     sim_.save_state(w);
-    w.pod<uint8_t>(cap_.has_value());
-    if (cap_) cap_->save_state(w);
+    w.pod<uint32_t>(static_cast<uint32_t>(parts_.size()));
+    for (const auto& p : parts_) {
+      w.str(std::string(p->name()));
+      p->save_state(w);
+    }
     vtk_->save_state(w);
     w.tag("end");
     io::write_checkpoint(dir_->path("checkpoint.bin"), w.take());
@@ -237,8 +248,15 @@ class StageRun {
     SanityWatch sanity(sc_.file, pr_.region, stable_dt, st.history_every, st.check_every);
     hist_->set_stage(st.history_every, st.check_every, stable_dt);
     StageLoop loop(sim_, st.name, sc_.file, opt_.quiet);
-    if (cap_) loop.observe(*cap_);
-    loop.observe(sanity).observe(*hist_).observe(*vtk_).observe(control_);
+    std::vector<std::pair<ObserverOrder, StageObserver*>> observers = {
+        {ObserverOrder::kCheck, &sanity},
+        {ObserverOrder::kRecord, &*hist_},
+        {ObserverOrder::kOutput, &*vtk_},
+        {ObserverOrder::kControl, &control_}};
+    for (auto& p : parts_) observers.emplace_back(p->order(), p.get());
+    std::stable_sort(observers.begin(), observers.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [order, o] : observers) loop.observe(*o);
     loop.stop_when(stage_stop_rule(st, pr_.t0));
     loop.budget(st.max_steps, st.max_time, st.stop_unbalanced_ratio > 0.0);
     loop_ = &loop;
@@ -275,9 +293,9 @@ class StageRun {
       // crack frames taken but not yet drawn too: the last ones before the failure).
       hist_->close(false);
       io::write_events(sim_, dir_->path("events.csv"));
-      if (cap_) {
+      for (auto& p : parts_) {
         try {
-          cap_->draw_frames();
+          p->flush();
         } catch (const std::exception&) {  // (the run's own error is the one to report)
         }
       }
@@ -303,16 +321,9 @@ class StageRun {
       for (const char* f : {"particles.pvd", "contacts.pvd", "walls.pvd"})
         summary["files"].push_back(f);
     }
-    std::string report_text;
-    if (cap_) {
-      const nlohmann::json cc = cap_->finish(sim_, report_text);
-      for (auto it = cc.begin(); it != cc.end(); ++it) summary[it.key()] = it.value();
-      for (const char* f : {"load_displacement.png", "leakage.png", "barrier_flow.png",
-                            "report.txt", "cracks.csv", "crack_segments.csv", "load_curve.csv"})
-        summary["files"].push_back(f);
-      if (!summary["first_crack_picture_displacement_m"].is_null())
-        summary["files"].push_back("first_crack.png");
-    }
+    RunEnd end{summary, {}};
+    for (auto& p : parts_) p->finish(sim_, end);
+    const std::string& report_text = end.report_text;
     io::render_png(sim_, dir.path("final.png"),
                    final_picture_title(sc_.title.empty() ? sc_.file : sc_.title, sim_, summary));
     io::write_file_atomic(dir.path("scenario.toml"),
@@ -338,10 +349,11 @@ class StageRun {
   SignalGuard signals_;  // first: catches signals from the start of the build
   const spec::Scenario& sc_;
   RunOptions opt_;
+  RunPartMaker make_parts_;
   Control control_;
   step::Simulation sim_;
   std::optional<io::OutputDir> dir_;
-  std::optional<CapCoverReport> cap_;
+  std::vector<std::unique_ptr<RunPart>> parts_;
   std::optional<History> hist_;
   std::optional<VtkSeries> vtk_;
   const StageLoop* loop_ = nullptr;  // the running stage's loop
@@ -355,14 +367,14 @@ class StageRun {
 
 }  // namespace
 
-RunReport run_stages(const spec::Scenario& sc, const RunOptions& opt) {
+RunReport run_stages(const spec::Scenario& sc, const RunOptions& opt, const RunPartMaker& parts) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  StageRun run(sc, opt);
+  StageRun run(sc, opt, parts);
   return run.fresh();
 }
 
 RunReport resume_stages(const std::string& checkpoint, const RunOptions& opt_in,
-                        const ScenarioParser& parse) {
+                        const ScenarioParser& parse, const RunPartMaker& parts) {
   if (opt_in.threads > 0) omp_set_num_threads(opt_in.threads);
   uint32_t version = 0;
   const std::string payload = io::read_checkpoint(checkpoint, &version);
@@ -381,7 +393,7 @@ RunReport resume_stages(const std::string& checkpoint, const RunOptions& opt_in,
     saved.checkpoint_dir = std::filesystem::absolute(checkpoint).parent_path().string();
     RunOptions opt = opt_in;
     if (opt.out_dir.empty()) opt.out_dir = saved.target;
-    run = std::make_unique<StageRun>(saved.scenario, opt);
+    run = std::make_unique<StageRun>(saved.scenario, opt, parts);
     run->resume(saved, r, checkpoint);
   } catch (const core::TruncatedError& e) {
     throw io::CheckpointError(checkpoint + ": damaged checkpoint: " + e.what());

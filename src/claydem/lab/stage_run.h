@@ -7,11 +7,13 @@
 //   particles_final.csv final state of every disc, by stable id
 //   final.png           picture of the final state
 //   checkpoint.bin      the state at the end of the last stage (lab/run_checkpoint.h)
-//   with [cap_cover]    the analysis' figures, report.txt and files (lab/cap_cover.h)
 //   with --vtk-every    the VTK series (lab/vtk_series.h)
+//   and what the run's parts add (lab/run_part.h: the cap-cover analysis' figures,
+//   report.txt and files, lab/cap_cover.h)
 // All of it is written into a staging folder renamed onto --out at the end (io::OutputDir).
-// Each stage goes through the stage loop (lab/stage_loop.h) with the run's observers: the
-// cap-cover analysis, the sanity checks, the history, the VTK series, the checkpoints.
+// Each stage goes through the stage loop (lab/stage_loop.h) with the run's observers in
+// their order (lab/run_part.h's ObserverOrder): the parts' analyses, the sanity checks,
+// the history, the VTK series, the checkpoints.
 //
 // Checkpoints: checkpoint.bin in the staging folder is replaced at the end of every stage,
 // every `checkpoint_every` steps and every `checkpoint_minutes` of wall time, so that
@@ -23,17 +25,21 @@
 #include <string>
 
 #include "claydem/lab/run_checkpoint.h"
+#include "claydem/lab/run_part.h"
 #include "claydem/lab/run_types.h"
 #include "claydem/spec/scenario.h"
 
 namespace claydem::lab {
 
-RunReport run_stages(const spec::Scenario& sc, const RunOptions& opt);
+// `parts`: the run's analyses and outputs beyond the generic ones (lab/scenario_run.h's
+// scenario_parts for a scenario's own).
+RunReport run_stages(const spec::Scenario& sc, const RunOptions& opt,
+                     const RunPartMaker& parts = {});
 // Continues the run saved in `checkpoint` (refused with io::CheckpointError when the file
 // is damaged or of another version), its scenario parsed again by `parse`. The partial
 // folder it came from is removed once the resumed run has committed its results, or
 // written its own checkpoint when it stops.
 RunReport resume_stages(const std::string& checkpoint, const RunOptions& opt,
-                        const ScenarioParser& parse);
+                        const ScenarioParser& parse, const RunPartMaker& parts = {});
 
 }  // namespace claydem::lab

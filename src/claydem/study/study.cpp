@@ -18,8 +18,8 @@
 #include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/report_html.h"
+#include "claydem/lab/scenario_run.h"
 #include "claydem/lab/side_by_side.h"
-#include "claydem/lab/stage_run.h"
 #include "claydem/study/study_outputs.h"
 
 namespace claydem::study {
@@ -106,7 +106,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
         ro.out_dir = dir.string();
         ro.quiet = true;  // (the runs' progress lines would interleave)
         ro.threads = 0;   // the thread count is the study's
-        const lab::RunReport rep = lab::run_stages(sc, ro);
+        const lab::RunReport rep = lab::run_scenario(sc, ro);
         std::ifstream in(rep.summary_path);
         summary = json::parse(in);
         r.status = "ran";
