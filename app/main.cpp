@@ -26,14 +26,14 @@
 #include "claydem/calibrate/distributed.h"
 #include "claydem/calibrate/run_calibration.h"
 #include "claydem/core/version.h"
+#include "claydem/field/scenario_run.h"
 #include "claydem/io/keys.h"
 #include "claydem/io/number_text.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/study_reader.h"
-#include "claydem/lab/figures.h"
 #include "claydem/lab/laboratory.h"
-#include "claydem/lab/scenario_run.h"
+#include "claydem/report/figures.h"
 #include "claydem/study/study.h"
 
 namespace claydem::app {
@@ -59,7 +59,7 @@ struct CommandLine {
   uint64_t seed = 0;
   CLI::Option* seed_opt = nullptr;
   std::vector<std::string> sets;
-  lab::RunOptions ropt;
+  run::RunOptions ropt;
   // check, keys, plot
   std::string check_path, summary_of, plot_dir;
   std::vector<std::string> check_sets, keys_sets;
@@ -198,7 +198,7 @@ int do_study(const CommandLine& c, int* argc, char*** argv) {
   return 0;
 }
 
-void say_done(const lab::RunReport& rep) {
+void say_done(const run::RunReport& rep) {
   std::fprintf(stderr, "claydem: %lld steps in %.2f s; results in %s\n",
                static_cast<long long>(rep.steps), rep.wall_seconds,
                std::filesystem::path(rep.summary_path).parent_path().c_str());
@@ -209,12 +209,12 @@ int do_resume(const CommandLine& c) {
     throw spec::InputError("--resume " + c.resume_path +
                            ": give a checkpoint or a scenario, not "
                            "both (the checkpoint carries its scenario)");
-  lab::RunOptions ropt = c.ropt;
+  run::RunOptions ropt = c.ropt;
   ropt.threads = c.threads;
   ropt.quiet = c.quiet;
   ropt.out_dir = c.out_dir;  // empty: the interrupted run's folder
-  const lab::RunReport rep =
-      lab::resume_scenario(c.resume_path, ropt, [](const lab::SavedScenario& saved) {
+  const run::RunReport rep =
+      field::resume_scenario(c.resume_path, ropt, [](const run::SavedScenario& saved) {
         return io::read_scenario_text(saved.text, saved.file, saved.base_dir, saved.seed,
                                       saved.overrides);
       });
@@ -230,7 +230,7 @@ int do_run(const CommandLine& c) {
           ? io::read_scenario_text(app::kDefaultScenario, "<built-in cap_cover.toml>", ".",
                                    seed_override, c.sets)
           : io::read_scenario_file(c.scenario_path, seed_override, c.sets);
-  lab::RunOptions opt = c.ropt;
+  run::RunOptions opt = c.ropt;
   opt.threads = c.threads;
   opt.quiet = c.quiet;
   opt.out_dir =
@@ -245,7 +245,7 @@ int do_run(const CommandLine& c) {
                  e.c_str());
   for (const auto& w : sc.warnings) std::fprintf(stderr, "claydem: warning: %s\n", w.c_str());
   // a [lab] scenario runs the laboratory series; any other its [[stage]] list
-  const lab::RunReport rep = lab::run_scenario(sc, opt);
+  const run::RunReport rep = field::run_scenario(sc, opt);
   if (!c.quiet) say_done(rep);
   return 0;
 }
@@ -259,7 +259,7 @@ int dispatch(const CommandLine& c, int* argc, char*** argv) {
     return 0;
   }
   if (*c.plot) {
-    const auto drawn = lab::redraw(c.plot_dir);
+    const auto drawn = report::redraw(c.plot_dir);
     for (const auto& f : drawn)
       std::printf("%s\n", (std::filesystem::path(c.plot_dir) / f).string().c_str());
     if (drawn.empty()) std::fprintf(stderr, "claydem: %s: no figure to draw\n", c.plot_dir.c_str());
@@ -299,14 +299,14 @@ int main(int argc, char** argv) {
   }
   try {
     return dispatch(c, &argc, &argv);
-  } catch (const lab::Interrupted& e) {
+  } catch (const run::Interrupted& e) {
     std::fprintf(stderr, "\nclaydem: %s\n", e.what());
     return e.signal() ? 128 + e.signal() : 0;
   } catch (const spec::InputError& e) {
     std::fprintf(stderr, "claydem: error: %s\n", e.what());
     calibrate::abort_ranks(2);
     return 2;
-  } catch (const lab::RunError& e) {
+  } catch (const run::RunError& e) {
     std::fprintf(stderr, "claydem: error: %s\n", e.what());
     calibrate::abort_ranks(2);
     return 2;

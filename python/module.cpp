@@ -24,14 +24,14 @@
 #include "claydem/analysis/seal_ligament.h"
 #include "claydem/contact/extended_law.h"
 #include "claydem/core/version.h"
+#include "claydem/field/scenario_run.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/study_reader.h"
 #include "claydem/io/table.h"
-#include "claydem/lab/build.h"
 #include "claydem/lab/laboratory.h"
-#include "claydem/lab/sanity.h"
-#include "claydem/lab/scenario_run.h"
-#include "claydem/lab/stage_loop.h"
+#include "claydem/run/build.h"
+#include "claydem/run/sanity.h"
+#include "claydem/run/stage_loop.h"
 
 namespace py = pybind11;
 using namespace claydem;
@@ -106,8 +106,8 @@ class Model {
     if (sc_.lab.enabled)
       throw std::invalid_argument(sc_.file +
                                   ": a [lab] scenario runs with claydem.run(), not as a Model");
-    sim_ = lab::build_simulation(sc_, quiet);
-    region_ = lab::model_region(sim_);
+    sim_ = run::build_simulation(sc_, quiet);
+    region_ = run::model_region(sim_);
   }
 
   step::Simulation& sim() { return sim_; }
@@ -133,13 +133,13 @@ class Model {
     step0_ = sim_.step_count;
     t0_ = sim_.time;
     double installed = 0.0;
-    const int64_t bonds = lab::begin_stage(sc_, sc_.stages[current_], sim_, &installed);
+    const int64_t bonds = run::begin_stage(sc_, sc_.stages[current_], sim_, &installed);
     history_.bonds_installed(installed);
     return bonds;
   }
 
   void step(int64_t n) {
-    if (sim_.settings.dt <= 0.0) sim_.settings.dt = lab::scenario_timestep(sc_, sim_);
+    if (sim_.settings.dt <= 0.0) sim_.settings.dt = run::scenario_timestep(sc_, sim_);
     py::gil_scoped_release release;
     for (int64_t k = 0; k < n; ++k) sim_.step();
   }
@@ -152,30 +152,30 @@ class Model {
     const spec::StageSpec& st = sc_.stages[current_];
     // The Python side of the stage loop: the callback every `every` steps (it stops the
     // stage by returning True) and Ctrl-C, each with the GIL taken for the call only.
-    struct PythonHooks : lab::StageObserver {
+    struct PythonHooks : run::StageObserver {
       const py::object& callback;
       const py::object& self;
       int64_t every;
       PythonHooks(const py::object& c, const py::object& s, int64_t e)
           : callback(c), self(s), every(e) {}
-      std::string after_step(lab::StageView& v) override {
+      std::string after_step(run::StageView& v) override {
         if (callback.is_none() || every <= 0 || v.n % every != 0) return {};
         py::gil_scoped_acquire gil;
         const py::object r = callback(self, v.n);
         return !r.is_none() && r.cast<bool>() ? "callback" : "";
       }
-      void going_on(lab::StageView& v) override {
+      void going_on(run::StageView& v) override {
         if ((v.n & 15) != 0) return;
         py::gil_scoped_acquire gil;
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();
       }
     } hooks(callback, self, every);
     const double stable_dt = sim_.estimate_timestep(1.0);
-    lab::SanityWatch sanity(sc_.file, region_, stable_dt, st.history_every, st.check_every);
+    run::SanityWatch sanity(sc_.file, region_, stable_dt, st.history_every, st.check_every);
     // the energy balance's blow-up check, as the command's runs have it (no history.csv)
     history_.set_stage(st.history_every, st.check_every, stable_dt);
-    lab::StageLoop loop(sim_, st.name, sc_.file, quiet_);
-    loop.observe(sanity).observe(history_).observe(hooks).stop_when(lab::stage_stop_rule(st, t0_));
+    run::StageLoop loop(sim_, st.name, sc_.file, quiet_);
+    loop.observe(sanity).observe(history_).observe(hooks).stop_when(run::stage_stop_rule(st, t0_));
     loop.budget(st.max_steps, st.max_time, st.stop_unbalanced_ratio > 0.0);
     py::gil_scoped_release release;
     return loop.run().stop.text;
@@ -185,8 +185,8 @@ class Model {
   spec::Scenario sc_;
   bool quiet_ = true;
   step::Simulation sim_;
-  lab::Region region_{};
-  lab::History history_{sc_.file, {}};
+  run::Region region_{};
+  run::History history_{sc_.file, {}};
   int current_ = -1;
   int64_t step0_ = 0;
   double t0_ = 0.0;
@@ -282,15 +282,15 @@ void bind_runs(py::module_& m) {
       "run",
       [](const spec::Scenario& sc, const std::string& out, int threads, bool quiet,
          int64_t vtk_every) {
-        lab::RunOptions opt;
+        run::RunOptions opt;
         opt.out_dir = out;
         opt.threads = threads;
         opt.quiet = quiet;
         opt.vtk_every = vtk_every;
-        lab::RunReport rep;
+        run::RunReport rep;
         {
           py::gil_scoped_release release;
-          rep = lab::run_scenario(sc, opt);
+          rep = field::run_scenario(sc, opt);
         }
         return json_to_py(rep.summary);
       },
@@ -639,7 +639,7 @@ PYBIND11_MODULE(claydem, m) {
   m.attr("__version__") = core::kVersion;
 
   py::register_exception<spec::InputError>(m, "InputError", PyExc_ValueError);
-  py::register_exception<lab::RunError>(m, "RunError", PyExc_RuntimeError);
+  py::register_exception<run::RunError>(m, "RunError", PyExc_RuntimeError);
   bind_scenario(m);
   bind_runs(m);
   bind_flow(m);

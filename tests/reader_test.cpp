@@ -7,7 +7,7 @@
 
 #include "claydem/io/nearest_name.h"
 #include "claydem/io/scenario_reader.h"
-#include "claydem/lab/build.h"
+#include "claydem/run/build.h"
 
 namespace claydem {
 namespace {
@@ -105,7 +105,7 @@ TEST(Reader, BadOverridesNameTheArgumentTheKeyAndTheRange) {
 
 TEST(Reader, DefaultPairLawIsSeriesStiffnessAndSmallerFriction) {
   const auto sc = io::read_scenario_text(kBase, "t.toml");
-  const auto sim = lab::build_simulation(sc);
+  const auto sim = run::build_simulation(sc);
   EXPECT_DOUBLE_EQ(sim.law(0, 0).kn, 1.0e7);  // 2e7 in series with 2e7
   EXPECT_DOUBLE_EQ(sim.law(0, 1).kn, 2.0e7 * 6.0e7 / 8.0e7);
   EXPECT_DOUBLE_EQ(sim.law(1, 0).ks, 1.0e7 * 3.0e7 / 4.0e7);
@@ -127,7 +127,7 @@ an_N_per_m = 1.0e5
 as_N_per_m = 4.0e5
 damping_ratio = 0.1
 )";
-  const auto sim = lab::build_simulation(io::read_scenario_text(text, "t.toml"));
+  const auto sim = run::build_simulation(io::read_scenario_text(text, "t.toml"));
   for (const auto& L : {sim.law(0, 1), sim.law(1, 0)}) {
     EXPECT_DOUBLE_EQ(L.kn, 5.0e6);
     EXPECT_DOUBLE_EQ(L.ks, 2.0e6);
@@ -155,7 +155,7 @@ flat_joint_elements = 6
 flat_joint_radius = 1.5
 bond_diameter = "sample"
 )";
-  const auto sim = lab::build_simulation(io::read_scenario_text(text, "t.toml"));
+  const auto sim = run::build_simulation(io::read_scenario_text(text, "t.toml"));
   const auto& L = sim.law(0, 0);
   EXPECT_DOUBLE_EQ(L.rolling.friction, 0.4);
   EXPECT_DOUBLE_EQ(L.rolling.stiffness, 3.0);
@@ -217,7 +217,7 @@ TEST(Reader, ClusterMassIsTheUnionOfItsDiscs) {
 material = "b"
 discs = [[1.0, 0.0, 0.01], [1.019, 0.0, 0.009]]
 )";
-  const auto sim = lab::build_simulation(io::read_scenario_text(text, "t.toml"));
+  const auto sim = run::build_simulation(io::read_scenario_text(text, "t.toml"));
   ASSERT_EQ(sim.clusters.size(), 1u);
   const double A = 3.14159265358979 * (1e-4 + 0.81e-4);
   EXPECT_NEAR(sim.clusters.mass[0] / (2000.0 * A), 1.0, 1e-9);  // touching: no overlap

@@ -1,4 +1,4 @@
-// The stage loop (lab/stage_loop.h) and the run parts of a stage run (lab/run_part.h): the
+// The stage loop (run/stage_loop.h) and the run parts of a stage run (run/run_part.h): the
 // observers' order and hooks, the typed stop reasons, a part's history columns, summary
 // keys and checkpoint state through a run and its resume, and the energy balance's
 // reading against its closed form.
@@ -8,11 +8,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "claydem/field/scenario_run.h"
 #include "claydem/io/scenario_reader.h"
-#include "claydem/lab/run_history.h"
-#include "claydem/lab/scenario_run.h"
-#include "claydem/lab/stage_loop.h"
-#include "claydem/lab/stage_run.h"
+#include "claydem/run/run_history.h"
+#include "claydem/run/stage_loop.h"
+#include "claydem/run/stage_run.h"
 #include "test_util.h"
 
 namespace claydem {
@@ -31,21 +31,21 @@ step::Simulation falling_pair() {
 }
 
 // Records the hooks it sees, in one shared log.
-struct Recorder : lab::StageObserver {
+struct Recorder : run::StageObserver {
   Recorder(std::string t, std::vector<std::string>* l) : tag(std::move(t)), log(l) {}
   std::string tag;
   std::vector<std::string>* log;
   int64_t stop_at = -1;  // after this step: end the stage with "enough"
-  lab::StopReason ended;
-  void stage_begins(lab::StageView&) override { log->push_back(tag + ":begins"); }
-  void before_step(lab::StageView& v) override {
+  run::StopReason ended;
+  void stage_begins(run::StageView&) override { log->push_back(tag + ":begins"); }
+  void before_step(run::StageView& v) override {
     if (v.n < 2) log->push_back(tag + ":before");
   }
-  std::string after_step(lab::StageView& v) override {
+  std::string after_step(run::StageView& v) override {
     if (v.n < 2) log->push_back(tag + ":after");
     return v.n == stop_at ? "enough" : "";
   }
-  void stage_ends(lab::StageView&, const lab::StopReason& r) override {
+  void stage_ends(run::StageView&, const run::StopReason& r) override {
     ended = r;
     log->push_back(tag + ":ends");
   }
@@ -55,15 +55,15 @@ TEST(StageLoop, ObserversRunInTheOrderAddedAndTheRuleStopsTyped) {
   auto sim = falling_pair();
   std::vector<std::string> log;
   Recorder a("a", &log), b("b", &log);
-  lab::StageLoop loop(sim, "fall", "test", true);
-  loop.observe(a).observe(b).stop_when([](const step::Simulation&, int64_t n) -> lab::StopReason {
-    if (n >= 5) return lab::StopKind::kMaxSteps;
+  run::StageLoop loop(sim, "fall", "test", true);
+  loop.observe(a).observe(b).stop_when([](const step::Simulation&, int64_t n) -> run::StopReason {
+    if (n >= 5) return run::StopKind::kMaxSteps;
     return {};
   });
-  const lab::StageRecord rec = loop.run();
+  const run::StageRecord rec = loop.run();
   EXPECT_EQ(rec.steps, 5);
   EXPECT_EQ(sim.step_count, 5);
-  EXPECT_TRUE(rec.stop == lab::StopKind::kMaxSteps);
+  EXPECT_TRUE(rec.stop == run::StopKind::kMaxSteps);
   EXPECT_EQ(rec.stop.text, "max_steps");
   EXPECT_EQ(rec.to_json()["stop_reason"], "max_steps");
   const std::vector<std::string> first = {"a:begins", "b:begins", "a:before",
@@ -72,7 +72,7 @@ TEST(StageLoop, ObserversRunInTheOrderAddedAndTheRuleStopsTyped) {
   EXPECT_EQ(std::vector<std::string>(log.begin(), log.begin() + 6), first);
   EXPECT_EQ(log[log.size() - 2], "a:ends");
   EXPECT_EQ(log.back(), "b:ends");
-  EXPECT_TRUE(b.ended == lab::StopKind::kMaxSteps);
+  EXPECT_TRUE(b.ended == run::StopKind::kMaxSteps);
 }
 
 // An observer's reason ends the stage at once: the later observers are not asked, nor the
@@ -83,14 +83,14 @@ TEST(StageLoop, AnObserversReasonEndsTheStage) {
   Recorder a("a", &log), b("b", &log);
   a.stop_at = 1;
   bool rule_asked = false;
-  lab::StageLoop loop(sim, "fall", "test", true);
+  run::StageLoop loop(sim, "fall", "test", true);
   loop.observe(a).observe(b).stop_when([&](const step::Simulation&, int64_t) {
     rule_asked = true;
-    return lab::StopReason{};
+    return run::StopReason{};
   });
-  const lab::StageRecord rec = loop.run();
+  const run::StageRecord rec = loop.run();
   EXPECT_EQ(rec.steps, 1);
-  EXPECT_TRUE(rec.stop == lab::StopKind::kCustom);
+  EXPECT_TRUE(rec.stop == run::StopKind::kCustom);
   EXPECT_EQ(rec.stop.text, "enough");
   EXPECT_FALSE(rule_asked);
   EXPECT_EQ(std::count(log.begin(), log.end(), "b:after"), 0);
@@ -99,7 +99,7 @@ TEST(StageLoop, AnObserversReasonEndsTheStage) {
 // The balance's reading (run_history.h): the error is what the sum K + U + P + dissipated -
 // wall work gained over its first value, relative to the energy exchanged.
 TEST(History, BalanceAgainstItsClosedForm) {
-  lab::Balance b;
+  run::Balance b;
   step::Energies e{};
   e.kinetic = 2.0;
   e.potential = 10.0;
@@ -118,12 +118,12 @@ TEST(History, BalanceAgainstItsClosedForm) {
 
 // A run part plugged into a stage run: its history columns, its summary key and file, its
 // place among the observers, and its state through a checkpoint and a resume.
-struct CountingPart : lab::RunPart, lab::HistoryColumns {
+struct CountingPart : run::RunPart, run::HistoryColumns {
   int64_t steps_seen = 0;
   std::string_view name() const override { return "counter"; }
-  lab::ObserverOrder order() const override { return lab::ObserverOrder::kAnalysis; }
-  const lab::HistoryColumns* history_columns() const override { return this; }
-  std::string after_step(lab::StageView&) override {
+  run::ObserverOrder order() const override { return run::ObserverOrder::kAnalysis; }
+  const run::HistoryColumns* history_columns() const override { return this; }
+  std::string after_step(run::StageView&) override {
     ++steps_seen;
     return {};
   }
@@ -136,7 +136,7 @@ struct CountingPart : lab::RunPart, lab::HistoryColumns {
                   std::string&) override {
     r.pod(steps_seen);
   }
-  void finish(const step::Simulation&, lab::RunEnd& end) override {
+  void finish(const step::Simulation&, run::RunEnd& end) override {
     end.summary["steps_seen"] = steps_seen;
   }
 };
@@ -174,16 +174,16 @@ TEST(StageRun, APartsStateColumnsAndKeysGoThroughTheRunAndItsResume) {
   const fs::path root = fs::temp_directory_path() / "claydem_stage_run_part";
   fs::remove_all(root);
   const spec::Scenario sc = falling_scenario();
-  const lab::RunPartMaker maker = [](const spec::Scenario&, const io::OutputDir&) {
-    std::vector<std::unique_ptr<lab::RunPart>> parts;
+  const run::RunPartMaker maker = [](const spec::Scenario&, const io::OutputDir&) {
+    std::vector<std::unique_ptr<run::RunPart>> parts;
     parts.push_back(std::make_unique<CountingPart>());
     return parts;
   };
-  lab::RunOptions opt;
+  run::RunOptions opt;
   opt.quiet = true;
   opt.threads = 1;
   opt.out_dir = (root / "whole").string();
-  const lab::RunReport whole = lab::run_stages(sc, opt, maker);
+  const run::RunReport whole = run::run_stages(sc, opt, maker);
   EXPECT_EQ(whole.summary["steps_seen"], 300);
   std::ifstream h(root / "whole" / "history.csv");
   std::string header;
@@ -192,21 +192,21 @@ TEST(StageRun, APartsStateColumnsAndKeysGoThroughTheRunAndItsResume) {
   // stopped after 120 steps, then resumed: the part's count carries over
   opt.out_dir = (root / "parts").string();
   opt.stop_after = 120;
-  EXPECT_THROW(lab::run_stages(sc, opt, maker), lab::Interrupted);
+  EXPECT_THROW(run::run_stages(sc, opt, maker), run::Interrupted);
   opt.stop_after = 0;
-  const auto parse = [&](const lab::SavedScenario&) { return falling_scenario(); };
+  const auto parse = [&](const run::SavedScenario&) { return falling_scenario(); };
   std::string checkpoint;
   for (const auto& e : fs::directory_iterator(root))
     if (e.path().filename().string().find("parts.partial-") == 0)
       checkpoint = (e.path() / "checkpoint.bin").string();
   ASSERT_FALSE(checkpoint.empty());
-  const lab::RunReport resumed = lab::resume_stages(checkpoint, opt, parse, maker);
+  const run::RunReport resumed = run::resume_stages(checkpoint, opt, parse, maker);
   EXPECT_EQ(resumed.summary["steps_seen"], 300);
   EXPECT_EQ(resumed.summary["state_hash"], whole.summary["state_hash"]);
   // a run without the part cannot take that checkpoint's state
   opt.stop_after = 120;
   opt.out_dir = (root / "again").string();
-  EXPECT_THROW(lab::run_stages(sc, opt, maker), lab::Interrupted);
+  EXPECT_THROW(run::run_stages(sc, opt, maker), run::Interrupted);
   std::string again;
   for (const auto& e : fs::directory_iterator(root))
     if (e.path().filename().string().find("again.partial-") == 0)
@@ -214,7 +214,7 @@ TEST(StageRun, APartsStateColumnsAndKeysGoThroughTheRunAndItsResume) {
   ASSERT_FALSE(again.empty());
   opt.stop_after = 0;
   try {
-    lab::resume_stages(again, opt, parse);
+    run::resume_stages(again, opt, parse);
     ADD_FAILURE() << "a checkpoint with a part's state resumed without the part";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("run parts"), std::string::npos) << e.what();

@@ -1,10 +1,10 @@
-// lab::StageProgress: the fraction of a stage's budget done, the time left at the pace so
+// run::StageProgress: the fraction of a stage's budget done, the time left at the pace so
 // far, and lines that stay short whatever the observers add.
 #include <gtest/gtest.h>
 
-#include "claydem/lab/stage_progress.h"
+#include "claydem/run/stage_progress.h"
 
-using claydem::lab::StageProgress;
+using claydem::run::StageProgress;
 
 TEST(StageProgress, FractionOfTheBudgetAndTimeLeft) {
   const auto t0 = StageProgress::Clock::now();

@@ -1,7 +1,7 @@
 #include "claydem/calibrate/run_calibration.h"
 #include "claydem/core/version.h"
 #include "claydem/io/number_text.h"
-#include "claydem/lab/report_html.h"
+#include "claydem/report/report_html.h"
 
 #include "claydem/calibrate/distributed.h"
 
@@ -26,8 +26,8 @@
 #include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/laboratory.h"
-#include "claydem/lab/side_by_side.h"
-#include "claydem/lab/stage_progress.h"
+#include "claydem/run/side_by_side.h"
+#include "claydem/run/stage_progress.h"
 
 namespace claydem::calibrate {
 
@@ -131,7 +131,7 @@ std::string g17(double v) {
 // The lab summaries of candidate x on the fresh samples of this rank's share (seed k to
 // rank k mod size), in parallel on the rank's threads; the other entries stay null.
 std::vector<json> check_share(const spec::CalibrationSpec& spec, const std::vector<double>& x,
-                              const std::string& tag, io::OutputDir& dir, const lab::RunOptions& ro,
+                              const std::string& tag, io::OutputDir& dir, const run::RunOptions& ro,
                               int rank, int size) {
   const size_t ns = spec.check_seeds.size();
   std::vector<size_t> mine;
@@ -163,10 +163,10 @@ std::vector<json> check_share(const spec::CalibrationSpec& spec, const std::vect
 
 // Ranks > 0: run the share of each check rank 0 sends until it says "done". Their lab
 // folders go to a temporary folder that is removed (rank 0 keeps the summaries).
-lab::RunReport calibration_worker(const spec::CalibrationSpec& spec,
+run::RunReport calibration_worker(const spec::CalibrationSpec& spec,
                                   const CalibrationOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  lab::RunOptions ro;
+  run::RunOptions ro;
   ro.threads = opt.threads;
   ro.quiet = true;
   const auto tmp = std::filesystem::temp_directory_path() /
@@ -275,7 +275,7 @@ std::vector<Target> lab_targets(const spec::CalibrationSpec& spec) {
   return targets;
 }
 
-lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
+run::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
   if (spec.stage) return run_scenario_calibration(spec, opt);  // a back-analysis
   if (ranks().rank > 0) return calibration_worker(spec, opt);
   const ReleaseWorkers release;
@@ -289,7 +289,7 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   copt.max_evaluations = static_cast<int>(spec.max_evaluations);
   if (!opt.resume.empty()) copt.cache = read_log(opt.resume, free, targets);
 
-  lab::RunOptions ro;
+  run::RunOptions ro;
   ro.out_dir = opt.out_dir;
   ro.threads = opt.threads;
   ro.quiet = true;  // one progress line per evaluation instead of per stage
@@ -307,7 +307,7 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     labs[0] = std::make_unique<lab::Laboratory>(spec.scenario, ro);
   } else {
     std::vector<std::exception_ptr> errors(nc);
-    lab::side_by_side(nc, [&](size_t k) {
+    run::side_by_side(nc, [&](size_t k) {
       try {
         labs[k] = std::make_unique<lab::Laboratory>(
             io::read_scenario_file(spec.scenario.file, cal_seeds[k]), ro);
@@ -379,7 +379,7 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::fprintf(
             stderr, " | %d of at most %d, at most %s left", e.index + 1, copt.max_evaluations,
-            lab::duration_text(spent / count * (copt.max_evaluations - e.index - 1)).c_str());
+            run::duration_text(spent / count * (copt.max_evaluations - e.index - 1)).c_str());
       }
       std::fprintf(stderr, "\n");
       if (!e.failure.empty())
@@ -397,7 +397,7 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     if (cal_seeds.empty()) {
       try {
         return figures_of(labs[0]->run_tests(laws, dir, name), targets);
-      } catch (const lab::RunError& e) {
+      } catch (const run::RunError& e) {
         // a candidate this sample cannot be tested with (it blew up): not the end of the
         // calibration, a point to steer away from
         throw Infeasible(e.what());
@@ -406,12 +406,12 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     std::vector<Figures> f(nc);
     std::vector<std::string> failed(nc);
     std::vector<std::exception_ptr> errors(nc);
-    lab::side_by_side(nc, [&](size_t k) {
+    run::side_by_side(nc, [&](size_t k) {
       try {
         f[k] = figures_of(
             labs[k]->run_tests(laws, dir, name + ("seed_" + std::to_string(cal_seeds[k]) + "/")),
             targets);
-      } catch (const lab::RunError& e) {
+      } catch (const run::RunError& e) {
         failed[k] = "seed " + std::to_string(cal_seeds[k]) + ": " + e.what();
       } catch (...) {
         errors[k] = std::current_exception();
@@ -435,13 +435,13 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     res = calibrate(free, targets, model, copt);
   } catch (const Infeasible& e) {
     log.close();
-    throw lab::RunError(spec.file + ": " + e.what() +
+    throw run::RunError(spec.file + ": " + e.what() +
                         " Narrow the bounds of the free parameters (e.g. raise kn's lower "
                         "bound) or lower the tests' loads. The evaluations are in " +
                         dir.path("evaluations.csv") + ".");
-  } catch (const lab::RunError& e) {
+  } catch (const run::RunError& e) {
     log.close();
-    throw lab::RunError(std::string(e.what()) + " The evaluations so far are in " +
+    throw run::RunError(std::string(e.what()) + " The evaluations so far are in " +
                         dir.path("evaluations.csv") + " (resume with --resume).");
   }
   log.close();
@@ -466,7 +466,7 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
       for (size_t r = 1; r < msgs.size(); ++r) {
         const json m = json::parse(msgs[r]);
         if (!m["error"].get<std::string>().empty())
-          throw lab::RunError("MPI rank " + std::to_string(r) + ": " +
+          throw run::RunError("MPI rank " + std::to_string(r) + ": " +
                               m["error"].get<std::string>());
         for (const auto& item : m["results"]) out[item[0].get<size_t>()] = item[1];
       }
@@ -635,10 +635,10 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
     draw_sensitivity(res, free, t, best.params,
                      "Sensitivity: " + t.name + " against each free parameter",
                      dir.path("sensitivity_" + t.name + ".png"));
-  lab::write_report_html(dir.path(""), summary, "claydem calibration: " + spec.file, false);
+  report::write_report_html(dir.path(""), summary, "claydem calibration: " + spec.file, false);
   dir.commit();
   if (!opt.quiet) std::printf("%s", rep.str().c_str());
-  lab::RunReport r;
+  run::RunReport r;
   r.wall_seconds = wall;
   r.steps = static_cast<int64_t>(res.evaluations.size());
   r.summary_path = (dir.target() / "summary.json").string();

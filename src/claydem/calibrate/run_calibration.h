@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "claydem/calibrate/calibrator.h"
-#include "claydem/lab/run_types.h"
+#include "claydem/run/run_types.h"
 #include "claydem/spec/scenario.h"
 
 namespace claydem::calibrate {
@@ -38,6 +38,6 @@ struct CalibrationOptions {
 // SteeredTarget), unless another target claims their parameter.
 std::vector<Target> lab_targets(const spec::CalibrationSpec& spec);
 
-lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt);
+run::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt);
 
 }  // namespace claydem::calibrate

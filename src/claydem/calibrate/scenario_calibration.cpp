@@ -1,5 +1,5 @@
 #include "claydem/calibrate/scenario_calibration.h"
-#include "claydem/lab/report_html.h"
+#include "claydem/report/report_html.h"
 
 #include <omp.h>
 
@@ -20,13 +20,13 @@
 #include "claydem/calibrate/calibrator.h"
 #include "claydem/calibrate/distributed.h"
 #include "claydem/core/version.h"
+#include "claydem/field/scenario_run.h"
 #include "claydem/io/json_path.h"
 #include "claydem/io/number_text.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/override_text.h"
 #include "claydem/io/scenario_reader.h"
-#include "claydem/lab/scenario_run.h"
-#include "claydem/lab/side_by_side.h"
+#include "claydem/run/side_by_side.h"
 
 namespace claydem::calibrate {
 
@@ -83,16 +83,16 @@ std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vec
     try {
       const spec::Scenario sc = io::read_scenario_file(
           spec.scenario.file, spec.own_seed ? std::nullopt : std::optional<uint64_t>(r.seed), ov);
-      lab::RunOptions ro;
+      run::RunOptions ro;
       ro.out_dir = (fs::path(eval_dir) / seed_folder(r.seed)).string();
       ro.quiet = true;  // one progress line per evaluation instead
       ro.threads = 0;   // the thread count is the calibration's
-      const lab::RunReport rep = lab::run_scenario(sc, ro);
+      const run::RunReport rep = field::run_scenario(sc, ro);
       std::ifstream in(rep.summary_path);
       const json summary = json::parse(in);
       for (size_t t = 0; t < spec.targets.size(); ++t)
         r.figures[t] = io::number_at(summary, spec.targets[t].quantity);
-    } catch (const lab::RunError& e) {
+    } catch (const run::RunError& e) {
       r.error = e.what();
     } catch (const spec::InputError& e) {
       // every corner was read before the search: what is refused now is this run's
@@ -102,7 +102,7 @@ std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vec
       errors[m] = std::current_exception();  // (a signal, I/O: not the candidate's failure)
     }
   };
-  lab::side_by_side(mine.size(), one);
+  run::side_by_side(mine.size(), one);
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
   return out;
@@ -221,7 +221,7 @@ std::string file_part(const std::string& s) {
 }
 
 // Ranks > 0: run their share of each evaluation rank 0 sends until it says "done".
-lab::RunReport worker(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
+run::RunReport worker(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   for (;;) {
     const json cmd = json::parse(share(""));
@@ -250,7 +250,7 @@ struct ReleaseWorkers {
 
 }  // namespace
 
-lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
+run::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
                                         const CalibrationOptions& opt) {
   if (ranks().rank > 0) return worker(spec, opt);
   const ReleaseWorkers release;
@@ -312,7 +312,7 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
       for (size_t r = 1; r < msgs.size() && !own; ++r) {
         const json m = json::parse(msgs[r]);
         if (!m["error"].get<std::string>().empty())
-          throw lab::RunError("MPI rank " + std::to_string(r) + ": " +
+          throw run::RunError("MPI rank " + std::to_string(r) + ": " +
                               m["error"].get<std::string>());
         for (const auto& item : m["results"]) runs[item[0].get<size_t>()] = seed_from_json(item[1]);
       }
@@ -379,12 +379,12 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
     res = calibrate(free, targets, model, copt);
   } catch (const Infeasible& e) {
     log.close();
-    throw lab::RunError(spec.file + ": " + e.what() +
+    throw run::RunError(spec.file + ": " + e.what() +
                         " Narrow the bounds of the free parameters. The evaluations are in " +
                         dir.path("evaluations.csv") + ".");
-  } catch (const lab::RunError& e) {
+  } catch (const run::RunError& e) {
     log.close();
-    throw lab::RunError(std::string(e.what()) + " The evaluations so far are in " +
+    throw run::RunError(std::string(e.what()) + " The evaluations so far are in " +
                         dir.path("evaluations.csv") + " (resume with --resume).");
   }
   log.close();
@@ -532,10 +532,10 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
         dir.path("sensitivity_" + file_part(t.name) + ".png"));
   io::write_file_atomic(dir.path("report.txt"), rep.str());
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
-  lab::write_report_html(dir.path(""), summary, "claydem back-analysis: " + spec.file, false);
+  report::write_report_html(dir.path(""), summary, "claydem back-analysis: " + spec.file, false);
   dir.commit();
   if (!opt.quiet) std::printf("%s", rep.str().c_str());
-  lab::RunReport r;
+  run::RunReport r;
   r.wall_seconds = wall;
   r.steps = static_cast<int64_t>(res.evaluations.size());
   r.summary_path = (dir.target() / "summary.json").string();

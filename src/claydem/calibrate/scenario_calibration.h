@@ -6,10 +6,10 @@
 // The free parameters are --set addresses of numbers, the targets summary.json keys (dotted
 // paths). Each evaluation reads the scenario once per seed with the file's `set` overrides,
 // then `address=value` of each free parameter (io/override_text.h), runs it
-// (lab::run_stages, quiet) into OUT/evaluations/eval_NNN/seed_S/, and returns for each
+// (run::run_stages, quiet) into OUT/evaluations/eval_NNN/seed_S/, and returns for each
 // target the mean over the seeds whose summary holds a number there. An evaluation is
 // Infeasible (calibrator.h: recorded as failed, searched away from) when a run of it fails
-// (lab::RunError, or an InputError of its generation) or no seed gives a target's number.
+// (run::RunError, or an InputError of its generation) or no seed gives a target's number.
 // The search is the calibrator's: no structure phase (no proportionality is known), BOBYQA
 // (COBYLA for one parameter) in the logarithms of the parameters (lo > 0) from `start`.
 // Seeds of one evaluation run side by side: seed k on MPI rank k mod N (distributed.h;
@@ -27,7 +27,7 @@
 
 namespace claydem::calibrate {
 
-lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
+run::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
                                         const CalibrationOptions& opt);
 
 }  // namespace claydem::calibrate

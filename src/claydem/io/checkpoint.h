@@ -1,4 +1,4 @@
-// claydem::io checkpoint files -- the container of a saved run (lab/run_checkpoint.h says
+// claydem::io checkpoint files -- the container of a saved run (run/run_checkpoint.h says
 // what goes in it: the scenario text, the run's progress, the model state, the analyses).
 //
 // Layout: the 20-byte magic "CLAYDEM CHECKPOINT\n\0", the format version (uint32), a

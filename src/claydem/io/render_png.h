@@ -10,7 +10,7 @@
 // In two steps: `picture_of` takes what is drawn from the model (in pixel coordinates, a
 // few tens of bytes per disc), `draw_picture` draws and writes it. A long run takes its
 // crack frames as pictures and draws them later, several at once on the run's threads
-// (lab::CapCoverReport); `render_png` does both at once.
+// (field::CapCoverReport); `render_png` does both at once.
 #pragma once
 #include <cstdint>
 #include <string>

@@ -18,9 +18,10 @@
 #include "claydem/io/render_png.h"
 #include "claydem/io/results_csv.h"
 #include "claydem/io/table.h"
-#include "claydem/lab/run_types.h"
-#include "claydem/lab/sanity.h"
-#include "claydem/lab/stage_loop.h"
+#include "claydem/run/build.h"
+#include "claydem/run/run_types.h"
+#include "claydem/run/sanity.h"
+#include "claydem/run/stage_loop.h"
 #include "claydem/spec/scenario.h"
 #include "claydem/step/simulation.h"
 
@@ -72,7 +73,7 @@ struct Cancelled {};
 struct Lab {
   const spec::Scenario& sc;
   const spec::LabSpec& L;
-  const RunOptions& opt;
+  const run::RunOptions& opt;
   io::OutputDir* dir = nullptr;  // outputs go to dir / prefix
   std::string prefix;
   int32_t mat = 0;
@@ -81,7 +82,7 @@ struct Lab {
   double rate = 0.0;                 // strain rate, 1/s
   double wave_speed = 0.0;           // sqrt(contact kn / rho), m/s
   Vec2 lo, hi;                       // sample box
-  Region region{};
+  run::Region region{};
   json stages = json::array();
   json warnings = json::array();
   int64_t total_steps = 0;
@@ -90,7 +91,7 @@ struct Lab {
   // at its next check (no point finishing a series whose result is an error).
   const std::atomic<bool>* cancel = nullptr;
 
-  Lab(const spec::Scenario& s, const RunOptions& o) : sc(s), L(s.lab), opt(o) {}
+  Lab(const spec::Scenario& s, const run::RunOptions& o) : sc(s), L(s.lab), opt(o) {}
 
   std::string path(const std::string& name) const { return dir->path(prefix + name); }
 
@@ -103,27 +104,27 @@ struct Lab {
 
   // Runs a stage of a test through the stage loop until stop(sim, n) gives a reason (or
   // max_steps); before(sim) runs before each step (controllers). Logs it in `stages`.
-  StopReason run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
-                       const std::function<void(step::Simulation&)>& before, const StopRule& stop);
+  run::StopReason run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
+                       const std::function<void(step::Simulation&)>& before, const run::StopRule& stop);
 
   // Steps the loading stage is expected to take, and the record interval for ~rows rows.
   int64_t record_every(const step::Simulation& sim, double max_strain) const {
-    const double dt = scenario_timestep(sc, sim);
+    const double dt = run::scenario_timestep(sc, sim);
     const double steps = max_strain / (rate * dt);
     return std::max<int64_t>(1, static_cast<int64_t>(steps / static_cast<double>(L.rows)));
   }
   int64_t max_loading_steps(const step::Simulation& sim, double max_strain) const {
-    const double dt = scenario_timestep(sc, sim);
+    const double dt = run::scenario_timestep(sc, sim);
     return static_cast<int64_t>(1.5 * max_strain / (rate * dt)) + 1000;
   }
 
   // A relaxation is done when the unbalanced-force ratio is below 1e-3 (checked every
   // 100 steps, after 200) and `extra` holds.
-  StopRule settled(std::function<bool(const step::Simulation&)> extra) const {
-    return [extra](const step::Simulation& s, int64_t n) -> StopReason {
+  run::StopRule settled(std::function<bool(const step::Simulation&)> extra) const {
+    return [extra](const step::Simulation& s, int64_t n) -> run::StopReason {
       if (n < 200 || n % 100 != 0) return {};
       if (!extra(s)) return {};
-      if (s.unbalanced_ratio() < 1e-3) return StopKind::kUnbalancedRatio;
+      if (s.unbalanced_ratio() < 1e-3) return run::StopKind::kUnbalancedRatio;
       return {};
     };
   }

@@ -9,36 +9,36 @@
 #include "claydem/io/number_text.h"
 #include "claydem/io/render_png.h"
 #include "claydem/io/results_csv.h"
-#include "claydem/lab/build.h"
 #include "claydem/lab/lab_test.h"
+#include "claydem/run/build.h"
 
 namespace claydem::lab::lab_test {
 
-StopReason Lab::run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
+run::StopReason Lab::run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
                           const std::function<void(step::Simulation&)>& before,
-                          const StopRule& stop) {
+                          const run::StopRule& stop) {
   sim.settings.local_damping = L.local_damping;
-  sim.settings.dt = scenario_timestep(sc, sim);
+  sim.settings.dt = run::scenario_timestep(sc, sim);
   const double stable_dt = sim.estimate_timestep(1.0);
-  BeforeEachStep control(before);
-  SanityWatch sanity(sc.file, region, stable_dt, 100, 100);
+  run::BeforeEachStep control(before);
+  run::SanityWatch sanity(sc.file, region, stable_dt, 100, 100);
   // a test of a series running side by side stops when another one has failed
-  struct CancelWatch : StageObserver {
+  struct CancelWatch : run::StageObserver {
     const std::atomic<bool>* cancel;
-    void going_on(StageView& v) override {
+    void going_on(run::StageView& v) override {
       if ((v.n & 255) == 0 && cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled{};
     }
   } cancel_watch;
   cancel_watch.cancel = cancel;
-  StageLoop loop(sim, name, sc.file, opt.quiet);
+  run::StageLoop loop(sim, name, sc.file, opt.quiet);
   loop.observe(control).observe(sanity).observe(cancel_watch);
   loop.budget(max_steps, 0.0, true);
   loop.stop_when([&](const step::Simulation& s, int64_t n) {
-    StopReason r = stop(s, n);
-    if (!r && n >= max_steps) r = StopKind::kMaxSteps;
+    run::StopReason r = stop(s, n);
+    if (!r && n >= max_steps) r = run::StopKind::kMaxSteps;
     return r;
   });
-  const StageRecord rec = loop.run();
+  const run::StageRecord rec = loop.run();
   total_steps += rec.steps;
   stages.push_back(rec.to_json());
   return rec.stop;
@@ -108,9 +108,9 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
            std::abs(push(W[kLeft]) / height() - P) < tol &&
            std::abs(push(W[kRight]) / height() - P) < tol;
   };
-  const StopReason r0 = lab.run_stage(sim, f + ": consolidate", lab.L.max_prepare_steps, all_servo,
+  const run::StopReason r0 = lab.run_stage(sim, f + ": consolidate", lab.L.max_prepare_steps, all_servo,
                                       lab.settled(at_pressure));
-  if (r0 == StopKind::kMaxSteps)
+  if (r0 == run::StopKind::kMaxSteps)
     lab.warn(f + ": consolidation to P = " + io::human(P / 1e3) + " kPa did not settle within " +
              std::to_string(lab.L.max_prepare_steps) + " steps (max_prepare_steps)");
   const double H0 = height(), W0 = width();
@@ -133,7 +133,7 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
   if (lab.bonded(sim)) watch.watch_bonds(sim);
   double servo_err = 0.0, servo_err_pre = 0.0, servo_sq = 0.0;
   int servo_n = 0;
-  auto record = [&](const step::Simulation& s, int64_t n) -> StopReason {
+  auto record = [&](const step::Simulation& s, int64_t n) -> run::StopReason {
     if (n % every != 0) return {};
     const double H = height(), Wd = width();
     const double ea = (H0 - H) / H0, el = (W0 - Wd) / W0, ev = 1.0 - H * Wd / (H0 * W0);
@@ -152,15 +152,15 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
       ++servo_n;
       if (s1 - s3 >= watch.peak) servo_err_pre = std::max(servo_err_pre, std::abs(s3 - P) / P);
     }
-    if (ea >= lab.L.max_axial_strain) return StopReason::custom("max_axial_strain");
-    if (watch.past(ea, s1 - s3)) return StopReason::custom("past_peak");
+    if (ea >= lab.L.max_axial_strain) return run::StopReason::custom("max_axial_strain");
+    if (watch.past(ea, s1 - s3)) return run::StopReason::custom("past_peak");
     return {};
   };
   const std::string reason =
       lab.run_stage(sim, f + ": shear", lab.max_loading_steps(sim, lab.L.max_axial_strain),
                     lateral_servo, record)
           .text;
-  if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
+  if (t.rows() < 3) throw run::RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& ea = t.col("axial_strain");
   const auto q = scaled(t.col("deviator_kPa"), 1e3);
   const auto fig =
@@ -220,9 +220,9 @@ json unconfined(Lab& lab, const step::Simulation& base, Table& t) {
     return std::abs(push(W[kBottom]) / W0 - seat) < tol &&
            std::abs(push(W[kTop]) / W0 - seat) < tol;
   };
-  const StopReason r0 = lab.run_stage(
+  const run::StopReason r0 = lab.run_stage(
       sim, f + ": relax", lab.L.max_prepare_steps, [](step::Simulation&) {}, lab.settled(seated));
-  if (r0 == StopKind::kMaxSteps)
+  if (r0 == run::StopKind::kMaxSteps)
     lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
   const double H0 = height(), width0 = sample_width(sim);
   const SideBands bands(sim, lab.d_max);
@@ -232,15 +232,15 @@ json unconfined(Lab& lab, const step::Simulation& base, Table& t) {
   const int64_t every = lab.record_every(sim, lab.L.max_axial_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_axial_strain};
   if (lab.bonded(sim)) watch.watch_bonds(sim);
-  auto record = [&](const step::Simulation& s, int64_t n) -> StopReason {
+  auto record = [&](const step::Simulation& s, int64_t n) -> run::StopReason {
     if (n % every != 0) return {};
     const double ea = (H0 - height()) / H0;
     const double st = 0.5 * (push(W[kTop]) + push(W[kBottom])) / width0;
     t.add({static_cast<double>(s.step_count), s.time, ea, bands.strain(s, width0), st / 1e3,
            static_cast<double>(s.bonds_intact()), static_cast<double>(s.broken_tensile),
            static_cast<double>(s.broken_shear)});
-    if (ea >= lab.L.max_axial_strain) return StopReason::custom("max_axial_strain");
-    if (watch.past(ea, st)) return StopReason::custom("past_peak");
+    if (ea >= lab.L.max_axial_strain) return run::StopReason::custom("max_axial_strain");
+    if (watch.past(ea, st)) return run::StopReason::custom("past_peak");
     return {};
   };
   const std::string reason =
@@ -248,7 +248,7 @@ json unconfined(Lab& lab, const step::Simulation& base, Table& t) {
              sim, f + ": compress", lab.max_loading_steps(sim, lab.L.max_axial_strain),
              [](step::Simulation&) {}, record)
           .text;
-  if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
+  if (t.rows() < 3) throw run::RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& ea = t.col("axial_strain");
   const auto st = scaled(t.col("stress_kPa"), 1e3);
   const auto fig =
@@ -275,10 +275,10 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   // rest with no residual stress; then the bands are gripped.
   sim.walls.clear();
   sim.rebuild();
-  const StopReason r0 = lab.run_stage(
+  const run::StopReason r0 = lab.run_stage(
       sim, f + ": relax", lab.L.max_prepare_steps, [](step::Simulation&) {},
       lab.settled([](const step::Simulation&) { return true; }));
-  if (r0 == StopKind::kMaxSteps)
+  if (r0 == run::StopKind::kMaxSteps)
     lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
   auto& p = sim.particles;
   double y0 = 1e300, y1 = -1e300;
@@ -334,7 +334,7 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   const int64_t every = lab.record_every(sim, lab.L.max_tensile_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_tensile_strain};
   if (lab.bonded(sim)) watch.watch_bonds(sim);
-  auto record = [&](const step::Simulation& s, int64_t n) -> StopReason {
+  auto record = [&](const step::Simulation& s, int64_t n) -> run::StopReason {
     if (n % every != 0) return {};
     double yt, yb, ft, fb;
     grip_state(s, 1, yt, ft);
@@ -344,15 +344,15 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
     t.add({static_cast<double>(s.step_count), s.time, e, bands.strain(s, width0), st / 1e3,
            static_cast<double>(s.bonds_intact()), static_cast<double>(s.broken_tensile),
            static_cast<double>(s.broken_shear)});
-    if (e >= lab.L.max_tensile_strain) return StopReason::custom("max_tensile_strain");
-    if (watch.past(e, st)) return StopReason::custom("past_peak");
+    if (e >= lab.L.max_tensile_strain) return run::StopReason::custom("max_tensile_strain");
+    if (watch.past(e, st)) return run::StopReason::custom("past_peak");
     return {};
   };
   const std::string reason =
       lab.run_stage(sim, f + ": pull", lab.max_loading_steps(sim, lab.L.max_tensile_strain), grips,
                     record)
           .text;
-  if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
+  if (t.rows() < 3) throw run::RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& e = t.col("strain");
   const auto st = scaled(t.col("stress_kPa"), 1e3);
   const auto fig = analysis::analyse_curve(e, st, nullptr, lab.L.modulus_fit_fraction);
@@ -419,10 +419,10 @@ json brazilian(Lab& lab, const step::Simulation& base) {
     loose = kept.size() - body.size();
     if (loose > 0) bonds = make(body);
   }
-  const StopReason r0 = lab.run_stage(
+  const run::StopReason r0 = lab.run_stage(
       sim, f + ": relax", lab.L.max_prepare_steps, [](step::Simulation&) {},
       lab.settled([](const step::Simulation&) { return true; }));
-  if (r0 == StopKind::kMaxSteps)
+  if (r0 == run::StopKind::kMaxSteps)
     lab.warn(f + ": the relaxation did not settle (max_prepare_steps)");
   const auto& p = sim.particles;
   double ymin = 1e300, ymax = -1e300;
@@ -443,7 +443,7 @@ json brazilian(Lab& lab, const step::Simulation& base) {
   const int64_t every = lab.record_every(sim, lab.L.max_brazilian_strain);
   Lab::PeakWatch watch{lab.L.stop_below_peak_fraction, 0.1 * lab.L.max_brazilian_strain};
   if (lab.bonded(sim)) watch.watch_bonds(sim);
-  auto record = [&](const step::Simulation& s, int64_t n) -> StopReason {
+  auto record = [&](const step::Simulation& s, int64_t n) -> run::StopReason {
     if (n % every != 0) return {};
     const double e = (D - (W[kTop].p0.y - W[kBottom].p0.y)) / D;
     const double F = 0.5 * (push(W[kTop]) + push(W[kBottom]));
@@ -451,8 +451,8 @@ json brazilian(Lab& lab, const step::Simulation& base) {
     t.add({static_cast<double>(s.step_count), s.time, e, F, st / 1e3,
            static_cast<double>(s.bonds_intact()), static_cast<double>(s.broken_tensile),
            static_cast<double>(s.broken_shear)});
-    if (e >= lab.L.max_brazilian_strain) return StopReason::custom("max_brazilian_strain");
-    if (watch.past(e, st)) return StopReason::custom("past_peak");
+    if (e >= lab.L.max_brazilian_strain) return run::StopReason::custom("max_brazilian_strain");
+    if (watch.past(e, st)) return run::StopReason::custom("past_peak");
     return {};
   };
   const std::string reason =
@@ -460,7 +460,7 @@ json brazilian(Lab& lab, const step::Simulation& base) {
              sim, f + ": squeeze", lab.max_loading_steps(sim, lab.L.max_brazilian_strain),
              [](step::Simulation&) {}, record)
           .text;
-  if (t.rows() < 3) throw RunError(lab.sc.file + ": " + f + ": too few records of the curve");
+  if (t.rows() < 3) throw run::RunError(lab.sc.file + ": " + f + ": too few records of the curve");
   const auto& e = t.col("strain");
   const auto st = scaled(t.col("stress_kPa"), 1e3);
   std::vector<double> broken(t.rows());

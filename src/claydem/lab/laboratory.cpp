@@ -23,10 +23,10 @@
 #include "claydem/io/number_text.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/render_png.h"
-#include "claydem/lab/build.h"
-#include "claydem/lab/figures.h"
 #include "claydem/lab/lab_test.h"
-#include "claydem/lab/report_html.h"
+#include "claydem/report/figures.h"
+#include "claydem/report/report_html.h"
+#include "claydem/run/build.h"
 #include "claydem/spec/scenario.h"
 
 namespace claydem::lab {
@@ -37,24 +37,24 @@ using namespace lab_test;
 
 struct Laboratory::Impl {
   spec::Scenario sc;
-  RunOptions opt;
+  run::RunOptions opt;
   Lab ctx;
   step::Simulation base;
   int64_t bonds = 0;
   double coordination = 0.0;
   double sigma_ref = 0.0, i_est = 0.0;
   std::string sigma_ref_is;
-  Impl(const spec::Scenario& s, const RunOptions& o) : sc(s), opt(o), ctx(sc, opt) {}
+  Impl(const spec::Scenario& s, const run::RunOptions& o) : sc(s), opt(o), ctx(sc, opt) {}
 };
 
-Laboratory::Laboratory(const spec::Scenario& scenario, const RunOptions& options)
+Laboratory::Laboratory(const spec::Scenario& scenario, const run::RunOptions& options)
     : impl_(std::make_unique<Impl>(scenario, options)) {
   const spec::Scenario& sc = impl_->sc;
-  const RunOptions& opt = impl_->opt;
+  const run::RunOptions& opt = impl_->opt;
   const spec::LabSpec& L = sc.lab;
   Lab& lab = impl_->ctx;
   step::Simulation& base = impl_->base;
-  base = build_simulation(sc, opt.quiet);
+  base = run::build_simulation(sc, opt.quiet);
   const auto& g = sc.erdf[0].spec;
   lab.mat = sc.erdf[0].material;
   lab.rho = sc.materials[lab.mat].density;
@@ -80,7 +80,7 @@ Laboratory::Laboratory(const spec::Scenario& scenario, const RunOptions& options
       if (p.body[i] >= 0) lab.d_max = std::max(lab.d_max, 2.0 * p.r[i]);
     lab.d_mean = sum / static_cast<double>(n);
   }
-  lab.region = model_region(base);
+  lab.region = run::model_region(base);
   lab.wave_speed = std::sqrt(base.law(lab.mat, lab.mat).kn / lab.rho);
   // loading rate
   const contact::PairLaw& law = base.law(lab.mat, lab.mat);
@@ -127,9 +127,9 @@ Laboratory::Laboratory(const spec::Scenario& scenario, const RunOptions& options
       W[kBottom].servo_target_N = W[kTop].servo_target_N = s * (W[kRight].p0.x - W[kLeft].p0.x);
       W[kLeft].servo_target_N = W[kRight].servo_target_N = s * (W[kTop].p0.y - W[kBottom].p0.y);
     };
-    const StopReason r = lab.run_stage(base, "stabilise", L.max_prepare_steps, servo,
+    const run::StopReason r = lab.run_stage(base, "stabilise", L.max_prepare_steps, servo,
                                        lab.settled([](const step::Simulation&) { return true; }));
-    if (r == StopKind::kMaxSteps)
+    if (r == run::StopKind::kMaxSteps)
       lab.warn("stabilise: the sample did not settle (max_prepare_steps)");
     for (int k = 0; k < 4; ++k) set_velocity(W[k], {0.0, 0.0});
   }
@@ -205,7 +205,7 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
   lab.prefix = prefix;
   lab.total_steps = 0;
   step::Simulation base = impl_->base;
-  install_laws(laws, base);
+  run::install_laws(laws, base);
   lab.wave_speed = std::sqrt(base.law(lab.mat, lab.mat).kn / lab.rho);
   if (!prefix.empty()) std::filesystem::create_directories(dir.path(prefix));
   const auto& g = sc.erdf[0].spec;
@@ -314,8 +314,8 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
     if (!errors[k]) continue;
     try {
       std::rethrow_exception(errors[k]);
-    } catch (const RunError& e) {
-      throw RunError(std::string(e.what()) + " Partial results kept in " + dir.path(""));
+    } catch (const run::RunError& e) {
+      throw run::RunError(std::string(e.what()) + " Partial results kept in " + dir.path(""));
     }
   }
   for (size_t k = 0; k < nj; ++k) {
@@ -368,11 +368,11 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
   summary["warnings"] = lab.warnings;
   summary["steps"] = lab.total_steps;
   // the figures, from the files just written (as `claydem plot` redraws them)
-  draw_lab_figures(dir.path(prefix), summary);
+  report::draw_lab_figures(dir.path(prefix), summary);
   return summary;
 }
 
-RunReport run_lab(const spec::Scenario& sc, const RunOptions& opt) {
+run::RunReport run_lab(const spec::Scenario& sc, const run::RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const auto t_start = Clock::now();
   const Laboratory lab(sc, opt);
@@ -383,9 +383,9 @@ RunReport run_lab(const spec::Scenario& sc, const RunOptions& opt) {
   const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
   summary["wall_time_s"] = wall;
   io::write_file_atomic(dir.path("scenario.toml"),
-                        scenario_as_run(sc.file, sc.source_text, sc.overrides));
+                        report::scenario_as_run(sc.file, sc.source_text, sc.overrides));
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
-  write_report_html(dir.path(""), summary);
+  report::write_report_html(dir.path(""), summary);
   dir.commit();
   if (!opt.quiet) {
     std::printf("\n%s: %s\n", sc.file.c_str(), sc.title.c_str());
@@ -395,7 +395,7 @@ RunReport run_lab(const spec::Scenario& sc, const RunOptions& opt) {
       if (summary.contains(k)) std::printf("  %-34s %s\n", k, summary[k].dump().c_str());
     std::printf("  results in %s (%s s)\n", dir.target().string().c_str(), io::human(wall).c_str());
   }
-  RunReport rep;
+  run::RunReport rep;
   rep.wall_seconds = wall;
   rep.steps = summary["steps"].get<int64_t>();
   rep.summary_path = (dir.target() / "summary.json").string();

@@ -41,7 +41,7 @@
 #include <string>
 
 #include "claydem/io/output_dir.h"
-#include "claydem/lab/run_types.h"
+#include "claydem/run/run_types.h"
 #include "claydem/spec/scenario.h"
 #include "claydem/step/simulation.h"
 
@@ -51,7 +51,7 @@ namespace claydem::lab {
 // quasi-static regime of dense granular flow).
 inline constexpr double kQuasiStaticInertialNumber = 1e-3;
 
-RunReport run_lab(const spec::Scenario& sc, const RunOptions& opt);
+run::RunReport run_lab(const spec::Scenario& sc, const run::RunOptions& opt);
 
 // The laboratory as a library: the sample generated and prepared once (construction:
 // ERDF, platens, stabilisation, bonds), then any number of test series on copies of it,
@@ -59,7 +59,7 @@ RunReport run_lab(const spec::Scenario& sc, const RunOptions& opt);
 // is the model's, not the packing's).
 class Laboratory {
  public:
-  Laboratory(const spec::Scenario& sc, const RunOptions& opt);
+  Laboratory(const spec::Scenario& sc, const run::RunOptions& opt);
   ~Laboratory();
   Laboratory(const Laboratory&) = delete;
   Laboratory& operator=(const Laboratory&) = delete;

@@ -14,12 +14,12 @@
 
 #include "claydem/calibrate/distributed.h"
 #include "claydem/core/version.h"
+#include "claydem/field/scenario_run.h"
 #include "claydem/io/json_path.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
-#include "claydem/lab/report_html.h"
-#include "claydem/lab/scenario_run.h"
-#include "claydem/lab/side_by_side.h"
+#include "claydem/report/report_html.h"
+#include "claydem/run/side_by_side.h"
 #include "claydem/study/study_outputs.h"
 
 namespace claydem::study {
@@ -102,11 +102,11 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
         r.wall_s = summary.value("wall_time_s", kNaN);
       } else {
         const spec::Scenario sc = io::read_scenario_file(st.scenario, r.seed, ov);
-        lab::RunOptions ro;
+        run::RunOptions ro;
         ro.out_dir = dir.string();
         ro.quiet = true;  // (the runs' progress lines would interleave)
         ro.threads = 0;   // the thread count is the study's
-        const lab::RunReport rep = lab::run_scenario(sc, ro);
+        const run::RunReport rep = field::run_scenario(sc, ro);
         std::ifstream in(rep.summary_path);
         summary = json::parse(in);
         r.status = "ran";
@@ -114,7 +114,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
       }
       for (size_t o = 0; o < st.outputs.size(); ++o)
         r.outputs[o] = io::number_at(summary, st.outputs[o]);
-    } catch (const lab::RunError& e) {
+    } catch (const run::RunError& e) {
       r.status = "failed";
       r.error = e.what();
     } catch (const spec::InputError& e) {
@@ -122,7 +122,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
       // generation (an ERDF porosity a thin layer cannot reach), this run's alone
       r.status = "failed";
       r.error = e.what();
-    } catch (const lab::Interrupted& e) {
+    } catch (const run::Interrupted& e) {
       r.status = "interrupted";
       signal = e.signal() ? e.signal() : 2;
       stop = true;
@@ -146,7 +146,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
                    mine.size(), r.name.c_str(), r.status.c_str(), wall, left);
     }
   };
-  lab::side_by_side(mine.size(), one);
+  run::side_by_side(mine.size(), one);
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);  // (not a run's failure: I/O and the like)
   sh.signal = signal;
@@ -211,7 +211,7 @@ StudyReport run_study(const spec::StudySpec& st, const StudyOptions& opt) {
                           {"wall_time_s", wall},
                           {"files", files}};
     io::write_file_atomic((out / "summary.json").string(), summary.dump(2) + "\n");
-    lab::write_report_html(out.string(), summary, "claydem study: " + st.file, false);
+    report::write_report_html(out.string(), summary, "claydem study: " + st.file, false);
     report = {{"runs", all.size()}, {"ran", ran},   {"reused", reused},
               {"failed", failed},   {"wall", wall}, {"signal", signal}};
   }
@@ -225,7 +225,7 @@ StudyReport run_study(const spec::StudySpec& st, const StudyOptions& opt) {
   rep.wall_seconds = report["wall"];
   rep.out_dir = out.string();
   if (const int sig = report["signal"].get<int>())
-    throw lab::Interrupted("study stopped: " + std::to_string(rep.not_finished) +
+    throw run::Interrupted("study stopped: " + std::to_string(rep.not_finished) +
                                " runs not finished (the files of " + rep.out_dir +
                                " hold what ended); the same command goes on",
                            sig);

@@ -5,7 +5,7 @@
 // (study/study_outputs.h) and summary.json, written last.
 //
 // Resumable: a run whose folder holds a summary.json of the same seed and --set overrides
-// is reused, not run again. A run's folder is complete or absent: lab::run_stages writes
+// is reused, not run again. A run's folder is complete or absent: run::run_stages writes
 // into a staging folder, summary.json last (atomically), then renames it onto the target
 // (io::OutputDir), so rerunning the same command goes on where it stopped.
 // Spread: run k goes to MPI rank k mod N (calibrate/distributed.h); within a rank, runs go
@@ -13,9 +13,9 @@
 // the runs one after the other, each on every thread). The engine gives the same bits on
 // any thread count, so the results do not depend on N or the threads. Rank 0 collects
 // every rank's results and writes the study's files.
-// A run that fails (lab::RunError) is recorded as failed, with its message; the others go
+// A run that fails (run::RunError) is recorded as failed, with its message; the others go
 // on. A signal stops the runs going on (each keeps its staging folder) and starts no other;
-// the files are written with what ended, then lab::Interrupted is thrown.
+// the files are written with what ended, then run::Interrupted is thrown.
 #pragma once
 #include <cstddef>
 #include <string>

@@ -1,0 +1,22 @@
+#include "claydem/report/run_report_part.h"
+
+#include "claydem/io/output_dir.h"
+#include "claydem/io/render_png.h"
+#include "claydem/report/figures.h"
+#include "claydem/report/report_html.h"
+
+namespace claydem::report {
+
+void RunReportPart::finish(const step::Simulation& sim, run::RunEnd& end) {
+  nlohmann::json& summary = end.summary;
+  io::render_png(sim, dir_.path("final.png"),
+                 final_picture_title(sc_.title.empty() ? sc_.file : sc_.title, sim, summary));
+  io::write_file_atomic(dir_.path("scenario.toml"),
+                        scenario_as_run(sc_.file, sc_.source_text, sc_.overrides));
+  summary["files"].push_back("final.png");
+  summary["files"].push_back("scenario.toml");
+  summary["files"].push_back("report.html");
+  write_report_html(dir_.path(""), summary);
+}
+
+}  // namespace claydem::report
