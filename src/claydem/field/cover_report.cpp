@@ -111,7 +111,8 @@ void barrier_at_frames(std::ostringstream& t, const json& s) {
   char line[240];
   if (s.contains("barrier_at_frames") && !s["barrier_at_frames"].empty()) {
     const double thr = num(s, "tightness_threshold_m_per_s");
-    const spec::MovementNames names = spec::movement_names(s.value("movement", std::string("plate")));
+    const spec::MovementNames names =
+        spec::movement_names(s.value("movement", std::string("plate")));
     const char* column = names.column;
     t << "the barrier at each frame (" << names.words
       << ", k_eq, the seal's intact clay, k_eq without it / threshold):\n";

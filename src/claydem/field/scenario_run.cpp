@@ -20,7 +20,7 @@ run::RunReport run_scenario(const spec::Scenario& sc, const run::RunOptions& opt
 }
 
 run::RunReport resume_scenario(const std::string& checkpoint, const run::RunOptions& opt,
-                          const run::ScenarioParser& parse) {
+                               const run::ScenarioParser& parse) {
   return run::resume_stages(checkpoint, opt, parse, scenario_parts());
 }
 

@@ -18,6 +18,6 @@ run::RunPartMaker scenario_parts();
 run::RunReport run_scenario(const spec::Scenario& sc, const run::RunOptions& opt);
 // Continues a stage run from its checkpoint (run/stage_run.h's run::resume_stages).
 run::RunReport resume_scenario(const std::string& checkpoint, const run::RunOptions& opt,
-                          const run::ScenarioParser& parse);
+                               const run::ScenarioParser& parse);
 
 }  // namespace claydem::field

@@ -105,7 +105,8 @@ struct Lab {
   // Runs a stage of a test through the stage loop until stop(sim, n) gives a reason (or
   // max_steps); before(sim) runs before each step (controllers). Logs it in `stages`.
   run::StopReason run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
-                       const std::function<void(step::Simulation&)>& before, const run::StopRule& stop);
+                            const std::function<void(step::Simulation&)>& before,
+                            const run::StopRule& stop);
 
   // Steps the loading stage is expected to take, and the record interval for ~rows rows.
   int64_t record_every(const step::Simulation& sim, double max_strain) const {

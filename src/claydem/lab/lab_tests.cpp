@@ -15,8 +15,8 @@
 namespace claydem::lab::lab_test {
 
 run::StopReason Lab::run_stage(step::Simulation& sim, const std::string& name, int64_t max_steps,
-                          const std::function<void(step::Simulation&)>& before,
-                          const run::StopRule& stop) {
+                               const std::function<void(step::Simulation&)>& before,
+                               const run::StopRule& stop) {
   sim.settings.local_damping = L.local_damping;
   sim.settings.dt = run::scenario_timestep(sc, sim);
   const double stable_dt = sim.estimate_timestep(1.0);
@@ -108,8 +108,8 @@ json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<Biaxi
            std::abs(push(W[kLeft]) / height() - P) < tol &&
            std::abs(push(W[kRight]) / height() - P) < tol;
   };
-  const run::StopReason r0 = lab.run_stage(sim, f + ": consolidate", lab.L.max_prepare_steps, all_servo,
-                                      lab.settled(at_pressure));
+  const run::StopReason r0 = lab.run_stage(sim, f + ": consolidate", lab.L.max_prepare_steps,
+                                           all_servo, lab.settled(at_pressure));
   if (r0 == run::StopKind::kMaxSteps)
     lab.warn(f + ": consolidation to P = " + io::human(P / 1e3) + " kPa did not settle within " +
              std::to_string(lab.L.max_prepare_steps) + " steps (max_prepare_steps)");

@@ -127,8 +127,9 @@ Laboratory::Laboratory(const spec::Scenario& scenario, const run::RunOptions& op
       W[kBottom].servo_target_N = W[kTop].servo_target_N = s * (W[kRight].p0.x - W[kLeft].p0.x);
       W[kLeft].servo_target_N = W[kRight].servo_target_N = s * (W[kTop].p0.y - W[kBottom].p0.y);
     };
-    const run::StopReason r = lab.run_stage(base, "stabilise", L.max_prepare_steps, servo,
-                                       lab.settled([](const step::Simulation&) { return true; }));
+    const run::StopReason r =
+        lab.run_stage(base, "stabilise", L.max_prepare_steps, servo,
+                      lab.settled([](const step::Simulation&) { return true; }));
     if (r == run::StopKind::kMaxSteps)
       lab.warn("stabilise: the sample did not settle (max_prepare_steps)");
     for (int k = 0; k < 4; ++k) set_velocity(W[k], {0.0, 0.0});

@@ -187,7 +187,8 @@ namespace {
 // weight, the paper's and the field's marks (or the centrifuge's limit).
 void draw_load_figure(const std::string& folder, const json& summary) {
   const io::Table t = io::read_csv(path_in(folder, "load_curve.csv"));
-  const spec::MovementNames names = spec::movement_names(summary.value("movement", std::string("plate")));
+  const spec::MovementNames names =
+      spec::movement_names(summary.value("movement", std::string("plate")));
   const std::string mode = names.mode;
   const bool plate = mode == "plate" || mode == "heave";  // the base rises
   io::Plot plot;
@@ -269,7 +270,8 @@ void draw_load_figure(const std::string& folder, const json& summary) {
 // leakage.png: the barrier's equivalent conductivity during the movement (history.csv's rows
 // of the moving stage) and without the seal's ligament; false when there is none to draw.
 bool draw_leakage(const std::string& folder, const json& summary) {
-  const spec::MovementNames names = spec::movement_names(summary.value("movement", std::string("plate")));
+  const spec::MovementNames names =
+      spec::movement_names(summary.value("movement", std::string("plate")));
   const double fc = num(summary, "first_crack_displacement_m");
   // the barrier's equivalent conductivity during the lift (history.csv's rows of the lift)
   const io::Table h = io::read_csv(path_in(folder, "history.csv"));
@@ -321,7 +323,8 @@ bool draw_leakage(const std::string& folder, const json& summary) {
 // barrier_flow.png: the crack network in the reference layer, coloured by the flow along each
 // segment; false when the folder has no crack_segments.csv.
 bool draw_barrier_flow(const std::string& folder, const json& summary) {
-  const spec::MovementNames names = spec::movement_names(summary.value("movement", std::string("plate")));
+  const spec::MovementNames names =
+      spec::movement_names(summary.value("movement", std::string("plate")));
   // the crack network in the reference layer, coloured by the flow along each segment
   if (summary.contains("clay_layer_box_m") &&
       std::filesystem::exists(path_in(folder, "crack_segments.csv"))) {
