@@ -1,12 +1,28 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-file(GLOB CLAYDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Unit tests, one folder per layer of src/claydem/ (tests/contact/ tests src/claydem/contact/,
+# and so on): label unit, also run under the sanitizers.
+file(GLOB CLAYDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_test.cpp)
+list(FILTER CLAYDEM_TEST_SOURCES EXCLUDE REGEX "/tests/(integration|cli|python|install|data)/")
 add_executable(claydem_tests ${CLAYDEM_TEST_SOURCES})
+target_include_directories(claydem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(claydem_tests PRIVATE claydem_lib GTest::gtest_main)
 target_compile_definitions(claydem_tests PRIVATE
   CLAYDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLAYDEM_BINARY="$<TARGET_FILE:claydem>")
 add_dependencies(claydem_tests claydem)
 gtest_discover_tests(claydem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT GOMP_SPINCOUNT=20000)
+
+# The command line's tests (tests/cli/: the claydem program run on scenarios and on the
+# bad-input corpus): label integration_cli (so `ctest -L integration` and `-L cli` both take
+# them); short enough to run under the sanitizers too (the test command runs the labels unit
+# and cli there).
+add_executable(claydem_cli_tests cli/cli_test.cpp)
+target_link_libraries(claydem_cli_tests PRIVATE claydem_lib GTest::gtest_main)
+target_compile_definitions(claydem_cli_tests PRIVATE
+  CLAYDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLAYDEM_BINARY="$<TARGET_FILE:claydem>")
+add_dependencies(claydem_cli_tests claydem)
+gtest_discover_tests(claydem_cli_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS integration_cli ENVIRONMENT GOMP_SPINCOUNT=20000)
 
 # End-to-end runs of whole scenarios: not built under the sanitizers (too slow to run there;
 # the test command runs only the unit tests in that build).

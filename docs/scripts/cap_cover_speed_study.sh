@@ -8,12 +8,12 @@ cd "$(dirname "$0")/../.."
 out=${1:-results/speed_study}
 mkdir -p "$out"
 src=scenarios/cap_cover_small.toml
-run() {  # speed ramp time
-  local f="$out/v$1.toml"
-  sed -e "s/velocity_m_per_s = \[0.0, 0.05\]/velocity_m_per_s = [0.0, $1]/" \
-      -e "s/ramp_s = 0.2 .*/ramp_s = $2/; s/ramp_s = 0.2$/ramp_s = $2/" \
-      -e "s/max_time_s = 1.7/max_time_s = $3/" "$src" > "$f"
-  ./build/claydem run "$f" --out "$out/v$1" --quiet
+run() {  # speed ramp time: the plate and the two skirts move together
+  local sets=(--set "stage.lift.max_time_s=$3")
+  for w in plate skirt_left skirt_right; do
+    sets+=(--set "stage.lift.wall.$w.velocity_m_per_s=[0.0,$1]" --set "stage.lift.wall.$w.ramp_s=$2")
+  done
+  ./build/claydem run "$src" "${sets[@]}" --out "$out/v$1" --quiet
 }
 run 0.1 0.05 0.35
 run 0.05 0.2 0.7

@@ -11,31 +11,31 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 CLAYDEM=${CLAYDEM:-build/claydem}
 OUT=${OUT:-results/trends}
-mkdir -p "$OUT/scenarios"
-base=scenarios/paper/clay_table4.toml
-variant() {  # name, sed expressions...
-  local name=$1; shift
-  sed -e 's/^count = 5000/count = 2000/' -e 's/^porosity = 0.1593/porosity = 0.163/' \
-      -e 's/^tests = .*/tests = ["unconfined", "tension"]/' -e '/^confining_pressures_kPa/d' \
-      -e "s/^title = .*/title = \"trend study: $name\"/" "$@" "$base" > "$OUT/scenarios/$name.toml"
-}
-variant base
-variant kn_x0.5 -e '/name = "clay"/,/mu/{s/^kn_N_per_m = 1.0e7/kn_N_per_m = 5.0e6/;s/^ks_N_per_m = 1.0e7/ks_N_per_m = 5.0e6/}'
-variant kn_x2 -e '/name = "clay"/,/mu/{s/^kn_N_per_m = 1.0e7/kn_N_per_m = 2.0e7/;s/^ks_N_per_m = 1.0e7/ks_N_per_m = 2.0e7/}'
-variant an_x0.5 -e 's/^an_N_per_m = 1.0e5/an_N_per_m = 5.0e4/'
-variant an_x2 -e 's/^an_N_per_m = 1.0e5/an_N_per_m = 2.0e5/'
-variant as_x0.5 -e 's/^as_N_per_m = 4.0e5/as_N_per_m = 2.0e5/'
-variant as_x2 -e 's/^as_N_per_m = 4.0e5/as_N_per_m = 8.0e5/'
-variant mu_0.1 -e '/name = "clay"/,/mu/{s/^mu = 0.2/mu = 0.1/}'
-variant mu_0.4 -e '/name = "clay"/,/mu/{s/^mu = 0.2/mu = 0.4/}'
-variant stiffness_contact -e 's/^bond_rule = "law2"/bond_rule = "law2"\nstiffness = "contact"\nkn_N_per_m = 1.0e7\nks_N_per_m = 1.0e7/'
+mkdir -p "$OUT"
+# the Table 4 recipe with unconfined compression and direct tension only
+base=scenarios/calibration/clay_table4_lab.toml
+# every variant: 2000 discs at the porosity they reach
+common=(--set erdf.0.count=2000 --set erdf.0.porosity=0.163)
+declare -A variants=(
+  [base]=""
+  [kn_x0.5]="material.clay.kn_N_per_m=5.0e6 material.clay.ks_N_per_m=5.0e6"
+  [kn_x2]="material.clay.kn_N_per_m=2.0e7 material.clay.ks_N_per_m=2.0e7"
+  [an_x0.5]="pair.0.an_N_per_m=5.0e4"
+  [an_x2]="pair.0.an_N_per_m=2.0e5"
+  [as_x0.5]="pair.0.as_N_per_m=2.0e5"
+  [as_x2]="pair.0.as_N_per_m=8.0e5"
+  [mu_0.1]="material.clay.mu=0.1"
+  [mu_0.4]="material.clay.mu=0.4"
+  [stiffness_contact]='pair.0.stiffness="contact" pair.0.kn_N_per_m=1.0e7 pair.0.ks_N_per_m=1.0e7'
+)
 running=0
-for f in "$OUT"/scenarios/*.toml; do
-  name=$(basename "$f" .toml)
+for name in "${!variants[@]}"; do
   if [ -f "$OUT/$name/summary.json" ] && [ -z "${FORCE:-}" ]; then echo "have $name"; continue; fi
+  sets=("${common[@]}" --set "title=\"trend study: $name\"")
+  for kv in ${variants[$name]}; do sets+=(--set "$kv"); done
   echo "run  $name"
-  ( "$CLAYDEM" run "$f" --threads 1 --quiet --out "$OUT/$name" > "$OUT/$name.log" 2>&1 \
-      || echo "FAILED $name (see $OUT/$name.log)" ) &
+  ( "$CLAYDEM" run "$base" "${sets[@]}" --threads 1 --quiet --out "$OUT/$name" \
+      > "$OUT/$name.log" 2>&1 || echo "FAILED $name (see $OUT/$name.log)" ) &
   running=$((running + 1))
   if [ $running -ge 2 ]; then wait -n || true; running=$((running - 1)); fi
 done

@@ -18,10 +18,9 @@ echo "kn_N_per_m,ks_N_per_m,mu,E_MPa,Rc_kPa,Rt_kPa,Rc_over_Rt,bonds_yielded_in_s
 for combo in "1.0e7 0.2" "2.5e6 0.2" "1.0e7 1.0" "2.5e6 1.0" "1.0e6 0.5" "1.0e7 3.0"; do
   read -r ks mu <<<"$combo"
   name="ks${ks}_mu${mu}"
-  sed -e 's/^count = 5000/count = 2000/' -e "0,/^ks_N_per_m = 1.0e7/s//ks_N_per_m = $ks/" \
-      -e "0,/^mu = 0.2/s//mu = $mu/" -e "s|^title = .*|title = \"Rc/Rt grid: $name\"|" \
-      "$base" > "$OUT/$name.toml"
-  "$CLAYDEM" run "$OUT/$name.toml" --threads "${THREADS:-2}" --quiet --out "$OUT/$name" > /dev/null
+  "$CLAYDEM" run "$base" --set erdf.0.count=2000 --set "material.clay.ks_N_per_m=$ks" \
+      --set "material.clay.mu=$mu" --set "title=\"Rc/Rt grid: $name\"" \
+      --threads "${THREADS:-2}" --quiet --out "$OUT/$name" > /dev/null
   /usr/bin/python3 - "$OUT/$name/summary.json" "$ks" "$mu" >> "$csv" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))

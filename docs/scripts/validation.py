@@ -304,7 +304,7 @@ if os.path.isdir(TRENDS):
         if s:
             tr[d] = s
 if tr:
-    w("`bash docs/scripts/lab_trends.sh` (variants of scenarios/paper/clay_table4.toml with 2000 "
+    w("`bash docs/scripts/lab_trends.sh` (variants of scenarios/calibration/clay_table4_lab.toml by --set, 2000 "
       "discs, porosity 16.3 %, seed 1: unconfined compression and direct tension).")
     w("")
     w("| variant | E (MPa) | Rc (kPa) | Rt (kPa) | porosity (%) |")

@@ -18,8 +18,8 @@
 // under them (or take head 0 where nothing lies under the barrier). The symmetric sparse
 // system is solved with Eigen's SimplicialLDLT (direct, deterministic).
 //
-// Closed forms (tests/barrier_flow_test.cpp): no crack gives k_eq = k_clay; a straight crack
-// across the layer at an angle theta to the faces adds T sin(theta) / W at any angle and any
+// Closed forms (tests/analysis/barrier_flow_test.cpp): no crack gives k_eq = k_clay; a straight
+// crack across the layer at an angle theta to the faces adds T sin(theta) / W at any angle and any
 // grid; channels in series and in parallel add as conductances; a crack parallel to the faces
 // leaves k_eq as it is; a crack from the top face to a depth d keeps k_eq between k_clay and
 // k_clay / (1 - d / H).

@@ -13,7 +13,7 @@
 //    with -ffp-contract=off). The block's sums (slip, viscous and released energy) are
 //    added in pair order, an open pair's +0.0 included: a sum that starts at +0.0 never
 //    becomes -0.0, so adding +0.0 leaves it unchanged.
-// The choice of kernel enters no result; tests/pair_kernel_test.cpp runs both on the same
+// The choice of kernel enters no result; tests/contact/pair_kernel_test.cpp runs both on the same
 // states (every bond rule, several materials, viscous damping) and compares every bit.
 #pragma once
 #include <cstdint>

@@ -90,12 +90,8 @@ void settling_table(std::ostringstream& t, const json& s) {
       std::snprintf(line, sizeof line, "%-40s     none\n", what);
     t << line;
   };
-  row("first crack", "first_crack_displacement_m", "distortion_at_first_crack");
-  row("a crack crosses the clay (link rule)", "through_crack_displacement_m",
-      "distortion_at_through_crack");
-  row("the barrier stops sealing", "tightness_lost_displacement_m",
-      "distortion_at_loss_of_tightness");
-  row("end of the run", "final_displacement_m", "final_distortion");
+  for (const spec::MovementEvent& e : spec::kMovementEvents)
+    row(e.words, e.displacement_key, e.distortion_key);
   std::snprintf(line, sizeof line,
                 "limiting distortion of compacted clay barriers (centrifuge)         %9.4f\n", lim);
   t << line;

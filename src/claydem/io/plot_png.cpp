@@ -1,4 +1,5 @@
 #include "claydem/io/plot_png.h"
+#include "claydem/io/cairo_canvas.h"
 #include "claydem/io/plot_layout.h"
 #include "claydem/io/png_write.h"
 
@@ -253,20 +254,13 @@ void plot_png(const Plot& plot_in, const std::string& path, int W, int H) {
   const Plot plot = plotted(plot_in);
   const Frame f = frame_of(plot, W, H);
   const LabelLayout lay = layout_labels(plot, f);
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
-  // (destroyed on every way out, an error of the writer included)
-  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owner(
-      surf, cairo_surface_destroy);
-  cairo_t* cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  Canvas canvas(W, H);
+  cairo_t* cr = canvas.cr();
   draw_axes(cr, plot, f);
   draw_series(cr, plot, f);
   draw_marks(cr, plot, f, lay);
   if (!plot.colour_bar.label.empty()) draw_colour_bar(cr, plot, f);
-  cairo_destroy(cr);
-  write_png(surf, path, 6);
+  canvas.write(path, 6);
 }
 
 }  // namespace claydem::io

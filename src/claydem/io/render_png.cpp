@@ -1,4 +1,5 @@
 #include "claydem/io/render_png.h"
+#include "claydem/io/cairo_canvas.h"
 #include "claydem/io/png_write.h"
 
 #include <cairo.h>
@@ -211,14 +212,8 @@ void draw_key(cairo_t* cr, const Picture& pic) {
 
 void draw_picture(const Picture& pic, const std::string& path) {
   if (pic.width <= 0 || pic.height <= 0) return;
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, pic.width, pic.height);
-  // (destroyed on every way out, an error of the writer included)
-  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owner(
-      surf, cairo_surface_destroy);
-  cairo_t* cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  Canvas canvas(pic.width, pic.height);
+  cairo_t* cr = canvas.cr();
   cairo_set_source_rgb(cr, 0, 0, 0);
   fit_text(cr, pic.title, 18, pic.width - 20);  // a long title is set smaller to fit
   cairo_move_to(cr, 10, 22);
@@ -294,8 +289,7 @@ void draw_picture(const Picture& pic, const std::string& path) {
     cairo_show_text(cr, n.label.c_str());
   }
   cairo_restore(cr);
-  cairo_destroy(cr);
-  write_png(surf, path, kFrameLevel);
+  canvas.write(path, kFrameLevel);
 }
 
 void render_png(const step::Simulation& sim, const std::string& path, const std::string& title,

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "claydem/io/output_dir.h"
+#include "claydem/spec/base_movement.h"
 
 namespace claydem::report {
 
@@ -142,12 +143,8 @@ std::vector<Table> cover_tables(const json& s) {
       t.rows.push_back({what, cm(s, key), fixed(q, 4),
                         std::isfinite(q) ? fixed(q / lim, 2) + " x the limit" : ""});
     };
-    row("first crack", "first_crack_displacement_m", "distortion_at_first_crack");
-    row("a crack crosses the clay (link rule)", "through_crack_displacement_m",
-        "distortion_at_through_crack");
-    row("the barrier stops sealing", "tightness_lost_displacement_m",
-        "distortion_at_loss_of_tightness");
-    row("end of the run", "final_displacement_m", "final_distortion");
+    for (const spec::MovementEvent& e : spec::kMovementEvents)
+      row(e.words, e.displacement_key, e.distortion_key);
     t.rows.push_back({"load on the settling base at the end", load(s, "final_load_kPa"),
                       "at rest " + fixed(num(s, "weight_load_kPa"), 1) + " kN/m2", ""});
     out.push_back(t);

@@ -49,8 +49,8 @@ class RunPart : public StageObserver {
   // checkpoint from that folder (`from_dir`), naming in `missing` those no longer there,
   // and throws core::TruncatedError when the state does not fit the loaded model.
   virtual void save_state(core::ByteWriter&) const {}
-  virtual void load_state(core::ByteReader&, const step::Simulation&, const std::string& from_dir,
-                          std::string& missing) {}
+  virtual void load_state(core::ByteReader&, const step::Simulation&,
+                          const std::string& /*from_dir*/, std::string& /*missing*/) {}
   // Writes what it holds back (pictures taken, not yet drawn): before a checkpoint, whose
   // files must exist, and when the run fails.
   virtual void flush() {}

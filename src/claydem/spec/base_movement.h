@@ -32,6 +32,23 @@ inline MovementNames movement_names(BaseMovement m) {
   }
 }
 
+// The events of a cover's run over a moving base, in their order, each with the
+// summary.json keys of the base's movement and of the distortion at it (report.txt and
+// report.html list them).
+struct MovementEvent {
+  const char* words;
+  const char* displacement_key;
+  const char* distortion_key;
+};
+inline constexpr MovementEvent kMovementEvents[] = {
+    {"first crack", "first_crack_displacement_m", "distortion_at_first_crack"},
+    {"a crack crosses the clay (link rule)", "through_crack_displacement_m",
+     "distortion_at_through_crack"},
+    {"the barrier stops sealing", "tightness_lost_displacement_m",
+     "distortion_at_loss_of_tightness"},
+    {"end of the run", "final_displacement_m", "final_distortion"},
+};
+
 // From a summary's "movement" (absent in folders written before there were covers: a plate).
 inline MovementNames movement_names(const std::string& mode) {
   return movement_names(mode == "trapdoor" ? BaseMovement::kTrapdoor

@@ -1,7 +1,7 @@
 // The clock-driven load balance of the parallel passes (step/balance.h): the shares tile
 // the blocks for any thread count, follow the measured times, and ignore an incomplete
 // first measurement. (That the split enters no result is what the thread-count
-// determinism tests check: tests/conservation_test.cpp.)
+// determinism tests check: tests/step/conservation_test.cpp.)
 #include <gtest/gtest.h>
 #include <omp.h>
 
