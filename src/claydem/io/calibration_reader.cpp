@@ -13,6 +13,7 @@
 #include "claydem/io/override_text.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/toml_section.h"
+#include "claydem/spec/lab_test_kinds.h"
 
 namespace claydem::io {
 
@@ -191,21 +192,20 @@ void read_lab_target(Section& s, CalibrationSpec& c) {
   if (s.has("scale"))
     s.fail("scale", "applies to a stage scenario only; a [lab] calibration's misfit is relative");
   t.quantity = s.string("quantity");
-  bool measurable = false;
-  if (t.quantity == "young_modulus_MPa" || t.quantity == "poisson_ratio" ||
-      t.quantity == "peak_stress_kPa")
-    measurable = has(LabTest::kUnconfined) || has(LabTest::kBiaxial);
-  else if (t.quantity == "tensile_strength_kPa")
-    measurable = has(LabTest::kTension) || has(LabTest::kBrazilian);
-  else if (t.quantity == "brazilian_tensile_strength_kPa")
-    measurable = has(LabTest::kBrazilian);
-  else if (t.quantity == "cohesion_kPa" || t.quantity == "friction_angle_deg")
-    measurable = has(LabTest::kBiaxial);
-  else
-    s.fail("quantity",
-           "unknown; allowed: young_modulus_MPa, poisson_ratio, peak_stress_kPa, "
-           "tensile_strength_kPa, brazilian_tensile_strength_kPa, cohesion_kPa, "
-           "friction_angle_deg");
+  // measurable: some test of the scenario measures it (spec/lab_test_kinds.h)
+  bool known = false, measurable = false;
+  for (const spec::LabTestKind& k : spec::kLabTestKinds)
+    for (std::string_view m : k.measures)
+      if (m == t.quantity) {
+        known = true;
+        measurable = measurable || has(k.test);
+      }
+  if (!known) {
+    std::string allowed;
+    for (std::string_view f : spec::lab_figures())
+      allowed += (allowed.empty() ? "" : ", ") + std::string(f);
+    s.fail("quantity", "unknown; allowed: " + allowed);
+  }
   if (!measurable)
     s.fail("quantity",
            "the scenario's [lab] tests do not measure it (add the test to "

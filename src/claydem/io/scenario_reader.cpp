@@ -18,6 +18,7 @@
 #include "claydem/io/reference_curve.h"
 #include "claydem/io/scenario_checks.h"
 #include "claydem/io/toml_section.h"
+#include "claydem/spec/lab_test_kinds.h"
 
 namespace claydem::io {
 
@@ -144,18 +145,14 @@ void read_lab(Scenario& sc, Section& s) {
   L.enabled = true;
   sc.gravity = {0.0, 0.0};
   for (const auto& t : s.name_list("tests")) {
-    LabTest k;
-    if (t == "biaxial")
-      k = LabTest::kBiaxial;
-    else if (t == "unconfined")
-      k = LabTest::kUnconfined;
-    else if (t == "tension")
-      k = LabTest::kTension;
-    else if (t == "brazilian")
-      k = LabTest::kBrazilian;
-    else
-      s.fail("tests", "unknown test \"" + t +
-                          "\"; allowed: \"biaxial\", \"unconfined\", \"tension\", \"brazilian\"");
+    const LabTestKind* kind = find_lab_test(t);
+    if (!kind) {
+      std::string allowed;
+      for (const LabTestKind& x : kLabTestKinds)
+        allowed += (allowed.empty() ? "\"" : ", \"") + std::string(x.name) + "\"";
+      s.fail("tests", "unknown test \"" + t + "\"; allowed: " + allowed);
+    }
+    const LabTest k = kind->test;
     if (std::find(L.tests.begin(), L.tests.end(), k) != L.tests.end())
       s.fail("tests", "test \"" + t + "\" listed twice");
     L.tests.push_back(k);

@@ -1,5 +1,6 @@
 #include "claydem/lab/laboratory.h"
 #include "claydem/core/version.h"
+#include "claydem/spec/lab_test_kinds.h"
 
 #include <omp.h>
 
@@ -224,7 +225,7 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
   };
   std::vector<Job> jobs;
   for (spec::LabTest kind : L.tests) {
-    if (kind == spec::LabTest::kBiaxial)
+    if (spec::lab_test_kind(kind).per_pressure)
       for (double P : L.pressures_Pa) jobs.push_back({kind, P});
     else
       jobs.push_back({kind, 0.0});
@@ -277,21 +278,10 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
   const int outer =
       omp_in_parallel() ? 1 : std::min<int>(static_cast<int>(nj), omp_get_max_threads());
   if (outer > 1) {
-    // Longest first, so that the last test to start is a short one: biaxial tests (the
-    // higher the pressure the later the peak), then unconfined, Brazilian, tension.
-    auto rank = [&](const Job& j) {
-      switch (j.kind) {
-        case spec::LabTest::kBiaxial:
-          return 0;
-        case spec::LabTest::kUnconfined:
-          return 1;
-        case spec::LabTest::kBrazilian:
-          return 2;
-        case spec::LabTest::kTension:
-          return 3;
-      }
-      return 4;
-    };
+    // Longest first, so that the last test to start is a short one (the kinds' duration
+    // ranks: biaxial tests, the higher the pressure the later the peak, then unconfined,
+    // Brazilian, tension).
+    auto rank = [&](const Job& j) { return spec::lab_test_kind(j.kind).duration_rank; };
     std::vector<size_t> order(nj);
     for (size_t k = 0; k < nj; ++k) order[k] = k;
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
