@@ -70,20 +70,32 @@ double cross(double ax, double ay, double bx, double by) {
   return ax * by - ay * bx;
 }
 
-}  // namespace
-
-CrackNetwork build_crack_network(const std::vector<CrackSegment>& segments, double x0, double y0,
-                                 double x1, double y1, const CellGrid& grid, double join) {
-  const double tol = std::max(0.0, join);
+// The network being built: its points (joined by a union-find), the segments clipped to
+// the box, and the nodes along each segment.
+struct Builder {
+  double x0, y0, x1, y1;  // the box
+  double tol;             // the join tolerance
   UnionFind uf;
   std::vector<double> px, py;  // point positions by id
-  auto new_point = [&](double x, double y) {
+  std::vector<Seg> segs;
+  std::vector<std::vector<Node>> nodes;
+
+  // A new point at (x, y): its id.
+  int32_t new_point(double x, double y) {
     px.push_back(x);
     py.push_back(y);
     return uf.add();
-  };
-  std::vector<Seg> segs;
-  std::vector<std::vector<Node>> nodes;
+  }
+  void add_segments(const std::vector<CrackSegment>& segments);
+  void join_segments();
+  void add_cell_crossings(const CellGrid& grid);
+  std::vector<NetworkPiece> pieces(const CellGrid& grid);
+  CrackNetwork numbered(const std::vector<NetworkPiece>& raw);
+};
+
+// The open segments clipped to the box, their ends near the top or bottom face snapped onto
+// it; each with a point at either end.
+void Builder::add_segments(const std::vector<CrackSegment>& segments) {
   for (size_t k = 0; k < segments.size(); ++k) {
     const CrackSegment& c = segments[k];
     const double tn = std::hypot(c.tx, c.ty);
@@ -117,8 +129,13 @@ CrackNetwork build_crack_network(const std::vector<CrackSegment>& segments, doub
     const int32_t pa = new_point(ax, ay), pb = new_point(bx, by);
     nodes.push_back({{0.0, pa}, {L, pb}});
   }
+}
+
+// The junctions: ends that meet, ends on another segment's interior (T junctions) and
+// proper crossings, between pairs of segments found through bins of at least the longest
+// segment.
+void Builder::join_segments() {
   const size_t n = segs.size();
-  // junctions: pairs of segments found through bins of at least the longest segment
   double lmax = 0.0;
   for (const Seg& s : segs) lmax = std::max(lmax, s.L);
   const double bin = std::max({lmax + 2.0 * tol, 1e-3 * (x1 - x0), 1e-3 * (y1 - y0), 1e-12});
@@ -190,7 +207,11 @@ CrackNetwork build_crack_network(const std::vector<CrackSegment>& segments, doub
       nodes[b].push_back({r, p});
     }
   }
-  // cell boundaries crossed
+}
+
+// A node where a segment crosses a boundary between cells.
+void Builder::add_cell_crossings(const CellGrid& grid) {
+  const size_t n = segs.size();
   const double dx = grid.dx();
   for (size_t k = 0; k < n; ++k) {
     const Seg& s = segs[k];
@@ -204,12 +225,15 @@ CrackNetwork build_crack_network(const std::vector<CrackSegment>& segments, doub
     if (std::abs(s.uy) > 1e-15)
       for (size_t m = 1; m + 1 < grid.row_y.size(); ++m) add((grid.row_y[m] - s.ay) / s.uy);
   }
-  // the pieces between consecutive nodes of each segment; two nodes closer than a
-  // thousandth of the join tolerance (or of a cell) are one point: no channel so short that
-  // its conductance would dwarf the rest of the system's
+}
+
+// The pieces between consecutive nodes of each segment, by the ids of their points; two
+// nodes closer than a thousandth of the join tolerance (or of a cell) are one point: no
+// channel so short that its conductance would dwarf the rest of the system's.
+std::vector<NetworkPiece> Builder::pieces(const CellGrid& grid) {
+  const size_t n = segs.size();
   const double shortest =
       1e-3 * (tol > 0.0 ? tol : std::min(grid.dx(), grid.row_y.back() - grid.row_y.front()));
-  CrackNetwork out;
   std::vector<NetworkPiece> raw;
   for (size_t k = 0; k < n; ++k) {
     auto& nd = nodes[k];
@@ -228,7 +252,13 @@ CrackNetwork build_crack_network(const std::vector<CrackSegment>& segments, doub
       prev = m;
     }
   }
-  // points numbered in the order the pieces first name them
+  return raw;
+}
+
+// The network of the pieces whose two ends are not joined, its points (each joined set of
+// ids one point) numbered in the order the pieces first name them.
+CrackNetwork Builder::numbered(const std::vector<NetworkPiece>& raw) {
+  CrackNetwork out;
   // a point is on a face where any of the ends joined in it is
   std::vector<PointFace> face(px.size(), PointFace::kInside);
   const double on_face = 1e-12 * std::max(1.0, y1 - y0);
@@ -255,6 +285,18 @@ CrackNetwork build_crack_network(const std::vector<CrackSegment>& segments, doub
     out.pieces.push_back(p);
   }
   return out;
+}
+
+}  // namespace
+
+CrackNetwork build_crack_network(const std::vector<CrackSegment>& segments, double x0, double y0,
+                                 double x1, double y1, const CellGrid& grid, double join) {
+  Builder b{x0, y0, x1, y1, std::max(0.0, join), {}, {}, {}, {}, {}};
+  b.add_segments(segments);
+  b.join_segments();
+  b.add_cell_crossings(grid);
+  const std::vector<NetworkPiece> raw = b.pieces(grid);
+  return b.numbered(raw);
 }
 
 }  // namespace claydem::analysis
