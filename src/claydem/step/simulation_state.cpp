@@ -121,6 +121,136 @@ void load_settings(core::ByteReader& r, Settings& x) {
   r.pod(x.reorder_every);
 }
 
+// The particle arrays, each of the count of positions: that count.
+size_t load_particles(core::ByteReader& r, core::Particles& p) {
+  for (auto* v : {&p.x, &p.y, &p.vx, &p.vy, &p.theta, &p.omega, &p.fx, &p.fy, &p.tq, &p.r,
+                  &p.inv_mass, &p.inv_inertia, &p.mass_eff})
+    r.vec(*v);
+  r.vec(p.material);
+  r.vec(p.body);
+  r.vec(p.fixity);
+  r.vec(p.id);
+  const size_t n = p.x.size();
+  for (const auto* v : {&p.y, &p.vx, &p.vy, &p.theta, &p.omega, &p.fx, &p.fy, &p.tq, &p.r,
+                        &p.inv_mass, &p.inv_inertia, &p.mass_eff})
+    check_size(*v, n, "a particle array");
+  check_size(p.material, n, "particle materials");
+  check_size(p.body, n, "particle bodies");
+  check_size(p.fixity, n, "particle fixities");
+  check_size(p.id, n, "particle ids");
+  return n;
+}
+
+// The cluster arrays, whose members must be among the n particles.
+void load_clusters(core::ByteReader& r, core::Clusters& c, size_t n) {
+  for (auto* v : {&c.x, &c.y, &c.theta, &c.vx, &c.vy, &c.omega, &c.fx, &c.fy, &c.tq, &c.mass,
+                  &c.inertia, &c.member_dx, &c.member_dy})
+    r.vec(*v);
+  r.vec(c.first);
+  r.vec(c.count);
+  r.vec(c.member_particle);
+  for (int32_t m : c.member_particle)
+    if (m < 0 || static_cast<size_t>(m) >= n)
+      throw core::TruncatedError("inconsistent state: a cluster member outside the particles");
+}
+
+// The materials and their pair laws (one per pair of materials); every particle's
+// material must be one of them.
+void load_materials(core::ByteReader& r, std::vector<core::Material>& materials,
+                    std::vector<contact::PairLaw>& laws,
+                    const std::vector<int32_t>& particle_material) {
+  const uint64_t nm = r.pod<uint64_t>();
+  if (nm > 100000) throw core::TruncatedError("inconsistent state: material count");
+  materials.clear();
+  for (uint64_t k = 0; k < nm; ++k) {
+    core::Material m;
+    r.str(m.name);
+    r.pod(m.density);
+    r.pod(m.kn);
+    r.pod(m.ks);
+    r.pod(m.mu);
+    materials.push_back(m);
+  }
+  const uint64_t nl = r.pod<uint64_t>();
+  if (nl != nm * nm) throw core::TruncatedError("inconsistent state: the pair laws");
+  laws.clear();
+  for (uint64_t k = 0; k < nl; ++k) laws.push_back(load_law(r));
+  for (int32_t m : particle_material)
+    if (m < 0 || static_cast<uint64_t>(m) >= nm)
+      throw core::TruncatedError("inconsistent state: a particle of an unknown material");
+}
+
+// The disc-disc contacts between the n particles, ordered by pair, and their index.
+void load_contacts(core::ByteReader& r, contact::ContactList& k, size_t n) {
+  r.vec(k.i);
+  r.vec(k.j);
+  r.vec(k.fs);
+  r.vec(k.fn);
+  std::vector<double> fcol[4];
+  for (auto& col : fcol) r.vec(col);
+  r.vec(k.flags);
+  r.pod(k.ext_stride);
+  r.vec(k.ext);
+  r.vec(k.moment);
+  if (k.ext_stride < 0 || k.ext_stride > contact::ext_stride_for(contact::kMaxFjElements) ||
+      k.ext.size() != k.i.size() * static_cast<size_t>(k.ext_stride) ||
+      k.moment.size() != (k.ext_stride > 0 ? k.i.size() : 0))
+    throw core::TruncatedError("inconsistent state: the contacts' extended rows");
+  for (const auto* v : {&k.fs, &k.fn, &fcol[0], &fcol[1], &fcol[2], &fcol[3]})
+    check_size(*v, k.i.size(), "contacts");
+  k.force.resize(k.i.size());
+  for (size_t e = 0; e < k.i.size(); ++e)
+    k.force[e] = {fcol[0][e], fcol[1][e], fcol[2][e], fcol[3][e]};
+  check_size(k.j, k.i.size(), "contacts");
+  check_size(k.flags, k.i.size(), "contacts");
+  for (size_t e = 0; e < k.i.size(); ++e)
+    if (k.i[e] < 0 || k.j[e] <= k.i[e] || static_cast<size_t>(k.j[e]) >= n ||
+        (e > 0 && (k.i[e] < k.i[e - 1] || (k.i[e] == k.i[e - 1] && k.j[e] <= k.j[e - 1]))))
+      throw core::TruncatedError("inconsistent state: contact pairs out of order");
+  k.index(n);
+}
+
+// The disc-wall contacts between the n particles and the nw walls, ordered by particle,
+// and their index.
+void load_wall_contacts(core::ByteReader& r, contact::WallContactList& q, size_t n, uint64_t nw) {
+  r.vec(q.p);
+  r.vec(q.w);
+  for (auto* v : {&q.fs, &q.fn, &q.fx, &q.fy, &q.tq}) r.vec(*v);
+  r.vec(q.flags);
+  for (const auto* v : {&q.fs, &q.fn, &q.fx, &q.fy, &q.tq})
+    check_size(*v, q.p.size(), "wall contacts");
+  check_size(q.w, q.p.size(), "wall contacts");
+  check_size(q.flags, q.p.size(), "wall contacts");
+  for (size_t e = 0; e < q.p.size(); ++e)
+    if (q.p[e] < 0 || static_cast<size_t>(q.p[e]) >= n || q.w[e] < 0 ||
+        static_cast<uint64_t>(q.w[e]) >= nw || (e > 0 && q.p[e] < q.p[e - 1]))
+      throw core::TruncatedError("inconsistent state: wall contacts out of order");
+  q.index(n);
+}
+
+// The bond events, then the generation reports.
+void load_events(core::ByteReader& r, std::vector<BondEvent>& events,
+                 std::vector<GenerationReport>& generation_reports) {
+  const uint64_t ne = r.pod<uint64_t>();
+  if (ne > (uint64_t{1} << 40)) throw core::TruncatedError("inconsistent state: event count");
+  events.clear();
+  for (uint64_t k = 0; k < ne; ++k) events.push_back(load_event(r));
+  const uint64_t ng = r.pod<uint64_t>();
+  if (ng > 100000) throw core::TruncatedError("inconsistent state: generation count");
+  generation_reports.clear();
+  for (uint64_t e = 0; e < ng; ++e) {
+    GenerationReport g;
+    r.str(g.where);
+    r.str(g.material);
+    for (double* d :
+         {&g.porosity, &g.target_porosity, &g.d_min, &g.d_max, &g.lowest_mu, &g.wall_seconds})
+      r.pod(*d);
+    r.pod(g.steps);
+    r.pod(g.count);
+    generation_reports.push_back(g);
+  }
+}
+
 }  // namespace
 
 void Simulation::save_state(core::ByteWriter& w) const {
@@ -246,119 +376,21 @@ void Simulation::validate_indices() const {
 
 void Simulation::load_state(core::ByteReader& r) {
   r.tag("particles");
-  auto& p = particles;
-  for (auto* v : {&p.x, &p.y, &p.vx, &p.vy, &p.theta, &p.omega, &p.fx, &p.fy, &p.tq, &p.r,
-                  &p.inv_mass, &p.inv_inertia, &p.mass_eff})
-    r.vec(*v);
-  r.vec(p.material);
-  r.vec(p.body);
-  r.vec(p.fixity);
-  r.vec(p.id);
-  const size_t n = p.x.size();
-  for (const auto* v : {&p.y, &p.vx, &p.vy, &p.theta, &p.omega, &p.fx, &p.fy, &p.tq, &p.r,
-                        &p.inv_mass, &p.inv_inertia, &p.mass_eff})
-    check_size(*v, n, "a particle array");
-  check_size(p.material, n, "particle materials");
-  check_size(p.body, n, "particle bodies");
-  check_size(p.fixity, n, "particle fixities");
-  check_size(p.id, n, "particle ids");
+  const size_t n = load_particles(r, particles);
   r.tag("clusters");
-  auto& c = clusters;
-  for (auto* v : {&c.x, &c.y, &c.theta, &c.vx, &c.vy, &c.omega, &c.fx, &c.fy, &c.tq, &c.mass,
-                  &c.inertia, &c.member_dx, &c.member_dy})
-    r.vec(*v);
-  r.vec(c.first);
-  r.vec(c.count);
-  r.vec(c.member_particle);
-  for (int32_t m : c.member_particle)
-    if (m < 0 || static_cast<size_t>(m) >= n)
-      throw core::TruncatedError("inconsistent state: a cluster member outside the particles");
+  load_clusters(r, clusters, n);
   r.tag("walls");
   const uint64_t nw = r.pod<uint64_t>();
   if (nw > 1000000) throw core::TruncatedError("inconsistent state: wall count");
   walls.clear();
   for (uint64_t k = 0; k < nw; ++k) walls.push_back(load_wall(r));
   r.tag("materials");
-  const uint64_t nm = r.pod<uint64_t>();
-  if (nm > 100000) throw core::TruncatedError("inconsistent state: material count");
-  materials.clear();
-  for (uint64_t k = 0; k < nm; ++k) {
-    core::Material m;
-    r.str(m.name);
-    r.pod(m.density);
-    r.pod(m.kn);
-    r.pod(m.ks);
-    r.pod(m.mu);
-    materials.push_back(m);
-  }
-  const uint64_t nl = r.pod<uint64_t>();
-  if (nl != nm * nm) throw core::TruncatedError("inconsistent state: the pair laws");
-  laws.clear();
-  for (uint64_t k = 0; k < nl; ++k) laws.push_back(load_law(r));
-  for (int32_t m : p.material)
-    if (m < 0 || static_cast<uint64_t>(m) >= nm)
-      throw core::TruncatedError("inconsistent state: a particle of an unknown material");
+  load_materials(r, materials, laws, particles.material);
   r.tag("contacts");
-  auto& k = contacts;
-  r.vec(k.i);
-  r.vec(k.j);
-  r.vec(k.fs);
-  r.vec(k.fn);
-  std::vector<double> fcol[4];
-  for (auto& col : fcol) r.vec(col);
-  r.vec(k.flags);
-  r.pod(k.ext_stride);
-  r.vec(k.ext);
-  r.vec(k.moment);
-  if (k.ext_stride < 0 || k.ext_stride > contact::ext_stride_for(contact::kMaxFjElements) ||
-      k.ext.size() != k.i.size() * static_cast<size_t>(k.ext_stride) ||
-      k.moment.size() != (k.ext_stride > 0 ? k.i.size() : 0))
-    throw core::TruncatedError("inconsistent state: the contacts' extended rows");
-  for (const auto* v : {&k.fs, &k.fn, &fcol[0], &fcol[1], &fcol[2], &fcol[3]})
-    check_size(*v, k.i.size(), "contacts");
-  k.force.resize(k.i.size());
-  for (size_t e = 0; e < k.i.size(); ++e)
-    k.force[e] = {fcol[0][e], fcol[1][e], fcol[2][e], fcol[3][e]};
-  check_size(k.j, k.i.size(), "contacts");
-  check_size(k.flags, k.i.size(), "contacts");
-  for (size_t e = 0; e < k.i.size(); ++e)
-    if (k.i[e] < 0 || k.j[e] <= k.i[e] || static_cast<size_t>(k.j[e]) >= n ||
-        (e > 0 && (k.i[e] < k.i[e - 1] || (k.i[e] == k.i[e - 1] && k.j[e] <= k.j[e - 1]))))
-      throw core::TruncatedError("inconsistent state: contact pairs out of order");
-  k.index(n);
-  auto& q = wall_contacts;
-  r.vec(q.p);
-  r.vec(q.w);
-  for (auto* v : {&q.fs, &q.fn, &q.fx, &q.fy, &q.tq}) r.vec(*v);
-  r.vec(q.flags);
-  for (const auto* v : {&q.fs, &q.fn, &q.fx, &q.fy, &q.tq})
-    check_size(*v, q.p.size(), "wall contacts");
-  check_size(q.w, q.p.size(), "wall contacts");
-  check_size(q.flags, q.p.size(), "wall contacts");
-  for (size_t e = 0; e < q.p.size(); ++e)
-    if (q.p[e] < 0 || static_cast<size_t>(q.p[e]) >= n || q.w[e] < 0 ||
-        static_cast<uint64_t>(q.w[e]) >= nw || (e > 0 && q.p[e] < q.p[e - 1]))
-      throw core::TruncatedError("inconsistent state: wall contacts out of order");
-  q.index(n);
+  load_contacts(r, contacts, n);
+  load_wall_contacts(r, wall_contacts, n, nw);
   r.tag("events");
-  const uint64_t ne = r.pod<uint64_t>();
-  if (ne > (uint64_t{1} << 40)) throw core::TruncatedError("inconsistent state: event count");
-  events.clear();
-  for (uint64_t k = 0; k < ne; ++k) events.push_back(load_event(r));
-  const uint64_t ng = r.pod<uint64_t>();
-  if (ng > 100000) throw core::TruncatedError("inconsistent state: generation count");
-  generation_reports.clear();
-  for (uint64_t e = 0; e < ng; ++e) {
-    GenerationReport g;
-    r.str(g.where);
-    r.str(g.material);
-    for (double* d :
-         {&g.porosity, &g.target_porosity, &g.d_min, &g.d_max, &g.lowest_mu, &g.wall_seconds})
-      r.pod(*d);
-    r.pod(g.steps);
-    r.pod(g.count);
-    generation_reports.push_back(g);
-  }
+  load_events(r, events, generation_reports);
   r.tag("counters");
   load_settings(r, settings);
   r.pod(step_count);
