@@ -121,16 +121,8 @@ double wall_pressure(const step::Simulation& sim, double W, double H) {
   return 0.5 * (sx + sy);
 }
 
-}  // namespace
-
-double porosity_in_box(const ErdfResult& r, Vec2 lo, Vec2 hi) {
-  double solid = 0.0;
-  for (const auto& d : r.discs) solid += std::numbers::pi * d.r * d.r;
-  for (const auto& c : r.clusters) solid += core::union_of_discs(c).area;
-  return 1.0 - solid / ((hi.x - lo.x) * (hi.y - lo.y));
-}
-
-ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::PairLaw& law) {
+// Throws ErdfError for a spec outside the ranges the generation accepts.
+void check_spec(const ErdfSpec& sp) {
   if (sp.count <= 0) throw ErdfError("ERDF: count must be > 0");
   if (!(sp.hi.x > sp.lo.x && sp.hi.y > sp.lo.y)) throw ErdfError("ERDF: empty box");
   if (!(sp.porosity > 0.0 && sp.porosity < 1.0))
@@ -140,21 +132,40 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
                     " outside [0, porosity)");
   if (!(sp.timestep_safety > 0.0 && sp.timestep_safety <= 1.0))
     throw ErdfError("ERDF: timestep safety " + num(sp.timestep_safety) + " outside (0, 1]");
-  const double W = sp.hi.x - sp.lo.x, H = sp.hi.y - sp.lo.y;
-  std::mt19937_64 rng(sp.seed);
-  const std::vector<Shape> shapes = draw_shapes(sp, rng);
-  double a1 = 0.0;
-  for (const auto& s : shapes) a1 += s.area;
-  const double s_target = std::sqrt((1.0 - sp.porosity) * W * H / a1);
-  // Initial placement at a reduced size: start at 60 % of the final radii (solid fraction
-  // 0.36 of the target) and shrink until random placement succeeds.
-  double s = 0.6 * s_target;
+}
+
+// The drawn shapes and their first placement.
+struct Packing {
+  std::vector<Shape> shapes;
   std::vector<Vec2> centres;
-  while (!place(shapes, s, sp.lo, sp.hi, rng, centres)) {
-    s *= 0.85;
-    if (s < 1e-3 * s_target) throw ErdfError("ERDF: cannot place the particles in the box");
+  double s_target = 0.0;  // the scale of the target porosity
+  double s = 0.0;         // the scale now
+};
+
+// The shapes drawn and placed at a reduced size: start at 60 % of the final radii (solid
+// fraction 0.36 of the target) and shrink until random placement succeeds.
+Packing initial_packing(const ErdfSpec& sp, std::mt19937_64& rng) {
+  const double W = sp.hi.x - sp.lo.x, H = sp.hi.y - sp.lo.y;
+  Packing pk;
+  pk.shapes = draw_shapes(sp, rng);
+  double a1 = 0.0;
+  for (const auto& s : pk.shapes) a1 += s.area;
+  pk.s_target = std::sqrt((1.0 - sp.porosity) * W * H / a1);
+  pk.s = 0.6 * pk.s_target;
+  while (!place(pk.shapes, pk.s, sp.lo, sp.hi, rng, pk.centres)) {
+    pk.s *= 0.85;
+    if (pk.s < 1e-3 * pk.s_target) throw ErdfError("ERDF: cannot place the particles in the box");
   }
-  step::Simulation sim;
+  return pk;
+}
+
+// The sample's engine: its contact laws, the placed particles, the four frictionless walls
+// and the settings of the growth.
+void set_up_sample(step::Simulation& sim, const ErdfSpec& sp, const Packing& pk,
+                   const core::Material& mat, const contact::PairLaw& law) {
+  const std::vector<Shape>& shapes = pk.shapes;
+  const std::vector<Vec2>& centres = pk.centres;
+  const double s = pk.s;
   sim.materials = {mat, {"erdf_wall", mat.density, mat.kn, mat.ks, 0.0}};
   sim.default_laws();
   // the sample's own contact: the law's stiffnesses and friction, no bond, no damping and
@@ -189,70 +200,93 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
   sim.settings.local_damping = 0.7;
   double rmin = 1e300;
   for (double r : sim.particles.r) rmin = std::min(rmin, r);
-  sim.settings.skin = 0.5 * rmin * s_target / s;  // half the final smallest radius
+  sim.settings.skin = 0.5 * rmin * pk.s_target / s;  // half the final smallest radius
   sim.settings.dt = sim.estimate_timestep(sp.timestep_safety);
-  // Porosity is measured as PFC does, inside a window away from the walls (a band of
-  // one largest diameter along each wall is excluded: the packing is looser against a
-  // flat wall), from the exact area of each disc inside the window.
-  double bmax = 0.0;
-  for (const auto& sh : shapes) bmax = std::max(bmax, sh.bound);
-  const double margin = std::min(2.0 * bmax * s_target, 0.25 * std::min(W, H));
-  const Vec2 wlo{sp.lo.x + margin, sp.lo.y + margin}, whi{sp.hi.x - margin, sp.hi.y - margin};
-  const double warea = (whi.x - wlo.x) * (whi.y - wlo.y);
-  // Area of a disc inside the window: the disc minus its segments beyond each edge
-  // (a disc reaching past two edges at a corner is rare with this margin; its corner
-  // piece is not added back, and the result is clamped at zero).
-  const auto clipped = [&](double x, double y, double r) {
+}
+
+// The clusters in the order they were made (the engine sorts its clusters by cell): the
+// first member of each has the particle id of its creation order. Sums over clusters go in
+// this order, so that they do not depend on the engine's storage order.
+std::vector<int32_t> creation_order(const step::Simulation& sim) {
+  const auto& p = sim.particles;
+  const auto& cl = sim.clusters;
+  std::vector<int32_t> made(cl.size());
+  std::iota(made.begin(), made.end(), 0);
+  std::sort(made.begin(), made.end(), [&](int32_t a, int32_t b) {
+    return p.id[cl.member_particle[cl.first[a]]] < p.id[cl.member_particle[cl.first[b]]];
+  });
+  return made;
+}
+
+// Porosity is measured as PFC does, inside a window away from the walls (a band of one
+// largest diameter along each wall is excluded: the packing is looser against a flat
+// wall), from the exact area of each disc inside the window.
+struct PorosityWindow {
+  Vec2 lo, hi;
+  double area;
+  bool clusters;
+  double density;  // of the particles' material
+
+  // Area of a disc inside the window: the disc minus its segments beyond each edge (a disc
+  // reaching past two edges at a corner is rare with this margin; its corner piece is not
+  // added back, and the result is clamped at zero).
+  double clipped(double x, double y, double r) const {
     double a = std::numbers::pi * r * r;
-    for (const double d : {x - wlo.x, whi.x - x, y - wlo.y, whi.y - y})
+    for (const double d : {x - lo.x, hi.x - x, y - lo.y, hi.y - y})
       if (d < r) a -= core::disc_segment(r, d).area;
     return std::max(0.0, a);
-  };
-  // The clusters in the order they were made (the engine sorts its clusters by cell): the
-  // first member of each has the particle id of its creation order. Sums over clusters
-  // go in this order, so that they do not depend on the engine's storage order.
-  const auto creation_order = [&]() {
-    const auto& p = sim.particles;
-    const auto& cl = sim.clusters;
-    std::vector<int32_t> made(cl.size());
-    std::iota(made.begin(), made.end(), 0);
-    std::sort(made.begin(), made.end(), [&](int32_t a, int32_t b) {
-      return p.id[cl.member_particle[cl.first[a]]] < p.id[cl.member_particle[cl.first[b]]];
-    });
-    return made;
-  };
-  const auto interior_porosity = [&]() {
+  }
+  // The sample's porosity inside the window.
+  double porosity(const step::Simulation& sim) const {
     double solid = 0.0;
     const auto& p = sim.particles;
-    if (!sp.clusters) {
+    if (!clusters) {
       for (size_t i = 0; i < p.size(); ++i) solid += clipped(p.x[i], p.y[i], p.r[i]);
     } else {
       const auto& cl = sim.clusters;
-      for (const int32_t b : creation_order()) {
+      for (const int32_t b : creation_order(sim)) {
         double in = 0.0, all = 0.0;
         for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
           const int32_t i = cl.member_particle[m];
           in += clipped(p.x[i], p.y[i], p.r[i]);
           all += std::numbers::pi * p.r[i] * p.r[i];
         }
-        solid += cl.mass[b] / mat.density * in / all;  // union area x fraction inside
+        solid += cl.mass[b] / density * in / all;  // union area x fraction inside
       }
     }
-    return 1.0 - solid / warea;
-  };
+    return 1.0 - solid / area;
+  }
+};
+
+// The window of the porosity: the box less a margin of one largest final diameter (at most
+// a quarter of the box's smaller side).
+PorosityWindow porosity_window(const ErdfSpec& sp, const Packing& pk, double density) {
+  const double W = sp.hi.x - sp.lo.x, H = sp.hi.y - sp.lo.y;
+  double bmax = 0.0;
+  for (const auto& sh : pk.shapes) bmax = std::max(bmax, sh.bound);
+  const double margin = std::min(2.0 * bmax * pk.s_target, 0.25 * std::min(W, H));
+  const Vec2 wlo{sp.lo.x + margin, sp.lo.y + margin}, whi{sp.hi.x - margin, sp.hi.y - margin};
+  const double warea = (whi.x - wlo.x) * (whi.y - wlo.y);
+  return {wlo, whi, warea, sp.clusters, density};
+}
+
+// The expansion phase: cycles of growth under the small stress, or of friction decrease
+// while the packing is jammed, until the window's porosity reaches the target.
+void expand(step::Simulation& sim, const ErdfSpec& sp, const contact::PairLaw& law,
+            const PorosityWindow& window, Packing& pk, ErdfResult& res) {
+  const double W = sp.hi.x - sp.lo.x, H = sp.hi.y - sp.lo.y;
   double mu = law.mu;
-  ErdfResult res;
   res.lowest_mu = mu;
   int jammed_at_min = 0;
   auto last = std::chrono::steady_clock::now();
-  double n_now = interior_porosity();
+  double n_now = window.porosity(sim);
   for (;;) {
     if (sim.step_count > sp.max_steps)
       throw ErdfError("ERDF: target porosity " + num(sp.porosity) + " not reached in " +
                       std::to_string(sp.max_steps) + " steps (porosity " + num(n_now) + ")");
     sim.run(sp.steps_per_cycle);
     const double p = wall_pressure(sim, W, H);
-    n_now = interior_porosity();
+    n_now = window.porosity(sim);
     if (sp.progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {
       last = std::chrono::steady_clock::now();
       sp.progress(sim.step_count, n_now, mu);
@@ -267,7 +301,7 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
       const double f = std::min(1.0 + sp.growth_per_cycle * (1.0 - p / sp.stress_Pa),
                                 std::sqrt((1.0 - sp.porosity) / (1.0 - n_now)) * (1.0 + 1e-12));
       sim.rescale(f);
-      s *= f;
+      pk.s *= f;
       sim.settings.dt = sim.estimate_timestep(sp.timestep_safety);
       jammed_at_min = 0;
     } else if (mu > sp.mu_min) {
@@ -283,10 +317,12 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
                       " (raise the porosity, widen the size distribution or raise stress_Pa)");
     }
   }
-  // Radii frozen: restore the friction and stabilise.
-  sim.law(0, 0).mu = law.mu;
-  // Until static (ratio below stable_ratio), or without contacts (a loose sample that no
-  // longer touches itself is static too), or for at most stabilise_steps.
+}
+
+// The stabilisation: until static (ratio below stable_ratio), or without contacts (a loose
+// sample that no longer touches itself is static too), or for at most stabilise_steps.
+// The unbalanced-force ratio reached.
+double stabilise(step::Simulation& sim, const ErdfSpec& sp) {
   double ratio = sim.unbalanced_ratio();  // (that of the last growth cycle, if no steps)
   const int64_t stab_end = sim.step_count + sp.stabilise_steps;
   while (sim.step_count < stab_end) {
@@ -294,15 +330,18 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
     ratio = sim.unbalanced_ratio();
     if (ratio < sp.stable_ratio) break;
   }
-  res.unbalanced_ratio = ratio;
-  res.final_stress_Pa = wall_pressure(sim, W, H);
-  res.steps = sim.step_count;
+  return ratio;
+}
+
+// The sample's discs (by id) or clusters (in creation order) and their diameter range
+// into res.
+void collect_sample(const step::Simulation& sim, bool clusters, ErdfResult& res) {
   const auto& p = sim.particles;
   std::vector<int32_t> at(p.size());
   for (size_t i = 0; i < p.size(); ++i) at[p.id[i]] = static_cast<int32_t>(i);
   res.d_min = 1e300;
   res.d_max = 0.0;
-  if (!sp.clusters) {
+  if (!clusters) {
     for (size_t k = 0; k < p.size(); ++k) {
       const int32_t i = at[k];
       res.discs.push_back({{p.x[i], p.y[i]}, p.r[i]});
@@ -311,7 +350,7 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
     }
   } else {
     const auto& cl = sim.clusters;
-    for (const int32_t b : creation_order()) {
+    for (const int32_t b : creation_order(sim)) {
       std::vector<DiscShape> d;
       for (int32_t m = cl.first[b]; m < cl.first[b] + cl.count[b]; ++m) {
         const int32_t i = cl.member_particle[m];
@@ -322,7 +361,34 @@ ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::Pa
       res.clusters.push_back(d);
     }
   }
-  res.porosity = interior_porosity();
+}
+
+}  // namespace
+
+double porosity_in_box(const ErdfResult& r, Vec2 lo, Vec2 hi) {
+  double solid = 0.0;
+  for (const auto& d : r.discs) solid += std::numbers::pi * d.r * d.r;
+  for (const auto& c : r.clusters) solid += core::union_of_discs(c).area;
+  return 1.0 - solid / ((hi.x - lo.x) * (hi.y - lo.y));
+}
+
+ErdfResult erdf(const ErdfSpec& sp, const core::Material& mat, const contact::PairLaw& law) {
+  check_spec(sp);
+  const double W = sp.hi.x - sp.lo.x, H = sp.hi.y - sp.lo.y;
+  std::mt19937_64 rng(sp.seed);
+  Packing pk = initial_packing(sp, rng);
+  step::Simulation sim;
+  set_up_sample(sim, sp, pk, mat, law);
+  const PorosityWindow window = porosity_window(sp, pk, mat.density);
+  ErdfResult res;
+  expand(sim, sp, law, window, pk, res);
+  // Radii frozen: restore the friction and stabilise.
+  sim.law(0, 0).mu = law.mu;
+  res.unbalanced_ratio = stabilise(sim, sp);
+  res.final_stress_Pa = wall_pressure(sim, W, H);
+  res.steps = sim.step_count;
+  collect_sample(sim, sp.clusters, res);
+  res.porosity = window.porosity(sim);
   res.porosity_whole_box = porosity_in_box(res, sp.lo, sp.hi);
   return res;
 }
