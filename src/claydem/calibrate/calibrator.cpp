@@ -97,10 +97,11 @@ std::vector<double> clip(const std::vector<FreeParameter>& free, std::vector<dou
   return x;
 }
 
-}  // namespace
-
-Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Target>& targets,
-                 const Model& model, const Options& opt) {
+// Throws std::invalid_argument for bad bounds, a zero target without a scale or a
+// proportional_to naming no free parameter. Each target's proportional parameter (-1:
+// none).
+std::vector<int> proportional_parameters(const std::vector<FreeParameter>& free,
+                                         const std::vector<Target>& targets) {
   if (free.empty()) throw std::invalid_argument("calibrate: no free parameter");
   if (targets.empty()) throw std::invalid_argument("calibrate: no target");
   for (const auto& p : free)
@@ -119,34 +120,42 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
                                   "' is proportional to '" + targets[t].proportional_to +
                                   "', which is not free");
   }
-  Result res;
-  Run run{free, targets, model, opt, res};
-  std::vector<double> x(free.size());
+  return prop;
+}
+
+// The start, evaluated at x: each parameter's start (the geometric mean of its bounds
+// without one). A start the model cannot evaluate (too soft for the load, ...): the search
+// is local and learns nothing from a plateau of failures, so restart from the centre of
+// the box (in log space), then from three quarters and one quarter of each range. The
+// figures of the last point evaluated.
+Figures evaluate_start(Run& run, std::vector<double>& x) {
+  const std::vector<FreeParameter>& free = run.free;
   for (size_t k = 0; k < free.size(); ++k)
     x[k] = free[k].start > 0.0 ? free[k].start : std::sqrt(free[k].lo * free[k].hi);
   x = clip(free, x);
-  // 1. structure: scale each proportional parameter onto its target
   Figures f = run.eval(x, "start").figures;
-  // A start the model cannot evaluate (too soft for the load, ...): the search is local
-  // and learns nothing from a plateau of failures, so restart from the centre of the
-  // box (in log space), then from three quarters and one quarter of each range.
   for (double frac : {0.5, 0.75, 0.25}) {
-    if (res.evaluations.back().failure.empty() || !run.budget_left()) break;
+    if (run.res.evaluations.back().failure.empty() || !run.budget_left()) break;
     for (size_t k = 0; k < free.size(); ++k)
       x[k] = std::exp(std::log(free[k].lo) + frac * (std::log(free[k].hi) - std::log(free[k].lo)));
     x = clip(free, x);
     f = run.eval(x, "restart").figures;
   }
-  res.stop_reason = "max_evaluations";
-  // From the second round on, the last two rounds give a secant: the figure (or its
-  // tangent) against the parameter, solved for the target. Where the relation is not a
-  // proportion (the sand's E against kn, its phi against mu), it converges where plain
-  // scaling under-corrects; a secant that is not rising, or a step beyond x3 / /3, falls
-  // back to the scaling.
+  return f;
+}
+
+// The structure phase: each proportional parameter scaled onto its target, round after
+// round from x and its figures f. From the second round on, the last two rounds give a
+// secant: the figure (or its tangent) against the parameter, solved for the target. Where
+// the relation is not a proportion (the sand's E against kn, its phi against mu), it
+// converges where plain scaling under-corrects; a secant that is not rising, or a step
+// beyond x3 / /3, falls back to the scaling.
+void structure_rounds(Run& run, const std::vector<int>& prop, std::vector<double> x, Figures f) {
+  const std::vector<Target>& targets = run.targets;
   const double deg = std::acos(-1.0) / 180.0;
   auto transformed = [&](size_t t, double v) { return targets[t].tangent ? std::tan(v * deg) : v; };
   std::vector<double> prev_p(targets.size(), std::nan("")), prev_g(targets.size(), std::nan(""));
-  for (int round = 0; round < opt.structure_rounds && run.budget_left(); ++round) {
+  for (int round = 0; round < run.opt.structure_rounds && run.budget_left(); ++round) {
     if (run.all_met(f)) break;
     std::vector<double> y = x;
     for (size_t t = 0; t < targets.size(); ++t) {
@@ -167,85 +176,93 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
       prev_g[t] = g;
       y[prop[t]] *= factor;
     }
-    y = clip(free, y);
+    y = clip(run.free, y);
     bool moved = false;
     for (size_t k = 0; k < y.size(); ++k) moved = moved || std::abs(y[k] / x[k] - 1.0) > 1e-3;
     if (!moved) break;
     x = y;
     f = run.eval(x, "structure").figures;
   }
-  // 2. search from the best point, in log space
-  if (!run.all_met(res.evaluations[res.best].figures) && run.budget_left()) {
-    const size_t n = free.size();
-    nlopt::opt o(n >= 2 ? nlopt::LN_BOBYQA : nlopt::LN_COBYLA, static_cast<unsigned>(n));
-    std::vector<double> lo(n), hi(n), y(n), step(n);
-    const std::vector<double>& xb = res.evaluations[res.best].params;
-    for (size_t k = 0; k < n; ++k) {
-      lo[k] = std::log(free[k].lo);
-      hi[k] = std::log(free[k].hi);
-      y[k] = std::log(xb[k]);
-      step[k] = std::min(0.2, 0.25 * (hi[k] - lo[k]));
-    }
-    o.set_lower_bounds(lo);
-    o.set_upper_bounds(hi);
-    o.set_initial_step(step);
-    o.set_xtol_rel(opt.xtol_rel);
-    o.set_maxeval(opt.max_evaluations - static_cast<int>(res.evaluations.size()));
-    std::exception_ptr failure;
-    bool met = false;
-    struct Ctx {
-      Run* run;
-      std::exception_ptr* failure;
-      bool* met;
-    } ctx{&run, &failure, &met};
-    o.set_min_objective(
-        [](const std::vector<double>& yy, std::vector<double>&, void* data) -> double {
-          auto* c = static_cast<Ctx*>(data);
-          if (!c->run->budget_left()) throw nlopt::forced_stop();
-          std::vector<double> xx(yy.size());
-          for (size_t k = 0; k < yy.size(); ++k) xx[k] = std::exp(yy[k]);
-          xx = clip(c->run->free, xx);
-          // BOBYQA starts at the best point, which comes back through log and exp a few
-          // ulps off: a DEM sample is chaotic enough that those ulps change its figures
-          // (the full sand: E 12.7 against 13.4 MPa), and the model run would cost a whole
-          // evaluation. A point within 1e-12 of one evaluated gets that evaluation's misfit.
-          for (const auto& e : c->run->res.evaluations) {
-            bool same = true;
-            for (size_t k = 0; k < xx.size() && same; ++k)
-              same = std::abs(xx[k] / e.params[k] - 1.0) < 1e-12;
-            if (same) return std::isfinite(e.objective) ? e.objective : c->run->penalty();
-          }
-          try {
-            const Evaluation& e = c->run->eval(xx, "search");
-            if (c->run->all_met(e.figures)) {
-              *c->met = true;
-              throw nlopt::forced_stop();
-            }
-            return std::isfinite(e.objective) ? e.objective : c->run->penalty();
-          } catch (const nlopt::forced_stop&) {
-            throw;
-          } catch (...) {
-            *c->failure = std::current_exception();
+}
+
+// The search from the best point, in log space (BOBYQA; COBYLA for one parameter), until
+// the budget is spent, the targets are met or it converges; its stop reason into res.
+void search(Run& run) {
+  const std::vector<FreeParameter>& free = run.free;
+  const Options& opt = run.opt;
+  Result& res = run.res;
+  const size_t n = free.size();
+  nlopt::opt o(n >= 2 ? nlopt::LN_BOBYQA : nlopt::LN_COBYLA, static_cast<unsigned>(n));
+  std::vector<double> lo(n), hi(n), y(n), step(n);
+  const std::vector<double>& xb = res.evaluations[res.best].params;
+  for (size_t k = 0; k < n; ++k) {
+    lo[k] = std::log(free[k].lo);
+    hi[k] = std::log(free[k].hi);
+    y[k] = std::log(xb[k]);
+    step[k] = std::min(0.2, 0.25 * (hi[k] - lo[k]));
+  }
+  o.set_lower_bounds(lo);
+  o.set_upper_bounds(hi);
+  o.set_initial_step(step);
+  o.set_xtol_rel(opt.xtol_rel);
+  o.set_maxeval(opt.max_evaluations - static_cast<int>(res.evaluations.size()));
+  std::exception_ptr failure;
+  bool met = false;
+  struct Ctx {
+    Run* run;
+    std::exception_ptr* failure;
+    bool* met;
+  } ctx{&run, &failure, &met};
+  o.set_min_objective(
+      [](const std::vector<double>& yy, std::vector<double>&, void* data) -> double {
+        auto* c = static_cast<Ctx*>(data);
+        if (!c->run->budget_left()) throw nlopt::forced_stop();
+        std::vector<double> xx(yy.size());
+        for (size_t k = 0; k < yy.size(); ++k) xx[k] = std::exp(yy[k]);
+        xx = clip(c->run->free, xx);
+        // BOBYQA starts at the best point, which comes back through log and exp a few
+        // ulps off: a DEM sample is chaotic enough that those ulps change its figures
+        // (the full sand: E 12.7 against 13.4 MPa), and the model run would cost a whole
+        // evaluation. A point within 1e-12 of one evaluated gets that evaluation's misfit.
+        for (const auto& e : c->run->res.evaluations) {
+          bool same = true;
+          for (size_t k = 0; k < xx.size() && same; ++k)
+            same = std::abs(xx[k] / e.params[k] - 1.0) < 1e-12;
+          if (same) return std::isfinite(e.objective) ? e.objective : c->run->penalty();
+        }
+        try {
+          const Evaluation& e = c->run->eval(xx, "search");
+          if (c->run->all_met(e.figures)) {
+            *c->met = true;
             throw nlopt::forced_stop();
           }
-        },
-        &ctx);
-    double jy = 0.0;
-    try {
-      const nlopt::result r = o.optimize(y, jy);
-      res.stop_reason = r == nlopt::XTOL_REACHED      ? "converged (parameter tolerance)"
-                        : r == nlopt::MAXEVAL_REACHED ? "max_evaluations"
-                                                      : "converged";
-    } catch (const nlopt::forced_stop&) {
-      if (failure) std::rethrow_exception(failure);
-      res.stop_reason = met ? "all targets met" : "max_evaluations";
-    } catch (const nlopt::roundoff_limited&) {
-      res.stop_reason = "converged (round-off limited)";
-    }
-  } else if (run.all_met(res.evaluations[res.best].figures)) {
-    res.stop_reason = "all targets met";
+          return std::isfinite(e.objective) ? e.objective : c->run->penalty();
+        } catch (const nlopt::forced_stop&) {
+          throw;
+        } catch (...) {
+          *c->failure = std::current_exception();
+          throw nlopt::forced_stop();
+        }
+      },
+      &ctx);
+  double jy = 0.0;
+  try {
+    const nlopt::result r = o.optimize(y, jy);
+    res.stop_reason = r == nlopt::XTOL_REACHED      ? "converged (parameter tolerance)"
+                      : r == nlopt::MAXEVAL_REACHED ? "max_evaluations"
+                                                    : "converged";
+  } catch (const nlopt::forced_stop&) {
+    if (failure) std::rethrow_exception(failure);
+    res.stop_reason = met ? "all targets met" : "max_evaluations";
+  } catch (const nlopt::roundoff_limited&) {
+    res.stop_reason = "converged (round-off limited)";
   }
-  // outcome per target
+}
+
+// The outcome per target at the best evaluation, and whether all are met, into res; throws
+// Infeasible where every evaluation failed.
+void target_outcomes(const std::vector<FreeParameter>& free, const std::vector<Target>& targets,
+                     Result& res) {
   const Evaluation& b = res.evaluations[res.best];
   if (!b.failure.empty())
     throw Infeasible("calibrate: every one of the " + std::to_string(res.evaluations.size()) +
@@ -276,6 +293,27 @@ Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Targe
     }
     res.targets.push_back(o);
   }
+}
+
+}  // namespace
+
+Result calibrate(const std::vector<FreeParameter>& free, const std::vector<Target>& targets,
+                 const Model& model, const Options& opt) {
+  const std::vector<int> prop = proportional_parameters(free, targets);
+  Result res;
+  Run run{free, targets, model, opt, res};
+  std::vector<double> x(free.size());
+  // 1. structure: scale each proportional parameter onto its target
+  const Figures f = evaluate_start(run, x);
+  res.stop_reason = "max_evaluations";
+  structure_rounds(run, prop, x, f);
+  // 2. search from the best point, in log space
+  if (!run.all_met(res.evaluations[res.best].figures) && run.budget_left()) {
+    search(run);
+  } else if (run.all_met(res.evaluations[res.best].figures)) {
+    res.stop_reason = "all targets met";
+  }
+  target_outcomes(free, targets, res);
   return res;
 }
 
