@@ -236,6 +236,486 @@ std::string calibrated_toml(const spec::CalibrationSpec& spec, const spec::Scena
   return t.str();
 }
 
+// What the phases of a [lab] calibration on rank 0 share.
+struct LabCalibration {
+  const spec::CalibrationSpec& spec;
+  const CalibrationOptions& opt;
+  const std::vector<FreeParameter>& free;
+  const std::vector<Target>& targets;
+  const lab::RunOptions& ro;
+  io::OutputDir& dir;
+  std::chrono::steady_clock::time_point t0;  // when the calibration began
+};
+
+// The lab's run options of the calibration's evaluations.
+lab::RunOptions lab_run_options(const CalibrationOptions& opt) {
+  lab::RunOptions ro;
+  ro.out_dir = opt.out_dir;
+  ro.threads = opt.threads;
+  ro.quiet = true;  // one progress line per evaluation instead of per stage
+  return ro;
+}
+
+// The calibration samples: the scenario's own (one), or one per [calibration] seed (the
+// figures of an evaluation are then the means over them). Each is generated once, with
+// the scenario's parameters, side by side on the threads.
+std::vector<std::unique_ptr<lab::Laboratory>> prepare_samples(const spec::CalibrationSpec& spec,
+                                                              const lab::RunOptions& ro,
+                                                              bool quiet) {
+  const std::vector<uint64_t>& cal_seeds = spec.seeds;
+  const size_t nc = std::max<size_t>(1, cal_seeds.size());
+  if (!quiet)
+    std::fprintf(stderr, "claydem calibrate: preparing %s of %s\n",
+                 cal_seeds.empty() ? "the sample" : (std::to_string(nc) + " samples").c_str(),
+                 spec.scenario.file.c_str());
+  std::vector<std::unique_ptr<lab::Laboratory>> labs(nc);
+  if (cal_seeds.empty()) {
+    labs[0] = std::make_unique<lab::Laboratory>(spec.scenario, ro);
+  } else {
+    std::vector<std::exception_ptr> errors(nc);
+    lab::side_by_side(nc, [&](size_t k) {
+      try {
+        labs[k] = std::make_unique<lab::Laboratory>(
+            io::read_scenario_file(spec.scenario.file, cal_seeds[k]), ro);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    });
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+  return labs;
+}
+
+// evaluations.csv, and every sample's figures by evaluation in evaluations_seeds.csv
+// (several calibration samples only), written as the evaluations are made.
+struct EvaluationLogs {
+  std::ofstream log, slog;
+  std::map<int, std::vector<Figures>> per_seed;  // evaluation index -> each sample's figures
+  std::vector<Figures> last_seeds;               // those of the model's last run
+};
+
+// The logs opened with their headers; with several samples, a resumed calibration's rows
+// of evaluations_seeds.csv copied and read back.
+void open_logs(const LabCalibration& c, EvaluationLogs& logs) {
+  const std::vector<uint64_t>& cal_seeds = c.spec.seeds;
+  const std::vector<Target>& targets = c.targets;
+  logs.log.open(c.dir.path("evaluations.csv"));
+  logs.log << csv_header(c.free, targets) << "\n" << std::setprecision(17);
+  std::ofstream& slog = logs.slog;
+  if (!cal_seeds.empty()) {
+    slog.open(c.dir.path("evaluations_seeds.csv"));
+    slog << "evaluation,seed";
+    for (const auto& t : targets) slog << "," << t.name;
+    slog << "\n" << std::setprecision(17);
+  }
+  if (!cal_seeds.empty() && !c.opt.resume.empty()) {  // the resumed calibration's rows
+    std::ifstream old(std::filesystem::path(c.opt.resume).parent_path() / "evaluations_seeds.csv");
+    std::string line;
+    if (std::getline(old, line))
+      while (std::getline(old, line)) {
+        slog << line << "\n";
+        std::stringstream ss(line);
+        std::vector<std::string> cells;
+        std::string cell;
+        while (std::getline(ss, cell, ',')) cells.push_back(cell);
+        if (cells.size() != 2 + targets.size()) continue;
+        Figures f;
+        for (size_t k = 0; k < targets.size(); ++k) f[targets[k].name] = std::stod(cells[2 + k]);
+        logs.per_seed[std::stoi(cells[0])].push_back(f);
+      }
+  }
+}
+
+// One evaluation's row of evaluations.csv, and its samples' rows of evaluations_seeds.csv
+// when the model ran it now (not taken from the resumed log).
+void log_evaluation(const LabCalibration& c, EvaluationLogs& logs, const Evaluation& e) {
+  std::ofstream &log = logs.log, &slog = logs.slog;
+  std::vector<Figures>& last_seeds = logs.last_seeds;
+  log << e.index << "," << e.phase;
+  for (double v : e.params) log << "," << v;
+  for (const auto& t : c.targets) log << "," << e.figures.at(t.name);
+  log << "," << e.objective << "\n";
+  log.flush();
+  if (!last_seeds.empty()) {  // run now (not taken from the resumed log)
+    for (size_t k = 0; k < last_seeds.size(); ++k) {
+      slog << e.index << "," << c.spec.seeds[k];
+      for (const auto& t : c.targets) slog << "," << last_seeds[k].at(t.name);
+      slog << "\n";
+    }
+    slog.flush();
+    logs.per_seed[e.index] = std::move(last_seeds);
+    last_seeds.clear();
+  }
+}
+
+// The progress line of one evaluation: its misfit, parameters and figures, and of how
+// many at most, with the time left at most at the pace of the `count` evaluations run in
+// this part; and why it failed, if it did.
+void print_evaluation(const LabCalibration& c, const Evaluation& e, int count,
+                      int max_evaluations) {
+  const std::vector<FreeParameter>& free = c.free;
+  std::fprintf(stderr, "[calibrate] evaluation %d (%s): J = %.4g |", e.index, e.phase.c_str(),
+               e.objective);
+  for (size_t k = 0; k < free.size(); ++k)
+    std::fprintf(stderr, " %s %.4g", free[k].name.c_str(), e.params[k]);
+  std::fprintf(stderr, " |");
+  for (const auto& t : c.targets)
+    std::fprintf(stderr, " %s %.4g (target %.4g)", t.name.c_str(), e.figures.at(t.name), t.value);
+  // of how many at most, and the time left at most at the pace of this part's evaluations
+  if (count > 0 && max_evaluations > e.index + 1) {
+    const double spent =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - c.t0).count();
+    std::fprintf(stderr, " | %d of at most %d, at most %s left", e.index + 1, max_evaluations,
+                 lab::duration_text(spent / count * (max_evaluations - e.index - 1)).c_str());
+  }
+  std::fprintf(stderr, "\n");
+  if (!e.failure.empty())
+    std::fprintf(stderr,
+                 "[calibrate] evaluation %d FAILED, counted as infeasible and "
+                 "searched away from: %s\n",
+                 e.index, e.failure.c_str());
+}
+
+// The figures of candidate x (evaluation `index`) on the calibration samples: the sample's
+// own, or the means over the samples (each sample's figures into last_seeds). A candidate
+// a sample cannot be tested with (it blew up) is Infeasible.
+Figures evaluate_candidate(const LabCalibration& c,
+                           const std::vector<std::unique_ptr<lab::Laboratory>>& labs,
+                           const std::vector<double>& x, int index,
+                           std::vector<Figures>& last_seeds) {
+  const std::vector<uint64_t>& cal_seeds = c.spec.seeds;
+  const std::vector<Target>& targets = c.targets;
+  const size_t nc = labs.size();
+  char name[32];
+  std::snprintf(name, sizeof name, "evaluations/eval_%03d/", index);
+  const spec::Scenario laws = apply(c.spec, c.spec.scenario, x);
+  if (cal_seeds.empty()) {
+    try {
+      return figures_of(labs[0]->run_tests(laws, c.dir, name), targets);
+    } catch (const lab::RunError& e) {
+      // a candidate this sample cannot be tested with (it blew up): not the end of the
+      // calibration, a point to steer away from
+      throw Infeasible(e.what());
+    }
+  }
+  std::vector<Figures> f(nc);
+  std::vector<std::string> failed(nc);
+  std::vector<std::exception_ptr> errors(nc);
+  lab::side_by_side(nc, [&](size_t k) {
+    try {
+      f[k] = figures_of(
+          labs[k]->run_tests(laws, c.dir, name + ("seed_" + std::to_string(cal_seeds[k]) + "/")),
+          targets);
+    } catch (const lab::RunError& e) {
+      failed[k] = "seed " + std::to_string(cal_seeds[k]) + ": " + e.what();
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (const auto& m : failed)
+    if (!m.empty()) throw Infeasible(m);  // one sample blew up: the point is steered away from
+  Figures mean;
+  for (const auto& t : targets) {
+    double sum = 0.0;
+    for (const auto& fk : f) sum += fk.at(t.name);
+    mean[t.name] = sum / static_cast<double>(nc);  // NaN where a sample lacks it
+  }
+  last_seeds = std::move(f);
+  return mean;
+}
+
+// The calibrator's search with the model, evaluations.csv closed after it; a search that
+// cannot go on ends in a RunError saying where the evaluations are.
+Result run_search(const LabCalibration& c, const Model& model, const Options& copt,
+                  std::ofstream& log) {
+  Result res;
+  try {
+    res = calibrate(c.free, c.targets, model, copt);
+  } catch (const Infeasible& e) {
+    log.close();
+    throw lab::RunError(c.spec.file + ": " + e.what() +
+                        " Narrow the bounds of the free parameters (e.g. raise kn's lower "
+                        "bound) or lower the tests' loads. The evaluations are in " +
+                        c.dir.path("evaluations.csv") + ".");
+  } catch (const lab::RunError& e) {
+    log.close();
+    throw lab::RunError(std::string(e.what()) + " The evaluations so far are in " +
+                        c.dir.path("evaluations.csv") + " (resume with --resume).");
+  }
+  log.close();
+  if (!log) throw std::runtime_error("cannot write " + c.dir.path("evaluations.csv"));
+  return res;
+}
+
+// The lab summaries of candidate x on every fresh sample, in parallel (threads, and MPI
+// ranks under mpirun), their folders tagged `tag`.
+std::vector<json> check_on_fresh(const LabCalibration& c, const std::vector<double>& x,
+                                 const std::string& tag) {
+  const spec::CalibrationSpec& spec = c.spec;
+  const size_t ns = spec.check_seeds.size();
+  if (!c.opt.quiet) {
+    std::fprintf(stderr, "[calibrate] checking on %zu fresh samples (seeds", ns);
+    for (uint64_t s : spec.check_seeds)
+      std::fprintf(stderr, " %llu", static_cast<unsigned long long>(s));
+    std::fprintf(
+        stderr, ")%s\n",
+        ranks().size > 1 ? (" on " + std::to_string(ranks().size) + " MPI ranks").c_str() : "");
+  }
+  if (ranks().size > 1) share(json{{"cmd", "check"}, {"x", x}, {"tag", tag}}.dump());
+  std::vector<json> out = check_share(spec, x, tag, c.dir, c.ro, 0, ranks().size);
+  if (ranks().size > 1) {
+    const auto msgs = collect("");
+    for (size_t r = 1; r < msgs.size(); ++r) {
+      const json m = json::parse(msgs[r]);
+      if (!m["error"].get<std::string>().empty())
+        throw lab::RunError("MPI rank " + std::to_string(r) + ": " + m["error"].get<std::string>());
+      for (const auto& item : m["results"]) out[item[0].get<size_t>()] = item[1];
+    }
+  }
+  return out;
+}
+
+// The mean of a figure over the fresh samples that give it (NaN when none does).
+double fresh_mean(const std::vector<json>& cs, const std::string& name) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& c : cs)
+    if (c.contains(name) && c[name].is_number()) {
+      sum += c[name].get<double>();
+      ++n;
+    }
+  return n ? sum / n : NAN;
+}
+
+// The misfit of the fresh samples' means.
+double fresh_objective(const std::vector<Target>& targets, const std::vector<json>& cs) {
+  Figures f;
+  for (const auto& t : targets) f[t.name] = fresh_mean(cs, t.name);
+  return objective(targets, f);
+}
+
+// The best point's check on the fresh samples, and its refinement: the final parameters,
+// the checks' summaries at them, and the refinement's record (null when none was tried).
+struct FreshCheck {
+  std::vector<double> final_params;
+  std::vector<json> checks;
+  json refinement = nullptr;
+};
+
+// The best point checked on the fresh samples, then refined on their mean: one sample is
+// not the material. A target that is proportional to a free parameter and misses its
+// tolerance on the fresh mean gets that parameter scaled by target / fresh mean, checked
+// again on the same seeds, and adopted if the misfit of the means falls. Not with several
+// calibration samples: their mean is the material's estimate, and the fresh samples stay a
+// check.
+FreshCheck check_and_refine(const LabCalibration& c, const Evaluation& best) {
+  const std::vector<FreeParameter>& free = c.free;
+  const size_t ns = c.spec.check_seeds.size();
+  FreshCheck fc;
+  fc.final_params = best.params;
+  fc.checks = ns ? check_on_fresh(c, best.params, "check") : std::vector<json>{};
+  if (ns > 0 && c.spec.seeds.empty()) {
+    std::vector<double> y = best.params;
+    bool scaled = false;
+    for (const auto& t : c.targets) {
+      if (t.proportional_to.empty()) continue;
+      const double m = fresh_mean(fc.checks, t.name);
+      if (!(m > 0.0) || std::abs(m - t.value) <= t.tolerance * std::abs(t.value)) continue;
+      const double factor = structure_factor(t, m);
+      if (!(factor > 0.0)) continue;
+      for (size_t k = 0; k < free.size(); ++k)
+        if (free[k].name == t.proportional_to)
+          y[k] = std::clamp(y[k] * factor, free[k].lo, free[k].hi);
+      scaled = true;
+    }
+    if (scaled) {
+      if (!c.opt.quiet)
+        std::fprintf(stderr,
+                     "[calibrate] refining the proportional parameters on the fresh "
+                     "samples' mean\n");
+      std::vector<json> again = check_on_fresh(c, y, "refined");
+      const double j0 = fresh_objective(c.targets, fc.checks),
+                   j1 = fresh_objective(c.targets, again);
+      json py = json::object();
+      for (size_t k = 0; k < free.size(); ++k) py[free[k].name] = y[k];
+      fc.refinement = {{"parameters", py},
+                       {"fresh_misfit_before", j0},
+                       {"fresh_misfit_after", j1},
+                       {"adopted", j1 < j0}};
+      if (j1 < j0) {
+        fc.final_params = y;
+        fc.checks = again;
+      }
+    }
+  }
+  return fc;
+}
+
+// The calibration's outcome: the search's result, its best evaluation and the fresh check.
+struct Outcome {
+  const Result& res;
+  const Evaluation& best;
+  FreshCheck fresh;
+};
+
+// The report's head and free parameters into rep; the parameters' summary entry.
+json report_parameters(const LabCalibration& c, const Outcome& o, bool refined,
+                       std::ostringstream& rep) {
+  const std::vector<FreeParameter>& free = c.free;
+  const Result& res = o.res;
+  const Evaluation& best = o.best;
+  const std::vector<double>& final_params = o.fresh.final_params;
+  rep << "claydem calibrate " << c.spec.file << "\n  scenario " << c.spec.scenario.file << ", "
+      << res.evaluations.size() << " evaluations (" << res.stop_reason << ")"
+      << (res.failed > 0 ? ", " + std::to_string(res.failed) +
+                               " of them failed (the lab run blew up; evaluations.csv: nan)"
+                         : "")
+      << "\n\n"
+      << "  free parameters (best, evaluation " << best.index
+      << (refined ? "; refined on the fresh samples' mean" : "") << "):\n";
+  json jp = json::object();
+  for (size_t k = 0; k < free.size(); ++k) {
+    jp[free[k].name] = {{"value", final_params[k]},
+                        {"calibration_sample_best", best.params[k]},
+                        {"lo", free[k].lo},
+                        {"hi", free[k].hi},
+                        {"start", free[k].start}};
+    rep << "    " << std::setw(4) << free[k].name << " = " << final_params[k] << "  (bounds "
+        << free[k].lo << " - " << free[k].hi << ", start " << free[k].start
+        << (refined ? ", best on the calibration sample " + io::human(best.params[k]) : "")
+        << ")\n";
+  }
+  return jp;
+}
+
+// The targets' summary entry, and whether every fresh mean is within its tolerance.
+struct TargetsEntry {
+  json targets;
+  bool all_fresh;
+};
+
+// The report's targets into rep: each target, achieved on the calibration sample(s), and
+// the fresh samples' mean and spread; the targets' summary entry.
+TargetsEntry report_targets(const LabCalibration& c, const Outcome& o,
+                            const std::map<int, std::vector<Figures>>& per_seed,
+                            std::ostringstream& rep) {
+  const std::vector<uint64_t>& cal_seeds = c.spec.seeds;
+  const std::vector<json>& checks = o.fresh.checks;
+  json jt = json::array();
+  const std::string on_cal =
+      cal_seeds.empty() ? "the calibration sample" : "the calibration samples' mean (seeds" + [&] {
+        std::string t;
+        for (uint64_t sd : cal_seeds) t += " " + std::to_string(sd);
+        return t;
+      }() + ")";
+  rep << "\n  targets: target / achieved on " << on_cal << " / fresh samples mean +- sd\n";
+  const auto best_seeds = per_seed.find(o.best.index);
+  bool all_fresh = c.spec.check_seeds.size() > 0;
+  for (size_t k = 0; k < c.targets.size(); ++k) {
+    const TargetOutcome& t = o.res.targets[k];
+    std::vector<double> v;
+    for (const auto& ck : checks)
+      if (ck.contains(t.name) && ck[t.name].is_number()) v.push_back(ck[t.name].get<double>());
+    double mean = 0.0, sd = 0.0;
+    for (double x : v) mean += x / v.size();
+    for (double x : v) sd += (x - mean) * (x - mean) / std::max<size_t>(1, v.size() - 1);
+    sd = std::sqrt(sd);
+    const bool fresh_met =
+        !v.empty() && std::abs(mean - t.target) <= t.tolerance * std::abs(t.target);
+    jt.push_back({{"quantity", t.name},
+                  {"target", t.target},
+                  {"achieved", t.achieved},
+                  {"relative_error", t.relative_error},
+                  {"tolerance", t.tolerance},
+                  {"met", t.met},
+                  {"why_not", t.why},
+                  {"fresh_samples", v},
+                  {"fresh_mean", mean},
+                  {"fresh_sd", sd},
+                  {"fresh_mean_met", fresh_met}});
+    if (best_seeds != per_seed.end()) {
+      std::vector<double> cs;
+      for (const auto& f : best_seeds->second) cs.push_back(f.at(t.name));
+      jt.back()["calibration_samples"] = cs;
+    }
+    rep << "    " << std::left << std::setw(32) << t.name << std::right << t.target << " / "
+        << t.achieved << " (" << std::showpos << std::setprecision(3) << 100 * t.relative_error
+        << std::noshowpos << " %) / " << mean << " +- " << sd << std::setprecision(6)
+        << (t.met ? "  met" : "  NOT MET: " + t.why)
+        << (v.empty()   ? ""
+            : fresh_met ? "; fresh mean within tolerance"
+                        : "; fresh mean OUTSIDE tolerance")
+        << "\n";
+    all_fresh = all_fresh && fresh_met;
+  }
+  return {jt, all_fresh};
+}
+
+// The result files: calibrated.toml, summary.json, report.txt, the plots and report.html,
+// committed; the report printed unless quiet.
+lab::RunReport write_results(const LabCalibration& c, const Outcome& o,
+                             const std::map<int, std::vector<Figures>>& per_seed) {
+  const spec::CalibrationSpec& spec = c.spec;
+  const std::vector<uint64_t>& cal_seeds = spec.seeds;
+  const Result& res = o.res;
+  const Evaluation& best = o.best;
+  const json& refinement = o.fresh.refinement;
+  io::OutputDir& dir = c.dir;
+  // calibrated.toml
+  const bool refined = refinement.is_object() && refinement["adopted"].get<bool>();
+  const spec::Scenario cal = apply(spec, spec.scenario, o.fresh.final_params);
+  io::write_file_atomic(dir.path("calibrated.toml"),
+                        calibrated_toml(spec, cal, best.index, best.objective, refined));
+  // summary, report
+  std::ostringstream rep;
+  const json jp = report_parameters(c, o, refined, rep);
+  const TargetsEntry jt = report_targets(c, o, per_seed, rep);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - c.t0).count();
+  rep << "\n  calibrated blocks: calibrated.toml; every evaluation: evaluations.csv; " << wall
+      << " s\n";
+  json summary = {
+      {"claydem_version", core::kVersion},
+      {"calibration", spec.file},
+      {"scenario", spec.scenario.file},
+      {"evaluations", res.evaluations.size()},
+      {"evaluations_failed", res.failed},
+      {"resumed_from", c.opt.resume},
+      {"stop_reason", res.stop_reason},
+      {"all_targets_met", res.all_met},
+      {"all_targets_met_on_fresh_mean", jt.all_fresh},
+      {"best_evaluation", best.index},
+      {"objective", best.objective},
+      {"parameters", jp},
+      {"targets", jt.targets},
+      {"seeds", cal_seeds.empty() ? std::vector<uint64_t>{spec.scenario.seed} : cal_seeds},
+      {"check_seeds", spec.check_seeds},
+      {"refinement", refinement},
+      {"wall_time_s", wall},
+      {"threads", omp_get_max_threads()},
+      {"mpi_ranks", ranks().size}};
+  io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
+  io::write_file_atomic(dir.path("report.txt"), rep.str());
+  // plots
+  draw_convergence(res, "Calibration: misfit against evaluation", dir.path("convergence.png"));
+  for (const auto& t : c.targets)
+    draw_sensitivity(res, c.free, t, best.params,
+                     "Sensitivity: " + t.name + " against each free parameter",
+                     dir.path("sensitivity_" + t.name + ".png"));
+  lab::write_report_html(dir.path(""), summary, "claydem calibration: " + spec.file, false);
+  dir.commit();
+  if (!c.opt.quiet) std::printf("%s", rep.str().c_str());
+  lab::RunReport r;
+  r.wall_seconds = wall;
+  r.steps = static_cast<int64_t>(res.evaluations.size());
+  r.summary_path = (dir.target() / "summary.json").string();
+  r.summary = summary;
+  return r;
+}
+
 }  // namespace
 
 std::vector<Target> lab_targets(const spec::CalibrationSpec& spec) {
@@ -288,362 +768,26 @@ lab::RunReport run_calibration(const spec::CalibrationSpec& spec, const Calibrat
   Options copt;
   copt.max_evaluations = static_cast<int>(spec.max_evaluations);
   if (!opt.resume.empty()) copt.cache = read_log(opt.resume, free, targets);
-
-  lab::RunOptions ro;
-  ro.out_dir = opt.out_dir;
-  ro.threads = opt.threads;
-  ro.quiet = true;  // one progress line per evaluation instead of per stage
-  // The calibration samples: the scenario's own (one), or one per [calibration] seed (the
-  // figures of an evaluation are then the means over them). Each is generated once, with
-  // the scenario's parameters, side by side on the threads.
-  const std::vector<uint64_t>& cal_seeds = spec.seeds;
-  const size_t nc = std::max<size_t>(1, cal_seeds.size());
-  if (!opt.quiet)
-    std::fprintf(stderr, "claydem calibrate: preparing %s of %s\n",
-                 cal_seeds.empty() ? "the sample" : (std::to_string(nc) + " samples").c_str(),
-                 spec.scenario.file.c_str());
-  std::vector<std::unique_ptr<lab::Laboratory>> labs(nc);
-  if (cal_seeds.empty()) {
-    labs[0] = std::make_unique<lab::Laboratory>(spec.scenario, ro);
-  } else {
-    std::vector<std::exception_ptr> errors(nc);
-    lab::side_by_side(nc, [&](size_t k) {
-      try {
-        labs[k] = std::make_unique<lab::Laboratory>(
-            io::read_scenario_file(spec.scenario.file, cal_seeds[k]), ro);
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-    });
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
-  }
+  const lab::RunOptions ro = lab_run_options(opt);
+  const std::vector<std::unique_ptr<lab::Laboratory>> labs = prepare_samples(spec, ro, opt.quiet);
   io::OutputDir dir(opt.out_dir);
-  std::ofstream log(dir.path("evaluations.csv"));
-  log << csv_header(free, targets) << "\n" << std::setprecision(17);
-  // every sample's figures, by evaluation (several calibration samples only)
-  std::ofstream slog;
-  if (!cal_seeds.empty()) {
-    slog.open(dir.path("evaluations_seeds.csv"));
-    slog << "evaluation,seed";
-    for (const auto& t : targets) slog << "," << t.name;
-    slog << "\n" << std::setprecision(17);
-  }
-  std::map<int, std::vector<Figures>> per_seed;     // evaluation index -> each sample's figures
-  if (!cal_seeds.empty() && !opt.resume.empty()) {  // the resumed calibration's rows
-    std::ifstream old(std::filesystem::path(opt.resume).parent_path() / "evaluations_seeds.csv");
-    std::string line;
-    if (std::getline(old, line))
-      while (std::getline(old, line)) {
-        slog << line << "\n";
-        std::stringstream ss(line);
-        std::vector<std::string> cells;
-        std::string c;
-        while (std::getline(ss, c, ',')) cells.push_back(c);
-        if (cells.size() != 2 + targets.size()) continue;
-        Figures f;
-        for (size_t k = 0; k < targets.size(); ++k) f[targets[k].name] = std::stod(cells[2 + k]);
-        per_seed[std::stoi(cells[0])].push_back(f);
-      }
-  }
-  std::vector<Figures> last_seeds;  // those of the model's last run
+  const LabCalibration c{spec, opt, free, targets, ro, dir, t0};
+  EvaluationLogs logs;
+  open_logs(c, logs);
   int count = 0;  // the evaluations run in this part (not taken from a resumed log)
   copt.on_evaluation = [&](const Evaluation& e) {
-    log << e.index << "," << e.phase;
-    for (double v : e.params) log << "," << v;
-    for (const auto& t : targets) log << "," << e.figures.at(t.name);
-    log << "," << e.objective << "\n";
-    log.flush();
-    if (!last_seeds.empty()) {  // run now (not taken from the resumed log)
-      for (size_t k = 0; k < last_seeds.size(); ++k) {
-        slog << e.index << "," << cal_seeds[k];
-        for (const auto& t : targets) slog << "," << last_seeds[k].at(t.name);
-        slog << "\n";
-      }
-      slog.flush();
-      per_seed[e.index] = std::move(last_seeds);
-      last_seeds.clear();
-    }
-    if (!opt.quiet) {
-      std::fprintf(stderr, "[calibrate] evaluation %d (%s): J = %.4g |", e.index, e.phase.c_str(),
-                   e.objective);
-      for (size_t k = 0; k < free.size(); ++k)
-        std::fprintf(stderr, " %s %.4g", free[k].name.c_str(), e.params[k]);
-      std::fprintf(stderr, " |");
-      for (const auto& t : targets)
-        std::fprintf(stderr, " %s %.4g (target %.4g)", t.name.c_str(), e.figures.at(t.name),
-                     t.value);
-      // of how many at most, and the time left at most at the pace of this part's evaluations
-      if (count > 0 && copt.max_evaluations > e.index + 1) {
-        const double spent =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::fprintf(
-            stderr, " | %d of at most %d, at most %s left", e.index + 1, copt.max_evaluations,
-            lab::duration_text(spent / count * (copt.max_evaluations - e.index - 1)).c_str());
-      }
-      std::fprintf(stderr, "\n");
-      if (!e.failure.empty())
-        std::fprintf(stderr,
-                     "[calibrate] evaluation %d FAILED, counted as infeasible and "
-                     "searched away from: %s\n",
-                     e.index, e.failure.c_str());
-    }
+    log_evaluation(c, logs, e);
+    if (!opt.quiet) print_evaluation(c, e, count, copt.max_evaluations);
   };
   const Model model = [&](const std::vector<double>& x) {
     const int index = count++;
-    char name[32];
-    std::snprintf(name, sizeof name, "evaluations/eval_%03d/", index);
-    const spec::Scenario laws = apply(spec, spec.scenario, x);
-    if (cal_seeds.empty()) {
-      try {
-        return figures_of(labs[0]->run_tests(laws, dir, name), targets);
-      } catch (const lab::RunError& e) {
-        // a candidate this sample cannot be tested with (it blew up): not the end of the
-        // calibration, a point to steer away from
-        throw Infeasible(e.what());
-      }
-    }
-    std::vector<Figures> f(nc);
-    std::vector<std::string> failed(nc);
-    std::vector<std::exception_ptr> errors(nc);
-    lab::side_by_side(nc, [&](size_t k) {
-      try {
-        f[k] = figures_of(
-            labs[k]->run_tests(laws, dir, name + ("seed_" + std::to_string(cal_seeds[k]) + "/")),
-            targets);
-      } catch (const lab::RunError& e) {
-        failed[k] = "seed " + std::to_string(cal_seeds[k]) + ": " + e.what();
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-    });
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
-    for (const auto& m : failed)
-      if (!m.empty()) throw Infeasible(m);  // one sample blew up: the point is steered away from
-    Figures mean;
-    for (const auto& t : targets) {
-      double sum = 0.0;
-      for (const auto& fk : f) sum += fk.at(t.name);
-      mean[t.name] = sum / static_cast<double>(nc);  // NaN where a sample lacks it
-    }
-    last_seeds = std::move(f);
-    return mean;
+    return evaluate_candidate(c, labs, x, index, logs.last_seeds);
   };
-  Result res;
-  try {
-    res = calibrate(free, targets, model, copt);
-  } catch (const Infeasible& e) {
-    log.close();
-    throw lab::RunError(spec.file + ": " + e.what() +
-                        " Narrow the bounds of the free parameters (e.g. raise kn's lower "
-                        "bound) or lower the tests' loads. The evaluations are in " +
-                        dir.path("evaluations.csv") + ".");
-  } catch (const lab::RunError& e) {
-    log.close();
-    throw lab::RunError(std::string(e.what()) + " The evaluations so far are in " +
-                        dir.path("evaluations.csv") + " (resume with --resume).");
-  }
-  log.close();
-  if (!log) throw std::runtime_error("cannot write " + dir.path("evaluations.csv"));
+  const Result res = run_search(c, model, copt, logs.log);
   const Evaluation& best = res.evaluations[res.best];
-
   // check on fresh samples, in parallel (threads, and MPI ranks under mpirun)
-  const size_t ns = spec.check_seeds.size();
-  auto check = [&](const std::vector<double>& x, const std::string& tag) {
-    if (!opt.quiet) {
-      std::fprintf(stderr, "[calibrate] checking on %zu fresh samples (seeds", ns);
-      for (uint64_t s : spec.check_seeds)
-        std::fprintf(stderr, " %llu", static_cast<unsigned long long>(s));
-      std::fprintf(
-          stderr, ")%s\n",
-          ranks().size > 1 ? (" on " + std::to_string(ranks().size) + " MPI ranks").c_str() : "");
-    }
-    if (ranks().size > 1) share(json{{"cmd", "check"}, {"x", x}, {"tag", tag}}.dump());
-    std::vector<json> out = check_share(spec, x, tag, dir, ro, 0, ranks().size);
-    if (ranks().size > 1) {
-      const auto msgs = collect("");
-      for (size_t r = 1; r < msgs.size(); ++r) {
-        const json m = json::parse(msgs[r]);
-        if (!m["error"].get<std::string>().empty())
-          throw lab::RunError("MPI rank " + std::to_string(r) + ": " +
-                              m["error"].get<std::string>());
-        for (const auto& item : m["results"]) out[item[0].get<size_t>()] = item[1];
-      }
-    }
-    return out;
-  };
-  auto fresh_mean = [&](const std::vector<json>& cs, const std::string& name) {
-    double sum = 0.0;
-    int n = 0;
-    for (const auto& c : cs)
-      if (c.contains(name) && c[name].is_number()) {
-        sum += c[name].get<double>();
-        ++n;
-      }
-    return n ? sum / n : NAN;
-  };
-  auto fresh_objective = [&](const std::vector<json>& cs) {
-    Figures f;
-    for (const auto& t : targets) f[t.name] = fresh_mean(cs, t.name);
-    return objective(targets, f);
-  };
-  std::vector<double> final_params = best.params;
-  std::vector<json> checks = ns ? check(best.params, "check") : std::vector<json>{};
-  // Refinement on the fresh samples' mean: one sample is not the material. A target that
-  // is proportional to a free parameter and misses its tolerance on the fresh mean gets
-  // that parameter scaled by target / fresh mean, checked again on the same seeds, and
-  // adopted if the misfit of the means falls. Not with several calibration samples: their
-  // mean is the material's estimate, and the fresh samples stay a check.
-  json refinement = nullptr;
-  if (ns > 0 && cal_seeds.empty()) {
-    std::vector<double> y = best.params;
-    bool scaled = false;
-    for (const auto& t : targets) {
-      if (t.proportional_to.empty()) continue;
-      const double m = fresh_mean(checks, t.name);
-      if (!(m > 0.0) || std::abs(m - t.value) <= t.tolerance * std::abs(t.value)) continue;
-      const double factor = structure_factor(t, m);
-      if (!(factor > 0.0)) continue;
-      for (size_t k = 0; k < free.size(); ++k)
-        if (free[k].name == t.proportional_to)
-          y[k] = std::clamp(y[k] * factor, free[k].lo, free[k].hi);
-      scaled = true;
-    }
-    if (scaled) {
-      if (!opt.quiet)
-        std::fprintf(stderr,
-                     "[calibrate] refining the proportional parameters on the fresh "
-                     "samples' mean\n");
-      std::vector<json> again = check(y, "refined");
-      const double j0 = fresh_objective(checks), j1 = fresh_objective(again);
-      json py = json::object();
-      for (size_t k = 0; k < free.size(); ++k) py[free[k].name] = y[k];
-      refinement = {{"parameters", py},
-                    {"fresh_misfit_before", j0},
-                    {"fresh_misfit_after", j1},
-                    {"adopted", j1 < j0}};
-      if (j1 < j0) {
-        final_params = y;
-        checks = again;
-      }
-    }
-  }
-
-  // calibrated.toml
-  const bool refined = refinement.is_object() && refinement["adopted"].get<bool>();
-  const spec::Scenario cal = apply(spec, spec.scenario, final_params);
-  io::write_file_atomic(dir.path("calibrated.toml"),
-                        calibrated_toml(spec, cal, best.index, best.objective, refined));
-  // summary, report
-  json jt = json::array();
-  std::ostringstream rep;
-  rep << "claydem calibrate " << spec.file << "\n  scenario " << spec.scenario.file << ", "
-      << res.evaluations.size() << " evaluations (" << res.stop_reason << ")"
-      << (res.failed > 0 ? ", " + std::to_string(res.failed) +
-                               " of them failed (the lab run blew up; evaluations.csv: nan)"
-                         : "")
-      << "\n\n"
-      << "  free parameters (best, evaluation " << best.index
-      << (refined ? "; refined on the fresh samples' mean" : "") << "):\n";
-  json jp = json::object();
-  for (size_t k = 0; k < free.size(); ++k) {
-    jp[free[k].name] = {{"value", final_params[k]},
-                        {"calibration_sample_best", best.params[k]},
-                        {"lo", free[k].lo},
-                        {"hi", free[k].hi},
-                        {"start", free[k].start}};
-    rep << "    " << std::setw(4) << free[k].name << " = " << final_params[k] << "  (bounds "
-        << free[k].lo << " - " << free[k].hi << ", start " << free[k].start
-        << (refined ? ", best on the calibration sample " + io::human(best.params[k]) : "")
-        << ")\n";
-  }
-  const std::string on_cal =
-      cal_seeds.empty() ? "the calibration sample" : "the calibration samples' mean (seeds" + [&] {
-        std::string t;
-        for (uint64_t sd : cal_seeds) t += " " + std::to_string(sd);
-        return t;
-      }() + ")";
-  rep << "\n  targets: target / achieved on " << on_cal << " / fresh samples mean +- sd\n";
-  const auto best_seeds = per_seed.find(best.index);
-  bool all_fresh = ns > 0;
-  for (size_t k = 0; k < targets.size(); ++k) {
-    const TargetOutcome& o = res.targets[k];
-    std::vector<double> v;
-    for (const auto& c : checks)
-      if (c.contains(o.name) && c[o.name].is_number()) v.push_back(c[o.name].get<double>());
-    double mean = 0.0, sd = 0.0;
-    for (double x : v) mean += x / v.size();
-    for (double x : v) sd += (x - mean) * (x - mean) / std::max<size_t>(1, v.size() - 1);
-    sd = std::sqrt(sd);
-    const bool fresh_met =
-        !v.empty() && std::abs(mean - o.target) <= o.tolerance * std::abs(o.target);
-    jt.push_back({{"quantity", o.name},
-                  {"target", o.target},
-                  {"achieved", o.achieved},
-                  {"relative_error", o.relative_error},
-                  {"tolerance", o.tolerance},
-                  {"met", o.met},
-                  {"why_not", o.why},
-                  {"fresh_samples", v},
-                  {"fresh_mean", mean},
-                  {"fresh_sd", sd},
-                  {"fresh_mean_met", fresh_met}});
-    if (best_seeds != per_seed.end()) {
-      std::vector<double> cs;
-      for (const auto& f : best_seeds->second) cs.push_back(f.at(o.name));
-      jt.back()["calibration_samples"] = cs;
-    }
-    rep << "    " << std::left << std::setw(32) << o.name << std::right << o.target << " / "
-        << o.achieved << " (" << std::showpos << std::setprecision(3) << 100 * o.relative_error
-        << std::noshowpos << " %) / " << mean << " +- " << sd << std::setprecision(6)
-        << (o.met ? "  met" : "  NOT MET: " + o.why)
-        << (v.empty()   ? ""
-            : fresh_met ? "; fresh mean within tolerance"
-                        : "; fresh mean OUTSIDE tolerance")
-        << "\n";
-    all_fresh = all_fresh && fresh_met;
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rep << "\n  calibrated blocks: calibrated.toml; every evaluation: evaluations.csv; " << wall
-      << " s\n";
-  json summary = {
-      {"claydem_version", core::kVersion},
-      {"calibration", spec.file},
-      {"scenario", spec.scenario.file},
-      {"evaluations", res.evaluations.size()},
-      {"evaluations_failed", res.failed},
-      {"resumed_from", opt.resume},
-      {"stop_reason", res.stop_reason},
-      {"all_targets_met", res.all_met},
-      {"all_targets_met_on_fresh_mean", all_fresh},
-      {"best_evaluation", best.index},
-      {"objective", best.objective},
-      {"parameters", jp},
-      {"targets", jt},
-      {"seeds", cal_seeds.empty() ? std::vector<uint64_t>{spec.scenario.seed} : cal_seeds},
-      {"check_seeds", spec.check_seeds},
-      {"refinement", refinement},
-      {"wall_time_s", wall},
-      {"threads", omp_get_max_threads()},
-      {"mpi_ranks", ranks().size}};
-  io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
-  io::write_file_atomic(dir.path("report.txt"), rep.str());
-  // plots
-  draw_convergence(res, "Calibration: misfit against evaluation", dir.path("convergence.png"));
-  for (const auto& t : targets)
-    draw_sensitivity(res, free, t, best.params,
-                     "Sensitivity: " + t.name + " against each free parameter",
-                     dir.path("sensitivity_" + t.name + ".png"));
-  lab::write_report_html(dir.path(""), summary, "claydem calibration: " + spec.file, false);
-  dir.commit();
-  if (!opt.quiet) std::printf("%s", rep.str().c_str());
-  lab::RunReport r;
-  r.wall_seconds = wall;
-  r.steps = static_cast<int64_t>(res.evaluations.size());
-  r.summary_path = (dir.target() / "summary.json").string();
-  r.summary = summary;
-  return r;
+  const Outcome o{res, best, check_and_refine(c, best)};
+  return write_results(c, o, logs.per_seed);
 }
 
 }  // namespace claydem::calibrate
