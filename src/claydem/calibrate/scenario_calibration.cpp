@@ -248,16 +248,9 @@ struct ReleaseWorkers {
   }
 };
 
-}  // namespace
-
-lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
-                                        const CalibrationOptions& opt) {
-  if (ranks().rank > 0) return worker(spec, opt);
-  const ReleaseWorkers release;
-  const auto t0 = std::chrono::steady_clock::now();
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  std::vector<FreeParameter> free;
-  for (const auto& f : spec.free) free.push_back({f.parameter, f.lo, f.hi, f.start});
+// The targets of a back-analysis: the summary keys with their values, weights, tolerances
+// and scales (no proportionality is known).
+std::vector<Target> stage_targets(const spec::CalibrationSpec& spec) {
   std::vector<Target> targets;
   for (const auto& t : spec.targets) {
     Target x;
@@ -268,172 +261,231 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
     x.scale = t.scale;
     targets.push_back(x);
   }
-  const size_t nt = targets.size(), ns = spec.seeds.size();
-  Options copt;
-  copt.max_evaluations = static_cast<int>(spec.max_evaluations);
-  std::map<int, std::vector<SeedRun>> old_seeds;
-  fs::path resume_dir;
-  if (!opt.resume.empty()) {
-    copt.cache = read_log(opt.resume, spec);
-    resume_dir = fs::path(opt.resume).parent_path();
-    old_seeds = read_seed_log(resume_dir / "evaluations_seeds.csv", spec);
-  }
-  auto old_index = [&](const std::vector<double>& x) {
-    for (const auto& c : copt.cache)
-      if (c.params == x) return c.index;
-    return -1;
-  };
+  return targets;
+}
 
-  io::OutputDir dir(opt.out_dir);
-  std::ofstream log(dir.path("evaluations.csv")), slog(dir.path("evaluations_seeds.csv"));
-  log << csv_header(spec) << "\n" << std::setprecision(17);
-  slog << seeds_header(spec) << "\n" << std::setprecision(17);
-  if (!opt.quiet)
+// The run resumed from: its folder ("" when none) and its seeds' runs by evaluation index.
+struct Resumed {
+  fs::path dir;
+  std::map<int, std::vector<SeedRun>> seeds;
+};
+
+// What the phases of a back-analysis on rank 0 share.
+struct BackAnalysis {
+  const spec::CalibrationSpec& spec;
+  const CalibrationOptions& opt;
+  const std::vector<FreeParameter>& free;
+  const std::vector<Target>& targets;
+  const std::vector<Evaluation>& cache;  // the evaluations of the run resumed from
+  const Resumed& resumed;
+  io::OutputDir& dir;
+  std::chrono::steady_clock::time_point t0;  // when the back-analysis began
+};
+
+// The index of the evaluation at x in the run resumed from (-1: none).
+int old_index(const BackAnalysis& b, const std::vector<double>& x) {
+  for (const auto& c : b.cache)
+    if (c.params == x) return c.index;
+  return -1;
+}
+
+// The evaluations' bookkeeping: the logs, every seed's runs by evaluation index, and the
+// counts the model and the calibrator's callback share.
+struct EvaluationBook {
+  std::ofstream log, slog;                       // evaluations.csv, evaluations_seeds.csv
+  std::map<int, std::vector<SeedRun>> seeds_of;  // by evaluation index
+  int next = 0, reused = 0;
+  bool ran = false;  // the model ran for the evaluation being made
+};
+
+// The logs opened with their headers, and the back-analysis' first line.
+void open_logs(const BackAnalysis& b, EvaluationBook& book) {
+  const spec::CalibrationSpec& spec = b.spec;
+  const size_t ns = spec.seeds.size();
+  book.log.open(b.dir.path("evaluations.csv"));
+  book.slog.open(b.dir.path("evaluations_seeds.csv"));
+  book.log << csv_header(spec) << "\n" << std::setprecision(17);
+  book.slog << seeds_header(spec) << "\n" << std::setprecision(17);
+  if (!b.opt.quiet)
     std::fprintf(
         stderr, "claydem calibrate: back-analysis of %s, %zu seed%s an evaluation%s\n",
         spec.scenario.file.c_str(), ns, ns == 1 ? "" : "s",
         ranks().size > 1 ? (", " + std::to_string(ranks().size) + " MPI ranks").c_str() : "");
-  std::map<int, std::vector<SeedRun>> seeds_of;  // by evaluation index
-  int next = 0, reused = 0;
-  bool ran = false;  // the model ran for the evaluation being made
-  const Model model = [&](const std::vector<double>& x) {
-    ran = true;
-    const std::string edir = dir.path(eval_folder(next));
-    if (ranks().size > 1) share(json{{"cmd", "eval"}, {"x", x}, {"dir", edir}}.dump());
-    std::vector<SeedRun> runs;
-    std::exception_ptr own;
-    try {
-      runs = run_seeds(spec, x, edir, 0, ranks().size);
-    } catch (...) {
-      own = std::current_exception();
+}
+
+// The figures of the point x: each target's mean over the seeds, run side by side (and
+// over the MPI ranks). A point whose run fails, or where no seed gives a target, is
+// Infeasible.
+Figures evaluate_point(const BackAnalysis& b, EvaluationBook& book, const std::vector<double>& x) {
+  const std::vector<Target>& targets = b.targets;
+  const size_t nt = targets.size();
+  book.ran = true;
+  const std::string edir = b.dir.path(eval_folder(book.next));
+  if (ranks().size > 1) share(json{{"cmd", "eval"}, {"x", x}, {"dir", edir}}.dump());
+  std::vector<SeedRun> runs;
+  std::exception_ptr own;
+  try {
+    runs = run_seeds(b.spec, x, edir, 0, ranks().size);
+  } catch (...) {
+    own = std::current_exception();
+  }
+  if (ranks().size > 1) {  // (collected even after an error here: the ranks wait for it)
+    const auto msgs = collect("");
+    for (size_t r = 1; r < msgs.size() && !own; ++r) {
+      const json m = json::parse(msgs[r]);
+      if (!m["error"].get<std::string>().empty())
+        throw lab::RunError("MPI rank " + std::to_string(r) + ": " + m["error"].get<std::string>());
+      for (const auto& item : m["results"]) runs[item[0].get<size_t>()] = seed_from_json(item[1]);
     }
-    if (ranks().size > 1) {  // (collected even after an error here: the ranks wait for it)
-      const auto msgs = collect("");
-      for (size_t r = 1; r < msgs.size() && !own; ++r) {
-        const json m = json::parse(msgs[r]);
-        if (!m["error"].get<std::string>().empty())
-          throw lab::RunError("MPI rank " + std::to_string(r) + ": " +
-                              m["error"].get<std::string>());
-        for (const auto& item : m["results"]) runs[item[0].get<size_t>()] = seed_from_json(item[1]);
-      }
+  }
+  if (own) std::rethrow_exception(own);
+  book.seeds_of[book.next] = runs;
+  for (const auto& r : runs)
+    if (!r.error.empty())
+      throw Infeasible("seed " + std::to_string(r.seed) + ": " + one_line(r.error));
+  Figures f;
+  for (size_t t = 0; t < nt; ++t) {
+    std::vector<double> v;
+    for (const auto& r : runs) v.push_back(r.figures[t]);
+    f[targets[t].name] = mean_of(v);
+    if (!std::isfinite(f[targets[t].name]))
+      throw Infeasible("no seed's summary.json has a number at '" + targets[t].name + "'");
+  }
+  return f;
+}
+
+// The progress line of one evaluation: its misfit, parameters and figures, whether it was
+// reused from the run resumed from, and why it failed, if it did.
+void print_evaluation(const BackAnalysis& b, const Evaluation& e, bool was_reused) {
+  const std::vector<FreeParameter>& free = b.free;
+  std::fprintf(stderr, "[calibrate] evaluation %d (%s): J = %.4g |", e.index, e.phase.c_str(),
+               e.objective);
+  for (size_t k = 0; k < free.size(); ++k)
+    std::fprintf(stderr, " %s %.6g", free[k].name.c_str(), e.params[k]);
+  std::fprintf(stderr, " |");
+  for (const auto& t : b.targets)
+    std::fprintf(stderr, " %s %.4g (target %.4g)", t.name.c_str(), e.figures.at(t.name), t.value);
+  std::fprintf(stderr, "%s\n", was_reused ? " (reused)" : "");
+  if (!e.failure.empty())
+    std::fprintf(stderr,
+                 "[calibrate] evaluation %d FAILED, counted as infeasible and searched away "
+                 "from: %s\n",
+                 e.index, e.failure.c_str());
+}
+
+// One evaluation made: its seeds' runs taken from the run resumed from when the model did
+// not run, its rows in the logs, and its progress line unless quiet.
+void record_evaluation(const BackAnalysis& b, EvaluationBook& book, const Evaluation& e) {
+  std::ofstream &log = book.log, &slog = book.slog;
+  const bool was_reused = !book.ran;  // from the log resumed from: the model did not run
+  if (was_reused) {
+    ++book.reused;
+    const int oi = old_index(b, e.params);
+    if (auto it = b.resumed.seeds.find(oi); oi >= 0 && it != b.resumed.seeds.end())
+      book.seeds_of[e.index] = it->second;
+  }
+  book.ran = false;
+  book.next = e.index + 1;
+  log << e.index << "," << e.phase;
+  for (double v : e.params) log << "," << v;
+  for (const auto& t : b.targets) log << "," << e.figures.at(t.name);
+  log << "," << e.objective << "\n";
+  log.flush();
+  if (auto it = book.seeds_of.find(e.index); it != book.seeds_of.end())
+    for (const auto& r : it->second) {
+      slog << e.index << "," << r.seed;
+      for (double v : e.params) slog << "," << v;
+      for (double v : r.figures) slog << "," << v;
+      std::string err = one_line(r.error);
+      std::replace(err.begin(), err.end(), ',', ';');
+      slog << "," << err << "\n";
     }
-    if (own) std::rethrow_exception(own);
-    seeds_of[next] = runs;
-    for (const auto& r : runs)
-      if (!r.error.empty())
-        throw Infeasible("seed " + std::to_string(r.seed) + ": " + one_line(r.error));
-    Figures f;
-    for (size_t t = 0; t < nt; ++t) {
-      std::vector<double> v;
-      for (const auto& r : runs) v.push_back(r.figures[t]);
-      f[targets[t].name] = mean_of(v);
-      if (!std::isfinite(f[targets[t].name]))
-        throw Infeasible("no seed's summary.json has a number at '" + targets[t].name + "'");
-    }
-    return f;
-  };
-  copt.on_evaluation = [&](const Evaluation& e) {
-    const bool was_reused = !ran;  // from the log resumed from: the model did not run
-    if (was_reused) {
-      ++reused;
-      const int oi = old_index(e.params);
-      if (auto it = old_seeds.find(oi); oi >= 0 && it != old_seeds.end())
-        seeds_of[e.index] = it->second;
-    }
-    ran = false;
-    next = e.index + 1;
-    log << e.index << "," << e.phase;
-    for (double v : e.params) log << "," << v;
-    for (const auto& t : targets) log << "," << e.figures.at(t.name);
-    log << "," << e.objective << "\n";
-    log.flush();
-    if (auto it = seeds_of.find(e.index); it != seeds_of.end())
-      for (const auto& r : it->second) {
-        slog << e.index << "," << r.seed;
-        for (double v : e.params) slog << "," << v;
-        for (double v : r.figures) slog << "," << v;
-        std::string err = one_line(r.error);
-        std::replace(err.begin(), err.end(), ',', ';');
-        slog << "," << err << "\n";
-      }
-    slog.flush();
-    if (!opt.quiet) {
-      std::fprintf(stderr, "[calibrate] evaluation %d (%s): J = %.4g |", e.index, e.phase.c_str(),
-                   e.objective);
-      for (size_t k = 0; k < free.size(); ++k)
-        std::fprintf(stderr, " %s %.6g", free[k].name.c_str(), e.params[k]);
-      std::fprintf(stderr, " |");
-      for (const auto& t : targets)
-        std::fprintf(stderr, " %s %.4g (target %.4g)", t.name.c_str(), e.figures.at(t.name),
-                     t.value);
-      std::fprintf(stderr, "%s\n", was_reused ? " (reused)" : "");
-      if (!e.failure.empty())
-        std::fprintf(stderr,
-                     "[calibrate] evaluation %d FAILED, counted as infeasible and searched away "
-                     "from: %s\n",
-                     e.index, e.failure.c_str());
-    }
-  };
+  slog.flush();
+  if (!b.opt.quiet) print_evaluation(b, e, was_reused);
+}
+
+// The calibrator's search with the model, the logs closed after it; a search that cannot
+// go on ends in a RunError saying where the evaluations are.
+Result run_search(const BackAnalysis& b, const Model& model, const Options& copt,
+                  EvaluationBook& book) {
   Result res;
   try {
-    res = calibrate(free, targets, model, copt);
+    res = calibrate(b.free, b.targets, model, copt);
   } catch (const Infeasible& e) {
-    log.close();
-    throw lab::RunError(spec.file + ": " + e.what() +
+    book.log.close();
+    throw lab::RunError(b.spec.file + ": " + e.what() +
                         " Narrow the bounds of the free parameters. The evaluations are in " +
-                        dir.path("evaluations.csv") + ".");
+                        b.dir.path("evaluations.csv") + ".");
   } catch (const lab::RunError& e) {
-    log.close();
+    book.log.close();
     throw lab::RunError(std::string(e.what()) + " The evaluations so far are in " +
-                        dir.path("evaluations.csv") + " (resume with --resume).");
+                        b.dir.path("evaluations.csv") + " (resume with --resume).");
   }
-  log.close();
-  slog.close();
-  if (!log || !slog) throw std::runtime_error("cannot write " + dir.path("evaluations.csv"));
-  const Evaluation& best = res.evaluations[res.best];
+  book.log.close();
+  book.slog.close();
+  if (!book.log || !book.slog)
+    throw std::runtime_error("cannot write " + b.dir.path("evaluations.csv"));
+  return res;
+}
 
-  // best_overrides.txt and best/seed_S/
-  const std::vector<std::string> best_ov = io::calibration_overrides(spec, best.params);
+// The best point kept: its overrides, and the folders of its runs copied into best/.
+struct BestPoint {
+  std::vector<std::string> overrides;
+  json folders = json::array();
+};
+
+// best_overrides.txt, and best/seed_S/: the best evaluation's run folders (from the run
+// resumed from when it was made there).
+BestPoint keep_best(const BackAnalysis& b, const Evaluation& best) {
+  const spec::CalibrationSpec& spec = b.spec;
+  BestPoint bp;
+  bp.overrides = io::calibration_overrides(spec, best.params);
   {
     std::string t;
-    for (const auto& o : best_ov) t += o + "\n";
-    io::write_file_atomic(dir.path("best_overrides.txt"), t);
+    for (const auto& o : bp.overrides) t += o + "\n";
+    io::write_file_atomic(b.dir.path("best_overrides.txt"), t);
   }
-  json best_folders = json::array();
-  {
-    const int oi = old_index(best.params);
-    const fs::path from = oi >= 0 && !resume_dir.empty()
-                              ? resume_dir / eval_folder(oi)
-                              : fs::path(dir.path(eval_folder(best.index)));
-    for (uint64_t seed : spec.seeds) {
-      const fs::path src = from / seed_folder(seed);
-      const fs::path dst = fs::path(dir.path("best")) / seed_folder(seed);
-      std::error_code ec;
-      if (fs::is_directory(src)) {
-        fs::create_directories(dst.parent_path(), ec);
-        fs::copy(src, dst, fs::copy_options::recursive, ec);
-      }
-      if (!fs::is_directory(src) || ec) {
-        if (!opt.quiet)
-          std::fprintf(stderr, "[calibrate] best/%s not copied: %s %s\n", seed_folder(seed).c_str(),
-                       src.string().c_str(), ec ? ec.message().c_str() : "is not there");
-        continue;
-      }
-      best_folders.push_back("best/" + seed_folder(seed));
+  const int oi = old_index(b, best.params);
+  const fs::path from = oi >= 0 && !b.resumed.dir.empty()
+                            ? b.resumed.dir / eval_folder(oi)
+                            : fs::path(b.dir.path(eval_folder(best.index)));
+  for (uint64_t seed : spec.seeds) {
+    const fs::path src = from / seed_folder(seed);
+    const fs::path dst = fs::path(b.dir.path("best")) / seed_folder(seed);
+    std::error_code ec;
+    if (fs::is_directory(src)) {
+      fs::create_directories(dst.parent_path(), ec);
+      fs::copy(src, dst, fs::copy_options::recursive, ec);
     }
+    if (!fs::is_directory(src) || ec) {
+      if (!b.opt.quiet)
+        std::fprintf(stderr, "[calibrate] best/%s not copied: %s %s\n", seed_folder(seed).c_str(),
+                     src.string().c_str(), ec ? ec.message().c_str() : "is not there");
+      continue;
+    }
+    bp.folders.push_back("best/" + seed_folder(seed));
   }
+  return bp;
+}
 
-  // summary, report
-  const std::vector<SeedRun>* best_seeds =
-      seeds_of.count(best.index) ? &seeds_of.at(best.index) : nullptr;
+// The free parameters' summary entries: each with its bounds and start, and the best point.
+struct ParametersEntry {
+  json parameters, point;
+};
+
+// The report's head and free parameters into rep; their summary entries.
+ParametersEntry report_parameters(const BackAnalysis& b, const Result& res, int reused,
+                                  std::ostringstream& rep) {
+  const spec::CalibrationSpec& spec = b.spec;
+  const std::vector<FreeParameter>& free = b.free;
+  const Evaluation& best = res.evaluations[res.best];
   json jp = json::object(), jpoint = json::object();
-  std::ostringstream rep;
   rep << "claydem calibrate " << spec.file << " (back-analysis)\n  scenario " << spec.scenario.file
       << ", seeds";
   for (uint64_t s : spec.seeds) rep << " " << s;
   rep << (spec.own_seed ? " (the scenario's)" : "") << "\n  " << res.evaluations.size()
       << " evaluations (" << res.stop_reason << "), " << reused << " reused from "
-      << (opt.resume.empty() ? "no earlier run" : opt.resume)
+      << (b.opt.resume.empty() ? "no earlier run" : b.opt.resume)
       << (res.failed > 0 ? ", " + std::to_string(res.failed) +
                                " failed (a run blew up or its generation was refused, or no "
                                "seed gave a target; evaluations.csv: nan)"
@@ -448,9 +500,23 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
     rep << "    " << free[k].name << " = " << io::override_number(best.params[k]) << "  (bounds "
         << free[k].lo << " - " << free[k].hi << ", start " << free[k].start << ")\n";
   }
+  return {jp, jpoint};
+}
+
+// The targets' summary entries: each target's outcome, and the names of those fitted.
+struct TargetsEntry {
+  json targets, fitted;
+};
+
+// The report's targets into rep: each target, the mean over the seeds with their spread
+// and each seed's figure (best_seeds: the best evaluation's runs, when known), and the
+// error; their summary entries.
+TargetsEntry report_targets(const BackAnalysis& b, const Result& res,
+                            const std::vector<SeedRun>* best_seeds, std::ostringstream& rep) {
+  const std::vector<Target>& targets = b.targets;
   rep << "\n  targets: target / mean over the seeds +- sd (per seed) / error\n";
   json jt = json::array(), fitted = json::array();
-  for (size_t t = 0; t < nt; ++t) {
+  for (size_t t = 0; t < targets.size(); ++t) {
     const TargetOutcome& o = res.targets[t];
     std::vector<double> v;
     json per_seed = json::array();
@@ -489,7 +555,25 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
         << (scaled ? " (of scale " + io::human(targets[t].scale) + ")" : " %")
         << (o.met ? "  met" : "  NOT MET: " + o.why) << "\n";
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {jt, fitted};
+}
+
+// The result files: report.txt, summary.json, the plots and report.html, committed; the
+// report printed unless quiet.
+lab::RunReport write_results(const BackAnalysis& b, const EvaluationBook& book, const Result& res,
+                             const BestPoint& bp) {
+  const spec::CalibrationSpec& spec = b.spec;
+  const std::vector<Target>& targets = b.targets;
+  io::OutputDir& dir = b.dir;
+  const Evaluation& best = res.evaluations[res.best];
+  const int reused = book.reused;
+  const std::vector<SeedRun>* best_seeds =
+      book.seeds_of.count(best.index) ? &book.seeds_of.at(best.index) : nullptr;
+  std::ostringstream rep;
+  const ParametersEntry jp = report_parameters(b, res, reused, rep);
+  const TargetsEntry jt = report_targets(b, res, best_seeds, rep);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - b.t0).count();
   rep << "\n  best point: best_overrides.txt (claydem run " << spec.scenario.file
       << " $(sed 's/^/--set /' best_overrides.txt)), its runs: best/; every evaluation: "
          "evaluations.csv, every seed: evaluations_seeds.csv; "
@@ -508,17 +592,17 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
                         {"evaluations_run", res.evaluations.size() - reused},
                         {"evaluations_reused", reused},
                         {"evaluations_failed", res.failed},
-                        {"resumed_from", opt.resume},
+                        {"resumed_from", b.opt.resume},
                         {"stop_reason", res.stop_reason},
                         {"all_targets_met", res.all_met},
                         {"best_evaluation", best.index},
                         {"objective", best.objective},
-                        {"best_point", jpoint},
-                        {"parameters", jp},
-                        {"best_overrides", best_ov},
-                        {"best_folders", best_folders},
-                        {"targets", jt},
-                        {"fitted_targets", fitted},
+                        {"best_point", jp.point},
+                        {"parameters", jp.parameters},
+                        {"best_overrides", bp.overrides},
+                        {"best_folders", bp.folders},
+                        {"targets", jt.targets},
+                        {"fitted_targets", jt.fitted},
                         {"wall_time_s", wall},
                         {"threads", omp_get_max_threads()},
                         {"mpi_ranks", ranks().size},
@@ -527,20 +611,53 @@ lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
   draw_convergence(res, "Back-analysis: misfit against evaluation", dir.path("convergence.png"));
   for (const auto& t : targets)
     draw_sensitivity(
-        res, free, t, best.params,
+        res, b.free, t, best.params,
         "Sensitivity: " + t.name + " (mean over the seeds) against each free parameter",
         dir.path("sensitivity_" + file_part(t.name) + ".png"));
   io::write_file_atomic(dir.path("report.txt"), rep.str());
   io::write_file_atomic(dir.path("summary.json"), summary.dump(2) + "\n");
   lab::write_report_html(dir.path(""), summary, "claydem back-analysis: " + spec.file, false);
   dir.commit();
-  if (!opt.quiet) std::printf("%s", rep.str().c_str());
+  if (!b.opt.quiet) std::printf("%s", rep.str().c_str());
   lab::RunReport r;
   r.wall_seconds = wall;
   r.steps = static_cast<int64_t>(res.evaluations.size());
   r.summary_path = (dir.target() / "summary.json").string();
   r.summary = summary;
   return r;
+}
+
+}  // namespace
+
+lab::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
+                                        const CalibrationOptions& opt) {
+  if (ranks().rank > 0) return worker(spec, opt);
+  const ReleaseWorkers release;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  std::vector<FreeParameter> free;
+  for (const auto& f : spec.free) free.push_back({f.parameter, f.lo, f.hi, f.start});
+  const std::vector<Target> targets = stage_targets(spec);
+  Options copt;
+  copt.max_evaluations = static_cast<int>(spec.max_evaluations);
+  Resumed resumed;
+  if (!opt.resume.empty()) {
+    copt.cache = read_log(opt.resume, spec);
+    resumed.dir = fs::path(opt.resume).parent_path();
+    resumed.seeds = read_seed_log(resumed.dir / "evaluations_seeds.csv", spec);
+  }
+  io::OutputDir dir(opt.out_dir);
+  const BackAnalysis b{spec, opt, free, targets, copt.cache, resumed, dir, t0};
+  EvaluationBook book;
+  open_logs(b, book);
+  const Model model = [&](const std::vector<double>& x) { return evaluate_point(b, book, x); };
+  copt.on_evaluation = [&](const Evaluation& e) { record_evaluation(b, book, e); };
+  const Result res = run_search(b, model, copt, book);
+  const Evaluation& best = res.evaluations[res.best];
+  // best_overrides.txt and best/seed_S/
+  const BestPoint bp = keep_best(b, best);
+  // summary, report
+  return write_results(b, book, res, bp);
 }
 
 }  // namespace claydem::calibrate
