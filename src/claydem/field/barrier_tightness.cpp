@@ -49,8 +49,21 @@ void BarrierTightness::set_reference(const step::Simulation& sim, const std::vec
   options_.join_tolerance_m = spec_.crack_join_diameters * dmean_;
   options_.window_x0 = plate_x0_;
   options_.window_x1 = plate_x1_;
-  // the layer under the barrier, from its reference bottom; the interface's particles per
-  // flow column
+  set_interface(sim, by_id, ref_x, ref_y, cell);
+  set_faces(sim, by_id, ref_x, ref_y);
+  ref_x_ = ref_x;
+  ref_y_ = ref_y;
+  ready_ = true;
+  set_interface_gaps(sim, ref_y);
+}
+
+// The layer under the barrier, from its reference bottom, and the interface's particles per
+// flow column (the clay's lowest discs, the layer's highest).
+void BarrierTightness::set_interface(const step::Simulation& sim, const std::vector<int32_t>& by_id,
+                                     const std::vector<double>& ref_x,
+                                     const std::vector<double>& ref_y, double cell) {
+  const auto& p = sim.particles;
+  const double x0 = grid_.x0, x1 = grid_.x1, y0 = grid_.y0;
   bottom_ids_.assign(grid_.nx, {});
   below_ids_.assign(grid_.nx, {});
   ref_gap_.assign(grid_.nx, 0.0);
@@ -84,6 +97,15 @@ void BarrierTightness::set_reference(const step::Simulation& sim, const std::vec
       }
     }
   }
+}
+
+// The faces between neighbour clay discs (the packing's Delaunay edges), their cracks'
+// reference geometry and which of them were ever bonded.
+void BarrierTightness::set_faces(const step::Simulation& sim, const std::vector<int32_t>& by_id,
+                                 const std::vector<double>& ref_x,
+                                 const std::vector<double>& ref_y) {
+  const auto& p = sim.particles;
+  const double y0 = grid_.y0, y1 = grid_.y1;
   // the faces between neighbour clay discs (the packing's Delaunay edges) and their cracks'
   // reference geometry: from void centroid to void centroid, or to the top or bottom face
   std::vector<double> cxs, cys, crs;
@@ -141,10 +163,12 @@ void BarrierTightness::set_reference(const step::Simulation& sim, const std::vec
   for (size_t k = 0; k < c.size(); ++k)
     if (c.flags[k] & (contact::kBonded | contact::kWasBonded)) bonded(p.id[c.i[k]], p.id[c.j[k]]);
   for (const auto& e : sim.events) bonded(e.id_i, e.id_j);
-  ref_x_ = ref_x;
-  ref_y_ = ref_y;
-  ready_ = true;
-  // the reference gap of the interface, per column
+}
+
+// The reference gap of the interface, per column.
+void BarrierTightness::set_interface_gaps(const step::Simulation& sim,
+                                          const std::vector<double>& ref_y) {
+  const auto& p = sim.particles;
   std::vector<int32_t> index(p.size());
   for (size_t i = 0; i < p.size(); ++i) index[p.id[i]] = static_cast<int32_t>(i);
   for (int c = 0; c < grid_.nx; ++c) {

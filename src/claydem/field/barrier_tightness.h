@@ -91,6 +91,13 @@ class BarrierTightness {
   nlohmann::json aperture_law_sensitivity(const Reading& final) const;
 
  private:
+  // set_reference's parts
+  void set_interface(const step::Simulation& sim, const std::vector<int32_t>& by_id,
+                     const std::vector<double>& ref_x, const std::vector<double>& ref_y,
+                     double cell);
+  void set_faces(const step::Simulation& sim, const std::vector<int32_t>& by_id,
+                 const std::vector<double>& ref_x, const std::vector<double>& ref_y);
+  void set_interface_gaps(const step::Simulation& sim, const std::vector<double>& ref_y);
   spec::CapCoverSpec spec_;
   bool ready_ = false;
   analysis::FlowGrid grid_{};

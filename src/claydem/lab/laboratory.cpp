@@ -196,6 +196,144 @@ json macro_parameters(const json& tests, const std::vector<BiaxialResult>& biax,
   return macro;
 }
 
+// A test of a series: its kind and, for a biaxial test, its confining pressure.
+struct Job {
+  spec::LabTest kind;
+  double pressure = 0.0;
+};
+
+// The series: one job per test (a biaxial test per confining pressure), in the order the
+// scenario names them.
+std::vector<Job> series_jobs(const spec::LabSpec& L) {
+  std::vector<Job> jobs;
+  for (spec::LabTest kind : L.tests) {
+    if (spec::lab_test_kind(kind).per_pressure)
+      for (double P : L.pressures_Pa) jobs.push_back({kind, P});
+    else
+      jobs.push_back({kind, 0.0});
+  }
+  return jobs;
+}
+
+// One test on its copy of the sample, its curve's columns as the test records them.
+json run_job(const Job& job, Lab& lk, const step::Simulation& base,
+             std::vector<BiaxialResult>& biax) {
+  switch (job.kind) {
+    case spec::LabTest::kBiaxial:
+      return biaxial(lk, base, job.pressure, biax);
+    case spec::LabTest::kUnconfined: {
+      Table curve({"step", "time_s", "axial_strain", "lateral_strain", "stress_kPa", "bonds_intact",
+                   "broken_tensile", "broken_shear"});
+      return unconfined(lk, base, curve);
+    }
+    case spec::LabTest::kTension: {
+      Table curve({"step", "time_s", "strain", "lateral_strain", "stress_kPa", "bonds_intact",
+                   "broken_tensile", "broken_shear"});
+      return tension(lk, base, curve);
+    }
+    case spec::LabTest::kBrazilian:
+      return brazilian(lk, base);
+  }
+  return json();
+}
+
+// The jobs' outcomes: each one's result, Lab record (stages, warnings, steps), biaxial
+// circles and failure; and how many ran side by side.
+struct SeriesRun {
+  std::vector<json> results;
+  std::vector<Lab> labs;
+  std::vector<std::vector<BiaxialResult>> biax_of;
+  std::vector<std::exception_ptr> errors;
+  int outer = 1;
+};
+
+// Runs the jobs, each on its own copy of the sample with its own Lab record (`fresh`).
+// The tests are independent: with several threads they run side by side, one thread each
+// (the engine's results do not depend on its thread count, so neither do the tests').
+// Inside an outer parallel region (the calibration's fresh-seed checks) and with one thread
+// they run one after the other, each on all the threads there are.
+SeriesRun run_series(const std::vector<Job>& jobs, const step::Simulation& base, const Lab& fresh) {
+  const size_t nj = jobs.size();
+  SeriesRun r;
+  r.results.resize(nj);
+  r.labs.reserve(nj);
+  for (size_t k = 0; k < nj; ++k) r.labs.push_back(fresh);
+  r.biax_of.resize(nj);
+  r.errors.resize(nj);
+  std::atomic<bool> failed{false};
+  for (auto& lk : r.labs) lk.cancel = &failed;
+  auto run_one = [&](size_t k) {
+    if (failed.load()) return;  // not started: another test has failed
+    try {
+      r.results[k] = run_job(jobs[k], r.labs[k], base, r.biax_of[k]);
+    } catch (const Cancelled&) {
+      // stopped for another test's failure, which is the one reported
+    } catch (...) {
+      r.errors[k] = std::current_exception();
+      failed.store(true);
+    }
+  };
+  r.outer = omp_in_parallel() ? 1 : std::min<int>(static_cast<int>(nj), omp_get_max_threads());
+  if (r.outer > 1) {
+    // Longest first, so that the last test to start is a short one (the kinds' duration
+    // ranks: biaxial tests, the higher the pressure the later the peak, then unconfined,
+    // Brazilian, tension).
+    auto rank = [&](const Job& j) { return spec::lab_test_kind(j.kind).duration_rank; };
+    std::vector<size_t> order(nj);
+    for (size_t k = 0; k < nj; ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      const int ra = rank(jobs[a]), rb = rank(jobs[b]);
+      return ra != rb ? ra < rb : jobs[a].pressure > jobs[b].pressure;
+    });
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(1);
+#pragma omp parallel for num_threads(r.outer) schedule(dynamic, 1)
+    for (size_t m = 0; m < nj; ++m) run_one(order[m]);
+    omp_set_max_active_levels(levels);
+  } else {
+    for (size_t k = 0; k < nj; ++k) {
+      run_one(k);
+      if (r.errors[k]) break;
+    }
+  }
+  return r;
+}
+
+// The jobs' results in the scenario's order, their records merged into `lab`, the biaxial
+// circles into `biax`, and the warnings of a test without a peak or above the quasi-static
+// bound; the first failure in that order is thrown.
+json merge_series(SeriesRun& r, Lab& lab, std::vector<BiaxialResult>& biax,
+                  const io::OutputDir& dir) {
+  const size_t nj = r.results.size();
+  for (size_t k = 0; k < nj; ++k) {
+    if (!r.errors[k]) continue;
+    try {
+      std::rethrow_exception(r.errors[k]);
+    } catch (const run::RunError& e) {
+      throw run::RunError(std::string(e.what()) + " Partial results kept in " + dir.path(""));
+    }
+  }
+  json tests = json::array();
+  for (size_t k = 0; k < nj; ++k) {
+    tests.push_back(r.results[k]);
+    for (auto& b : r.biax_of[k]) biax.push_back(std::move(b));
+    for (auto& st : r.labs[k].stages) lab.stages.push_back(st);
+    for (auto& w : r.labs[k].warnings) lab.warnings.push_back(w);
+    lab.total_steps += r.labs[k].total_steps;
+  }
+  for (const auto& t : tests)
+    if (t["test"] != "biaxial" && !t["has_peak"].get<bool>())
+      lab.warn(t["folder"].get<std::string>() +
+               ": no peak before the maximum strain: the strength reported is the stress at "
+               "the end, a lower bound (raise the test's max_*_strain)");
+  for (const auto& t : tests)
+    if (t.value("inertial_number", 0.0) > kQuasiStaticInertialNumber)
+      lab.warn(t["folder"].get<std::string>() + ": measured inertial number " +
+               io::human(t["inertial_number"].get<double>()) + " above the quasi-static bound " +
+               io::human(kQuasiStaticInertialNumber));
+  return tests;
+}
+
 }  // namespace
 
 json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
@@ -216,116 +354,15 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
   const double coordination = impl_->coordination;
   const double sigma_ref = impl_->sigma_ref, i_est = impl_->i_est;
   const std::string& sigma_ref_is = impl_->sigma_ref_is;
-  // The series: one job per test (a biaxial test per confining pressure), in the order
-  // the scenario names them. Each job runs on its own copy of the sample with its own
-  // Lab record (stages, warnings, steps), merged in job order afterwards.
-  struct Job {
-    spec::LabTest kind;
-    double pressure = 0.0;
-  };
-  std::vector<Job> jobs;
-  for (spec::LabTest kind : L.tests) {
-    if (spec::lab_test_kind(kind).per_pressure)
-      for (double P : L.pressures_Pa) jobs.push_back({kind, P});
-    else
-      jobs.push_back({kind, 0.0});
-  }
-  const size_t nj = jobs.size();
-  std::vector<json> results(nj);
-  Lab fresh = lab;  // the preparation's stages and warnings stay in `lab` alone
+  // the series, each test on its own copy of the sample with its own Lab record (the
+  // preparation's stages and warnings stay in `lab` alone), merged in the scenario's order
+  Lab fresh = lab;
   fresh.stages = json::array();
   fresh.warnings = json::array();
-  std::vector<Lab> labs(nj, fresh);
-  std::vector<std::vector<BiaxialResult>> biax_of(nj);
-  std::vector<std::exception_ptr> errors(nj);
-  std::atomic<bool> failed{false};
-  for (auto& lk : labs) lk.cancel = &failed;
-  auto run_job = [&](size_t k) {
-    Lab& lk = labs[k];
-    if (failed.load()) return;  // not started: another test has failed
-    try {
-      switch (jobs[k].kind) {
-        case spec::LabTest::kBiaxial:
-          results[k] = biaxial(lk, base, jobs[k].pressure, biax_of[k]);
-          break;
-        case spec::LabTest::kUnconfined: {
-          Table curve({"step", "time_s", "axial_strain", "lateral_strain", "stress_kPa",
-                       "bonds_intact", "broken_tensile", "broken_shear"});
-          results[k] = unconfined(lk, base, curve);
-          break;
-        }
-        case spec::LabTest::kTension: {
-          Table curve({"step", "time_s", "strain", "lateral_strain", "stress_kPa", "bonds_intact",
-                       "broken_tensile", "broken_shear"});
-          results[k] = tension(lk, base, curve);
-          break;
-        }
-        case spec::LabTest::kBrazilian:
-          results[k] = brazilian(lk, base);
-          break;
-      }
-    } catch (const Cancelled&) {
-      // stopped for another test's failure, which is the one reported
-    } catch (...) {
-      errors[k] = std::current_exception();
-      failed.store(true);
-    }
-  };
-  // The tests are independent: with several threads they run side by side, one thread
-  // each (the engine's results do not depend on its thread count, so neither do the
-  // tests'). Inside an outer parallel region (the calibration's fresh-seed checks) and
-  // with one thread they run one after the other, each on all the threads there are.
-  const int outer =
-      omp_in_parallel() ? 1 : std::min<int>(static_cast<int>(nj), omp_get_max_threads());
-  if (outer > 1) {
-    // Longest first, so that the last test to start is a short one (the kinds' duration
-    // ranks: biaxial tests, the higher the pressure the later the peak, then unconfined,
-    // Brazilian, tension).
-    auto rank = [&](const Job& j) { return spec::lab_test_kind(j.kind).duration_rank; };
-    std::vector<size_t> order(nj);
-    for (size_t k = 0; k < nj; ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      const int ra = rank(jobs[a]), rb = rank(jobs[b]);
-      return ra != rb ? ra < rb : jobs[a].pressure > jobs[b].pressure;
-    });
-    const int levels = omp_get_max_active_levels();
-    omp_set_max_active_levels(1);
-#pragma omp parallel for num_threads(outer) schedule(dynamic, 1)
-    for (size_t m = 0; m < nj; ++m) run_job(order[m]);
-    omp_set_max_active_levels(levels);
-  } else {
-    for (size_t k = 0; k < nj; ++k) {
-      run_job(k);
-      if (errors[k]) break;
-    }
-  }
-  json tests = json::array();
+  SeriesRun series = run_series(series_jobs(L), base, fresh);
+  const int outer = series.outer;
   std::vector<BiaxialResult> biax;
-  for (size_t k = 0; k < nj; ++k) {  // the first failure in the scenario's order
-    if (!errors[k]) continue;
-    try {
-      std::rethrow_exception(errors[k]);
-    } catch (const run::RunError& e) {
-      throw run::RunError(std::string(e.what()) + " Partial results kept in " + dir.path(""));
-    }
-  }
-  for (size_t k = 0; k < nj; ++k) {
-    tests.push_back(results[k]);
-    for (auto& b : biax_of[k]) biax.push_back(std::move(b));
-    for (auto& st : labs[k].stages) lab.stages.push_back(st);
-    for (auto& w : labs[k].warnings) lab.warnings.push_back(w);
-    lab.total_steps += labs[k].total_steps;
-  }
-  for (const auto& t : tests)
-    if (t["test"] != "biaxial" && !t["has_peak"].get<bool>())
-      lab.warn(t["folder"].get<std::string>() +
-               ": no peak before the maximum strain: the strength reported is the stress at "
-               "the end, a lower bound (raise the test's max_*_strain)");
-  for (const auto& t : tests)
-    if (t.value("inertial_number", 0.0) > kQuasiStaticInertialNumber)
-      lab.warn(t["folder"].get<std::string>() + ": measured inertial number " +
-               io::human(t["inertial_number"].get<double>()) + " above the quasi-static bound " +
-               io::human(kQuasiStaticInertialNumber));
+  const json tests = merge_series(series, lab, biax, dir);
   // top-level macro parameters
   const json macro = macro_parameters(tests, biax, lab);
   json summary = {{"claydem_version", core::kVersion},
