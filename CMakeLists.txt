@@ -39,19 +39,19 @@ endif()
 
 # The library, one static target per layer of the one-way house (docs/architecture.md): a
 # layer links only the layers under it, so an include that goes upwards fails to link.
-#   core <- contact <- step <- generate; step <- analysis; analysis, generate <- spec
-#   spec, step <- io <- run (the generic stage run) <- report (figures, report.html)
+#   core <- contact <- step <- generate; step <- analysis; analysis, generate <- scenario
+#   scenario, step <- io <- run (the generic stage run) <- report (figures, report.html)
 #   <- lab (the laboratory) <- field (the cover analyses, a scenario's run) <- calibrate
 #   <- study
 # claydem_lib is all of them (the program, the Python module, the tests and the benchmarks).
-set(CLAYDEM_LAYERS core contact step generate analysis spec io run report lab field calibrate study)
+set(CLAYDEM_LAYERS core contact step generate analysis scenario io run report lab field calibrate study)
 set(CLAYDEM_LAYER_core_DEPS OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 set(CLAYDEM_LAYER_contact_DEPS claydem_core)
 set(CLAYDEM_LAYER_step_DEPS claydem_contact)
 set(CLAYDEM_LAYER_generate_DEPS claydem_step)
 set(CLAYDEM_LAYER_analysis_DEPS claydem_step Eigen3::Eigen Qhull::qhull_r)
-set(CLAYDEM_LAYER_spec_DEPS claydem_analysis claydem_generate)
-set(CLAYDEM_LAYER_io_DEPS claydem_spec tomlplusplus::tomlplusplus PkgConfig::CAIRO PkgConfig::PNG)
+set(CLAYDEM_LAYER_scenario_DEPS claydem_analysis claydem_generate)
+set(CLAYDEM_LAYER_io_DEPS claydem_scenario tomlplusplus::tomlplusplus PkgConfig::CAIRO PkgConfig::PNG)
 set(CLAYDEM_LAYER_run_DEPS claydem_io)
 set(CLAYDEM_LAYER_report_DEPS claydem_run)
 set(CLAYDEM_LAYER_lab_DEPS claydem_report)
@@ -71,7 +71,7 @@ endforeach()
 # nlohmann/json): compiled once per build instead of once per file.
 target_precompile_headers(claydem_core PRIVATE <vector> <string> <algorithm> <cmath> <sstream>
                           <fstream> <nlohmann/json.hpp>)
-foreach(layer contact step generate analysis spec io run report lab field study)
+foreach(layer contact step generate analysis scenario io run report lab field study)
   target_precompile_headers(claydem_${layer} REUSE_FROM claydem_core)
 endforeach()
 if(MPI_CXX_FOUND AND NOT CLAYDEM_SANITIZE)

@@ -8,8 +8,8 @@
 #include "claydem/io/number_text.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/study_reader.h"
-#include "claydem/spec/input_error.h"
-#include "claydem/spec/summary_keys.h"
+#include "claydem/scenario/input_error.h"
+#include "claydem/scenario/summary_keys.h"
 
 namespace claydem::app {
 
@@ -30,7 +30,7 @@ FileKind kind_of(const std::string& path) {
 }
 
 void check_scenario(const std::string& path, const std::vector<std::string>& sets) {
-  const spec::Scenario sc = io::read_scenario_file(path, std::nullopt, sets);
+  const scenario::Scenario sc = io::read_scenario_file(path, std::nullopt, sets);
   for (const auto& w : sc.warnings) std::fprintf(stderr, "claydem: warning: %s\n", w.c_str());
   if (sc.cover.enabled) {
     const char* modes[] = {"plate", "trapdoor", "trough", "heave"};
@@ -58,11 +58,11 @@ void check_scenario(const std::string& path, const std::vector<std::string>& set
 void check_file(const std::string& path, const std::vector<std::string>& sets) {
   const FileKind kind = kind_of(path);
   if (kind != FileKind::kScenario && !sets.empty())
-    throw spec::InputError(path +
-                           ": --set applies to a scenario; a study or calibration file "
-                           "sets its scenario's keys with its own set = [...]");
+    throw scenario::InputError(path +
+                               ": --set applies to a scenario; a study or calibration file "
+                               "sets its scenario's keys with its own set = [...]");
   if (kind == FileKind::kStudy) {
-    const spec::StudySpec st = io::read_study_file(path);
+    const scenario::StudySpec st = io::read_study_file(path);
     std::printf(
         "%s: valid (study of %s: %zu axes, %zu grid points x %zu seeds = %zu runs, "
         "%zu outputs)\n",
@@ -71,7 +71,7 @@ void check_file(const std::string& path, const std::vector<std::string>& sets) {
     return;
   }
   if (kind == FileKind::kCalibration) {
-    const spec::CalibrationSpec c = io::read_calibration_file(path);
+    const scenario::CalibrationSpec c = io::read_calibration_file(path);
     std::printf(
         "%s: valid (%s of %s: %zu targets, %zu free parameters, at most %lld "
         "evaluations)\n",
@@ -83,17 +83,18 @@ void check_file(const std::string& path, const std::vector<std::string>& sets) {
 }
 
 void print_summary_keys(const std::string& scenario, const std::vector<std::string>& sets) {
-  const spec::Scenario sc = io::read_scenario_file(scenario, std::nullopt, sets);
+  const scenario::Scenario sc = io::read_scenario_file(scenario, std::nullopt, sets);
   if (sc.lab.enabled)
-    throw spec::InputError(scenario +
-                           ": a [lab] scenario; its summary's macro parameters are listed in "
-                           "docs/laboratory.md (a calibration's targets are checked against "
-                           "its tests)");
-  for (const auto& k : spec::summary_keys(sc))
+    throw scenario::InputError(scenario +
+                               ": a [lab] scenario; its summary's macro parameters are listed in "
+                               "docs/laboratory.md (a calibration's targets are checked against "
+                               "its tests)");
+  for (const auto& k : scenario::summary_keys(sc))
     std::printf("%-42s %s\n", k.name.c_str(),
-                k.value == spec::SummaryValue::kNumber ? "number"
-                : k.value == spec::SummaryValue::kText ? "text"
-                                                       : "object or array (a dotted path into it)");
+                k.value == scenario::SummaryValue::kNumber ? "number"
+                : k.value == scenario::SummaryValue::kText
+                    ? "text"
+                    : "object or array (a dotted path into it)");
 }
 
 }  // namespace claydem::app

@@ -1,6 +1,6 @@
 // claydem check FILE: validates a scenario, a study or a calibration file whole (the kind
 // read from its sections: [study], [calibration] / [[target]], else a scenario), and says
-// what it holds. Throws spec::InputError on bad input, as the run would.
+// what it holds. Throws scenario::InputError on bad input, as the run would.
 #pragma once
 #include <string>
 #include <vector>

@@ -164,7 +164,7 @@ struct RankSession {
 int do_calibrate(const CommandLine& c, int* argc, char*** argv) {
   // under mpirun: rank 0 runs the calibration, the others its fresh-sample checks
   const RankSession rs(argc, argv);
-  const spec::CalibrationSpec spec = io::read_calibration_file(c.cal_path);
+  const scenario::CalibrationSpec spec = io::read_calibration_file(c.cal_path);
   calibrate::CalibrationOptions co;
   co.out_dir = !c.cal_out.empty() ? c.cal_out
                                   : "results/" + std::filesystem::path(c.cal_path).stem().string();
@@ -178,7 +178,7 @@ int do_calibrate(const CommandLine& c, int* argc, char*** argv) {
 int do_study(const CommandLine& c, int* argc, char*** argv) {
   // under mpirun: run k on rank k mod N; rank 0 writes the study's files
   const RankSession rs(argc, argv);
-  const spec::StudySpec spec = io::read_study_file(c.study_path);
+  const scenario::StudySpec spec = io::read_study_file(c.study_path);
   study::StudyOptions so;
   so.out_dir = !c.study_out.empty()
                    ? c.study_out
@@ -206,9 +206,9 @@ void say_done(const run::RunReport& rep) {
 
 int do_resume(const CommandLine& c) {
   if (!c.scenario_path.empty())
-    throw spec::InputError("--resume " + c.resume_path +
-                           ": give a checkpoint or a scenario, not "
-                           "both (the checkpoint carries its scenario)");
+    throw scenario::InputError("--resume " + c.resume_path +
+                               ": give a checkpoint or a scenario, not "
+                               "both (the checkpoint carries its scenario)");
   run::RunOptions ropt = c.ropt;
   ropt.threads = c.threads;
   ropt.quiet = c.quiet;
@@ -225,7 +225,7 @@ int do_resume(const CommandLine& c) {
 int do_run(const CommandLine& c) {
   std::optional<uint64_t> seed_override;
   if (c.seed_opt->count() > 0) seed_override = c.seed;
-  spec::Scenario sc =
+  scenario::Scenario sc =
       c.scenario_path.empty()
           ? io::read_scenario_text(app::kDefaultScenario, "<built-in cap_cover.toml>", ".",
                                    seed_override, c.sets)
@@ -302,7 +302,7 @@ int main(int argc, char** argv) {
   } catch (const run::Interrupted& e) {
     std::fprintf(stderr, "\nclaydem: %s\n", e.what());
     return e.signal() ? 128 + e.signal() : 0;
-  } catch (const spec::InputError& e) {
+  } catch (const scenario::InputError& e) {
     std::fprintf(stderr, "claydem: error: %s\n", e.what());
     calibrate::abort_ranks(2);
     return 2;

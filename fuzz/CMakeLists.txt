@@ -20,8 +20,8 @@ add_executable(scenario_reader_fuzz
   ${SRC}/claydem/io/calibration_reader.cpp
   ${SRC}/claydem/io/keys.cpp
   ${SRC}/claydem/io/reference_curve.cpp
-  ${SRC}/claydem/spec/summary_keys.cpp
-  ${SRC}/claydem/spec/cover_build.cpp
+  ${SRC}/claydem/scenario/summary_keys.cpp
+  ${SRC}/claydem/scenario/cover_build.cpp
   ${SRC}/claydem/contact/neighbours.cpp
   ${SRC}/claydem/generate/lattice.cpp
   ${SRC}/claydem/core/particles.cpp

@@ -77,8 +77,8 @@ std::string toml_text(const py::handle& v) {
     }
     return out + "]";
   }
-  throw spec::InputError("override value " + py::repr(v).cast<std::string>() +
-                         ": give a bool, int, float, str or a list of those");
+  throw scenario::InputError("override value " + py::repr(v).cast<std::string>() +
+                             ": give a bool, int, float, str or a list of those");
 }
 
 // `overrides`: None, a dict {"simulation.timestep_safety": 0.3, ...} or a list of
@@ -95,14 +95,14 @@ std::vector<std::string> override_list(const py::object& overrides) {
   return out;
 }
 
-spec::Scenario load(const std::string& path, std::optional<uint64_t> seed,
-                    const py::object& overrides) {
+scenario::Scenario load(const std::string& path, std::optional<uint64_t> seed,
+                        const py::object& overrides) {
   return io::read_scenario_file(path, seed, override_list(overrides));
 }
 
 class Model {
  public:
-  explicit Model(spec::Scenario sc, bool quiet) : sc_(std::move(sc)), quiet_(quiet) {
+  explicit Model(scenario::Scenario sc, bool quiet) : sc_(std::move(sc)), quiet_(quiet) {
     if (sc_.lab.enabled)
       throw std::invalid_argument(sc_.file +
                                   ": a [lab] scenario runs with claydem.run(), not as a Model");
@@ -111,7 +111,7 @@ class Model {
   }
 
   step::Simulation& sim() { return sim_; }
-  const spec::Scenario& scenario() const { return sc_; }
+  const scenario::Scenario& scenario() const { return sc_; }
 
   int stage_index(const py::object& stage) const {
     if (py::isinstance<py::int_>(stage)) {
@@ -149,7 +149,7 @@ class Model {
   std::string run_stage(const py::object& stage, const py::object& callback, int64_t every,
                         const py::object& self) {
     start_stage(stage);
-    const spec::StageSpec& st = sc_.stages[current_];
+    const scenario::StageSpec& st = sc_.stages[current_];
     // The Python side of the stage loop: the callback every `every` steps (it stops the
     // stage by returning True) and Ctrl-C, each with the GIL taken for the call only.
     struct PythonHooks : run::StageObserver {
@@ -182,7 +182,7 @@ class Model {
   }
 
  private:
-  spec::Scenario sc_;
+  scenario::Scenario sc_;
   bool quiet_ = true;
   step::Simulation sim_;
   run::Region region_{};
@@ -206,22 +206,22 @@ py::dict read_csv(const std::string& path) {
 }
 
 void bind_scenario(py::module_& m) {
-  py::class_<spec::Scenario>(m, "Scenario", "A validated scenario (claydem.read_scenario).")
-      .def_readonly("file", &spec::Scenario::file)
-      .def_readonly("title", &spec::Scenario::title)
-      .def_readonly("seed", &spec::Scenario::seed)
-      .def_readonly("timestep_safety", &spec::Scenario::timestep_safety)
-      .def_readonly("overrides", &spec::Scenario::overrides)
-      .def_property_readonly("is_lab", [](const spec::Scenario& s) { return s.lab.enabled; })
+  py::class_<scenario::Scenario>(m, "Scenario", "A validated scenario (claydem.read_scenario).")
+      .def_readonly("file", &scenario::Scenario::file)
+      .def_readonly("title", &scenario::Scenario::title)
+      .def_readonly("seed", &scenario::Scenario::seed)
+      .def_readonly("timestep_safety", &scenario::Scenario::timestep_safety)
+      .def_readonly("overrides", &scenario::Scenario::overrides)
+      .def_property_readonly("is_lab", [](const scenario::Scenario& s) { return s.lab.enabled; })
       .def_property_readonly("walls",
-                             [](const spec::Scenario& s) {
+                             [](const scenario::Scenario& s) {
                                std::vector<std::string> n;
                                for (const auto& w : s.walls) n.push_back(w.name);
                                return n;
                              })
       .def_property_readonly(
           "cover",
-          [](const spec::Scenario& s) -> py::object {
+          [](const scenario::Scenario& s) -> py::object {
             // the [cover] as generated: its layers bottom-up (None without a [cover])
             if (!s.cover.enabled) return py::none();
             const char* modes[] = {"plate", "trapdoor", "trough", "heave"};
@@ -248,12 +248,12 @@ void bind_scenario(py::module_& m) {
           },
           "The [cover] as generated (mode, widths, surcharge, layers bottom-up), or None.")
       .def_property_readonly("stages",
-                             [](const spec::Scenario& s) {
+                             [](const scenario::Scenario& s) {
                                std::vector<std::string> n;
                                for (const auto& st : s.stages) n.push_back(st.name);
                                return n;
                              })
-      .def_property_readonly("materials", [](const spec::Scenario& s) {
+      .def_property_readonly("materials", [](const scenario::Scenario& s) {
         std::vector<std::string> n;
         for (const auto& mt : s.materials) n.push_back(mt.name);
         return n;
@@ -280,7 +280,7 @@ void bind_runs(py::module_& m) {
 
   m.def(
       "run",
-      [](const spec::Scenario& sc, const std::string& out, int threads, bool quiet,
+      [](const scenario::Scenario& sc, const std::string& out, int threads, bool quiet,
          int64_t vtk_every) {
         run::RunOptions opt;
         opt.out_dir = out;
@@ -302,7 +302,7 @@ void bind_runs(py::module_& m) {
   m.def(
       "read_study",
       [](const std::string& path) {
-        const spec::StudySpec st = io::read_study_file(path);
+        const scenario::StudySpec st = io::read_study_file(path);
         py::list points;
         for (size_t p = 0; p < st.points(); ++p) {
           py::dict d;
@@ -436,7 +436,7 @@ void bind_model_events(py::class_<Model>& model);
 void bind_model(py::module_& m) {
   py::class_<Model> model(m, "Model",
                           "A built model (particles generated, walls placed) to step and inspect.");
-  model.def(py::init<spec::Scenario, bool>(), py::arg("scenario"), py::arg("quiet") = true)
+  model.def(py::init<scenario::Scenario, bool>(), py::arg("scenario"), py::arg("quiet") = true)
       .def_property_readonly("scenario", &Model::scenario)
       .def_property_readonly("time", [](Model& s) { return s.sim().time; })
       .def_property_readonly("step_count", [](Model& s) { return s.sim().step_count; })
@@ -638,7 +638,7 @@ PYBIND11_MODULE(claydem, m) {
   m.doc() = "claydem: discrete element engine and virtual laboratory for cohesive soils";
   m.attr("__version__") = core::kVersion;
 
-  py::register_exception<spec::InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<scenario::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<run::RunError>(m, "RunError", PyExc_RuntimeError);
   bind_scenario(m);
   bind_runs(m);

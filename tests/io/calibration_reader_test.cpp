@@ -70,7 +70,7 @@ TEST_P(CalibrationReaderBad, NamesFileLineKeyAndValue) {
   try {
     claydem::io::read_calibration_file(path);
     FAIL() << b.file << " was accepted";
-  } catch (const claydem::spec::InputError& e) {
+  } catch (const claydem::scenario::InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(path + ":"), std::string::npos) << m;
     EXPECT_NE(m.find(b.key), std::string::npos) << m;
@@ -108,7 +108,7 @@ TEST(CalibrationReader, ABadFreeAddressNamesItsLine) {
   try {
     claydem::io::read_calibration_file(path);
     FAIL() << "accepted";
-  } catch (const claydem::spec::InputError& e) {
+  } catch (const claydem::scenario::InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(path + ":11: free[1]", 0), 0u) << e.what();
   }
 }

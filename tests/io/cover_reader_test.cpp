@@ -65,14 +65,14 @@ ramp_s = 0.2
   bonded = true
 )";
 
-spec::Scenario read(const std::string& cover, const std::vector<std::string>& sets = {}) {
+scenario::Scenario read(const std::string& cover, const std::vector<std::string>& sets = {}) {
   return io::read_scenario_text(kMaterials + cover, "c.toml", ".", std::nullopt, sets);
 }
 
 std::string error_of(const std::string& cover, const std::vector<std::string>& sets = {}) {
   try {
     read(cover, sets);
-  } catch (const spec::InputError& e) {
+  } catch (const scenario::InputError& e) {
     return e.what();
   }
   return "";
@@ -92,7 +92,7 @@ TEST(Cover, TroughProfiles) {
 }
 
 TEST(Cover, HeaveRisesAlongTheProfile) {
-  const spec::Scenario sc =
+  const scenario::Scenario sc =
       read(kCover, {"cover.mode=\"heave\"", "cover.profile=\"plateau\"", "cover.edge_ramp_m=0.25"});
   EXPECT_EQ(sc.walls[1].name, "heave_000");
   EXPECT_EQ(sc.stages[1].name, "lift");
@@ -104,7 +104,7 @@ TEST(Cover, HeaveRisesAlongTheProfile) {
       EXPECT_EQ(w.velocity.y, 0.05);
     }
   }
-  EXPECT_TRUE(spec::base_rises(sc.cap_cover.movement));
+  EXPECT_TRUE(scenario::base_rises(sc.cap_cover.movement));
   EXPECT_NE(error_of(kCover, {"cover.profile=\"plateau\""}).find("edge_ramp_m"), std::string::npos);
   EXPECT_NE(error_of(kCover, {"cover.edge_ramp_m=0.2"}).find("plateau\" only"), std::string::npos);
   EXPECT_NE(error_of(kCover, {"cover.skirt_m=0.4"}).find("\"plate\" or \"trapdoor\" only"),
@@ -112,7 +112,7 @@ TEST(Cover, HeaveRisesAlongTheProfile) {
 }
 
 TEST(Cover, LayersStackBottomUpInTheirOwnBoxes) {
-  const spec::Scenario sc = read(kCover);
+  const scenario::Scenario sc = read(kCover);
   ASSERT_EQ(sc.erdf.size(), 2u);
   EXPECT_EQ(sc.erdf[0].spec.lo.y, 0.0);
   EXPECT_EQ(sc.erdf[0].spec.hi.y, 0.3);
@@ -130,7 +130,7 @@ TEST(Cover, LayersStackBottomUpInTheirOwnBoxes) {
 }
 
 TEST(Cover, MeanDiameterGivesTheCountThatFillsTheLayer) {
-  const spec::Scenario sc = read(kCover);
+  const scenario::Scenario sc = read(kCover);
   const auto& g = sc.erdf[0].spec;
   const double solid = (1.0 - g.porosity) * 6.0 * 0.3;
   EXPECT_EQ(g.count, std::llround(solid / generate::mean_particle_area(g, 0.06)));
@@ -138,25 +138,25 @@ TEST(Cover, MeanDiameterGivesTheCountThatFillsTheLayer) {
   const double d = 2.0 * 0.06 / 3.0, one = std::numbers::pi / 4 * (1 + 0.81) * d * d;
   EXPECT_NEAR(generate::mean_particle_area(g, 0.06), 0.5 * (one + 4.0 * one), 1e-15);
   // a thicker layer: more grains of the same size
-  const spec::Scenario thick = read(kCover, {"cover.layer.sand.thickness_m=0.6"});
+  const scenario::Scenario thick = read(kCover, {"cover.layer.sand.thickness_m=0.6"});
   EXPECT_NEAR(static_cast<double>(thick.erdf[0].spec.count) / g.count, 2.0, 0.01);
   EXPECT_DOUBLE_EQ(thick.erdf[1].spec.lo.y, 0.6);
   // discs: D uniform in [a, 3 a], mean 2 a
-  const spec::Scenario clay = read(kCover);
+  const scenario::Scenario clay = read(kCover);
   const double a = 0.01;
   EXPECT_NEAR(generate::mean_particle_area(clay.erdf[1].spec, 2 * a),
               std::numbers::pi / 4 * a * a * 13.0 / 3.0, 1e-18);
 }
 
 TEST(Cover, TroughSegmentsFollowTheProfile) {
-  const spec::Scenario sc = read(kCover);
+  const scenario::Scenario sc = read(kCover);
   // ground, 41 segments, ground, two sides
   ASSERT_EQ(sc.walls.size(), 45u);
   EXPECT_EQ(sc.walls[1].name, "trough_000");
   EXPECT_EQ(sc.walls[1].p0.x, -1.0);
   EXPECT_EQ(sc.walls[41].p1.x, 1.0);
   ASSERT_EQ(sc.stages.size(), 2u);
-  const spec::StageSpec& move = sc.stages[1];
+  const scenario::StageSpec& move = sc.stages[1];
   EXPECT_EQ(move.name, "settlement");
   EXPECT_DOUBLE_EQ(move.max_time, 0.1 + 0.25 / 0.05);
   ASSERT_EQ(move.walls.size(), 41u);
@@ -175,7 +175,7 @@ TEST(Cover, TroughSegmentsFollowTheProfile) {
 TEST(Cover, PlateAndTrapdoorWalls) {
   const std::string plate = kCover.substr(0, kCover.find("mode")) + "mode = \"plate\"\n" +
                             kCover.substr(kCover.find("base_material"));
-  const spec::Scenario p = read(plate);
+  const scenario::Scenario p = read(plate);
   ASSERT_EQ(p.walls.size(), 7u);
   EXPECT_EQ(p.walls[1].name, "plate");
   EXPECT_EQ(p.walls[2].name, "skirt_left");
@@ -184,16 +184,16 @@ TEST(Cover, PlateAndTrapdoorWalls) {
   ASSERT_EQ(p.stages[1].walls.size(), 3u);  // the plate and its skirts rise
   EXPECT_EQ(p.stages[1].walls[2].velocity.y, 0.05);
   EXPECT_TRUE(p.cap_cover.moving_walls.empty());  // the load: the plate alone
-  const spec::Scenario t = read(plate, {"cover.mode=\"trapdoor\""});
+  const scenario::Scenario t = read(plate, {"cover.mode=\"trapdoor\""});
   EXPECT_EQ(t.walls[1].name, "trapdoor");
   EXPECT_EQ(t.walls[2].name, "pit_left");
   ASSERT_EQ(t.stages[1].walls.size(), 1u);  // the pit walls stay
   EXPECT_EQ(t.stages[1].walls[0].velocity.y, -0.05);
-  EXPECT_EQ(t.cap_cover.movement, spec::BaseMovement::kTrapdoor);
+  EXPECT_EQ(t.cap_cover.movement, scenario::BaseMovement::kTrapdoor);
 }
 
 TEST(Cover, SurchargeIsABallastThatWeighsIt) {
-  const spec::Scenario sc = read(kCover, {"cover.surcharge_kPa=12.5"});
+  const scenario::Scenario sc = read(kCover, {"cover.surcharge_kPa=12.5"});
   ASSERT_EQ(sc.erdf.size(), 3u);
   EXPECT_EQ(sc.materials.back().name, "ballast");
   EXPECT_DOUBLE_EQ(sc.erdf[2].weight_N_per_m, 12.5e3 * 6.0);

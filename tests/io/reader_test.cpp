@@ -42,7 +42,7 @@ gravity_m_per_s2 = [0.0, 0.0]  # no wall holds the discs: no gravity either
 std::string override_error(const std::vector<std::string>& sets) {
   try {
     io::read_scenario_text(kBase, "t.toml", ".", std::nullopt, sets);
-  } catch (const spec::InputError& e) {
+  } catch (const scenario::InputError& e) {
     return e.what();
   }
   return "";
@@ -203,7 +203,7 @@ TEST(Reader, BadExtendedPairTermsNameTheLineKeyValueAndRange) {
     std::string e;
     try {
       io::read_scenario_text(text, "t.toml");
-    } catch (const spec::InputError& err) {
+    } catch (const scenario::InputError& err) {
       e = err.what();
     }
     ASSERT_FALSE(e.empty()) << c.keys;
@@ -242,7 +242,7 @@ TEST(Reader, MisspeltKeysGetTheNearestKnownOnes) {
   std::string e;
   try {
     io::read_scenario_text(base, "t.toml", ".", std::nullopt, {});
-  } catch (const spec::InputError& err) {
+  } catch (const scenario::InputError& err) {
     e = err.what();
   }
   EXPECT_NE(e.find("missing required key 'material[0].density_kg_per_m3'"), std::string::npos) << e;

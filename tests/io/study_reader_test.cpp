@@ -8,7 +8,7 @@
 #include <string>
 
 #include "claydem/io/study_reader.h"
-#include "claydem/spec/input_error.h"
+#include "claydem/scenario/input_error.h"
 
 namespace {
 
@@ -52,7 +52,7 @@ TEST_P(StudyReaderBad, NamesFileLineKeyAndValue) {
   try {
     claydem::io::read_study_file(path);
     FAIL() << b.file << " was accepted";
-  } catch (const claydem::spec::InputError& e) {
+  } catch (const claydem::scenario::InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(path + ":"), std::string::npos) << m;
     EXPECT_EQ(m.find(path + ":0:"), std::string::npos) << m;  // a real line
@@ -86,7 +86,7 @@ TEST(StudyReader, OutOfRangeLineIsTheAxisTable) {
   try {
     claydem::io::read_study_file(path);
     FAIL();
-  } catch (const claydem::spec::InputError& e) {
+  } catch (const claydem::scenario::InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(path + ":7: ", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find("allowed (0, 1]"), std::string::npos) << e.what();
   }

@@ -141,7 +141,7 @@ struct CountingPart : run::RunPart, run::HistoryColumns {
   }
 };
 
-spec::Scenario falling_scenario() {
+scenario::Scenario falling_scenario() {
   return io::read_scenario_text(R"(
 [simulation]
 seed = 1
@@ -173,8 +173,8 @@ history_every = 100
 TEST(StageRun, APartsStateColumnsAndKeysGoThroughTheRunAndItsResume) {
   const fs::path root = fs::temp_directory_path() / "claydem_stage_run_part";
   fs::remove_all(root);
-  const spec::Scenario sc = falling_scenario();
-  const run::RunPartMaker maker = [](const spec::Scenario&, const io::OutputDir&) {
+  const scenario::Scenario sc = falling_scenario();
+  const run::RunPartMaker maker = [](const scenario::Scenario&, const io::OutputDir&) {
     std::vector<std::unique_ptr<run::RunPart>> parts;
     parts.push_back(std::make_unique<CountingPart>());
     return parts;

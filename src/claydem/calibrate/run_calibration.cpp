@@ -36,9 +36,9 @@ namespace {
 using nlohmann::json;
 
 // The scenario with the candidate parameter values.
-spec::Scenario apply(const spec::CalibrationSpec& spec, const spec::Scenario& base,
-                     const std::vector<double>& x) {
-  spec::Scenario s = base;
+scenario::Scenario apply(const scenario::CalibrationSpec& spec, const scenario::Scenario& base,
+                         const std::vector<double>& x) {
+  scenario::Scenario s = base;
   core::Material& m = s.materials[spec.material];
   const core::Material& m0 = spec.scenario.materials[spec.material];
   bool ks_free = false;
@@ -65,9 +65,9 @@ spec::Scenario apply(const spec::CalibrationSpec& spec, const spec::Scenario& ba
   return s;
 }
 
-double start_value(const spec::CalibrationSpec& spec, const std::string& p) {
+double start_value(const scenario::CalibrationSpec& spec, const std::string& p) {
   const core::Material& m = spec.scenario.materials[spec.material];
-  const spec::PairSpec* pr = spec.pair >= 0 ? &spec.scenario.pairs[spec.pair] : nullptr;
+  const scenario::PairSpec* pr = spec.pair >= 0 ? &spec.scenario.pairs[spec.pair] : nullptr;
   if (p == "kn") return m.kn;
   if (p == "ks") return m.ks;
   if (p == "mu") return pr && pr->mu ? *pr->mu : m.mu;
@@ -93,12 +93,12 @@ std::string csv_header(const std::vector<FreeParameter>& free, const std::vector
 std::vector<Evaluation> read_log(const std::string& path, const std::vector<FreeParameter>& free,
                                  const std::vector<Target>& targets) {
   std::ifstream in(path);
-  if (!in) throw spec::InputError(path + ": cannot open the evaluation log to resume from");
+  if (!in) throw scenario::InputError(path + ": cannot open the evaluation log to resume from");
   std::string line;
   std::getline(in, line);
   if (line != csv_header(free, targets))
-    throw spec::InputError(path + ":1: not the evaluation log of this calibration (header '" +
-                           line + "', expected '" + csv_header(free, targets) + "')");
+    throw scenario::InputError(path + ":1: not the evaluation log of this calibration (header '" +
+                               line + "', expected '" + csv_header(free, targets) + "')");
   std::vector<Evaluation> out;
   int ln = 1;
   while (std::getline(in, line)) {
@@ -108,8 +108,8 @@ std::vector<Evaluation> read_log(const std::string& path, const std::vector<Free
     std::string c;
     while (std::getline(ss, c, ',')) cells.push_back(c);
     if (cells.size() != 3 + free.size() + targets.size())
-      throw spec::InputError(path + ":" + std::to_string(ln) + ": expected " +
-                             std::to_string(3 + free.size() + targets.size()) + " fields");
+      throw scenario::InputError(path + ":" + std::to_string(ln) + ": expected " +
+                                 std::to_string(3 + free.size() + targets.size()) + " fields");
     Evaluation e;
     e.index = std::stoi(cells[0]);
     e.phase = cells[1];
@@ -130,7 +130,7 @@ std::string g17(double v) {
 
 // The lab summaries of candidate x on the fresh samples of this rank's share (seed k to
 // rank k mod size), in parallel on the rank's threads; the other entries stay null.
-std::vector<json> check_share(const spec::CalibrationSpec& spec, const std::vector<double>& x,
+std::vector<json> check_share(const scenario::CalibrationSpec& spec, const std::vector<double>& x,
                               const std::string& tag, io::OutputDir& dir, const run::RunOptions& ro,
                               int rank, int size) {
   const size_t ns = spec.check_seeds.size();
@@ -147,8 +147,8 @@ std::vector<json> check_share(const spec::CalibrationSpec& spec, const std::vect
   for (size_t m = 0; m < mine.size(); ++m) {
     const size_t k = mine[m];
     try {
-      const spec::Scenario sk = io::read_scenario_file(spec.scenario.file, spec.check_seeds[k]);
-      const spec::Scenario lawsk = apply(spec, sk, x);
+      const scenario::Scenario sk = io::read_scenario_file(spec.scenario.file, spec.check_seeds[k]);
+      const scenario::Scenario lawsk = apply(spec, sk, x);
       const lab::Laboratory lk(lawsk, ro);
       out[k] = lk.run_tests(lawsk, dir, tag + "_seed_" + std::to_string(spec.check_seeds[k]) + "/");
     } catch (...) {
@@ -163,7 +163,7 @@ std::vector<json> check_share(const spec::CalibrationSpec& spec, const std::vect
 
 // Ranks > 0: run the share of each check rank 0 sends until it says "done". Their lab
 // folders go to a temporary folder that is removed (rank 0 keeps the summaries).
-run::RunReport calibration_worker(const spec::CalibrationSpec& spec,
+run::RunReport calibration_worker(const scenario::CalibrationSpec& spec,
                                   const CalibrationOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   run::RunOptions ro;
@@ -200,7 +200,7 @@ struct ReleaseWorkers {
 
 // calibrated.toml: the calibrated material and pair as a ready [[material]] and [[pair]]
 // block, the extended terms the pair switches on included.
-std::string calibrated_toml(const spec::CalibrationSpec& spec, const spec::Scenario& cal,
+std::string calibrated_toml(const scenario::CalibrationSpec& spec, const scenario::Scenario& cal,
                             int64_t evaluation, double misfit, bool refined) {
   const core::Material& m = cal.materials[spec.material];
   std::ostringstream t;
@@ -211,7 +211,7 @@ std::string calibrated_toml(const spec::CalibrationSpec& spec, const spec::Scena
     << "\nkn_N_per_m = " << g17(m.kn) << "\nks_N_per_m = " << g17(m.ks) << "\nmu = " << g17(m.mu)
     << "\n";
   if (spec.pair >= 0) {
-    const spec::PairSpec& p = cal.pairs[spec.pair];
+    const scenario::PairSpec& p = cal.pairs[spec.pair];
     const char* rules[] = {"none", "pfc", "law1", "law2", "law3"};
     t << "\n[[pair]]\nmaterials = [\"" << cal.materials[p.a].name << "\", \""
       << cal.materials[p.b].name << "\"]\nbond_rule = \"" << rules[static_cast<int>(p.rule)]
@@ -238,7 +238,7 @@ std::string calibrated_toml(const spec::CalibrationSpec& spec, const spec::Scena
 
 // What the phases of a [lab] calibration on rank 0 share.
 struct LabCalibration {
-  const spec::CalibrationSpec& spec;
+  const scenario::CalibrationSpec& spec;
   const CalibrationOptions& opt;
   const std::vector<FreeParameter>& free;
   const std::vector<Target>& targets;
@@ -259,7 +259,7 @@ run::RunOptions lab_run_options(const CalibrationOptions& opt) {
 // The calibration samples: the scenario's own (one), or one per [calibration] seed (the
 // figures of an evaluation are then the means over them). Each is generated once, with
 // the scenario's parameters, side by side on the threads.
-std::vector<std::unique_ptr<lab::Laboratory>> prepare_samples(const spec::CalibrationSpec& spec,
+std::vector<std::unique_ptr<lab::Laboratory>> prepare_samples(const scenario::CalibrationSpec& spec,
                                                               const run::RunOptions& ro,
                                                               bool quiet) {
   const std::vector<uint64_t>& cal_seeds = spec.seeds;
@@ -389,7 +389,7 @@ Figures evaluate_candidate(const LabCalibration& c,
   const size_t nc = labs.size();
   char name[32];
   std::snprintf(name, sizeof name, "evaluations/eval_%03d/", index);
-  const spec::Scenario laws = apply(c.spec, c.spec.scenario, x);
+  const scenario::Scenario laws = apply(c.spec, c.spec.scenario, x);
   if (cal_seeds.empty()) {
     try {
       return figures_of(labs[0]->run_tests(laws, c.dir, name), targets);
@@ -454,7 +454,7 @@ Result run_search(const LabCalibration& c, const Model& model, const Options& co
 // ranks under mpirun), their folders tagged `tag`.
 std::vector<json> check_on_fresh(const LabCalibration& c, const std::vector<double>& x,
                                  const std::string& tag) {
-  const spec::CalibrationSpec& spec = c.spec;
+  const scenario::CalibrationSpec& spec = c.spec;
   const size_t ns = spec.check_seeds.size();
   if (!c.opt.quiet) {
     std::fprintf(stderr, "[calibrate] checking on %zu fresh samples (seeds", ns);
@@ -658,7 +658,7 @@ TargetsEntry report_targets(const LabCalibration& c, const Outcome& o,
 // committed; the report printed unless quiet.
 run::RunReport write_results(const LabCalibration& c, const Outcome& o,
                              const std::map<int, std::vector<Figures>>& per_seed) {
-  const spec::CalibrationSpec& spec = c.spec;
+  const scenario::CalibrationSpec& spec = c.spec;
   const std::vector<uint64_t>& cal_seeds = spec.seeds;
   const Result& res = o.res;
   const Evaluation& best = o.best;
@@ -666,7 +666,7 @@ run::RunReport write_results(const LabCalibration& c, const Outcome& o,
   io::OutputDir& dir = c.dir;
   // calibrated.toml
   const bool refined = refinement.is_object() && refinement["adopted"].get<bool>();
-  const spec::Scenario cal = apply(spec, spec.scenario, o.fresh.final_params);
+  const scenario::Scenario cal = apply(spec, spec.scenario, o.fresh.final_params);
   io::write_file_atomic(dir.path("calibrated.toml"),
                         calibrated_toml(spec, cal, best.index, best.objective, refined));
   // summary, report
@@ -718,7 +718,7 @@ run::RunReport write_results(const LabCalibration& c, const Outcome& o,
 
 }  // namespace
 
-std::vector<Target> lab_targets(const spec::CalibrationSpec& spec) {
+std::vector<Target> lab_targets(const scenario::CalibrationSpec& spec) {
   bool ks_free = false;
   for (const auto& f : spec.free) ks_free = ks_free || f.parameter == "ks";
   auto is_free = [&](const std::string& n) {
@@ -755,7 +755,8 @@ std::vector<Target> lab_targets(const spec::CalibrationSpec& spec) {
   return targets;
 }
 
-run::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
+run::RunReport run_calibration(const scenario::CalibrationSpec& spec,
+                               const CalibrationOptions& opt) {
   if (spec.stage) return run_scenario_calibration(spec, opt);  // a back-analysis
   if (ranks().rank > 0) return calibration_worker(spec, opt);
   const ReleaseWorkers release;

@@ -21,7 +21,7 @@
 
 #include "claydem/calibrate/calibrator.h"
 #include "claydem/run/run_types.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::calibrate {
 
@@ -36,8 +36,9 @@ struct CalibrationOptions {
 // proportional to kn (ks following at its ratio), the tensile strengths to a_n, tan(phi)
 // to mu; and the targets the calibrated pair's active terms steer (contact/law_term.h's
 // SteeredTarget), unless another target claims their parameter.
-std::vector<Target> lab_targets(const spec::CalibrationSpec& spec);
+std::vector<Target> lab_targets(const scenario::CalibrationSpec& spec);
 
-run::RunReport run_calibration(const spec::CalibrationSpec& spec, const CalibrationOptions& opt);
+run::RunReport run_calibration(const scenario::CalibrationSpec& spec,
+                               const CalibrationOptions& opt);
 
 }  // namespace claydem::calibrate

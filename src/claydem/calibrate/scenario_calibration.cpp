@@ -67,7 +67,7 @@ std::string eval_folder(int index) {
 
 // The seeds of this rank's share of one evaluation at x (seed k to rank k mod size), side
 // by side on the rank's threads; the other entries keep only their seed.
-std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vector<double>& x,
+std::vector<SeedRun> run_seeds(const scenario::CalibrationSpec& spec, const std::vector<double>& x,
                                const std::string& eval_dir, int rank, int size) {
   const size_t ns = spec.seeds.size();
   std::vector<size_t> mine;
@@ -81,7 +81,7 @@ std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vec
     SeedRun& r = out[mine[m]];
     r.figures.assign(spec.targets.size(), NAN);
     try {
-      const spec::Scenario sc = io::read_scenario_file(
+      const scenario::Scenario sc = io::read_scenario_file(
           spec.scenario.file, spec.own_seed ? std::nullopt : std::optional<uint64_t>(r.seed), ov);
       run::RunOptions ro;
       ro.out_dir = (fs::path(eval_dir) / seed_folder(r.seed)).string();
@@ -94,7 +94,7 @@ std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vec
         r.figures[t] = io::number_at(summary, spec.targets[t].quantity);
     } catch (const run::RunError& e) {
       r.error = e.what();
-    } catch (const spec::InputError& e) {
+    } catch (const scenario::InputError& e) {
       // every corner was read before the search: what is refused now is this run's
       // generation (an ERDF porosity a thin layer cannot reach)
       r.error = e.what();
@@ -108,13 +108,13 @@ std::vector<SeedRun> run_seeds(const spec::CalibrationSpec& spec, const std::vec
   return out;
 }
 
-std::string csv_header(const spec::CalibrationSpec& spec) {
+std::string csv_header(const scenario::CalibrationSpec& spec) {
   std::string h = "evaluation,phase";
   for (const auto& p : spec.free) h += "," + p.parameter;
   for (const auto& t : spec.targets) h += "," + t.quantity;
   return h + ",objective";
 }
-std::string seeds_header(const spec::CalibrationSpec& spec) {
+std::string seeds_header(const scenario::CalibrationSpec& spec) {
   std::string h = "evaluation,seed";
   for (const auto& p : spec.free) h += "," + p.parameter;
   for (const auto& t : spec.targets) h += "," + t.quantity;
@@ -131,21 +131,21 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 // evaluations.csv of an earlier run of the same file: the calibrator's cache.
-std::vector<Evaluation> read_log(const std::string& path, const spec::CalibrationSpec& spec) {
+std::vector<Evaluation> read_log(const std::string& path, const scenario::CalibrationSpec& spec) {
   std::ifstream in(path);
-  if (!in) throw spec::InputError(path + ": cannot open the evaluation log to resume from");
+  if (!in) throw scenario::InputError(path + ": cannot open the evaluation log to resume from");
   std::string line;
   std::getline(in, line);
   if (line != csv_header(spec))
-    throw spec::InputError(path + ":1: not the evaluation log of this calibration (header '" +
-                           line + "', expected '" + csv_header(spec) + "')");
+    throw scenario::InputError(path + ":1: not the evaluation log of this calibration (header '" +
+                               line + "', expected '" + csv_header(spec) + "')");
   const size_t nf = spec.free.size(), nt = spec.targets.size();
   std::vector<Evaluation> out;
   for (int ln = 2; std::getline(in, line); ++ln) {
     const std::vector<std::string> cells = split(line);
     if (cells.size() != 3 + nf + nt)
-      throw spec::InputError(path + ":" + std::to_string(ln) + ": expected " +
-                             std::to_string(3 + nf + nt) + " fields");
+      throw scenario::InputError(path + ":" + std::to_string(ln) + ": expected " +
+                                 std::to_string(3 + nf + nt) + " fields");
     Evaluation e;
     try {
       e.index = std::stoi(cells[0]);
@@ -154,7 +154,8 @@ std::vector<Evaluation> read_log(const std::string& path, const spec::Calibratio
       for (size_t k = 0; k < nt; ++k)
         e.figures[spec.targets[k].quantity] = std::stod(cells[2 + nf + k]);
     } catch (const std::exception&) {
-      throw spec::InputError(path + ":" + std::to_string(ln) + ": not a row of numbers: " + line);
+      throw scenario::InputError(path + ":" + std::to_string(ln) +
+                                 ": not a row of numbers: " + line);
     }
     out.push_back(e);
   }
@@ -163,7 +164,7 @@ std::vector<Evaluation> read_log(const std::string& path, const spec::Calibratio
 
 // evaluations_seeds.csv beside it (when there): every seed's figures, by evaluation index.
 std::map<int, std::vector<SeedRun>> read_seed_log(const fs::path& path,
-                                                  const spec::CalibrationSpec& spec) {
+                                                  const scenario::CalibrationSpec& spec) {
   std::map<int, std::vector<SeedRun>> out;
   std::ifstream in(path);
   std::string line;
@@ -221,7 +222,7 @@ std::string file_part(const std::string& s) {
 }
 
 // Ranks > 0: run their share of each evaluation rank 0 sends until it says "done".
-run::RunReport worker(const spec::CalibrationSpec& spec, const CalibrationOptions& opt) {
+run::RunReport worker(const scenario::CalibrationSpec& spec, const CalibrationOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   for (;;) {
     const json cmd = json::parse(share(""));
@@ -250,7 +251,7 @@ struct ReleaseWorkers {
 
 // The targets of a back-analysis: the summary keys with their values, weights, tolerances
 // and scales (no proportionality is known).
-std::vector<Target> stage_targets(const spec::CalibrationSpec& spec) {
+std::vector<Target> stage_targets(const scenario::CalibrationSpec& spec) {
   std::vector<Target> targets;
   for (const auto& t : spec.targets) {
     Target x;
@@ -272,7 +273,7 @@ struct Resumed {
 
 // What the phases of a back-analysis on rank 0 share.
 struct BackAnalysis {
-  const spec::CalibrationSpec& spec;
+  const scenario::CalibrationSpec& spec;
   const CalibrationOptions& opt;
   const std::vector<FreeParameter>& free;
   const std::vector<Target>& targets;
@@ -300,7 +301,7 @@ struct EvaluationBook {
 
 // The logs opened with their headers, and the back-analysis' first line.
 void open_logs(const BackAnalysis& b, EvaluationBook& book) {
-  const spec::CalibrationSpec& spec = b.spec;
+  const scenario::CalibrationSpec& spec = b.spec;
   const size_t ns = spec.seeds.size();
   book.log.open(b.dir.path("evaluations.csv"));
   book.slog.open(b.dir.path("evaluations_seeds.csv"));
@@ -437,7 +438,7 @@ struct BestPoint {
 // best_overrides.txt, and best/seed_S/: the best evaluation's run folders (from the run
 // resumed from when it was made there).
 BestPoint keep_best(const BackAnalysis& b, const Evaluation& best) {
-  const spec::CalibrationSpec& spec = b.spec;
+  const scenario::CalibrationSpec& spec = b.spec;
   BestPoint bp;
   bp.overrides = io::calibration_overrides(spec, best.params);
   {
@@ -476,7 +477,7 @@ struct ParametersEntry {
 // The report's head and free parameters into rep; their summary entries.
 ParametersEntry report_parameters(const BackAnalysis& b, const Result& res, int reused,
                                   std::ostringstream& rep) {
-  const spec::CalibrationSpec& spec = b.spec;
+  const scenario::CalibrationSpec& spec = b.spec;
   const std::vector<FreeParameter>& free = b.free;
   const Evaluation& best = res.evaluations[res.best];
   json jp = json::object(), jpoint = json::object();
@@ -562,7 +563,7 @@ TargetsEntry report_targets(const BackAnalysis& b, const Result& res,
 // report printed unless quiet.
 run::RunReport write_results(const BackAnalysis& b, const EvaluationBook& book, const Result& res,
                              const BestPoint& bp) {
-  const spec::CalibrationSpec& spec = b.spec;
+  const scenario::CalibrationSpec& spec = b.spec;
   const std::vector<Target>& targets = b.targets;
   io::OutputDir& dir = b.dir;
   const Evaluation& best = res.evaluations[res.best];
@@ -629,7 +630,7 @@ run::RunReport write_results(const BackAnalysis& b, const EvaluationBook& book, 
 
 }  // namespace
 
-run::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
+run::RunReport run_scenario_calibration(const scenario::CalibrationSpec& spec,
                                         const CalibrationOptions& opt) {
   if (ranks().rank > 0) return worker(spec, opt);
   const ReleaseWorkers release;

@@ -27,7 +27,7 @@
 
 namespace claydem::calibrate {
 
-run::RunReport run_scenario_calibration(const spec::CalibrationSpec& spec,
+run::RunReport run_scenario_calibration(const scenario::CalibrationSpec& spec,
                                         const CalibrationOptions& opt);
 
 }  // namespace claydem::calibrate

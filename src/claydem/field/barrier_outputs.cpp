@@ -7,7 +7,7 @@
 
 #include "claydem/field/barrier_tightness.h"
 #include "claydem/io/number_text.h"
-#include "claydem/spec/base_movement.h"
+#include "claydem/scenario/base_movement.h"
 
 namespace claydem::field {
 
@@ -204,7 +204,7 @@ nlohmann::json BarrierTightness::summary(const Reading& final, const io::Table& 
   using nlohmann::json;
   // the first history row of the lift at which k_eq passed the threshold
   double lost = -1.0, end = 0.0;
-  const char* column = spec::movement_names(spec_.movement).column;
+  const char* column = scenario::movement_names(spec_.movement).column;
   if (history.has("k_eq_m_per_s") && history.has(column) && history.has("stage")) {
     const auto& k = history.col("k_eq_m_per_s");
     const auto& d = history.col(column);

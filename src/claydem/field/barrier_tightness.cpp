@@ -9,7 +9,7 @@
 #include "claydem/analysis/average_stress.h"
 #include "claydem/analysis/packing_dual.h"
 #include "claydem/io/number_text.h"
-#include "claydem/spec/base_movement.h"
+#include "claydem/scenario/base_movement.h"
 
 namespace claydem::field {
 

@@ -24,7 +24,7 @@
 #include "claydem/analysis/packing_dual.h"
 #include "claydem/analysis/seal_ligament.h"
 #include "claydem/io/table.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::field {
@@ -35,7 +35,7 @@ inline constexpr double kLigamentSearchGrains = 6.0;
 
 class BarrierTightness {
  public:
-  explicit BarrierTightness(const spec::CapCoverSpec& spec) : spec_(spec) {}
+  explicit BarrierTightness(const scenario::CapCoverSpec& spec) : spec_(spec) {}
   // The reference state: the clay layer's box and mean diameter (positions by particle id).
   void set_reference(const step::Simulation& sim, const std::vector<double>& ref_x,
                      const std::vector<double>& ref_y);
@@ -98,7 +98,7 @@ class BarrierTightness {
   void set_faces(const step::Simulation& sim, const std::vector<int32_t>& by_id,
                  const std::vector<double>& ref_x, const std::vector<double>& ref_y);
   void set_interface_gaps(const step::Simulation& sim, const std::vector<double>& ref_y);
-  spec::CapCoverSpec spec_;
+  scenario::CapCoverSpec spec_;
   bool ready_ = false;
   analysis::FlowGrid grid_{};
   analysis::FlowOptions options_{};

@@ -17,7 +17,7 @@
 #include "claydem/io/reference_curve.h"
 #include "claydem/io/render_png.h"
 #include "claydem/report/figures.h"
-#include "claydem/spec/base_movement.h"
+#include "claydem/scenario/base_movement.h"
 
 namespace claydem::field {
 
@@ -42,14 +42,14 @@ constexpr size_t kCandidates = 64;
 constexpr double kCandidateSpacing_m = 0.0005;
 }  // namespace
 
-CapCoverReport::CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputDir& dir)
+CapCoverReport::CapCoverReport(const scenario::CapCoverSpec& spec, const io::OutputDir& dir)
     : spec_(spec), dir_(dir) {
   if (spec_.frame_every > 0.0) std::filesystem::create_directories(dir_.path("frames"));
 }
 
 double CapCoverReport::displacement(const step::Simulation& sim) const {
   const double up = sim.walls[spec_.plate_wall].displacement.y - y0_plate_;
-  return spec::base_rises(spec_.movement) ? up : -up;  // settlement: downwards
+  return scenario::base_rises(spec_.movement) ? up : -up;  // settlement: downwards
 }
 
 double CapCoverReport::load_kPa(const step::Simulation& sim) const {
@@ -101,7 +101,7 @@ void CapCoverReport::observe(const step::Simulation& sim) {
     std::snprintf(name, sizeof name, "frames/frame_%03d.png", frame_++);
     char title[160];
     std::snprintf(title, sizeof title, "%s %.1f cm, load %.1f kN/m2, %lld broken bonds",
-                  spec::movement_names(spec_.movement).words, 100 * d, load_kPa(sim),
+                  scenario::movement_names(spec_.movement).words, 100 * d, load_kPa(sim),
                   static_cast<long long>(sim.broken_tensile + sim.broken_shear));
     pending_.emplace_back(io::picture_of(sim, title), name);
     frames_.push_back({d, name});
@@ -162,7 +162,7 @@ double CapCoverReport::draw_first_crack(const step::Simulation& sim, const analy
                                         const std::vector<analysis::Failure>& f,
                                         const std::vector<size_t>& event_of) {
   if (cr.first < 0) return -1.0;
-  const spec::MovementNames names = spec::movement_names(spec_.movement);
+  const scenario::MovementNames names = scenario::movement_names(spec_.movement);
   const analysis::Failure& first = f[cr.first];
   const Candidate* best = nullptr;
   for (const Candidate& c : candidates_)
@@ -300,13 +300,13 @@ void CapCoverReport::load_state(core::ByteReader& r, const std::string& from_dir
 std::string CapCoverReport::progress(const run::StageView& v) const {
   if (!lifted_ || v.name != spec_.lift_stage) return {};
   char b[80];
-  std::snprintf(b, sizeof b, "%s %.1f cm", spec::movement_names(spec_.movement).words,
+  std::snprintf(b, sizeof b, "%s %.1f cm", scenario::movement_names(spec_.movement).words,
                 100.0 * displacement(v.sim));
   return b;
 }
 
 void CapCoverReport::history_header(std::ostream& out) const {
-  const spec::MovementNames n = spec::movement_names(spec_.movement);
+  const scenario::MovementNames n = scenario::movement_names(spec_.movement);
   out << "," << n.column << "," << n.load_column
       << ",k_eq_m_per_s,open_crack_segments,"
          "largest_aperture_m,largest_aperture_top_face_m,largest_aperture_bottom_face_m,"
@@ -356,8 +356,8 @@ nlohmann::json CapCoverReport::shear_damage(const step::Simulation& sim,
 std::string CapCoverReport::barrier_figures(const step::Simulation& sim,
                                             const std::vector<int>& crack_of, nlohmann::json& out) {
   using nlohmann::json;
-  const spec::MovementNames names = spec::movement_names(spec_.movement);
-  const bool plate = spec::base_rises(spec_.movement);
+  const scenario::MovementNames names = scenario::movement_names(spec_.movement);
+  const bool plate = scenario::base_rises(spec_.movement);
   const double w = spec_.plate_width;
   std::string barrier_line;
   if (!flow_.ready()) flow_.set_reference(sim, ref_x_, ref_y_);
@@ -412,7 +412,7 @@ std::string CapCoverReport::barrier_figures(const step::Simulation& sim,
 // cracks.csv: every clay failure with its reference position and crack (-1: isolated).
 void CapCoverReport::write_cracks_csv(const std::vector<analysis::Failure>& f,
                                       const std::vector<int>& crack_of) const {
-  const spec::MovementNames names = spec::movement_names(spec_.movement);
+  const scenario::MovementNames names = scenario::movement_names(spec_.movement);
   std::ostringstream c;
   c << "index,x_ref_m,y_ref_m," << names.column << ",mode,crack\n";
   c.precision(8);
@@ -463,8 +463,8 @@ nlohmann::json CapCoverReport::analyse(const step::Simulation& sim, std::string&
   draw_frames();
   json out;
   if (!lifted_) return out;
-  const spec::MovementNames names = spec::movement_names(spec_.movement);
-  const bool plate = spec::base_rises(spec_.movement);  // the bursting test's figures
+  const scenario::MovementNames names = scenario::movement_names(spec_.movement);
+  const bool plate = scenario::base_rises(spec_.movement);  // the bursting test's figures
   const Layer layer = clay_layer(sim);
   const double bottom = layer.bottom, top = layer.top, dmean = layer.dmean;
   const double link = spec_.crack_link_diameters * dmean;

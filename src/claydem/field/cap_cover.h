@@ -29,7 +29,7 @@
 #include "claydem/run/run_history.h"
 #include "claydem/run/run_part.h"
 #include "claydem/run/stage_loop.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::field {
@@ -38,7 +38,7 @@ namespace claydem::field {
 // samples the load and takes the crack frames) and a source of history.csv columns.
 class CapCoverReport : public run::RunPart, public run::HistoryColumns {
  public:
-  CapCoverReport(const spec::CapCoverSpec& spec, const io::OutputDir& dir);
+  CapCoverReport(const scenario::CapCoverSpec& spec, const io::OutputDir& dir);
   // As a part of a stage run (run/run_part.h): an analysis, seeing each step first.
   std::string_view name() const override { return "cap_cover"; }
   const run::HistoryColumns* history_columns() const override { return this; }
@@ -108,7 +108,7 @@ class CapCoverReport : public run::RunPart, public run::HistoryColumns {
                           const std::vector<analysis::Failure>& f,
                           const std::vector<size_t>& event_of);
 
-  spec::CapCoverSpec spec_;
+  scenario::CapCoverSpec spec_;
   const io::OutputDir& dir_;
   mutable BarrierTightness flow_{spec_};  // (its reference is rebuilt after a resume)
   bool lifting_ = false, lifted_ = false;

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "claydem/spec/base_movement.h"
+#include "claydem/scenario/base_movement.h"
 
 namespace claydem::field {
 
@@ -90,7 +90,7 @@ void settling_table(std::ostringstream& t, const json& s) {
       std::snprintf(line, sizeof line, "%-40s     none\n", what);
     t << line;
   };
-  for (const spec::MovementEvent& e : spec::kMovementEvents)
+  for (const scenario::MovementEvent& e : scenario::kMovementEvents)
     row(e.words, e.displacement_key, e.distortion_key);
   std::snprintf(line, sizeof line,
                 "limiting distortion of compacted clay barriers (centrifuge)         %9.4f\n", lim);
@@ -107,8 +107,8 @@ void barrier_at_frames(std::ostringstream& t, const json& s) {
   char line[240];
   if (s.contains("barrier_at_frames") && !s["barrier_at_frames"].empty()) {
     const double thr = num(s, "tightness_threshold_m_per_s");
-    const spec::MovementNames names =
-        spec::movement_names(s.value("movement", std::string("plate")));
+    const scenario::MovementNames names =
+        scenario::movement_names(s.value("movement", std::string("plate")));
     const char* column = names.column;
     t << "the barrier at each frame (" << names.words
       << ", k_eq, the seal's intact clay, k_eq without it / threshold):\n";

@@ -7,7 +7,7 @@
 namespace claydem::field {
 
 run::RunPartMaker scenario_parts() {
-  return [](const spec::Scenario& sc, const io::OutputDir& dir) {
+  return [](const scenario::Scenario& sc, const io::OutputDir& dir) {
     std::vector<std::unique_ptr<run::RunPart>> parts;
     if (sc.cap_cover.enabled) parts.push_back(std::make_unique<CapCoverReport>(sc.cap_cover, dir));
     parts.push_back(std::make_unique<report::RunReportPart>(sc, dir));
@@ -15,7 +15,7 @@ run::RunPartMaker scenario_parts() {
   };
 }
 
-run::RunReport run_scenario(const spec::Scenario& sc, const run::RunOptions& opt) {
+run::RunReport run_scenario(const scenario::Scenario& sc, const run::RunOptions& opt) {
   return sc.lab.enabled ? lab::run_lab(sc, opt) : run::run_stages(sc, opt, scenario_parts());
 }
 

@@ -9,13 +9,13 @@
 #include "claydem/run/run_part.h"
 #include "claydem/run/run_types.h"
 #include "claydem/run/stage_run.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::field {
 
 // The parts of a stage run of a scenario: one per analysis its sections ask for.
 run::RunPartMaker scenario_parts();
-run::RunReport run_scenario(const spec::Scenario& sc, const run::RunOptions& opt);
+run::RunReport run_scenario(const scenario::Scenario& sc, const run::RunOptions& opt);
 // Continues a stage run from its checkpoint (run/stage_run.h's run::resume_stages).
 run::RunReport resume_scenario(const std::string& checkpoint, const run::RunOptions& opt,
                                const run::ScenarioParser& parse);

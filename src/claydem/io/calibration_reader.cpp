@@ -13,7 +13,7 @@
 #include "claydem/io/override_text.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/toml_section.h"
-#include "claydem/spec/lab_test_kinds.h"
+#include "claydem/scenario/lab_test_kinds.h"
 
 namespace claydem::io {
 
@@ -194,7 +194,7 @@ void read_lab_target(Section& s, CalibrationSpec& c) {
   t.quantity = s.string("quantity");
   // measurable: some test of the scenario measures it (spec/lab_test_kinds.h)
   bool known = false, measurable = false;
-  for (const spec::LabTestKind& k : spec::kLabTestKinds)
+  for (const scenario::LabTestKind& k : scenario::kLabTestKinds)
     for (std::string_view m : k.measures)
       if (m == t.quantity) {
         known = true;
@@ -202,7 +202,7 @@ void read_lab_target(Section& s, CalibrationSpec& c) {
       }
   if (!known) {
     std::string allowed;
-    for (std::string_view f : spec::lab_figures())
+    for (std::string_view f : scenario::lab_figures())
       allowed += (allowed.empty() ? "" : ", ") + std::string(f);
     s.fail("quantity", "unknown; allowed: " + allowed);
   }
@@ -239,7 +239,7 @@ void read_lab_free(Section& s, CalibrationSpec& c) {
   }
   // a term's key: the calibrated pair must have the term switched on (its range is the
   // key's own)
-  const spec::PairSpec* pr = c.pair >= 0 ? &c.scenario.pairs[c.pair] : nullptr;
+  const scenario::PairSpec* pr = c.pair >= 0 ? &c.scenario.pairs[c.pair] : nullptr;
   if (std::find(term_keys.begin(), term_keys.end(), f.parameter) != term_keys.end()) {
     const std::string need =
         pr ? contact::term_param_requirement(pr->terms, f.parameter,

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <string>
 
-#include "claydem/spec/input_error.h"
+#include "claydem/scenario/input_error.h"
 
 namespace claydem::io {
 
@@ -23,9 +23,9 @@ namespace claydem::io {
 constexpr uint32_t kCheckpointVersion = 4;
 constexpr uint32_t kCheckpointOldestVersion = 4;
 
-class CheckpointError : public spec::InputError {
+class CheckpointError : public scenario::InputError {
  public:
-  using spec::InputError::InputError;
+  using scenario::InputError::InputError;
 };
 
 uint64_t fnv1a64(const char* data, size_t size);

@@ -1,6 +1,6 @@
 #include "claydem/io/cover_reader.h"
 
-#include "claydem/spec/cover_build.h"
+#include "claydem/scenario/cover_build.h"
 
 #include <cmath>
 #include <numbers>
@@ -9,7 +9,7 @@
 
 namespace claydem::io {
 
-using namespace claydem::spec;
+using namespace claydem::scenario;
 using namespace toml_read;
 
 namespace {
@@ -145,7 +145,7 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
                                   std::to_string(bonded_layers) + " bonded layers)");
   c.layers[barrier].barrier = true;
   c.barrier = barrier;
-  spec::build_cover(sc);
+  scenario::build_cover(sc);
 }
 
 }  // namespace claydem::io

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::io {
 
@@ -21,7 +21,7 @@ inline std::string override_number(double v) {
 }
 
 // The file's fixed sets, then `address=value` of each free parameter at x.
-inline std::vector<std::string> calibration_overrides(const spec::CalibrationSpec& c,
+inline std::vector<std::string> calibration_overrides(const scenario::CalibrationSpec& c,
                                                       const std::vector<double>& x) {
   std::vector<std::string> out = c.sets;
   for (size_t k = 0; k < c.free.size() && k < x.size(); ++k)

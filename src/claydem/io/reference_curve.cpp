@@ -6,23 +6,23 @@
 #include <sstream>
 
 #include "claydem/io/number_text.h"
-#include "claydem/spec/input_error.h"
+#include "claydem/scenario/input_error.h"
 
 namespace claydem::io {
 
-spec::ReferenceCurve read_reference_curve(const std::string& path, const std::string& label) {
-  spec::ReferenceCurve c;
+scenario::ReferenceCurve read_reference_curve(const std::string& path, const std::string& label) {
+  scenario::ReferenceCurve c;
   c.label = label;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))  // (not a device or a folder)
-    throw spec::InputError(path + ": no such file (the reference curve)");
+    throw scenario::InputError(path + ": no such file (the reference curve)");
   std::ifstream in(path);
-  if (!in) throw spec::InputError(path + ": cannot open the reference curve");
+  if (!in) throw scenario::InputError(path + ": cannot open the reference curve");
   std::string line;
   int ln = 0;
   bool header = false;
   auto bad = [&](const std::string& msg) {
-    throw spec::InputError(path + ":" + std::to_string(ln) + ": " + msg);
+    throw scenario::InputError(path + ":" + std::to_string(ln) + ": " + msg);
   };
   while (std::getline(in, line)) {
     ++ln;
@@ -50,13 +50,13 @@ spec::ReferenceCurve read_reference_curve(const std::string& path, const std::st
     c.load_kPa.push_back(v[1]);
   }
   if (c.displacement_m.size() < 2)
-    throw spec::InputError(path +
-                           ": a reference curve needs a header line and at least 2 points, " +
-                           "found " + std::to_string(c.displacement_m.size()));
+    throw scenario::InputError(path +
+                               ": a reference curve needs a header line and at least 2 points, " +
+                               "found " + std::to_string(c.displacement_m.size()));
   return c;
 }
 
-std::string reference_curve_csv(const spec::ReferenceCurve& c) {
+std::string reference_curve_csv(const scenario::ReferenceCurve& c) {
   std::ostringstream o;
   o.precision(10);
   o << "displacement_m,load_kPa\n";

@@ -7,16 +7,16 @@
 #include <string>
 #include <vector>
 
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::io {
 
-// Reads `path`; throws spec::InputError naming the file and the line on a missing file, a
+// Reads `path`; throws scenario::InputError naming the file and the line on a missing file, a
 // row that is not two numbers, a displacement outside [-10, 10] m or a load outside
 // [-1e6, 1e6] kN/m2, or fewer than 2 points.
-spec::ReferenceCurve read_reference_curve(const std::string& path, const std::string& label);
+scenario::ReferenceCurve read_reference_curve(const std::string& path, const std::string& label);
 
 // The curve as read back by read_reference_curve: "displacement_m,load_kPa" and its rows.
-std::string reference_curve_csv(const spec::ReferenceCurve& c);
+std::string reference_curve_csv(const scenario::ReferenceCurve& c);
 
 }  // namespace claydem::io

@@ -13,7 +13,7 @@ namespace claydem::io {
 
 using namespace toml_read;
 
-void check_overlaps(const spec::Scenario& sc) {
+void check_overlaps(const scenario::Scenario& sc) {
   // Discs overlapping by more than half the smaller radius are almost surely a mistake
   // (a duplicated row, wrong units): they would explode at the first step.
   core::Particles p;
@@ -82,7 +82,7 @@ bool held_by_a_wall(const std::vector<core::Wall>& walls, core::Vec2 c, double r
 // the sample), which the run would only find out when the particle leaves the model.
 }  // namespace
 
-void check_supported(const spec::Scenario& sc) {
+void check_supported(const scenario::Scenario& sc) {
   const double g = std::hypot(sc.gravity.x, sc.gravity.y);
   if (g == 0.0 || sc.lab.enabled) return;
   const core::Vec2 u{sc.gravity.x / g, sc.gravity.y / g};

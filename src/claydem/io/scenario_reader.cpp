@@ -18,11 +18,11 @@
 #include "claydem/io/reference_curve.h"
 #include "claydem/io/scenario_checks.h"
 #include "claydem/io/toml_section.h"
-#include "claydem/spec/lab_test_kinds.h"
+#include "claydem/scenario/lab_test_kinds.h"
 
 namespace claydem::io {
 
-using namespace claydem::spec;  // the types the reader fills
+using namespace claydem::scenario;  // the types the reader fills
 
 namespace {
 

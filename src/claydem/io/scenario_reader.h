@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::io {
 
@@ -21,15 +21,15 @@ namespace claydem::io {
 // before it is checked (a key replaced or added; KEY a dotted path, an entry of an array of
 // tables named by its name or index: stage.lift.max_time_s=2), so that they are checked
 // as the file's own keys; messages about them name the --set argument.
-spec::Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> seed = {},
-                                  const std::vector<std::string>& overrides = {});
+scenario::Scenario read_scenario_file(const std::string& path, std::optional<uint64_t> seed = {},
+                                      const std::vector<std::string>& overrides = {});
 // `name` is used in messages; relative CSV paths are resolved against `base_dir`.
-spec::Scenario read_scenario_text(const std::string& text, const std::string& name,
-                                  const std::string& base_dir = ".",
-                                  std::optional<uint64_t> seed = {},
-                                  const std::vector<std::string>& overrides = {});
+scenario::Scenario read_scenario_text(const std::string& text, const std::string& name,
+                                      const std::string& base_dir = ".",
+                                      std::optional<uint64_t> seed = {},
+                                      const std::vector<std::string>& overrides = {});
 
 // A calibration targets file; its scenario is read too (relative to the file).
-spec::CalibrationSpec read_calibration_file(const std::string& path);
+scenario::CalibrationSpec read_calibration_file(const std::string& path);
 
 }  // namespace claydem::io

@@ -17,12 +17,12 @@
 
 #include "claydem/io/keys.h"
 #include "claydem/io/nearest_name.h"
-#include "claydem/spec/scenario.h"
-#include "claydem/spec/summary_keys.h"
+#include "claydem/scenario/scenario.h"
+#include "claydem/scenario/summary_keys.h"
 
 namespace claydem::io::toml_read {
 
-using namespace claydem::spec;
+using namespace claydem::scenario;
 
 inline std::string fmt(double v) {
   std::ostringstream s;
@@ -409,12 +409,12 @@ inline const std::vector<std::string>& erdf_generation_keys() {
 // names; a calibration target (`number`) must lead to a number: not a text key, and into
 // an object or array by a dotted path.
 inline void check_summary_path(Section& s, std::string_view key, const std::string& path,
-                               const spec::Scenario& sc, bool number) {
+                               const scenario::Scenario& sc, bool number) {
   const std::string head = path.substr(0, path.find('.'));
-  const std::vector<spec::SummaryKey> keys = spec::summary_keys(sc);
+  const std::vector<scenario::SummaryKey> keys = scenario::summary_keys(sc);
   const auto it = std::find_if(keys.begin(), keys.end(),
-                               [&](const spec::SummaryKey& k) { return k.name == head; });
-  const std::string kind = sc.cap_cover.enabled ? (spec::base_rises(sc.cap_cover.movement)
+                               [&](const scenario::SummaryKey& k) { return k.name == head; });
+  const std::string kind = sc.cap_cover.enabled ? (scenario::base_rises(sc.cap_cover.movement)
                                                        ? "a cap cover over a rising base"
                                                        : "a cover over a settling base")
                                                 : "a stage run";
@@ -429,9 +429,9 @@ inline void check_summary_path(Section& s, std::string_view key, const std::stri
                "; its keys: claydem keys --summary " + sc.file);
   }
   if (!number) return;
-  if (it->value == spec::SummaryValue::kText)
+  if (it->value == scenario::SummaryValue::kText)
     s.fail(key, "'" + head + "' is text, not a number: a target must be a number");
-  if (it->value == spec::SummaryValue::kContainer && path == head)
+  if (it->value == scenario::SummaryValue::kContainer && path == head)
     s.fail(key, "'" + head +
                     "' is an object or an array: give a dotted path to a number in it (e.g. " +
                     "walls.1.force_N.1, energies_J.kinetic)");

@@ -22,7 +22,7 @@
 #include "claydem/run/run_types.h"
 #include "claydem/run/sanity.h"
 #include "claydem/run/stage_loop.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::lab::lab_test {
@@ -71,8 +71,8 @@ struct Cancelled {};
 
 // State shared by the tests of one run.
 struct Lab {
-  const spec::Scenario& sc;
-  const spec::LabSpec& L;
+  const scenario::Scenario& sc;
+  const scenario::LabSpec& L;
   const run::RunOptions& opt;
   io::OutputDir* dir = nullptr;  // outputs go to dir / prefix
   std::string prefix;
@@ -91,7 +91,7 @@ struct Lab {
   // at its next check (no point finishing a series whose result is an error).
   const std::atomic<bool>* cancel = nullptr;
 
-  Lab(const spec::Scenario& s, const run::RunOptions& o) : sc(s), L(s.lab), opt(o) {}
+  Lab(const scenario::Scenario& s, const run::RunOptions& o) : sc(s), L(s.lab), opt(o) {}
 
   std::string path(const std::string& name) const { return dir->path(prefix + name); }
 

@@ -288,10 +288,10 @@ json tension(Lab& lab, const step::Simulation& base, Table& out) {
   }
   const double band = lab.L.grip_band_diameters * lab.d_mean;
   if (y1 - y0 <= 3.0 * band)
-    throw spec::InputError(lab.sc.file +
-                           ": [lab] grip_band_diameters = " + io::human(lab.L.grip_band_diameters) +
-                           ": the two grips would cover more than 2/3 of the sample height; "
-                           "allowed: grips below a third of the height each");
+    throw scenario::InputError(
+        lab.sc.file + ": [lab] grip_band_diameters = " + io::human(lab.L.grip_band_diameters) +
+        ": the two grips would cover more than 2/3 of the sample height; "
+        "allowed: grips below a third of the height each");
   std::vector<int8_t> grip(p.size(), 0);  // by id: 1 top, -1 bottom
   for (size_t i = 0; i < p.size(); ++i) {
     if (p.y[i] > y1 - band) grip[p.id[i]] = 1;

@@ -1,6 +1,6 @@
 #include "claydem/lab/laboratory.h"
 #include "claydem/core/version.h"
-#include "claydem/spec/lab_test_kinds.h"
+#include "claydem/scenario/lab_test_kinds.h"
 
 #include <omp.h>
 
@@ -28,7 +28,7 @@
 #include "claydem/report/figures.h"
 #include "claydem/report/report_html.h"
 #include "claydem/run/build.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::lab {
 
@@ -37,7 +37,7 @@ using namespace lab_test;
 }  // namespace
 
 struct Laboratory::Impl {
-  spec::Scenario sc;
+  scenario::Scenario sc;
   run::RunOptions opt;
   Lab ctx;
   step::Simulation base;
@@ -45,14 +45,14 @@ struct Laboratory::Impl {
   double coordination = 0.0;
   double sigma_ref = 0.0, i_est = 0.0;
   std::string sigma_ref_is;
-  Impl(const spec::Scenario& s, const run::RunOptions& o) : sc(s), opt(o), ctx(sc, opt) {}
+  Impl(const scenario::Scenario& s, const run::RunOptions& o) : sc(s), opt(o), ctx(sc, opt) {}
 };
 
-Laboratory::Laboratory(const spec::Scenario& scenario, const run::RunOptions& options)
+Laboratory::Laboratory(const scenario::Scenario& scenario, const run::RunOptions& options)
     : impl_(std::make_unique<Impl>(scenario, options)) {
-  const spec::Scenario& sc = impl_->sc;
+  const scenario::Scenario& sc = impl_->sc;
   const run::RunOptions& opt = impl_->opt;
-  const spec::LabSpec& L = sc.lab;
+  const scenario::LabSpec& L = sc.lab;
   Lab& lab = impl_->ctx;
   step::Simulation& base = impl_->base;
   base = run::build_simulation(sc, opt.quiet);
@@ -198,16 +198,16 @@ json macro_parameters(const json& tests, const std::vector<BiaxialResult>& biax,
 
 // A test of a series: its kind and, for a biaxial test, its confining pressure.
 struct Job {
-  spec::LabTest kind;
+  scenario::LabTest kind;
   double pressure = 0.0;
 };
 
 // The series: one job per test (a biaxial test per confining pressure), in the order the
 // scenario names them.
-std::vector<Job> series_jobs(const spec::LabSpec& L) {
+std::vector<Job> series_jobs(const scenario::LabSpec& L) {
   std::vector<Job> jobs;
-  for (spec::LabTest kind : L.tests) {
-    if (spec::lab_test_kind(kind).per_pressure)
+  for (scenario::LabTest kind : L.tests) {
+    if (scenario::lab_test_kind(kind).per_pressure)
       for (double P : L.pressures_Pa) jobs.push_back({kind, P});
     else
       jobs.push_back({kind, 0.0});
@@ -219,19 +219,19 @@ std::vector<Job> series_jobs(const spec::LabSpec& L) {
 json run_job(const Job& job, Lab& lk, const step::Simulation& base,
              std::vector<BiaxialResult>& biax) {
   switch (job.kind) {
-    case spec::LabTest::kBiaxial:
+    case scenario::LabTest::kBiaxial:
       return biaxial(lk, base, job.pressure, biax);
-    case spec::LabTest::kUnconfined: {
+    case scenario::LabTest::kUnconfined: {
       Table curve({"step", "time_s", "axial_strain", "lateral_strain", "stress_kPa", "bonds_intact",
                    "broken_tensile", "broken_shear"});
       return unconfined(lk, base, curve);
     }
-    case spec::LabTest::kTension: {
+    case scenario::LabTest::kTension: {
       Table curve({"step", "time_s", "strain", "lateral_strain", "stress_kPa", "bonds_intact",
                    "broken_tensile", "broken_shear"});
       return tension(lk, base, curve);
     }
-    case spec::LabTest::kBrazilian:
+    case scenario::LabTest::kBrazilian:
       return brazilian(lk, base);
   }
   return json();
@@ -278,7 +278,7 @@ SeriesRun run_series(const std::vector<Job>& jobs, const step::Simulation& base,
     // Longest first, so that the last test to start is a short one (the kinds' duration
     // ranks: biaxial tests, the higher the pressure the later the peak, then unconfined,
     // Brazilian, tension).
-    auto rank = [&](const Job& j) { return spec::lab_test_kind(j.kind).duration_rank; };
+    auto rank = [&](const Job& j) { return scenario::lab_test_kind(j.kind).duration_rank; };
     std::vector<size_t> order(nj);
     for (size_t k = 0; k < nj; ++k) order[k] = k;
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
@@ -336,10 +336,10 @@ json merge_series(SeriesRun& r, Lab& lab, std::vector<BiaxialResult>& biax,
 
 }  // namespace
 
-json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
+json Laboratory::run_tests(const scenario::Scenario& laws, io::OutputDir& dir,
                            const std::string& prefix) const {
-  const spec::Scenario& sc = impl_->sc;
-  const spec::LabSpec& L = sc.lab;
+  const scenario::Scenario& sc = impl_->sc;
+  const scenario::LabSpec& L = sc.lab;
   Lab lab = impl_->ctx;  // a copy: stages and warnings of the preparation, then this run's
   lab.dir = &dir;
   lab.prefix = prefix;
@@ -400,7 +400,7 @@ json Laboratory::run_tests(const spec::Scenario& laws, io::OutputDir& dir,
   return summary;
 }
 
-run::RunReport run_lab(const spec::Scenario& sc, const run::RunOptions& opt) {
+run::RunReport run_lab(const scenario::Scenario& sc, const run::RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const auto t_start = Clock::now();
   const Laboratory lab(sc, opt);

@@ -1,7 +1,7 @@
 // claydem::lab laboratory -- the virtual laboratory: biaxial, unconfined compression,
 // direct tension and Brazilian tests of one ERDF sample, and their macro parameters.
 //
-// A scenario with a [lab] section (spec::LabSpec) and exactly one [[erdf]] sample runs:
+// A scenario with a [lab] section (scenario::LabSpec) and exactly one [[erdf]] sample runs:
 //   1. preparation: the ERDF sample in its box, four frictionless line walls of the
 //      platen material on the box sides, all servo-controlled to the ERDF stress until
 //      the unbalanced-force ratio is below 1e-3 ("stabilise"); bonds installed on every
@@ -42,7 +42,7 @@
 
 #include "claydem/io/output_dir.h"
 #include "claydem/run/run_types.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::lab {
@@ -51,7 +51,7 @@ namespace claydem::lab {
 // quasi-static regime of dense granular flow).
 inline constexpr double kQuasiStaticInertialNumber = 1e-3;
 
-run::RunReport run_lab(const spec::Scenario& sc, const run::RunOptions& opt);
+run::RunReport run_lab(const scenario::Scenario& sc, const run::RunOptions& opt);
 
 // The laboratory as a library: the sample generated and prepared once (construction:
 // ERDF, platens, stabilisation, bonds), then any number of test series on copies of it,
@@ -59,7 +59,7 @@ run::RunReport run_lab(const spec::Scenario& sc, const run::RunOptions& opt);
 // is the model's, not the packing's).
 class Laboratory {
  public:
-  Laboratory(const spec::Scenario& sc, const run::RunOptions& opt);
+  Laboratory(const scenario::Scenario& sc, const run::RunOptions& opt);
   ~Laboratory();
   Laboratory(const Laboratory&) = delete;
   Laboratory& operator=(const Laboratory&) = delete;
@@ -70,7 +70,7 @@ class Laboratory {
   // (the same scenario with other material / pair values: stiffness, friction,
   // adherences; same particles), writing each test's folder under dir/prefix. Returns the
   // summary (sample, loading, tests, macro keys at the top level, stages, warnings).
-  nlohmann::json run_tests(const spec::Scenario& laws, io::OutputDir& dir,
+  nlohmann::json run_tests(const scenario::Scenario& laws, io::OutputDir& dir,
                            const std::string& prefix) const;
 
  private:

@@ -12,8 +12,8 @@
 #include "claydem/io/table.h"
 #include "claydem/report/report_html.h"
 #include "claydem/run/run_checkpoint.h"
-#include "claydem/spec/base_movement.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/base_movement.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::report {
 
@@ -187,8 +187,8 @@ namespace {
 // weight, the paper's and the field's marks (or the centrifuge's limit).
 void draw_load_figure(const std::string& folder, const json& summary) {
   const io::Table t = io::read_csv(path_in(folder, "load_curve.csv"));
-  const spec::MovementNames names =
-      spec::movement_names(summary.value("movement", std::string("plate")));
+  const scenario::MovementNames names =
+      scenario::movement_names(summary.value("movement", std::string("plate")));
   const std::string mode = names.mode;
   const bool plate = mode == "plate" || mode == "heave";  // the base rises
   io::Plot plot;
@@ -270,8 +270,8 @@ void draw_load_figure(const std::string& folder, const json& summary) {
 // leakage.png: the barrier's equivalent conductivity during the movement (history.csv's rows
 // of the moving stage) and without the seal's ligament; false when there is none to draw.
 bool draw_leakage(const std::string& folder, const json& summary) {
-  const spec::MovementNames names =
-      spec::movement_names(summary.value("movement", std::string("plate")));
+  const scenario::MovementNames names =
+      scenario::movement_names(summary.value("movement", std::string("plate")));
   const double fc = num(summary, "first_crack_displacement_m");
   // the barrier's equivalent conductivity during the lift (history.csv's rows of the lift)
   const io::Table h = io::read_csv(path_in(folder, "history.csv"));
@@ -323,8 +323,8 @@ bool draw_leakage(const std::string& folder, const json& summary) {
 // barrier_flow.png: the crack network in the reference layer, coloured by the flow along each
 // segment; false when the folder has no crack_segments.csv.
 bool draw_barrier_flow(const std::string& folder, const json& summary) {
-  const spec::MovementNames names =
-      spec::movement_names(summary.value("movement", std::string("plate")));
+  const scenario::MovementNames names =
+      scenario::movement_names(summary.value("movement", std::string("plate")));
   // the crack network in the reference layer, coloured by the flow along each segment
   if (summary.contains("clay_layer_box_m") &&
       std::filesystem::exists(path_in(folder, "crack_segments.csv"))) {
@@ -429,7 +429,8 @@ std::string final_picture_title(const std::string& title, const step::Simulation
   if (!summary.contains("final_displacement_m") || !summary.contains("movement"))
     return title + "  (t = " + io::human(sim.time) + " s, " + bonds + ")";
   // a moving base: where it ended, and the load on it
-  const spec::MovementNames names = spec::movement_names(summary["movement"].get<std::string>());
+  const scenario::MovementNames names =
+      scenario::movement_names(summary["movement"].get<std::string>());
   char b[160];
   std::snprintf(b, sizeof b, ": %s %.1f cm, load %.1f kN/m2, %s", names.words,
                 100.0 * num(summary, "final_displacement_m"), num(summary, "final_load_kPa"),
@@ -440,12 +441,12 @@ std::string final_picture_title(const std::string& title, const step::Simulation
 std::vector<std::string> redraw(const std::string& folder) {
   const std::string sp = path_in(folder, "summary.json");
   std::ifstream in(sp);
-  if (!in) throw spec::InputError("cannot open " + sp + ": not a claydem results folder");
+  if (!in) throw scenario::InputError("cannot open " + sp + ": not a claydem results folder");
   json summary;
   try {
     summary = json::parse(in);
   } catch (const json::exception& e) {
-    throw spec::InputError(sp + ": not valid JSON: " + e.what());
+    throw scenario::InputError(sp + ": not valid JSON: " + e.what());
   }
   std::vector<std::string> drawn;
   try {
@@ -453,7 +454,7 @@ std::vector<std::string> redraw(const std::string& folder) {
     if (summary.contains("reference") && fs::exists(path_in(folder, "load_curve.csv")))
       drawn = draw_cap_cover_figures(folder, summary);
   } catch (const json::exception& e) {
-    throw spec::InputError(sp + ": not a summary claydem wrote (" + e.what() + ")");
+    throw scenario::InputError(sp + ": not a summary claydem wrote (" + e.what() + ")");
   }
   const std::string ck = path_in(folder, "checkpoint.bin");
   if (fs::exists(ck)) {

@@ -21,7 +21,7 @@ std::vector<std::string> draw_lab_figures(const std::string& folder, const nlohm
 std::vector<std::string> draw_cap_cover_figures(const std::string& folder,
                                                 const nlohmann::json& summary);
 // What summary.json of `folder` says it is: lab, cap cover, stage run. Throws
-// spec::InputError when `folder` has no readable summary.json, std::runtime_error naming
+// scenario::InputError when `folder` has no readable summary.json, std::runtime_error naming
 // the file when a CSV it needs is missing.
 std::vector<std::string> redraw(const std::string& folder);
 // final.png's title: `title`, then where a moving base ended and the load on it (from

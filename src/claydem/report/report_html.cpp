@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "claydem/io/output_dir.h"
-#include "claydem/spec/base_movement.h"
+#include "claydem/scenario/base_movement.h"
 
 namespace claydem::report {
 
@@ -143,7 +143,7 @@ std::vector<Table> cover_tables(const json& s) {
       t.rows.push_back({what, cm(s, key), fixed(q, 4),
                         std::isfinite(q) ? fixed(q / lim, 2) + " x the limit" : ""});
     };
-    for (const spec::MovementEvent& e : spec::kMovementEvents)
+    for (const scenario::MovementEvent& e : scenario::kMovementEvents)
       row(e.words, e.displacement_key, e.distortion_key);
     t.rows.push_back({"load on the settling base at the end", load(s, "final_load_kPa"),
                       "at rest " + fixed(num(s, "weight_load_kPa"), 1) + " kN/m2", ""});

@@ -8,19 +8,19 @@
 
 #include "claydem/io/output_dir.h"
 #include "claydem/run/run_part.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::report {
 
 class RunReportPart : public run::RunPart {
  public:
-  RunReportPart(const spec::Scenario& sc, const io::OutputDir& dir) : sc_(sc), dir_(dir) {}
+  RunReportPart(const scenario::Scenario& sc, const io::OutputDir& dir) : sc_(sc), dir_(dir) {}
   run::ObserverOrder order() const override { return run::ObserverOrder::kOutput; }
   std::string_view name() const override { return "report"; }
   void finish(const step::Simulation& sim, run::RunEnd& end) override;
 
  private:
-  const spec::Scenario& sc_;
+  const scenario::Scenario& sc_;
   const io::OutputDir& dir_;
 };
 

@@ -7,11 +7,11 @@
 #include <limits>
 #include <numbers>
 
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::run {
 
-void install_laws(const spec::Scenario& sc, step::Simulation& s) {
+void install_laws(const scenario::Scenario& sc, step::Simulation& s) {
   s.materials = sc.materials;
   s.default_laws();
   for (const auto& p : sc.pairs) {
@@ -31,7 +31,7 @@ void install_laws(const spec::Scenario& sc, step::Simulation& s) {
   }
 }
 
-step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
+step::Simulation build_simulation(const scenario::Scenario& sc, bool quiet) {
   step::Simulation s;
   install_laws(sc, s);
   for (const auto& d : sc.discs) {
@@ -66,8 +66,8 @@ step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
     try {
       r = generate::erdf(spec, mat, s.law(e.material, e.material));
     } catch (const generate::ErdfError& err) {
-      throw spec::InputError(e.where + ".porosity = " + std::to_string(spec.porosity) + ": " +
-                             err.what());
+      throw scenario::InputError(e.where + ".porosity = " + std::to_string(spec.porosity) + ": " +
+                                 err.what());
     }
     if (!quiet)
       std::fprintf(stderr,
@@ -101,7 +101,7 @@ step::Simulation build_simulation(const spec::Scenario& sc, bool quiet) {
   return s;
 }
 
-double scenario_timestep(const spec::Scenario& sc, const step::Simulation& sim) {
+double scenario_timestep(const scenario::Scenario& sc, const step::Simulation& sim) {
   return sc.timestep > 0.0 ? sc.timestep : sim.estimate_timestep(sc.timestep_safety);
 }
 

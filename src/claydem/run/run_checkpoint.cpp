@@ -42,7 +42,7 @@ void load_progress(core::ByteReader& r, Progress& p) {
   r.pod(b.last_scale);
 }
 
-void save_scenario(core::ByteWriter& w, const spec::Scenario& sc) {
+void save_scenario(core::ByteWriter& w, const scenario::Scenario& sc) {
   w.str(sc.source_text);
   w.str(sc.file);
   w.str(std::filesystem::absolute(sc.base_dir).string());  // resumable from any folder

@@ -15,7 +15,7 @@
 #include "claydem/core/bytes.h"
 #include "claydem/run/run_history.h"
 #include "claydem/run/sanity.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::run {
@@ -43,12 +43,12 @@ struct SavedScenario {
   std::optional<uint64_t> seed;
   std::vector<std::string> overrides;
 };
-void save_scenario(core::ByteWriter& w, const spec::Scenario& sc);
+void save_scenario(core::ByteWriter& w, const scenario::Scenario& sc);
 SavedScenario load_scenario(core::ByteReader& r, uint32_t version);
 
 // Parses a scenario again from what a checkpoint saved (io::read_scenario_text: lab/ knows
 // no file format, its callers hand it the reader).
-using ScenarioParser = std::function<spec::Scenario(const SavedScenario&)>;
+using ScenarioParser = std::function<scenario::Scenario(const SavedScenario&)>;
 
 // The model saved in a checkpoint (io::CheckpointError when the file is damaged).
 step::Simulation checkpoint_model(const std::string& checkpoint);

@@ -16,7 +16,7 @@
 #include "claydem/io/output_dir.h"
 #include "claydem/run/run_history.h"
 #include "claydem/run/stage_loop.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::run {
@@ -60,7 +60,7 @@ class RunPart : public StageObserver {
 
 // The parts of a run of `sc` writing into `dir`, made once per run (and again on a resume,
 // before their states are loaded).
-using RunPartMaker = std::function<std::vector<std::unique_ptr<RunPart>>(const spec::Scenario& sc,
-                                                                         const io::OutputDir& dir)>;
+using RunPartMaker = std::function<std::vector<std::unique_ptr<RunPart>>(
+    const scenario::Scenario& sc, const io::OutputDir& dir)>;
 
 }  // namespace claydem::run

@@ -67,7 +67,7 @@ nlohmann::json run_summary(const RunFacts& f, const nlohmann::json& stages) {
       {"state_hash", std::to_string(sim.state_hash())},
       {"files", {"history.csv", "events.csv", "particles_final.csv", "checkpoint.bin"}}};
   if (f.sc.cover.enabled) {  // the cover as generated: its layers bottom-up
-    const spec::CoverSpec& c = f.sc.cover;
+    const scenario::CoverSpec& c = f.sc.cover;
     nlohmann::json layers = nlohmann::json::array();
     for (const auto& l : c.layers)
       layers.push_back({{"name", l.name},
@@ -85,7 +85,8 @@ nlohmann::json run_summary(const RunFacts& f, const nlohmann::json& stages) {
                         {"speed_m_per_s", c.speed},
                         {"surcharge_kPa", 1e-3 * c.surcharge_Pa},
                         {"layers", layers}};
-    if (c.movement == spec::BaseMovement::kTrough || c.movement == spec::BaseMovement::kHeave) {
+    if (c.movement == scenario::BaseMovement::kTrough ||
+        c.movement == scenario::BaseMovement::kHeave) {
       summary["cover"]["profile"] = c.profile;
       summary["cover"]["segments"] = c.segments;
     }

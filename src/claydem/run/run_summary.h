@@ -9,13 +9,13 @@
 #include <string>
 
 #include "claydem/run/run_history.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::run {
 
 struct RunFacts {
-  const spec::Scenario& sc;
+  const scenario::Scenario& sc;
   const step::Simulation& sim;
   double wall_seconds;
   int64_t steps;             // stage steps of the whole run

@@ -102,8 +102,8 @@ StageRecord StageLoop::go(int64_t step0, double t0, double wall_before, bool res
   return rec;
 }
 
-int64_t begin_stage(const spec::Scenario& sc, const spec::StageSpec& st, step::Simulation& sim,
-                    double* bond_energy) {
+int64_t begin_stage(const scenario::Scenario& sc, const scenario::StageSpec& st,
+                    step::Simulation& sim, double* bond_energy) {
   sim.settings.local_damping = st.local_damping;
   for (const auto& wc : st.walls) {
     core::Wall& w = sim.walls[wc.wall];
@@ -130,7 +130,7 @@ int64_t begin_stage(const spec::Scenario& sc, const spec::StageSpec& st, step::S
   return bonds;
 }
 
-StopReason stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n,
+StopReason stage_stop(const scenario::StageSpec& st, const step::Simulation& sim, int64_t n,
                       double t0) {
   if (n % st.check_every == 0 && st.stop_unbalanced_ratio > 0.0 && n >= st.min_steps) {
     const double ratio = sim.unbalanced_ratio();
@@ -141,7 +141,7 @@ StopReason stage_stop(const spec::StageSpec& st, const step::Simulation& sim, in
   return {};
 }
 
-StopRule stage_stop_rule(const spec::StageSpec& st, double t0) {
+StopRule stage_stop_rule(const scenario::StageSpec& st, double t0) {
   return [&st, t0](const step::Simulation& sim, int64_t n) { return stage_stop(st, sim, n, t0); };
 }
 

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 #include "claydem/step/simulation.h"
 
 namespace claydem::run {
@@ -162,11 +162,12 @@ class StageLoop {
 // A scenario's [[stage]]: its start actions (local damping, wall controls, the timestep
 // from the scenario, bonds; returns the bonds installed; `bond_energy`, when given, gets
 // the strain energy of the bonds installed across a gap) ...
-int64_t begin_stage(const spec::Scenario& sc, const spec::StageSpec& st, step::Simulation& sim,
-                    double* bond_energy = nullptr);
+int64_t begin_stage(const scenario::Scenario& sc, const scenario::StageSpec& st,
+                    step::Simulation& sim, double* bond_energy = nullptr);
 // ... and its stop criteria as a StopRule: the unbalanced ratio (checked every check_every
 // steps after min_steps), max_steps, max_time (from t0, the stage's start).
-StopReason stage_stop(const spec::StageSpec& st, const step::Simulation& sim, int64_t n, double t0);
-StopRule stage_stop_rule(const spec::StageSpec& st, double t0);
+StopReason stage_stop(const scenario::StageSpec& st, const step::Simulation& sim, int64_t n,
+                      double t0);
+StopRule stage_stop_rule(const scenario::StageSpec& st, double t0);
 
 }  // namespace claydem::run

@@ -80,7 +80,7 @@ std::string signal_name(int sig) {
 
 // What a checkpoint holds besides the model.
 struct Saved {
-  spec::Scenario scenario;
+  scenario::Scenario scenario;
   std::string target;
   Progress progress;
   std::string stages_json, history;
@@ -91,7 +91,7 @@ struct Saved {
 
 class StageRun {
  public:
-  StageRun(const spec::Scenario& sc, const RunOptions& opt, RunPartMaker make_parts)
+  StageRun(const scenario::Scenario& sc, const RunOptions& opt, RunPartMaker make_parts)
       : sc_(sc), opt_(opt), make_parts_(std::move(make_parts)), control_(*this) {}
 
   RunReport fresh() {
@@ -231,7 +231,7 @@ class StageRun {
   }
 
   // The start actions of a stage (controls, timestep, bonds).
-  void start_stage(const spec::StageSpec& st) {
+  void start_stage(const scenario::StageSpec& st) {
     double installed = 0.0;
     pr_.bonds = begin_stage(sc_, st, sim_, &installed);
     hist_->bonds_installed(installed);
@@ -241,7 +241,7 @@ class StageRun {
     pr_.in_stage = true;
   }
 
-  void run_stage(const spec::StageSpec& st) {
+  void run_stage(const scenario::StageSpec& st) {
     const double stable_dt = sim_.estimate_timestep(1.0);
     const bool fresh = !pr_.in_stage;
     if (fresh) start_stage(st);
@@ -281,7 +281,7 @@ class StageRun {
     part_step0_ = sim_.step_count;
     try {
       for (; pr_.stage < sc_.stages.size(); ++pr_.stage) {
-        const spec::StageSpec& st = sc_.stages[pr_.stage];
+        const scenario::StageSpec& st = sc_.stages[pr_.stage];
         run_stage(st);
         if (pr_.stage + 1 < sc_.stages.size()) {
           ++pr_.stage;  // the checkpoint at a stage's end resumes at the next one
@@ -345,7 +345,7 @@ class StageRun {
   }
 
   SignalGuard signals_;  // first: catches signals from the start of the build
-  const spec::Scenario& sc_;
+  const scenario::Scenario& sc_;
   RunOptions opt_;
   RunPartMaker make_parts_;
   Control control_;
@@ -365,7 +365,8 @@ class StageRun {
 
 }  // namespace
 
-RunReport run_stages(const spec::Scenario& sc, const RunOptions& opt, const RunPartMaker& parts) {
+RunReport run_stages(const scenario::Scenario& sc, const RunOptions& opt,
+                     const RunPartMaker& parts) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   StageRun run(sc, opt, parts);
   return run.fresh();

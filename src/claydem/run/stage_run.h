@@ -27,13 +27,13 @@
 #include "claydem/run/run_checkpoint.h"
 #include "claydem/run/run_part.h"
 #include "claydem/run/run_types.h"
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
 namespace claydem::run {
 
 // `parts`: the run's analyses and outputs beyond the generic ones (field/scenario_run.h's
 // scenario_parts for a scenario's own).
-RunReport run_stages(const spec::Scenario& sc, const RunOptions& opt,
+RunReport run_stages(const scenario::Scenario& sc, const RunOptions& opt,
                      const RunPartMaker& parts = {});
 // Continues the run saved in `checkpoint` (refused with io::CheckpointError when the file
 // is damaged or of another version), its scenario parsed again by `parse`. The partial

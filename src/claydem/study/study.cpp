@@ -43,7 +43,7 @@ std::string safe_part(const std::string& s) {
 }
 
 // label-value of each axis, then the seed: readable, and unique (values hold no '_')
-std::string run_name(const spec::StudySpec& st, size_t k) {
+std::string run_name(const scenario::StudySpec& st, size_t k) {
   const std::vector<size_t> idx = st.point(k / st.seeds.size());
   std::string name;
   for (size_t a = 0; a < st.axes.size(); ++a)
@@ -68,7 +68,7 @@ struct Share {
 };
 
 // This rank's runs (run k to rank k mod size), side by side on its threads.
-Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptions& opt) {
+Share run_share(const scenario::StudySpec& st, const fs::path& out, const StudyOptions& opt) {
   const calibrate::Ranks& rk = calibrate::ranks();
   std::vector<size_t> mine;
   for (size_t k = 0; k < st.runs(); ++k)
@@ -101,7 +101,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
         r.status = "reused";
         r.wall_s = summary.value("wall_time_s", kNaN);
       } else {
-        const spec::Scenario sc = io::read_scenario_file(st.scenario, r.seed, ov);
+        const scenario::Scenario sc = io::read_scenario_file(st.scenario, r.seed, ov);
         run::RunOptions ro;
         ro.out_dir = dir.string();
         ro.quiet = true;  // (the runs' progress lines would interleave)
@@ -117,7 +117,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
     } catch (const run::RunError& e) {
       r.status = "failed";
       r.error = e.what();
-    } catch (const spec::InputError& e) {
+    } catch (const scenario::InputError& e) {
       // every grid point's scenario was read before the runs: what it refuses now is its
       // generation (an ERDF porosity a thin layer cannot reach), this run's alone
       r.status = "failed";
@@ -155,7 +155,7 @@ Share run_share(const spec::StudySpec& st, const fs::path& out, const StudyOptio
 
 }  // namespace
 
-StudyReport run_study(const spec::StudySpec& st, const StudyOptions& opt) {
+StudyReport run_study(const scenario::StudySpec& st, const StudyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const fs::path out = opt.out_dir;

@@ -1,5 +1,5 @@
 // claydem::study::run_study -- a design study (claydem study FILE, docs/study.md): the
-// stage scenario of a spec::StudySpec run once per grid point and seed, each run
+// stage scenario of a scenario::StudySpec run once per grid point and seed, each run
 // independent, into OUT/runs/<name>/ (name: each axis' label and value, then the seed, e.g.
 // max_steps-300_an_N_per_m-50000.0_seed-2), then the study's files in OUT
 // (study/study_outputs.h) and summary.json, written last.
@@ -20,7 +20,7 @@
 #include <cstddef>
 #include <string>
 
-#include "claydem/spec/study.h"
+#include "claydem/scenario/study.h"
 
 namespace claydem::study {
 
@@ -37,6 +37,6 @@ struct StudyReport {
 };
 
 // Every rank calls it (the same report on each).
-StudyReport run_study(const spec::StudySpec& st, const StudyOptions& opt);
+StudyReport run_study(const scenario::StudySpec& st, const StudyOptions& opt);
 
 }  // namespace claydem::study

@@ -36,7 +36,7 @@ std::string safe(const std::string& s) {
   return o;
 }
 
-size_t point_index(const spec::StudySpec& st, const std::vector<size_t>& idx) {
+size_t point_index(const scenario::StudySpec& st, const std::vector<size_t>& idx) {
   size_t p = 0;
   for (size_t a = 0; a < st.axes.size(); ++a) p = p * st.axes[a].values.size() + idx[a];
   return p;
@@ -82,7 +82,7 @@ RunResult run_result_from_json(const nlohmann::json& j) {
   return r;
 }
 
-std::vector<std::vector<Stat>> point_stats(const spec::StudySpec& st,
+std::vector<std::vector<Stat>> point_stats(const scenario::StudySpec& st,
                                            const std::vector<RunResult>& all) {
   const size_t ns = st.seeds.size(), no = st.outputs.size();
   std::vector<std::vector<Stat>> stats(st.points(), std::vector<Stat>(no));
@@ -108,7 +108,7 @@ std::vector<std::vector<Stat>> point_stats(const spec::StudySpec& st,
   return stats;
 }
 
-void write_study_csv(const spec::StudySpec& st, const std::vector<RunResult>& all,
+void write_study_csv(const scenario::StudySpec& st, const std::vector<RunResult>& all,
                      const std::string& path) {
   std::ostringstream o;
   for (const auto& a : st.axes) o << csv_field(a.key) << ",";
@@ -125,7 +125,7 @@ void write_study_csv(const spec::StudySpec& st, const std::vector<RunResult>& al
   io::write_file_atomic(path, o.str());
 }
 
-void write_mean_csv(const spec::StudySpec& st, const std::vector<std::vector<Stat>>& stats,
+void write_mean_csv(const scenario::StudySpec& st, const std::vector<std::vector<Stat>>& stats,
                     const std::string& path) {
   std::ostringstream o;
   for (const auto& a : st.axes) o << csv_field(a.key) << ",";
@@ -142,7 +142,7 @@ void write_mean_csv(const spec::StudySpec& st, const std::vector<std::vector<Sta
   io::write_file_atomic(path, o.str());
 }
 
-std::string report_text(const spec::StudySpec& st, const std::vector<RunResult>& all,
+std::string report_text(const scenario::StudySpec& st, const std::vector<RunResult>& all,
                         const std::vector<std::vector<Stat>>& stats) {
   size_t ran = 0, reused = 0, failed = 0;
   for (const auto& r : all) {
@@ -181,7 +181,7 @@ std::string report_text(const spec::StudySpec& st, const std::vector<RunResult>&
   return o.str();
 }
 
-std::vector<std::string> draw_charts(const spec::StudySpec& st,
+std::vector<std::string> draw_charts(const scenario::StudySpec& st,
                                      const std::vector<std::vector<Stat>>& stats,
                                      const std::string& dir) {
   static const double kColour[][3] = {{0.1, 0.3, 0.8}, {0.85, 0.35, 0.1}, {0.1, 0.6, 0.2},

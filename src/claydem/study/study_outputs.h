@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "claydem/spec/study.h"
+#include "claydem/scenario/study.h"
 
 namespace claydem::study {
 
@@ -41,17 +41,17 @@ struct Stat {
   size_t n = 0;
 };
 // [grid point][output]: over the seeds of that point (`all` indexed by run index)
-std::vector<std::vector<Stat>> point_stats(const spec::StudySpec& st,
+std::vector<std::vector<Stat>> point_stats(const scenario::StudySpec& st,
                                            const std::vector<RunResult>& all);
 
-void write_study_csv(const spec::StudySpec& st, const std::vector<RunResult>& all,
+void write_study_csv(const scenario::StudySpec& st, const std::vector<RunResult>& all,
                      const std::string& path);
-void write_mean_csv(const spec::StudySpec& st, const std::vector<std::vector<Stat>>& stats,
+void write_mean_csv(const scenario::StudySpec& st, const std::vector<std::vector<Stat>>& stats,
                     const std::string& path);
-std::string report_text(const spec::StudySpec& st, const std::vector<RunResult>& all,
+std::string report_text(const scenario::StudySpec& st, const std::vector<RunResult>& all,
                         const std::vector<std::vector<Stat>>& stats);
 // The charts' file names (relative to `dir`).
-std::vector<std::string> draw_charts(const spec::StudySpec& st,
+std::vector<std::string> draw_charts(const scenario::StudySpec& st,
                                      const std::vector<std::vector<Stat>>& stats,
                                      const std::string& dir);
 

@@ -1,4 +1,4 @@
-// claydem::spec::StudySpec -- a design study (claydem study FILE, docs/study.md): one stage
+// claydem::scenario::StudySpec -- a design study (claydem study FILE, docs/study.md): one stage
 // scenario run over the grid of its axes (the product of their values) and over seeds.
 // Plain data, every value checked by io::read_study_file: one to three axes, each a --set
 // address of the scenario with distinct numbers; distinct seeds; outputs named once; every
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace claydem::spec {
+namespace claydem::scenario {
 
 struct StudyAxisSpec {
   std::string key;                // a --set address of the scenario: stage.lift.max_steps
@@ -59,4 +59,4 @@ struct StudySpec {
   }
 };
 
-}  // namespace claydem::spec
+}  // namespace claydem::scenario

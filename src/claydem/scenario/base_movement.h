@@ -1,12 +1,12 @@
-// claydem::spec base movement names -- the words and history.csv / load_curve.csv columns
+// claydem::scenario base movement names -- the words and history.csv / load_curve.csv columns
 // of the movement of a cover's base: the plate's lift (the bursting test's upthrust), or
 // the settlement, positive downwards, of a trapdoor or a trough's centre.
 #pragma once
 #include <string>
 
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
-namespace claydem::spec {
+namespace claydem::scenario {
 
 struct MovementNames {
   const char* mode;         // summary.json "movement"
@@ -57,4 +57,4 @@ inline MovementNames movement_names(const std::string& mode) {
                                            : BaseMovement::kPlate);
 }
 
-}  // namespace claydem::spec
+}  // namespace claydem::scenario

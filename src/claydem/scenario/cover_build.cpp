@@ -1,4 +1,4 @@
-#include "claydem/spec/cover_build.h"
+#include "claydem/scenario/cover_build.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-namespace claydem::spec {
+namespace claydem::scenario {
 
 double trough_shape(const std::string& profile, double w, double x, double ramp) {
   if (std::abs(x) > 0.5 * w) return 0.0;
@@ -183,4 +183,4 @@ void build_cover(Scenario& sc) {
   set_analysis(sc, moving);
 }
 
-}  // namespace claydem::spec
+}  // namespace claydem::scenario

@@ -6,27 +6,27 @@
 #include <set>
 
 #include "claydem/io/scenario_reader.h"
-#include "claydem/spec/lab_test_kinds.h"
+#include "claydem/scenario/lab_test_kinds.h"
 
 namespace claydem {
 namespace {
 
 TEST(LabTestKinds, EveryKindReadsByItsName) {
-  std::set<spec::LabTest> seen;
-  for (const spec::LabTestKind& k : spec::kLabTestKinds) {
-    ASSERT_EQ(spec::find_lab_test(k.name), &k);
-    EXPECT_EQ(&spec::lab_test_kind(k.test), &k);
+  std::set<scenario::LabTest> seen;
+  for (const scenario::LabTestKind& k : scenario::kLabTestKinds) {
+    ASSERT_EQ(scenario::find_lab_test(k.name), &k);
+    EXPECT_EQ(&scenario::lab_test_kind(k.test), &k);
     seen.insert(k.test);
   }
   EXPECT_EQ(seen.size(), 4u);
-  EXPECT_EQ(spec::find_lab_test("shear"), nullptr);
+  EXPECT_EQ(scenario::find_lab_test("shear"), nullptr);
   // only the biaxial test runs once per confining pressure
-  for (const spec::LabTestKind& k : spec::kLabTestKinds)
-    EXPECT_EQ(k.per_pressure, k.test == spec::LabTest::kBiaxial) << k.name;
+  for (const scenario::LabTestKind& k : scenario::kLabTestKinds)
+    EXPECT_EQ(k.per_pressure, k.test == scenario::LabTest::kBiaxial) << k.name;
 }
 
 TEST(LabTestKinds, FiguresAreWhatTheKindsMeasure) {
-  const auto f = spec::lab_figures();
+  const auto f = scenario::lab_figures();
   const std::set<std::string_view> got(f.begin(), f.end());
   const std::set<std::string_view> want = {"young_modulus_MPa",
                                            "poisson_ratio",
@@ -41,11 +41,11 @@ TEST(LabTestKinds, FiguresAreWhatTheKindsMeasure) {
 
 TEST(LabTestKinds, DurationRanksOrderTheSeries) {
   std::set<int> ranks;
-  for (const spec::LabTestKind& k : spec::kLabTestKinds) ranks.insert(k.duration_rank);
+  for (const scenario::LabTestKind& k : scenario::kLabTestKinds) ranks.insert(k.duration_rank);
   EXPECT_EQ(ranks.size(), 4u);  // a strict order
-  EXPECT_EQ(spec::lab_test_kind(spec::LabTest::kBiaxial).duration_rank, 0);
-  EXPECT_LT(spec::lab_test_kind(spec::LabTest::kBrazilian).duration_rank,
-            spec::lab_test_kind(spec::LabTest::kTension).duration_rank);
+  EXPECT_EQ(scenario::lab_test_kind(scenario::LabTest::kBiaxial).duration_rank, 0);
+  EXPECT_LT(scenario::lab_test_kind(scenario::LabTest::kBrazilian).duration_rank,
+            scenario::lab_test_kind(scenario::LabTest::kTension).duration_rank);
 }
 
 }  // namespace

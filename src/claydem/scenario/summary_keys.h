@@ -1,4 +1,4 @@
-// claydem::spec summary keys -- the top-level keys of the summary.json a stage scenario's
+// claydem::scenario summary keys -- the top-level keys of the summary.json a stage scenario's
 // run writes (lab/run_summary, and for a cap cover lab/cap_cover and lab/barrier_outputs),
 // so that a study's outputs and a back-analysis' targets, which name one of them (the first
 // part of a dotted path), are checked before any run. `claydem keys --summary SCENARIO`
@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
-namespace claydem::spec {
+namespace claydem::scenario {
 
 enum class SummaryValue : char {
   kNumber,     // a number (or null where the run had none: no crack, say)
@@ -26,4 +26,4 @@ std::vector<SummaryKey> summary_keys(const Scenario& sc);
 // The names alone.
 std::vector<std::string> summary_key_names(const Scenario& sc);
 
-}  // namespace claydem::spec
+}  // namespace claydem::scenario

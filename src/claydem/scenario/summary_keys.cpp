@@ -1,8 +1,8 @@
-#include "claydem/spec/summary_keys.h"
+#include "claydem/scenario/summary_keys.h"
 
 #include <set>
 
-namespace claydem::spec {
+namespace claydem::scenario {
 
 namespace {
 std::vector<std::string> names_of(const Scenario& sc) {
@@ -103,4 +103,4 @@ std::vector<SummaryKey> summary_keys(const Scenario& sc) {
   return out;
 }
 
-}  // namespace claydem::spec
+}  // namespace claydem::scenario

@@ -1,4 +1,4 @@
-// claydem::spec cover build -- a cover described by its layers over a moving base
+// claydem::scenario cover build -- a cover described by its layers over a moving base
 // (CoverSpec, docs/cover.md) expanded into a scenario's ballast, walls, stages and
 // [cap_cover] geometry, from C++ or Python as from a [cover] section (io/cover_reader reads
 // the section, then calls this).
@@ -13,9 +13,9 @@
 #pragma once
 #include <string>
 
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
-namespace claydem::spec {
+namespace claydem::scenario {
 
 void build_cover(Scenario& sc);
 
@@ -24,4 +24,4 @@ void build_cover(Scenario& sc);
 // "plateau": 1 over |x| <= w/2 - ramp, a half cosine down to 0 over the `ramp` at each edge.
 double trough_shape(const std::string& profile, double w, double x, double ramp = 0.0);
 
-}  // namespace claydem::spec
+}  // namespace claydem::scenario

@@ -1,4 +1,4 @@
-// claydem::spec -- the scenario a run works on, as plain data (no parsing here).
+// claydem::scenario -- the scenario a run works on, as plain data (no parsing here).
 //
 // io/ reads TOML files into these types (io/scenario_reader.h) and writes results out of
 // them; lab/, calibrate/ and the Python module run them. Every value is already checked
@@ -15,9 +15,9 @@
 #include "claydem/core/material.h"
 #include "claydem/core/walls.h"
 #include "claydem/generate/erdf.h"
-#include "claydem/spec/input_error.h"
+#include "claydem/scenario/input_error.h"
 
-namespace claydem::spec {
+namespace claydem::scenario {
 
 struct PairSpec {
   int32_t a = 0, b = 0;
@@ -244,4 +244,4 @@ struct CalibrationSpec {
   std::vector<std::string> sets;  // --set KEY=VALUE of every run, before the free values
 };
 
-}  // namespace claydem::spec
+}  // namespace claydem::scenario

@@ -1,4 +1,4 @@
-// claydem::spec lab test kinds -- the virtual laboratory's tests as they describe
+// claydem::scenario lab test kinds -- the virtual laboratory's tests as they describe
 // themselves (lab/laboratory.h runs them): each one's name in [lab] tests, the macro
 // figures it measures (what a calibration may target), whether it runs once per confining
 // pressure, and its place in the longest-first order of a series run side by side. The
@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
-#include "claydem/spec/scenario.h"
+#include "claydem/scenario/scenario.h"
 
-namespace claydem::spec {
+namespace claydem::scenario {
 
 struct LabTestKind {
   LabTest test;
@@ -59,4 +59,4 @@ inline std::vector<std::string_view> lab_figures() {
   return f;
 }
 
-}  // namespace claydem::spec
+}  // namespace claydem::scenario
