@@ -224,7 +224,6 @@ void bind_scenario(py::module_& m) {
           [](const scenario::Scenario& s) -> py::object {
             // the [cover] as generated: its layers bottom-up (None without a [cover])
             if (!s.cover.enabled) return py::none();
-            const char* modes[] = {"plate", "trapdoor", "trough", "heave"};
             py::list layers;
             for (const auto& l : s.cover.layers) {
               py::dict d;
@@ -238,7 +237,7 @@ void bind_scenario(py::module_& m) {
               layers.append(d);
             }
             py::dict c;
-            c["mode"] = modes[static_cast<int>(s.cover.movement)];
+            c["mode"] = scenario::movement_names(s.cover.movement).mode;
             c["width_m"] = s.cover.width;
             c["movement_width_m"] = s.cover.movement_width;
             c["movement_m"] = s.cover.movement_end;

@@ -62,18 +62,10 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
   CoverSpec& c = sc.cover;
   c.enabled = true;
   c.width = s.number("width_m");
-  const std::string mode = s.string("mode", "plate");
-  if (mode == "plate")
-    c.movement = BaseMovement::kPlate;
-  else if (mode == "trapdoor")
-    c.movement = BaseMovement::kTrapdoor;
-  else if (mode == "trough")
-    c.movement = BaseMovement::kTrough;
-  else if (mode == "heave")
-    c.movement = BaseMovement::kHeave;
-  else
-    s.fail("mode", "allowed values: \"plate\", \"trapdoor\", \"trough\", \"heave\"");
-  const bool profiled = c.movement == BaseMovement::kTrough || c.movement == BaseMovement::kHeave;
+  const MovementMode* mode = find_movement_mode(s.string("mode", "plate"));
+  if (!mode) s.fail("mode", "allowed values: " + movement_mode_list());
+  c.movement = mode->movement;
+  const bool profiled = mode->profiled;
   c.where = s.file() + ":" + std::to_string(s.table_line());
   c.base_material = material_index(sc, s, "base_material", s.string("base_material"));
   c.side_material = s.has("side_material")

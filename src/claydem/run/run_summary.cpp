@@ -85,8 +85,7 @@ nlohmann::json run_summary(const RunFacts& f, const nlohmann::json& stages) {
                         {"speed_m_per_s", c.speed},
                         {"surcharge_kPa", 1e-3 * c.surcharge_Pa},
                         {"layers", layers}};
-    if (c.movement == scenario::BaseMovement::kTrough ||
-        c.movement == scenario::BaseMovement::kHeave) {
+    if (scenario::movement_mode(c.movement).profiled) {
       summary["cover"]["profile"] = c.profile;
       summary["cover"]["segments"] = c.segments;
     }

@@ -73,7 +73,7 @@ void add_ballast(Scenario& sc) {
 // returns the moving walls with their speed factors (vertical).
 std::vector<std::pair<int32_t, double>> add_walls(Scenario& sc) {
   const CoverSpec& c = sc.cover;
-  const bool profiled = c.movement == BaseMovement::kTrough || c.movement == BaseMovement::kHeave;
+  const bool profiled = movement_mode(c.movement).profiled;
   const int32_t base = c.base_material, side = c.side_material;
   const double skirt = c.skirt;
   const double W = 0.5 * c.width, w = 0.5 * c.movement_width;
@@ -81,7 +81,7 @@ std::vector<std::pair<int32_t, double>> add_walls(Scenario& sc) {
   walls.push_back(core::segment_wall("ground_left", {-W, 0.0}, {-w, 0.0}, base));
   std::vector<std::pair<int32_t, double>> moving;  // wall, speed factor (vertical)
   if (profiled) {
-    const double up = c.movement == BaseMovement::kHeave ? 1.0 : -1.0;
+    const double up = movement_mode(c.movement).rises ? 1.0 : -1.0;
     const double h = c.movement_width / static_cast<double>(c.segments);
     for (int64_t k = 0; k < c.segments; ++k) {
       char name[32];
@@ -148,7 +148,7 @@ void add_stages(Scenario& sc, const std::vector<std::pair<int32_t, double>>& mov
 // The analysis' geometry ([cap_cover]), and a title when the scenario has none.
 void set_analysis(Scenario& sc, const std::vector<std::pair<int32_t, double>>& moving) {
   const CoverSpec& c = sc.cover;
-  const bool profiled = c.movement == BaseMovement::kTrough || c.movement == BaseMovement::kHeave;
+  const bool profiled = movement_mode(c.movement).profiled;
   const int32_t barrier = c.barrier;
   auto& a = sc.cap_cover;
   a.movement = c.movement;
@@ -161,10 +161,8 @@ void set_analysis(Scenario& sc, const std::vector<std::pair<int32_t, double>>& m
     for (const auto& [wall, factor] : moving) a.moving_walls.push_back(wall);
   if (sc.title.empty()) {
     std::string t = "cover, ";
-    t += c.movement == BaseMovement::kPlate      ? "plate lifted "
-         : c.movement == BaseMovement::kTrapdoor ? "trapdoor lowered "
-         : c.movement == BaseMovement::kHeave    ? c.profile + " heave rising "
-                                                 : c.profile + " trough settling ";
+    const MovementMode& mode = movement_mode(c.movement);
+    t += (mode.profiled ? c.profile + " " : std::string()) + mode.title + " ";
     t += three_digits(c.movement_end) + " m over " + three_digits(c.movement_width) + " m (" +
          three_digits(c.width) + " m profile): ";
     for (size_t k = 0; k < c.layers.size(); ++k)

@@ -15,6 +15,7 @@
 #include "claydem/core/material.h"
 #include "claydem/core/walls.h"
 #include "claydem/generate/erdf.h"
+#include "claydem/scenario/base_movement.h"
 #include "claydem/scenario/input_error.h"
 
 namespace claydem::scenario {
@@ -86,15 +87,6 @@ struct StageSpec {
 };
 
 // The cap-cover bursting test's analysis ([cap_cover] section).
-// How the base under a cover moves: the plate of the bursting test rises (upthrust); a
-// trapdoor (a central segment) or a settlement trough (many short segments following a
-// profile) goes down, as waste settles; a heave is a trough upside down (the segments rise
-// along the profile: an upthrust without the plate's square corners).
-enum class BaseMovement : uint8_t { kPlate, kTrapdoor, kTrough, kHeave };
-// The base rises (plate, heave) rather than settles.
-inline bool base_rises(BaseMovement m) {
-  return m == BaseMovement::kPlate || m == BaseMovement::kHeave;
-}
 
 // A measured or published load-displacement curve (io/reference_curve reads it).
 struct ReferenceCurve {
