@@ -459,6 +459,110 @@ inline void step_cluster_list(const ClusterStep& s, const int32_t* list, size_t 
     step_clusters(s, list + q, static_cast<int>(std::min<size_t>(kClusterBatch, n - q)));
 }
 
+// The forces of particles [lo, hi) (one block): each particle's sum over its contacts as i,
+// then as j, then its wall contacts, in that order (the same sums in the same order for any
+// thread count). The three lists of the block's particles are contiguous, so each is one flat
+// loop that adds into the particle's entry: no loop per particle, whose trip counts of 0-5
+// mispredicted a branch or more per particle. With AVX2, gather_block_avx2 does the same
+// with one vector per particle's sum.
+[[gnu::always_inline]] inline void gather_block(
+    int64_t lo, int64_t hi, [[maybe_unused]] bool vector_gather, const int32_t* __restrict cstart,
+    const int32_t* __restrict jstart, const int32_t* __restrict jlist, const int32_t* __restrict ci,
+    const int32_t* __restrict cj, const contact::PairForce* __restrict cforce,
+    const int32_t* __restrict wstart, const int32_t* __restrict wp, const double* __restrict wfx,
+    const double* __restrict wfy, const double* __restrict wtq, double* __restrict pfx,
+    double* __restrict pfy, double* __restrict ptq) {
+#if CLAYDEM_GATHER_AVX2
+  // (where the block has at least two entries per particle: on sparse blocks, a loose
+  // deposition's, zeroing and copying out the accumulators costs more than it saves)
+  const int64_t entries = (cstart[hi] - cstart[lo]) + (jstart[hi] - jstart[lo]);
+  if (vector_gather && entries >= 2 * (hi - lo)) {
+    gather_block_avx2(lo, hi, cstart, jstart, jlist, ci, cj, cforce, wstart, wp, wfx, wfy, wtq, pfx,
+                      pfy, ptq);
+    return;
+  }
+#endif
+  for (int64_t i = lo; i < hi; ++i) {
+    pfx[i] = 0.0;
+    pfy[i] = 0.0;
+    ptq[i] = 0.0;
+  }
+  for (int32_t k = cstart[lo], ke_ = cstart[hi]; k < ke_; ++k) {
+    const int32_t i = ci[k];
+    pfx[i] += cforce[k].fx;
+    pfy[i] += cforce[k].fy;
+    ptq[i] += cforce[k].ti;
+  }
+  for (int32_t s = jstart[lo], se = jstart[hi]; s < se; ++s) {
+    const int32_t k = jlist[s], j = cj[k];
+    const contact::PairForce& f = cforce[k];
+    pfx[j] -= f.fx;
+    pfy[j] -= f.fy;
+    ptq[j] += f.tj;
+  }
+  for (int32_t k = wstart[lo], we = wstart[hi]; k < we; ++k) {
+    const int32_t i = wp[k];
+    pfx[i] += wfx[k];
+    pfy[i] += wfy[k];
+    ptq[i] += wtq[k];
+  }
+}
+
+// A block's totals from leapfrog_block's per-particle terms dmp, kin, dsq (indexed from lo):
+// the damping work and kinetic energy summed in particle order, skipping cluster members (the
+// same sums, in the same order, as one loop that skipped them), and the largest squared
+// displacement (0 for a member).
+[[gnu::always_inline]] inline void sum_block_terms(int64_t lo, int64_t hi,
+                                                   const int32_t* __restrict pbody,
+                                                   const double* __restrict dmp,
+                                                   const double* __restrict kin,
+                                                   const double* __restrict dsq, double& damp,
+                                                   double& ke, double& disp2) {
+  for (int64_t i = lo; i < hi; ++i) {
+    if (pbody[i] >= 0) continue;  // cluster member: integrated with its body
+    damp -= dmp[i - lo];
+    ke += kin[i - lo];
+  }
+  // A max is the same in any order, so four chains of it (one chain of maxsd was the loop's
+  // critical path).
+  double m4[4] = {0.0, 0.0, 0.0, 0.0};
+  const int64_t nq = hi - lo;
+  int64_t q = 0;
+  for (; q + 4 <= nq; q += 4)
+    for (int l = 0; l < 4; ++l) m4[l] = std::max(m4[l], dsq[q + l]);
+  for (; q < nq; ++q) m4[0] = std::max(m4[0], dsq[q]);
+  disp2 = std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3]));
+}
+
+// The rigid clusters whose lowest member is in the particles [p0, p1), in that order (memory
+// order of the members), stepped a batch at a time; one with a member at p1 or beyond goes to
+// later (lo_sorted: the clusters' lowest members in order, by_lo: the clusters in that order,
+// hi: each cluster's highest member).
+[[gnu::always_inline]] inline void step_share_clusters(const ClusterStep& cs,
+                                                       const int32_t* lo_sorted,
+                                                       const int32_t* by_lo, const int32_t* hi,
+                                                       int64_t nbody, int64_t p0, int64_t p1,
+                                                       std::vector<int32_t>& later) {
+  const int64_t q0 = std::lower_bound(lo_sorted, lo_sorted + nbody, p0) - lo_sorted;
+  const int64_t q1 = std::lower_bound(lo_sorted, lo_sorted + nbody, p1) - lo_sorted;
+  later.clear();
+  int32_t batch[kClusterBatch];
+  int nbatch = 0;
+  for (int64_t q = q0; q < q1; ++q) {
+    const int32_t b = by_lo[q];
+    if (hi[b] < p1) {
+      batch[nbatch++] = b;
+      if (nbatch == kClusterBatch) {
+        step_clusters(cs, batch, nbatch);
+        nbatch = 0;
+      }
+    } else {
+      later.push_back(b);
+    }
+  }
+  step_clusters(cs, batch, nbatch);
+}
+
 }  // namespace
 
 void Simulation::refresh_mass_cache() {
@@ -570,105 +674,32 @@ void Simulation::integrate_share(int t, int nt) {
   double* __restrict disp_blocks = part_disp_.data();
   const ClusterStep cs =
       cluster_step_of(*this, x_build_, y_build_, cluster_damp_, cluster_ke_, cluster_disp2_);
-  [[maybe_unused]] const bool vector_gather = contact::vector_kernels();
+  const bool vector_gather = contact::vector_kernels();
   int64_t b_first, b_last;
   part_balance_.share(t, nt, b_first, b_last);
   for (int64_t b = b_first; b < b_last; ++b) {
     double damp = 0.0, ke = 0.0, disp2 = 0.0;
     const int64_t hi = std::min(n, (b + 1) * kPartBlock);
-    // The block's forces first (then, from L1, the leapfrog): each particle's sum over its
-    // contacts as i, then as j, then its wall contacts, in that order (the same sums in the
-    // same order for any thread count). The three lists of the block's particles are
-    // contiguous, so each is one flat loop that adds into the particle's entry: no loop
-    // per particle, whose trip counts of 0-5 mispredicted a branch or more per particle.
-    // With AVX2, gather_block_avx2 does the same with one vector per particle's sum.
+    // The block's forces first (then, from L1, the leapfrog).
     const int64_t lo = b * kPartBlock;
-#if CLAYDEM_GATHER_AVX2
-    // (where the block has at least two entries per particle: on sparse blocks, a loose
-    // deposition's, zeroing and copying out the accumulators costs more than it saves)
-    const int64_t entries = (cstart[hi] - cstart[lo]) + (jstart[hi] - jstart[lo]);
-    if (vector_gather && entries >= 2 * (hi - lo)) {
-      gather_block_avx2(lo, hi, cstart, jstart, jlist, ci, cj, cforce, wstart, wp, wfx, wfy, wtq,
-                        pfx, pfy, ptq);
-    } else
-#endif
-    {
-      for (int64_t i = lo; i < hi; ++i) {
-        pfx[i] = 0.0;
-        pfy[i] = 0.0;
-        ptq[i] = 0.0;
-      }
-      for (int32_t k = cstart[lo], ke_ = cstart[hi]; k < ke_; ++k) {
-        const int32_t i = ci[k];
-        pfx[i] += cforce[k].fx;
-        pfy[i] += cforce[k].fy;
-        ptq[i] += cforce[k].ti;
-      }
-      for (int32_t s = jstart[lo], se = jstart[hi]; s < se; ++s) {
-        const int32_t k = jlist[s], j = cj[k];
-        const contact::PairForce& f = cforce[k];
-        pfx[j] -= f.fx;
-        pfy[j] -= f.fy;
-        ptq[j] += f.tj;
-      }
-      for (int32_t k = wstart[lo], we = wstart[hi]; k < we; ++k) {
-        const int32_t i = wp[k];
-        pfx[i] += wfx[k];
-        pfy[i] += wfy[k];
-        ptq[i] += wtq[k];
-      }
-    }
-    // The leapfrog (leapfrog_block), then its energy terms summed in particle order,
-    // skipping cluster members: the same sums, in the same order, as one loop that
-    // skipped them.
+    gather_block(lo, hi, vector_gather, cstart, jstart, jlist, ci, cj, cforce, wstart, wp, wfx, wfy,
+                 wtq, pfx, pfy, ptq);
+    // The leapfrog (leapfrog_block), then its energy terms summed.
     double dmp[kPartBlock], kin[kPartBlock], dsq[kPartBlock];
     leapfrog_block(lo, hi, gx, gy, alpha, dt, pbody, pfix, pim, pii, pm, phi, pfx, pfy, ptq, xb, yb,
                    pvx, pvy, pom, px, py, pth, dmp, kin, dsq);
-    for (int64_t i = lo; i < hi; ++i) {
-      if (pbody[i] >= 0) continue;  // cluster member: integrated with its body
-      damp -= dmp[i - lo];
-      ke += kin[i - lo];
-    }
-    // The largest squared displacement (0 for a member): a max is the same in any order,
-    // so four chains of it (one chain of maxsd was the loop's critical path).
-    {
-      double m4[4] = {0.0, 0.0, 0.0, 0.0};
-      const int64_t nq = hi - lo;
-      int64_t q = 0;
-      for (; q + 4 <= nq; q += 4)
-        for (int l = 0; l < 4; ++l) m4[l] = std::max(m4[l], dsq[q + l]);
-      for (; q < nq; ++q) m4[0] = std::max(m4[0], dsq[q]);
-      disp2 = std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3]));
-    }
+    sum_block_terms(lo, hi, pbody, dmp, kin, dsq, damp, ke, disp2);
     damp_blocks[b] = damp;
     ke_blocks[b] = ke;
     disp_blocks[b] = disp2;
   }
-  // Then the rigid clusters whose lowest member is in this thread's particles, in that
-  // order (memory order of the members); one with a member beyond them waits for the end
-  // of the region (the other thread's leapfrog still writes that member back).
+  // Then the rigid clusters whose lowest member is in this thread's particles; one with a
+  // member beyond them waits for the end of the region (the other thread's leapfrog still
+  // writes that member back).
   if (nbody > 0) {
     const int64_t p0 = b_first * kPartBlock, p1 = std::min(n, b_last * kPartBlock);
-    const int32_t* lo_sorted = cluster_lo_sorted_.data();
-    const int64_t q0 = std::lower_bound(lo_sorted, lo_sorted + nbody, p0) - lo_sorted;
-    const int64_t q1 = std::lower_bound(lo_sorted, lo_sorted + nbody, p1) - lo_sorted;
-    auto& later = straddle_[t];
-    later.clear();
-    int32_t batch[kClusterBatch];
-    int nbatch = 0;
-    for (int64_t q = q0; q < q1; ++q) {
-      const int32_t b = cluster_by_lo_[q];
-      if (cluster_hi_[b] < p1) {
-        batch[nbatch++] = b;
-        if (nbatch == kClusterBatch) {
-          step_clusters(cs, batch, nbatch);
-          nbatch = 0;
-        }
-      } else {
-        later.push_back(b);
-      }
-    }
-    step_clusters(cs, batch, nbatch);
+    step_share_clusters(cs, cluster_lo_sorted_.data(), cluster_by_lo_.data(), cluster_hi_.data(),
+                        nbody, p0, p1, straddle_[t]);
   }
   part_balance_.finish(t, nt);
 }
