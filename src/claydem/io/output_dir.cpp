@@ -70,7 +70,8 @@ std::string default_results_folder(const std::string& stem, const std::vector<st
   std::string name = stem;
   for (const auto& s : sets) {
     const size_t eq = s.find('=');
-    name += "_" + safe(eq == std::string::npos ? s : s.substr(0, eq) + "-" + s.substr(eq + 1));
+    name += '_';  // (appended apart: GCC 12 warns falsely on "_" + a temporary)
+    name += safe(eq == std::string::npos ? s : s.substr(0, eq) + "-" + s.substr(eq + 1));
   }
   if (seed) name += "_seed-" + std::to_string(*seed);
   if (name.size() > 120) {
