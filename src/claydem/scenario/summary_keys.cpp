@@ -45,7 +45,7 @@ std::vector<std::string> names_of(const Scenario& sc) {
         "through_crack_displacement_m", "clay_layer_m", "clay_mean_diameter_m",
         "crack_link_distance_m", "reference", "shear_damage", "movement", "movement_width_m",
         "reference_curves", "lift_stage",
-        // the barrier (lab/barrier_outputs)
+        // the barrier (field/barrier_outputs)
         "clay_conductivity_m_per_s", "tightness_threshold_m_per_s", "below_conductivity_m_per_s",
         "below_thickness_m", "clay_layer_box_m", "flow_grid_cells", "hydraulic_aperture_law",
         "equivalent_conductivity_final_m_per_s", "leakage_final_m3_per_s_per_m",

@@ -1,5 +1,5 @@
 // claydem::scenario summary keys -- the top-level keys of the summary.json a stage scenario's
-// run writes (lab/run_summary, and for a cap cover lab/cap_cover and lab/barrier_outputs),
+// run writes (run/run_summary, and for a cap cover field/cap_cover and field/barrier_outputs),
 // so that a study's outputs and a back-analysis' targets, which name one of them (the first
 // part of a dotted path), are checked before any run. `claydem keys --summary SCENARIO`
 // prints them; the end-to-end tests compare them with the runs' own summaries.
