@@ -38,25 +38,33 @@ if(CLAYDEM_SANITIZE)
 endif()
 
 # The library, one static target per layer of the one-way house (docs/architecture.md): a
-# layer links only the layers under it, so an include that goes upwards fails to link.
+# layer links only the layers under it, so a call that goes upwards fails to link.
 #   core <- contact <- step <- generate; step <- analysis; analysis, generate <- scenario
 #   scenario, step <- io <- run (the generic stage run) <- report (figures, report.html)
 #   <- lab (the laboratory) <- field (the cover analyses, a scenario's run) <- calibrate
 #   <- study
+# A layer's headers include the headers of the layers under it, so those links are PUBLIC.
+# The packages a layer uses only in its .cpp files are PRIVATE (_PRIVATE_DEPS): a layer above
+# cannot reach Eigen, Qhull, toml++, Cairo, libpng, NLopt or MPI through it. All layers share
+# one include root (src), so the build cannot refuse an upward #include by itself;
+# tests/house/layers_test.cpp does, against the links declared here.
 # claydem_lib is all of them (the program, the Python module, the tests and the benchmarks).
 set(CLAYDEM_LAYERS core contact step generate analysis scenario io run report lab field calibrate study)
 set(CLAYDEM_LAYER_core_DEPS OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 set(CLAYDEM_LAYER_contact_DEPS claydem_core)
 set(CLAYDEM_LAYER_step_DEPS claydem_contact)
 set(CLAYDEM_LAYER_generate_DEPS claydem_step)
-set(CLAYDEM_LAYER_analysis_DEPS claydem_step Eigen3::Eigen Qhull::qhull_r)
+set(CLAYDEM_LAYER_analysis_DEPS claydem_step)
+set(CLAYDEM_LAYER_analysis_PRIVATE_DEPS Eigen3::Eigen Qhull::qhull_r)
 set(CLAYDEM_LAYER_scenario_DEPS claydem_analysis claydem_generate)
-set(CLAYDEM_LAYER_io_DEPS claydem_scenario tomlplusplus::tomlplusplus PkgConfig::CAIRO PkgConfig::PNG)
+set(CLAYDEM_LAYER_io_DEPS claydem_scenario)
+set(CLAYDEM_LAYER_io_PRIVATE_DEPS tomlplusplus::tomlplusplus PkgConfig::CAIRO PkgConfig::PNG)
 set(CLAYDEM_LAYER_run_DEPS claydem_io)
 set(CLAYDEM_LAYER_report_DEPS claydem_run)
 set(CLAYDEM_LAYER_lab_DEPS claydem_report)
 set(CLAYDEM_LAYER_field_DEPS claydem_lab)
-set(CLAYDEM_LAYER_calibrate_DEPS claydem_field PkgConfig::NLOPT)
+set(CLAYDEM_LAYER_calibrate_DEPS claydem_field)
+set(CLAYDEM_LAYER_calibrate_PRIVATE_DEPS PkgConfig::NLOPT)
 set(CLAYDEM_LAYER_study_DEPS claydem_calibrate)
 foreach(layer IN LISTS CLAYDEM_LAYERS)
   file(GLOB CLAYDEM_LAYER_SOURCES CONFIGURE_DEPENDS src/claydem/${layer}/*.cpp)
@@ -65,7 +73,8 @@ foreach(layer IN LISTS CLAYDEM_LAYERS)
   set_property(TARGET claydem_${layer} PROPERTY POSITION_INDEPENDENT_CODE ON)
   target_include_directories(claydem_${layer} PUBLIC src)
   target_compile_definitions(claydem_${layer} PUBLIC CLAYDEM_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(claydem_${layer} PUBLIC ${CLAYDEM_LAYER_${layer}_DEPS})
+  target_link_libraries(claydem_${layer} PUBLIC ${CLAYDEM_LAYER_${layer}_DEPS}
+                        PRIVATE ${CLAYDEM_LAYER_${layer}_PRIVATE_DEPS})
 endforeach()
 # The headers most translation units parse (the standard library's containers and streams,
 # nlohmann/json): compiled once per build instead of once per file.
@@ -75,7 +84,7 @@ foreach(layer contact step generate analysis scenario io run report lab field st
   target_precompile_headers(claydem_${layer} REUSE_FROM claydem_core)
 endforeach()
 if(MPI_CXX_FOUND AND NOT CLAYDEM_SANITIZE)
-  target_link_libraries(claydem_calibrate PUBLIC MPI::MPI_CXX)
+  target_link_libraries(claydem_calibrate PRIVATE MPI::MPI_CXX)
   target_compile_definitions(claydem_calibrate PRIVATE CLAYDEM_HAVE_MPI)
 endif()
 add_library(claydem_lib INTERFACE)
@@ -89,7 +98,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CLAYDEM_DEFAULT
 
 add_executable(claydem app/main.cpp app/check_command.cpp
                ${CMAKE_BINARY_DIR}/generated/default_scenario.cpp)
-target_link_libraries(claydem PRIVATE claydem_lib CLI11::CLI11)
+target_link_libraries(claydem PRIVATE claydem_lib CLI11::CLI11 tomlplusplus::tomlplusplus)
 
 # The Python module (pybind11 from Debian, docs/python.md): build/python/claydem*.so, for
 # Debian's python3 (/usr/bin/python3, where numpy and matplotlib come from). Not in the

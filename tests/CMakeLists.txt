@@ -6,7 +6,9 @@ file(GLOB CLAYDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*
 list(FILTER CLAYDEM_TEST_SOURCES EXCLUDE REGEX "/tests/(integration|cli|python|install|data)/")
 add_executable(claydem_tests ${CLAYDEM_TEST_SOURCES})
 target_include_directories(claydem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(claydem_tests PRIVATE claydem_lib GTest::gtest_main)
+# the unit tests of a layer also reach the packages private to it (toml++, Cairo)
+target_link_libraries(claydem_tests PRIVATE claydem_lib GTest::gtest_main tomlplusplus::tomlplusplus
+                      PkgConfig::CAIRO)
 target_compile_definitions(claydem_tests PRIVATE
   CLAYDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CLAYDEM_BINARY="$<TARGET_FILE:claydem>")
 add_dependencies(claydem_tests claydem)
