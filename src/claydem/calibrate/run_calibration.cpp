@@ -23,11 +23,13 @@
 #include "claydem/calibrate/calibrator.h"
 #include "claydem/calibrate/scenario_calibration.h"
 #include "claydem/contact/term_params.h"
+#include "claydem/io/law_toml.h"
 #include "claydem/io/output_dir.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/lab/laboratory.h"
 #include "claydem/run/side_by_side.h"
 #include "claydem/run/stage_progress.h"
+#include "claydem/scenario/law_keys.h"
 
 namespace claydem::calibrate {
 
@@ -35,7 +37,10 @@ namespace {
 
 using nlohmann::json;
 
-// The scenario with the candidate parameter values.
+// The scenario with the candidate parameter values: each sets the declared key of that
+// calibration name (scenario/law_keys.h: the material's, and the pair's where it has one;
+// else a law term's). One rule across keys: with kn free and ks not, ks follows at the
+// scenario's ks/kn.
 scenario::Scenario apply(const scenario::CalibrationSpec& spec, const scenario::Scenario& base,
                          const std::vector<double>& x) {
   scenario::Scenario s = base;
@@ -46,33 +51,37 @@ scenario::Scenario apply(const scenario::CalibrationSpec& spec, const scenario::
   for (size_t k = 0; k < spec.free.size(); ++k) {
     const std::string& p = spec.free[k].parameter;
     const double v = x[k];
-    if (p == "kn") {
-      m.kn = v;
-      if (!ks_free) m.ks = m0.kn > 0.0 ? v * m0.ks / m0.kn : v;
-    } else if (p == "ks") {
-      m.ks = v;
-    } else if (p == "mu") {
-      m.mu = v;
-      if (spec.pair >= 0) s.pairs[spec.pair].mu = v;
-    } else if (p == "an") {
-      s.pairs[spec.pair].an = v;
-    } else if (p == "as") {
-      s.pairs[spec.pair].as = v;
-    } else {  // a law term's parameter (the reader allows only those)
-      contact::set_term_param(s.pairs[spec.pair].terms, p, v);
+    bool found = false;
+    for (const auto& key : scenario::material_keys()) {
+      if (key.calibration_name() != p) continue;
+      key.set(m, v);
+      found = true;
     }
+    for (const auto& key : scenario::pair_law_keys()) {
+      if (spec.pair < 0 || key.calibration_name() != p) continue;
+      key.set(s.pairs[spec.pair], v);
+      found = true;
+    }
+    if (p == "kn" && !ks_free) m.ks = m0.kn > 0.0 ? v * m0.ks / m0.kn : v;
+    // else a law term's key (the reader allows only declared ones)
+    if (!found) contact::set_term_param(s.pairs[spec.pair].terms, p, v);
   }
   return s;
 }
 
+// The scenario's value of a calibration parameter: the pair's where it holds one, else
+// the material's.
 double start_value(const scenario::CalibrationSpec& spec, const std::string& p) {
   const core::Material& m = spec.scenario.materials[spec.material];
   const scenario::PairSpec* pr = spec.pair >= 0 ? &spec.scenario.pairs[spec.pair] : nullptr;
-  if (p == "kn") return m.kn;
-  if (p == "ks") return m.ks;
-  if (p == "mu") return pr && pr->mu ? *pr->mu : m.mu;
-  if (p == "an") return pr ? pr->an : 0.0;
-  if (p == "as") return pr ? pr->as : 0.0;
+  if (pr)
+    for (const auto& key : scenario::pair_law_keys())
+      if (key.calibration_name() == p && key.held_by(*pr)) return key.get(*pr);
+  for (const auto& key : scenario::material_keys())
+    if (key.calibration_name() == p) return key.get(m);
+  if (!pr)
+    for (const auto& key : scenario::pair_law_keys())
+      if (key.calibration_name() == p) return key.def;
   return pr ? contact::term_param(pr->terms, p).value_or(0.0) : 0.0;
 }
 
@@ -119,13 +128,6 @@ std::vector<Evaluation> read_log(const std::string& path, const std::vector<Free
     out.push_back(e);
   }
   return out;
-}
-
-// The shortest text that reads back as the same double.
-std::string g17(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
 }
 
 // The lab summaries of candidate x on the fresh samples of this rank's share (seed k to
@@ -198,8 +200,8 @@ struct ReleaseWorkers {
   }
 };
 
-// calibrated.toml: the calibrated material and pair as a ready [[material]] and [[pair]]
-// block, the extended terms the pair switches on included.
+// calibrated.toml: the calibrated material and pair as ready [[material]] and [[pair]]
+// blocks (io/law_toml.h).
 std::string calibrated_toml(const scenario::CalibrationSpec& spec, const scenario::Scenario& cal,
                             int64_t evaluation, double misfit, bool refined) {
   const core::Material& m = cal.materials[spec.material];
@@ -207,32 +209,8 @@ std::string calibrated_toml(const scenario::CalibrationSpec& spec, const scenari
   t << "# Calibrated by claydem calibrate " << spec.file << " (evaluation " << evaluation
     << ", misfit " << misfit
     << (refined ? "; proportional parameters refined on the fresh samples' mean" : "") << ")\n"
-    << "[[material]]\nname = \"" << m.name << "\"\ndensity_kg_per_m3 = " << g17(m.density)
-    << "\nkn_N_per_m = " << g17(m.kn) << "\nks_N_per_m = " << g17(m.ks) << "\nmu = " << g17(m.mu)
-    << "\n";
-  if (spec.pair >= 0) {
-    const scenario::PairSpec& p = cal.pairs[spec.pair];
-    const char* rules[] = {"none", "pfc", "law1", "law2", "law3"};
-    t << "\n[[pair]]\nmaterials = [\"" << cal.materials[p.a].name << "\", \""
-      << cal.materials[p.b].name << "\"]\nbond_rule = \"" << rules[static_cast<int>(p.rule)]
-      << "\"\nan_N_per_m = " << g17(p.an) << "\nas_N_per_m = " << g17(p.as) << "\n";
-    if (p.mu) t << "mu = " << g17(*p.mu) << "\n";
-    if (p.damping_ratio > 0.0) t << "damping_ratio = " << g17(p.damping_ratio) << "\n";
-    // the terms the pair switches on, every key each declares (contact/law_term.h)
-    contact::for_each_term(p.terms, [&](const auto& term) {
-      if (!term.active()) return;
-      for (const auto& k : term.params()) {
-        const double v = k.get(term);
-        t << k.key << " = ";
-        if (k.kind == contact::ParamKind::kChoice)
-          t << '"' << k.choices[static_cast<size_t>(v)] << "\"\n";
-        else if (k.kind == contact::ParamKind::kInteger)
-          t << static_cast<int64_t>(v) << "\n";
-        else
-          t << g17(v) << "\n";
-      }
-    });
-  }
+    << io::material_toml(m);
+  if (spec.pair >= 0) t << "\n" << io::pair_toml(cal, cal.pairs[spec.pair]);
   return t.str();
 }
 

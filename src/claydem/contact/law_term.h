@@ -21,31 +21,21 @@
 // Mixing: a term is given per material pair ([[pair]]), never mixed from two materials;
 // a pair without a [[pair]] table has every term off.
 #pragma once
-#include <cstdint>
 #include <span>
 #include <string_view>
 
+#include "claydem/core/key_decl.h"
+
 namespace claydem::contact {
 
-enum class ParamKind : uint8_t { kNumber, kInteger, kChoice };
+using core::KeyDecl;
+using core::ParamKind;
 
-// One key of a term: its name in a [[pair]] table, its type and allowed range, its
-// default while the term is active, its line in the scenario reference, and how it is
-// read from and written to the term (a choice as the index of its value).
+// One key of a term (core/key_decl.h): its name in a [[pair]] table, its type and
+// allowed range, its default while the term is active, its line in the scenario
+// reference, and how it is read from and written to the term.
 template <class Term>
-struct TermParam {
-  std::string_view key;
-  ParamKind kind;
-  double lo, hi;  // the allowed range (numbers and integers)
-  bool lo_open, hi_open;
-  double def;
-  std::string_view def_text;  // the default as the reference writes it
-  std::string_view doc;
-  std::span<const std::string_view> choices;  // kChoice: the allowed values
-  double (*get)(const Term&);
-  void (*set)(Term&, double);
-  bool calibratable;  // a [[free]] parameter of a lab calibration may vary it
-};
+using TermParam = KeyDecl<Term>;
 
 // One field of a term's checkpoint state.
 template <class Term>

@@ -32,10 +32,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string_view>
 
 namespace claydem::contact {
 
 enum class BondRule : uint8_t { kNone, kPfc, kLaw1, kLaw2, kLaw3 };
+// The rules' names in a scenario's bond_rule, in BondRule's order.
+inline constexpr std::string_view kBondRuleNames[] = {"none", "pfc", "law1", "law2", "law3"};
 
 struct LinearLaw {
   double kn = 0.0;  // contact normal stiffness, N/m (per metre of thickness)

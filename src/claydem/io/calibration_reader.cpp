@@ -14,6 +14,7 @@
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/toml_section.h"
 #include "claydem/scenario/lab_test_kinds.h"
+#include "claydem/scenario/law_keys.h"
 
 namespace claydem::io {
 
@@ -192,7 +193,7 @@ void read_lab_target(Section& s, CalibrationSpec& c) {
   if (s.has("scale"))
     s.fail("scale", "applies to a stage scenario only; a [lab] calibration's misfit is relative");
   t.quantity = s.string("quantity");
-  // measurable: some test of the scenario measures it (spec/lab_test_kinds.h)
+  // measurable: some test of the scenario measures it (scenario/lab_test_kinds.h)
   bool known = false, measurable = false;
   for (const scenario::LabTestKind& k : scenario::kLabTestKinds)
     for (std::string_view m : k.measures)
@@ -229,7 +230,13 @@ void read_lab_free(Section& s, CalibrationSpec& c) {
            "applies to a stage scenario only; a [lab] calibration starts from the "
            "scenario's values");
   f.parameter = s.string("parameter");
-  std::vector<std::string> allowed = {"kn", "ks", "an", "as", "mu"};
+  std::vector<std::string> allowed;
+  auto allow = [&](std::string_view n) {
+    if (!n.empty() && std::find(allowed.begin(), allowed.end(), n) == allowed.end())
+      allowed.emplace_back(n);
+  };
+  for (const auto& k : scenario::material_keys()) allow(k.calibration_name());
+  for (const auto& k : scenario::pair_law_keys()) allow(k.calibration_name());
   const std::vector<std::string_view> term_keys = contact::calibratable_term_keys();
   allowed.insert(allowed.end(), term_keys.begin(), term_keys.end());
   if (std::find(allowed.begin(), allowed.end(), f.parameter) == allowed.end()) {

@@ -1,6 +1,7 @@
 // claydem::io key table -- the single list of every scenario key: its section, type,
-// whether it is required, its allowed range, default and meaning (the pair laws' terms'
-// keys as contact/terms/ declares them). The reader validates
+// whether it is required, its allowed range, default and meaning (the number and choice
+// keys of materials, pair laws and their terms as scenario/law_keys.h and contact/terms/
+// declare them). The reader validates
 // against it (an unknown key is an error) and `claydem keys` prints it as the scenario
 // reference (docs/scenario_reference.md is that output, checked by a test), so the
 // reference cannot drift from the reader.

@@ -19,6 +19,7 @@
 #include "claydem/io/scenario_checks.h"
 #include "claydem/io/toml_section.h"
 #include "claydem/scenario/lab_test_kinds.h"
+#include "claydem/scenario/law_keys.h"
 
 namespace claydem::io {
 
@@ -28,10 +29,12 @@ namespace {
 
 using namespace toml_read;
 
-// One key of a law term (contact/law_term.h): its range and default from the key table,
-// which holds the term's declarations.
-template <class Term>
-void read_term_param(Section& s, Term& t, const contact::TermParam<Term>& p) {
+// One declared key (core/key_decl.h: a material's, a pair law's or a law term's): its
+// range and default from the key table, which holds the declarations. An optional key
+// (one with `holds`) not given is left as the value has it.
+template <class Owner>
+void read_declared(Section& s, Owner& t, const core::KeyDecl<Owner>& p) {
+  if (p.holds && !p.required && !s.has(p.key)) return;
   switch (p.kind) {
     case contact::ParamKind::kNumber:
       p.set(t, s.number(p.key));
@@ -61,13 +64,13 @@ void read_term_param(Section& s, Term& t, const contact::TermParam<Term>& p) {
 template <class Term>
 void read_term(Section& s, Term& t, bool bonds) {
   const auto params = Term::params();
-  read_term_param(s, t, params[0]);
+  read_declared(s, t, params[0]);
   const bool on = t.active();
   if (on && Term::kNeedsBond && !bonds)
     s.fail(params[0].key, "a " + std::string(Term::kName) + " needs a bond_rule");
   for (size_t k = 1; k < params.size(); ++k) {
     if (on)
-      read_term_param(s, t, params[k]);
+      read_declared(s, t, params[k]);
     else if (s.has(params[k].key))
       s.fail(params[k].key, "only with " + std::string(Term::kOnText));
   }
@@ -76,15 +79,6 @@ void read_term(Section& s, Term& t, bool bonds) {
 void read_extended_terms(Section& s, PairSpec& p) {
   const bool bonds = p.rule != contact::BondRule::kNone;
   contact::for_each_term(p.terms, [&](auto& t) { read_term(s, t, bonds); });
-}
-
-contact::BondRule parse_rule(Section& s, const std::string& v) {
-  if (v == "none") return contact::BondRule::kNone;
-  if (v == "pfc") return contact::BondRule::kPfc;
-  if (v == "law1") return contact::BondRule::kLaw1;
-  if (v == "law2") return contact::BondRule::kLaw2;
-  if (v == "law3") return contact::BondRule::kLaw3;
-  s.fail("bond_rule", "unknown rule; allowed: none, pfc, law1, law2, law3");
 }
 
 void read_csv(Scenario& sc, Section& s, const std::string& rel, const std::string& base_dir) {
@@ -205,10 +199,7 @@ void read_material(Scenario& sc, Section& s) {
   m.name = s.string("name");
   for (const auto& o : sc.materials)
     if (o.name == m.name) s.fail("name", "duplicate material name");
-  m.density = s.number("density_kg_per_m3");
-  m.kn = s.number("kn_N_per_m");
-  m.ks = s.number("ks_N_per_m");
-  m.mu = s.number("mu");
+  for (const auto& k : scenario::material_keys()) read_declared(s, m, k);
   sc.materials.push_back(m);
 }
 
@@ -221,27 +212,15 @@ void read_pair(Scenario& sc, Section& s, const toml::table& t) {
   for (const auto& o : sc.pairs)
     if ((o.a == p.a && o.b == p.b) || (o.a == p.b && o.b == p.a))
       s.fail("materials", "this pair is already defined at line " + std::to_string(o.line));
-  const std::string stiff = s.string("stiffness", "series");
-  if (stiff != "series" && stiff != "contact")
-    s.fail("stiffness", "allowed values: \"series\", \"contact\"");
-  p.contact_stiffness = stiff == "contact";
-  if (p.contact_stiffness) {
-    if (!s.has("kn_N_per_m") || !s.has("ks_N_per_m"))
-      s.fail("stiffness", "\"contact\" needs kn_N_per_m and ks_N_per_m");
-    p.kn = s.number("kn_N_per_m");
-    p.ks = s.number("ks_N_per_m");
-  } else if (s.has("kn_N_per_m") || s.has("ks_N_per_m")) {
+  for (const auto& k : scenario::pair_law_keys()) read_declared(s, p, k);
+  if (p.contact_stiffness && (!s.has("kn_N_per_m") || !s.has("ks_N_per_m")))
+    s.fail("stiffness", "\"contact\" needs kn_N_per_m and ks_N_per_m");
+  if (!p.contact_stiffness && (s.has("kn_N_per_m") || s.has("ks_N_per_m")))
     s.fail(s.has("kn_N_per_m") ? "kn_N_per_m" : "ks_N_per_m",
            "only with stiffness = \"contact\" (series stiffness comes from the materials)");
-  }
-  p.mu = s.opt_number("mu");
-  p.rule = parse_rule(s, s.string("bond_rule", "none"));
-  p.an = s.number("an_N_per_m");
-  p.as = s.number("as_N_per_m");
   if (p.rule == contact::BondRule::kNone && (p.an > 0.0 || p.as > 0.0))
     s.fail(p.an > 0.0 ? "an_N_per_m" : "as_N_per_m",
            "bond strengths need a bond_rule (pfc, law1, law2, law3)");
-  p.damping_ratio = s.number("damping_ratio");
   read_extended_terms(s, p);
   sc.pairs.push_back(p);
 }
