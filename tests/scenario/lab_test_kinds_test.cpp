@@ -1,4 +1,4 @@
-// The laboratory's test kinds (spec/lab_test_kinds.h): every kind reads by its name, the
+// The laboratory's test kinds (scenario/lab_test_kinds.h): every kind reads by its name, the
 // figures a calibration may target are the union of what the kinds measure, and a series
 // run side by side starts its longest test first.
 #include <gtest/gtest.h>

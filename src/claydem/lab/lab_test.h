@@ -2,7 +2,8 @@
 // the state shared by the tests of one series (Lab: the sample's figures, the loading rate,
 // the outputs, the stage records and warnings), the recorded curve of a test (Table), the
 // wall controls, the peak watch that ends a loading stage past its peak, and the four
-// tests themselves (lab/lab_tests.cpp), each on its own copy of the prepared sample.
+// tests themselves (one file each, listed in lab/lab_test_runs.cpp), each on its own copy
+// of the prepared sample.
 #pragma once
 #include <atomic>
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <functional>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -198,10 +200,25 @@ struct BiaxialResult {
   Table table;
 };
 
-// The four tests, each on a copy of `base` (the prepared sample); their figures as JSON.
+// A test, run on a copy of `base` (the prepared sample), its figures as JSON: at the
+// confining pressure P (Pa) for a kind run once per pressure, adding its Mohr circle to
+// `circles` if it has one. Each test is one file (lab/biaxial.cpp, lab/unconfined.cpp,
+// lab/direct_tension.cpp, lab/brazilian.cpp).
+using TestRun = json (*)(Lab& lab, const step::Simulation& base, double P,
+                         std::vector<BiaxialResult>& circles);
 json biaxial(Lab& lab, const step::Simulation& base, double P, std::vector<BiaxialResult>& all);
-json unconfined(Lab& lab, const step::Simulation& base, Table& t);
-json tension(Lab& lab, const step::Simulation& base, Table& out);
-json brazilian(Lab& lab, const step::Simulation& base);
+json unconfined(Lab& lab, const step::Simulation& base, double, std::vector<BiaxialResult>&);
+json tension(Lab& lab, const step::Simulation& base, double, std::vector<BiaxialResult>&);
+json brazilian(Lab& lab, const step::Simulation& base, double, std::vector<BiaxialResult>&);
+
+// How each kind of test runs (scenario/lab_test_kinds.h declares what each is): one line
+// per test in lab/lab_test_runs.cpp.
+struct LabTestRun {
+  scenario::LabTest test;
+  TestRun run;
+};
+std::span<const LabTestRun> lab_test_runs();
+// The run of a kind (a kind without one is a programming error: std::logic_error).
+TestRun lab_test_run(scenario::LabTest test);
 
 }  // namespace claydem::lab::lab_test

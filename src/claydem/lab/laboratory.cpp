@@ -215,26 +215,10 @@ std::vector<Job> series_jobs(const scenario::LabSpec& L) {
   return jobs;
 }
 
-// One test on its copy of the sample, its curve's columns as the test records them.
+// One test on its copy of the sample.
 json run_job(const Job& job, Lab& lk, const step::Simulation& base,
              std::vector<BiaxialResult>& biax) {
-  switch (job.kind) {
-    case scenario::LabTest::kBiaxial:
-      return biaxial(lk, base, job.pressure, biax);
-    case scenario::LabTest::kUnconfined: {
-      Table curve({"step", "time_s", "axial_strain", "lateral_strain", "stress_kPa", "bonds_intact",
-                   "broken_tensile", "broken_shear"});
-      return unconfined(lk, base, curve);
-    }
-    case scenario::LabTest::kTension: {
-      Table curve({"step", "time_s", "strain", "lateral_strain", "stress_kPa", "bonds_intact",
-                   "broken_tensile", "broken_shear"});
-      return tension(lk, base, curve);
-    }
-    case scenario::LabTest::kBrazilian:
-      return brazilian(lk, base);
-  }
-  return json();
+  return lab_test_run(job.kind)(lk, base, job.pressure, biax);
 }
 
 // The jobs' outcomes: each one's result, Lab record (stages, warnings, steps), biaxial
