@@ -110,7 +110,8 @@ if(CLAYDEM_PYTHON AND NOT CLAYDEM_SANITIZE)
   endif()
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(claydem_python python/module.cpp)
+  pybind11_add_module(claydem_python python/module.cpp python/scenario_bindings.cpp
+                      python/run_bindings.cpp python/flow_bindings.cpp python/model_bindings.cpp)
   target_link_libraries(claydem_python PRIVATE claydem_lib)
   set_target_properties(claydem_python PROPERTIES OUTPUT_NAME claydem
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

@@ -1,7 +1,7 @@
 // Design study files (io/study_reader.h): a valid one reads into its grid; each malformed
 // one (tests/data/study/bad/) is refused with the file, the line, the key or axis and the
 // value named -- a bad --set address or a value the scenario refuses included, before any
-// run. The grid's order and run names' parts (spec/study.h).
+// run. The grid's order and run names' parts (scenario/study.h).
 #include <gtest/gtest.h>
 
 #include <filesystem>

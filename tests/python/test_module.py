@@ -231,3 +231,41 @@ def test_a_stage_from_python_has_the_energy_check(src):
         model.run_stage("s")
     assert "energy is created" in str(e.value) and "stable estimate" in str(e.value)
     assert model.step_count < 2000
+
+
+def test_a_cover_is_built_in_python_by_the_readers_own_builder(src):
+    path = os.path.join(src, "scenarios", "cover_trough_small.toml")
+    sc = claydem.read_scenario(path)
+    c = sc.cover_spec()
+    assert isinstance(c, claydem.Cover) and c.mode == "trough"
+    assert [l.name for l in c.layers] == ["sand", "clay", "topsoil"]
+    # built again unchanged: the same samples, walls and stages as the file's, bit for bit
+    same = claydem.build_cover(sc, c)
+    assert same.walls == sc.walls and same.stages == sc.stages
+    assert claydem.Model(same).state_hash() == claydem.Model(sc).state_hash()
+    # a thicker clay built in Python is the file with that --set
+    c.layer("clay").thickness_m = 0.6
+    built = claydem.build_cover(sc, c)
+    read = claydem.read_scenario(path, overrides={"cover.layer.clay.thickness_m": 0.6})
+    assert claydem.Model(built).state_hash() == claydem.Model(read).state_hash()
+    assert abs(built.cover["layers"][2]["bottom_m"] - 0.9) < 1e-12
+    assert built.cover["layers"][1]["particles"] == read.cover["layers"][1]["particles"]
+    assert sc.cover["layers"][1]["thickness_m"] != 0.6  # the base scenario is not changed
+    # a surcharge adds its ballast once, however often the cover is built
+    c.surcharge_kPa = 12.5
+    twice = claydem.build_cover(claydem.build_cover(sc, c), c)
+    assert twice.materials == sc.materials + ["ballast"]
+    # bad values are refused as the reader refuses them: the key, the value, the range
+    with pytest.raises(claydem.InputError, match="allowed values"):
+        c.mode = "sideways"
+    thin = sc.cover_spec()
+    thin.layer("clay").thickness_m = 0.01
+    with pytest.raises(claydem.InputError, match=r"cover.layer\[1\].thickness_m = 0.01: thinner"):
+        claydem.build_cover(sc, thin)
+    even = sc.cover_spec()
+    even.segments = 40
+    with pytest.raises(claydem.InputError, match="cover.segments = 40: must be odd"):
+        claydem.build_cover(sc, even)
+    with pytest.raises(claydem.InputError, match="needs a cover scenario"):
+        claydem.build_cover(demo(src), c)
+    assert demo(src).cover_spec() is None

@@ -402,10 +402,10 @@ inline const std::vector<std::string>& erdf_generation_keys() {
       "stable_ratio",   "stabilise_steps"};
   return k;
 }
-// (erdf_seed: spec/scenario.h)
+// (erdf_seed: scenario/scenario.h)
 
 // A summary.json path of a study's output or a calibration's target (`key` of `s`): its
-// first part must be a key the runs of `sc` write (spec/summary_keys.h), else the nearest
+// first part must be a key the runs of `sc` write (scenario/summary_keys.h), else the nearest
 // names; a calibration target (`number`) must lead to a number: not a text key, and into
 // an object or array by a dotted path.
 inline void check_summary_path(Section& s, std::string_view key, const std::string& path,

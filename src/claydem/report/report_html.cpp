@@ -196,6 +196,9 @@ std::string scenario_as_run(const std::string& file, const std::string& source_t
   o << "# the scenario as run: " << file << "\n";
   if (overrides.empty()) o << "# no overrides\n";
   for (const auto& v : overrides) o << "# override: " << v << "\n";
+  if (source_text.empty())
+    o << "# (no scenario text: the scenario was built in memory, e.g. by claydem.build_cover in "
+         "Python; summary.json records its cover)\n";
   o << source_text;
   if (!source_text.empty() && source_text.back() != '\n') o << "\n";
   return o.str();

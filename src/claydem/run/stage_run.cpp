@@ -382,7 +382,12 @@ RunReport resume_stages(const std::string& checkpoint, const RunOptions& opt_in,
   try {
     core::ByteReader r(payload);
     r.tag("claydem-run");
-    saved.scenario = parse(load_scenario(r, version));
+    const SavedScenario text = load_scenario(r, version);
+    if (text.text.empty())
+      throw RunError(checkpoint +
+                     ": its scenario was built in memory (claydem.build_cover in Python) and "
+                     "has no scenario text to resume from; run it again from Python");
+    saved.scenario = parse(text);
     saved.target = r.str();
     load_progress(r, saved.progress);
     saved.stages_json = r.str();

@@ -1,5 +1,7 @@
 #include "claydem/scenario/cover_build.h"
 
+#include "claydem/scenario/input_error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +29,71 @@ double trough_shape(const std::string& profile, double w, double x, double ramp)
 
 namespace {
 
+// A number in a message, as the reader writes one.
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+// What the last build made, removed: the generated samples, the walls, the stages, the
+// ballast's material and a title it wrote.
+void clear_built(Scenario& sc) {
+  CoverSpec& c = sc.cover;
+  sc.erdf.clear();
+  sc.walls.clear();
+  sc.stages.clear();
+  if (c.ballast_material >= 0 &&
+      c.ballast_material + 1 == static_cast<int32_t>(sc.materials.size()))
+    sc.materials.pop_back();
+  c.ballast_material = -1;
+  if (c.title_generated) sc.title.clear();
+  c.title_generated = false;
+}
+
+// The layers stacked bottom-up, each an ERDF box of its own; the barrier chosen.
+void stack_layers(Scenario& sc) {
+  CoverSpec& c = sc.cover;
+  if (c.layers.empty()) throw InputError(c.where + ": [cover] needs at least one [[cover.layer]]");
+  double y = 0.0;
+  int32_t marked = -1, bonded_layers = 0, last_bonded = -1;
+  for (size_t k = 0; k < c.layers.size(); ++k) {
+    CoverLayerSpec& l = c.layers[k];
+    const CoverProblem p = size_layer(l, c.width);
+    if (!p.key.empty()) throw InputError(l.where + "." + p.key + " " + p.message);
+    l.bottom = y;
+    ErdfLayerSpec e;
+    e.where = l.where;
+    e.material = l.material;
+    e.spec = l.generation;
+    e.spec.lo = {-0.5 * c.width, y};
+    e.spec.hi = {0.5 * c.width, y + l.thickness};
+    e.spec.porosity = l.porosity;
+    e.spec.count = l.count;
+    e.spec.seed = erdf_seed(sc.seed, k);
+    sc.erdf.push_back(e);
+    y += l.thickness;
+    if (l.barrier) {
+      if (marked >= 0)
+        throw InputError(l.where + ".barrier: a second barrier layer (one layer is the barrier)");
+      marked = static_cast<int32_t>(k);
+    }
+    if (l.bonded) {
+      ++bonded_layers;
+      last_bonded = static_cast<int32_t>(k);
+    }
+  }
+  int32_t barrier = marked;
+  if (barrier < 0 && bonded_layers == 1) barrier = last_bonded;
+  if (barrier < 0)
+    throw InputError(c.where + ": [cover]: mark the barrier layer with barrier = true (" +
+                     std::to_string(bonded_layers) + " bonded layers)");
+  for (size_t k = 0; k < c.layers.size(); ++k)
+    c.layers[k].barrier = static_cast<int32_t>(k) == barrier;
+  c.barrier = barrier;
+}
+
 // A number for a title: three significant digits.
 std::string three_digits(double m) {
   std::ostringstream o;
@@ -38,7 +105,7 @@ std::string three_digits(double m) {
 // the surcharge: a ballast of loose grains on the top face, three of the top layer's
 // mean diameters thick, its grains dense enough to weigh surcharge_kPa
 void add_ballast(Scenario& sc) {
-  const CoverSpec& c = sc.cover;
+  CoverSpec& c = sc.cover;
   double y = 0.0;
   for (const auto& l : c.layers) y += l.thickness;
   {
@@ -64,6 +131,7 @@ void add_ballast(Scenario& sc) {
     m.density = c.surcharge_Pa / (-sc.gravity.y * tb * (1.0 - e.spec.porosity));  // estimate
     e.weight_N_per_m = c.surcharge_Pa * c.width;  // exact: set on the generated grains
     e.material = static_cast<int32_t>(sc.materials.size());
+    c.ballast_material = e.material;
     sc.materials.push_back(m);
     sc.erdf.push_back(e);
   }
@@ -169,12 +237,68 @@ void set_analysis(Scenario& sc, const std::vector<std::pair<int32_t, double>>& m
       t += (k ? ", " : "") + three_digits(c.layers[k].thickness) + " m " + c.layers[k].name;
     if (c.surcharge_Pa > 0.0) t += ", surcharge " + three_digits(1e-3 * c.surcharge_Pa) + " kPa";
     sc.title = t;
+    sc.cover.title_generated = true;
   }
 }
 
 }  // namespace
 
+CoverProblem check_cover(const CoverSpec& c, double gravity_y) {
+  const bool profiled = movement_mode(c.movement).profiled;
+  if (!(c.movement_width < c.width))
+    return {"movement_width_m", "= " + num(c.movement_width) +
+                                    ": must be narrower than the profile; allowed (0, " +
+                                    num(c.width) + ") (width_m = " + num(c.width) + ")"};
+  if (!profiled && !(c.skirt > c.movement_end))
+    return {"skirt_m",
+            "= " + num(c.skirt) + ": must be longer than movement_m = " + num(c.movement_end) +
+                " (nothing may pass under it); allowed (" + num(c.movement_end) + ", 100]"};
+  if (c.profile != "cosine" && c.profile != "gaussian" && c.profile != "plateau")
+    return {"profile",
+            "= \"" + c.profile + "\": allowed values: \"cosine\", \"gaussian\", \"plateau\""};
+  if (c.profile == "plateau" && !(c.edge_ramp > 0.0 && c.edge_ramp <= 0.5 * c.movement_width))
+    return {"edge_ramp_m", "= " + num(c.edge_ramp) +
+                               ": a plateau needs its edge ramp; allowed (0, " +
+                               num(0.5 * c.movement_width) + "] (half of movement_width_m)"};
+  if (profiled && (c.segments < 3 || c.segments % 2 == 0))
+    return {"segments", "= " + std::to_string(c.segments) +
+                            ": must be odd (one segment centred on the axis); allowed 3, 5, ..., "
+                            "2001"};
+  if (c.surcharge_Pa > 0.0 && !(gravity_y < 0.0))
+    return {"surcharge_kPa", "= " + num(1e-3 * c.surcharge_Pa) +
+                                 ": a surcharge is carried by the weight of a ballast layer: it "
+                                 "needs gravity pointing down (simulation.gravity_m_per_s2)"};
+  return {};
+}
+
+CoverProblem size_layer(CoverLayerSpec& l, double width) {
+  generate::ErdfSpec g = l.generation;
+  g.porosity = l.porosity;
+  const double solid = (1.0 - l.porosity) * width * l.thickness;
+  double d = 0.0;
+  if (l.mean_diameter > 0.0) {
+    d = l.mean_diameter;
+    const double n = std::round(solid / generate::mean_particle_area(g, d));
+    if (n < 1.0 || n > 1e7)
+      return {"mean_diameter_m",
+              "= " + num(d) + ": gives " + num(n) + " particles in the layer; allowed [1, 1e7]"};
+    l.count = static_cast<int64_t>(n);
+  } else {
+    if (l.count < 1) return {"count", "= " + std::to_string(l.count) + ": allowed [1, 1e7]"};
+    d = std::sqrt(solid / static_cast<double>(l.count) / generate::mean_particle_area(g, 1.0));
+  }
+  if (l.thickness < 3.0 * d)
+    return {"thickness_m", "= " + num(l.thickness) +
+                               ": thinner than three particles (mean diameter " + num(d) +
+                               " m); allowed [" + num(3.0 * d) + ", 100]"};
+  return {};
+}
+
 void build_cover(Scenario& sc) {
+  if (const CoverProblem p = check_cover(sc.cover, sc.gravity.y); !p.key.empty())
+    throw InputError(sc.cover.where + ": cover." + p.key + " " + p.message);
+  clear_built(sc);
+  stack_layers(sc);
   if (sc.cover.surcharge_Pa > 0.0) add_ballast(sc);
   const std::vector<std::pair<int32_t, double>> moving = add_walls(sc);
   add_stages(sc, moving);

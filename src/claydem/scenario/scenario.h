@@ -140,15 +140,24 @@ struct LabSpec {
   int64_t max_prepare_steps = 200000;
 };
 
-// A cover described as it is built ([cover], io/cover_reader.cpp): the reader expands it
-// into [[erdf]] boxes stacked bottom-up, the base and side walls, the settle and movement
-// stages and the [cap_cover] analysis; this record of it goes into the summary.
+// A cover described as it is built ([cover], io/cover_reader.cpp, or Python):
+// scenario::build_cover (cover_build.h) expands it into [[erdf]] boxes stacked bottom-up,
+// the base and side walls, the settle and movement stages and the [cap_cover] analysis;
+// this record of it goes into the summary.
 struct CoverLayerSpec {
   std::string name;
   int32_t material = 0;
-  double bottom = 0.0, thickness = 0.0;  // m
-  int64_t count = 0;                     // particles (clusters) generated
+  double thickness = 0.0;  // m
+  double porosity = 0.0;   // the generated layer's 2D porosity
+  // the particles: `count` given, or from the mean diameter (m) when that is > 0
+  int64_t count = 0;
+  double mean_diameter = 0.0;
+  // the generation's other settings (size distribution, clusters, ERDF controls); its box,
+  // count, porosity and seed are the builder's
+  generate::ErdfSpec generation;
   bool bonded = false, barrier = false;
+  double bottom = 0.0;  // m, set by the builder (the layers stacked from y = 0)
+  std::string where;    // "FILE:LINE: cover.layer[k]" of its table, for messages
 };
 
 struct CoverSpec {
@@ -163,7 +172,9 @@ struct CoverSpec {
   double speed = 0.0;                  // m/s of the plate, trapdoor or trough centre
   int64_t segments = 0;                // trough segments
   std::vector<CoverLayerSpec> layers;  // bottom-up (the ballast not included)
-  int32_t barrier = -1;                // the layer that is the barrier
+  // the layer that is the barrier, set by the builder: the one marked barrier, else the
+  // one bonded layer
+  int32_t barrier = -1;
   int32_t base_material = 0, side_material = 0;
   double ramp = 0.0;   // s, the base's speed ramp
   double skirt = 0.0;  // m, the plate's skirts or the trapdoor's pit walls
@@ -171,6 +182,10 @@ struct CoverSpec {
   int64_t settle_max_steps = 0, settle_min_steps = 0, history_every = 0;
   double settle_unbalanced_ratio = 0.0;
   std::string where;  // "FILE:LINE" of the [cover] table, for messages
+  // what the builder added, so that a cover is built again in place: the ballast's
+  // material (-1: none) and whether it wrote the title
+  int32_t ballast_material = -1;
+  bool title_generated = false;
 };
 
 struct Scenario {
