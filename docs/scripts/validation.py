@@ -453,20 +453,20 @@ for label, folder in [("clay 0.5 m (cap_cover_0305)", "cap_cover_seeds"), ("clay
         cc[label] = ss
 if cc:
     w("| figure | " + " | ".join(f"{k}: mean ± sd over {len(ss)} seeds (each seed)" for k, ss in cc.items())
-      + " | paper DEM | field | issue band |")
-    w("|---|" + "---|" * len(cc) + "---|---|---|")
-    for name, key, scale, paper, field, band in [
-            ("first crack (cm)", "first_crack_displacement_m", 100, "1.7", "2", "1.0-3.0"),
-            ("load at 25 cm (kN/m2)", "final_load_kPa", 1, "~40 (at 19 cm)", "42", "30-55"),
-            ("max load (kN/m2)", "max_load_kPa", 1, "-", "-", "-"),
-            ("weight on the plate (kN/m2)", "weight_load_kPa", 1, "-", "-", "-"),
-            ("deepest crack / clay thickness", "crack_depth_ratio", 1, "-", "-", "-"),
-            ("broken bonds in the sand", "broken_bonds_in_sand", 1, "0", "no crack", "0")]:
+      + " | paper DEM | field |")
+    w("|---|" + "---|" * len(cc) + "---|---|")
+    for name, key, scale, paper, field in [
+            ("first crack (cm)", "first_crack_displacement_m", 100, "1.7", "2"),
+            ("load at 25 cm (kN/m2)", "final_load_kPa", 1, "~40 (at 19 cm)", "42"),
+            ("max load (kN/m2)", "max_load_kPa", 1, "-", "-"),
+            ("weight on the plate (kN/m2)", "weight_load_kPa", 1, "-", "-"),
+            ("deepest crack / clay thickness", "crack_depth_ratio", 1, "-", "-"),
+            ("broken bonds in the sand", "broken_bonds_in_sand", 1, "0", "no crack")]:
         cells = []
         for label, ss in cc.items():
             vals = [x[key] * scale for x in ss if x.get(key) is not None]
             cells.append(f"{mean_sd(vals)} ({' / '.join(fmt(v) for v in vals)})" if vals else "-")
-        w(f"| {name} | " + " | ".join(cells) + f" | {paper} | {field} | {band} |")
+        w(f"| {name} | " + " | ".join(cells) + f" | {paper} | {field} |")
     w("")
     allruns = [x for ss in cc.values() for x in ss]
     shear = sum(x["broken_bonds_shear"] for x in allruns)
