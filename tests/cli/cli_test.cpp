@@ -180,6 +180,8 @@ const std::vector<BadCase> kBadCases = {
   // pair laws
   {"unknown_bond_rule.toml", "pair[0].bond_rule", false, {"law4", "allowed", "law2"}},
   {"an_without_bond_rule.toml", "pair[0].an_N_per_m", false, {"100000|1e+05", "bond_rule"}},
+  {"water_without_analysis.toml", "water", false, {"[cover] or a [cap_cover]"}},
+  {"water_head_negative.toml", "water.head_m", true, {"-0.3"}},
   // walls
   {"segment_zero_length.toml", "wall[0].p1_m", false, {"0.5", "zero length"}},
   {"line_zero_normal.toml", "wall[0].normal", false, {"= [0", "zero normal"}},

@@ -448,11 +448,13 @@ nlohmann::json CapCoverReport::load_figures() const {
 }
 
 void CapCoverReport::finish(const step::Simulation& sim, run::RunEnd& end) {
-  const nlohmann::json cc = analyse(sim, end.report_text);
+  std::string text;
+  const nlohmann::json cc = analyse(sim, text);
+  end.report_text += text;
   nlohmann::json& summary = end.summary;
   for (auto it = cc.begin(); it != cc.end(); ++it) summary[it.key()] = it.value();
-  for (const char* f : {"load_displacement.png", "leakage.png", "barrier_flow.png", "report.txt",
-                        "cracks.csv", "crack_segments.csv", "load_curve.csv"})
+  for (const char* f : {"load_displacement.png", "leakage.png", "barrier_flow.png", "cracks.csv",
+                        "crack_segments.csv", "load_curve.csv"})
     summary["files"].push_back(f);
   if (!summary["first_crack_picture_displacement_m"].is_null())
     summary["files"].push_back("first_crack.png");
@@ -570,7 +572,6 @@ nlohmann::json CapCoverReport::analyse(const step::Simulation& sim, std::string&
   out["first_crack_picture_displacement_m"] = pictured >= 0.0 ? json(pictured) : json(nullptr);
   // one-screen report, from the summary's figures
   text = cover_report_text(out, barrier_line);
-  io::write_file_atomic(dir_.path("report.txt"), text);
   return out;
 }
 

@@ -20,8 +20,8 @@ namespace claydem::io {
 // of extended state to the model state; version 4 writes each law term's state as the
 // term declares it (contact/law_term.h), a double a field. Older files are refused with
 // that message.
-constexpr uint32_t kCheckpointVersion = 4;
-constexpr uint32_t kCheckpointOldestVersion = 4;
+constexpr uint32_t kCheckpointVersion = 5;
+constexpr uint32_t kCheckpointOldestVersion = 5;
 
 class CheckpointError : public scenario::InputError {
  public:

@@ -34,6 +34,10 @@ constexpr SectionSpec kSections[] = {
   {"stage.wall", true, false, "Wall control from the start of the stage on."},
   {"cap_cover", false, false, "Analysis of the cap-cover bursting test: plate load, first crack, "
    "crack depth, snapshots (docs/cap_cover.md)."},
+  {"water", false, false, "Water ponded on the cover (docs/cover.md, \"Water in the cracks\"): "
+   "its head over the cover's surface and whether it loads the barrier's open cracks with its "
+   "hydrostatic pressure (a crack that reaches the barrier's top surface fills; its faces push "
+   "their discs apart). Needs a [cover] or [cap_cover]."},
   {"cover", false, false, "A cover described as it is built (docs/cover.md): layers stacked "
    "bottom-up over a base that moves (plate upthrust, trapdoor or settlement trough), side walls, "
    "an optional surcharge. It generates the [[erdf]] boxes, walls and stages (a scenario with "
@@ -242,6 +246,10 @@ constexpr KeySpec kKeys[] = {
   {"cap_cover", "aperture_closure_stress_kPa", T::kNumber, false, 0, 1e6, false, false, 0, "0",
    "Normal closure of a crack under the compressive stress sigma_n of the clay around it: "
    "a_h / (1 + sigma_n / this) (Barton-Bandis, largest closure the aperture; kPa; 0: none)."},
+  {"cap_cover", "quasi_static_tolerance", T::kNumber, false, 0, 1, true, false, 0.01, "0.01",
+   "Largest departure of the walls' vertical reactions from the particles' weight during the "
+   "movement, as a fraction of the weight, before the run reports it as not quasi-static "
+   "(summary.json's quasi_static_error_max; docs/cover.md, \"Quasi-static movement\")."},
   {"cap_cover", "crack_join_diameters", T::kNumber, false, 0, 2, false, false, 0.35, "0.35",
    "Crack segment ends closer than this many mean clay diameters join (to each other, to a "
    "segment, to the top or bottom face of the barrier)."},
@@ -313,6 +321,16 @@ constexpr KeySpec kKeys[] = {
    "to move (the material's [[pair]] gives the bond law)."},
   {"cover.layer", "barrier", T::kBool, false, 0, 0, false, false, 0, "false",
    "The layer analysed as the barrier (cracks, tightness); default: the one bonded layer."},
+  // water
+  {"water", "head_m", T::kNumber, false, 0, 100, false, false, 0, "0",
+   "Depth of the water ponded over the cover's surface (m)."},
+  {"water", "load_cracks", T::kBool, false, 0, 0, false, false, 0, "false",
+   "The barrier's open cracks that reach its top surface fill with the water and carry its "
+   "pressure rho_w g (surface + head - y) on their faces."},
+  {"water", "update_every", T::kInteger, false, 1, 1e9, false, false, 100, "100",
+   "Steps between two updates of the cracks' pressures during the movement."},
+  {"water", "density_kg_per_m3", T::kNumber, false, 0, 1e5, true, false, 1000, "1000",
+   "Density of the water (kg/m^3)."},
   // calibration targets file
   {"calibration", "scenario", T::kString, true, 0, 0, false, false, 0, "",
    "The scenario (path relative to this file): a [lab] scenario (sample recipe and tests), or "

@@ -411,6 +411,7 @@ void read_cap_cover(Scenario& sc, Section& s, const std::string& base_dir) {
   c.aperture.max_m = s.number("hydraulic_aperture_max_m");
   c.aperture.closure_stress_Pa = 1e3 * s.number("aperture_closure_stress_kPa");
   c.crack_join_diameters = s.number("crack_join_diameters");
+  c.quasi_static_tolerance = s.number("quasi_static_tolerance");
   c.seal_min_grains = s.number("seal_min_grains");
   const std::vector<std::string> files = s.name_list("reference_curves");
   std::vector<std::string> labels = s.name_list("reference_curve_labels");
@@ -445,7 +446,7 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
   sc.file = file;
   Section top(file, root, "", "",
               {"simulation", "material", "pair", "disc", "particles_csv", "cluster", "hex_block",
-               "erdf", "wall", "stage", "cap_cover", "cover", "lab"});
+               "erdf", "wall", "stage", "cap_cover", "cover", "lab", "water"});
   sc.title = top.string("title");
   if (const toml::node* n = root.get("simulation")) {
     if (!n->is_table()) top.fail("simulation", "must be a table [simulation]");
@@ -516,6 +517,22 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     const toml::table none;
     Section s(file, none, "cap_cover", "cap_cover");
     read_cap_cover(sc, s, base_dir);
+  }
+  if (const toml::node* n = root.get("water")) {
+    if (!n->is_table()) top.fail("water", "must be a table [water]");
+    Section s(file, *n->as_table(), "water", "water");
+    if (!sc.cap_cover.enabled)
+      s.fail_at(s.table_line(),
+                "[water] loads the barrier's cracks: it needs a [cover] or a [cap_cover] analysis");
+    if (!(sc.gravity.y < 0.0))
+      s.fail_at(s.table_line(),
+                "[water] needs gravity pointing down (simulation.gravity_m_per_s2)");
+    sc.water.enabled = true;
+    sc.water.head = s.number("head_m");
+    sc.water.load_cracks = s.boolean("load_cracks");
+    sc.water.update_every = s.integer("update_every");
+    sc.water.density = s.number("density_kg_per_m3");
+    s.finish();
   }
   if (const toml::node* n = root.get("lab")) {
     if (!n->is_table()) top.fail("lab", "must be a table [lab]");

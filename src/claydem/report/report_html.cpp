@@ -257,6 +257,14 @@ int write_report_html(const std::string& folder, const json& summary, const std:
     row("wall time (s)", "wall_time_s");
     if (!t.rows.empty()) put(o, t);
   }
+  // what the run warns of (a movement that is not quasi-static, ...), before any figure
+  if (summary.contains("warnings") && summary["warnings"].is_array() &&
+      !summary["warnings"].empty()) {
+    o << "<h2>Warnings</h2>\n<ul class=\"warnings\">\n";
+    for (const auto& w : summary["warnings"])
+      o << "<li>" << escape(w.is_string() ? w.get<std::string>() : w.dump()) << "</li>\n";
+    o << "</ul>\n";
+  }
   std::vector<Table> tables;
   if (summary.contains("reference") && summary["reference"].is_object())
     tables = cover_tables(summary);

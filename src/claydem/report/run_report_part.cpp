@@ -13,6 +13,12 @@ void RunReportPart::finish(const step::Simulation& sim, run::RunEnd& end) {
                  final_picture_title(sc_.title.empty() ? sc_.file : sc_.title, sim, summary));
   io::write_file_atomic(dir_.path("scenario.toml"),
                         scenario_as_run(sc_.file, sc_.source_text, sc_.overrides));
+  // report.txt: what the parts before this one said of the run (the cover's figures, the
+  // quasi-static check), the text the command prints at the end
+  if (!end.report_text.empty()) {
+    io::write_file_atomic(dir_.path("report.txt"), end.report_text);
+    summary["files"].push_back("report.txt");
+  }
   summary["files"].push_back("final.png");
   summary["files"].push_back("scenario.toml");
   summary["files"].push_back("report.html");

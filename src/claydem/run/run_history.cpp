@@ -20,8 +20,8 @@ double Balance::relative_error() const {
 }
 
 void Balance::update(const step::Energies& e) {
-  const double total =
-      e.kinetic + e.strain + e.potential + e.damping + e.friction + e.bond_released - e.wall_work;
+  const double total = e.kinetic + e.strain + e.potential + e.damping + e.friction +
+                       e.bond_released - e.wall_work - e.applied_work;
   if (!have_e0) {
     e0 = total;
     p0 = e.potential;
@@ -29,7 +29,7 @@ void Balance::update(const step::Energies& e) {
   }
   last_error = total - e0;
   last_scale = e.kinetic + e.strain + std::abs(e.potential - p0) + e.damping + e.friction +
-               e.bond_released + std::abs(e.wall_work);
+               e.bond_released + std::abs(e.wall_work) + std::abs(e.applied_work);
 }
 
 void History::open(const std::string& path, const step::Simulation& sim,

@@ -57,6 +57,7 @@ nlohmann::json run_summary(const RunFacts& f, const nlohmann::json& stages) {
         {"damping_dissipated", e.damping},
         {"friction_dissipated", e.friction},
         {"wall_work", e.wall_work},
+        {"applied_work", e.applied_work},
         {"bond_strain", e.bond_strain},
         {"bond_released", e.bond_released},
         {"balance_error", f.balance.last_error},

@@ -115,7 +115,20 @@ struct CapCoverSpec {
   analysis::HydraulicApertureLaw aperture;  // mechanical gap -> hydraulic aperture
   double crack_join_diameters = 0.35;       // crack ends this close join, mean clay diameters
   double seal_min_grains = 3.0;             // a thinner seal: limited by the model's resolution
+  // the walls' reactions may depart from the weight by this fraction during the movement
+  // before the run says it is not quasi-static (field/quasi_static.h)
+  double quasi_static_tolerance = 0.01;
   std::vector<ReferenceCurve> reference_curves;  // drawn in the load figure
+};
+
+// Water ponded on a cover ([water], field/water_load.h): its head over the cover's surface
+// and whether it loads the barrier's open cracks.
+struct WaterSpec {
+  bool enabled = false;
+  double head = 0.0;  // m of water over the surface
+  bool load_cracks = false;
+  int64_t update_every = 100;  // steps between updates of the cracks' pressures
+  double density = 1000.0;     // kg/m^3
 };
 
 // A virtual laboratory test series ([lab] section, lab/laboratory.h).
@@ -214,6 +227,7 @@ struct Scenario {
   std::vector<core::Wall> walls;
   std::vector<StageSpec> stages;
   CapCoverSpec cap_cover;
+  WaterSpec water;
   CoverSpec cover;
   LabSpec lab;
 };

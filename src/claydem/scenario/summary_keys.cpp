@@ -55,7 +55,11 @@ std::vector<std::string> names_of(const Scenario& sc) {
         "largest_hydraulic_aperture_m", "largest_interface_gap_m", "seal_ligament_m",
         "seal_ligament_grains", "seal_ligament_stretches_m", "k_eq_without_ligament_m_per_s",
         "verdict", "tightness_margin", "tightness_lost_displacement_m", "aperture_law_sensitivity",
-        "crack_list", "barrier_at_frames"})
+        "crack_list", "barrier_at_frames",
+        // the quasi-static watch (field/quasi_static)
+        "quasi_static_error_max", "quasi_static_error_mean", "quasi_static_error_max_at_m",
+        "quasi_static_kinetic_ratio_max", "quasi_static_tolerance", "quasi_static_margin",
+        "quasi_static_error_peak", "quasi_static_window_m", "quasi_static_rows", "warnings"})
     k.emplace_back(c);
   // (a list, not a push_back of each literal: GCC 12 warns falsely on those)
   const std::vector<std::string> rising = {"load_at_19_cm_kPa", "load_at_19_cm_sd_kPa"};
@@ -65,6 +69,11 @@ std::vector<std::string> names_of(const Scenario& sc) {
   const std::vector<std::string>& more = base_rises(sc.cap_cover.movement) ? rising : settling;
   k.insert(k.end(), more.begin(), more.end());
   if (sc.cover.enabled) k.emplace_back(std::string("cover"));
+  if (sc.water.enabled)
+    for (const char* c :
+         {"water_head_m", "water_loads_cracks", "water_updates", "water_wet_faces_max",
+          "water_wet_length_max_m", "water_force_max_N_per_m", "water_work_J"})
+      k.emplace_back(c);
   return k;
 }
 }  // namespace
@@ -75,9 +84,9 @@ std::vector<std::string> summary_key_names(const Scenario& sc) {
 
 std::vector<SummaryKey> summary_keys(const Scenario& sc) {
   static const std::set<std::string> text = {
-      "claydem_version",   "scenario",         "title",       "first_crack_mode",
-      "first_crack_place", "first_crack_face", "movement",    "lift_stage",
-      "verdict",           "state_hash",       "resumed_from"};
+      "claydem_version",   "scenario",         "title",        "first_crack_mode",
+      "first_crack_place", "first_crack_face", "movement",     "lift_stage",
+      "verdict",           "state_hash",       "resumed_from", "water_loads_cracks"};
   static const std::set<std::string> containers = {"overrides",
                                                    "energies_J",
                                                    "generation",
@@ -94,6 +103,7 @@ std::vector<SummaryKey> summary_keys(const Scenario& sc) {
                                                    "aperture_law_sensitivity",
                                                    "crack_list",
                                                    "barrier_at_frames",
+                                                   "warnings",
                                                    "cover"};
   std::vector<SummaryKey> out;
   for (const auto& n : names_of(sc))

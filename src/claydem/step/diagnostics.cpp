@@ -138,6 +138,7 @@ Energies Simulation::energies() const {
   e.friction = friction_work_;
   e.wall_work = wall_work_;
   e.bond_released = bond_released_;
+  e.applied_work = applied_work_;
   const auto& p = particles;
   const auto spring = [](const contact::LinearLaw& L, double fn, double fs) {
     double u = 0.0;

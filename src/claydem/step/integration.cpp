@@ -632,6 +632,16 @@ void Simulation::integrate_prepare() {
   part_balance_.prepare(part_cost_prefix_.data(), nb);
 }
 
+// The applied forces (by particle id) added to the block's forces, before the leapfrog.
+static void add_applied(int64_t lo, int64_t hi, const int32_t* __restrict pid,
+                        const double* __restrict afx, const double* __restrict afy,
+                        double* __restrict pfx, double* __restrict pfy) {
+  for (int64_t i = lo; i < hi; ++i) {
+    pfx[i] += afx[pid[i]];
+    pfy[i] += afy[pid[i]];
+  }
+}
+
 void Simulation::integrate_share(int t, int nt) {
   auto& p = particles;
   const auto& c = contacts;
@@ -675,6 +685,10 @@ void Simulation::integrate_share(int t, int nt) {
   const ClusterStep cs =
       cluster_step_of(*this, x_build_, y_build_, cluster_damp_, cluster_ke_, cluster_disp2_);
   const bool vector_gather = contact::vector_kernels();
+  const bool applied = !applied_fx_.empty();
+  const int32_t* __restrict pid = p.id.data();
+  const double* __restrict afx = applied_fx_.data();
+  const double* __restrict afy = applied_fy_.data();
   int64_t b_first, b_last;
   part_balance_.share(t, nt, b_first, b_last);
   for (int64_t b = b_first; b < b_last; ++b) {
@@ -686,6 +700,7 @@ void Simulation::integrate_share(int t, int nt) {
                  wtq, pfx, pfy, ptq);
     // The leapfrog (leapfrog_block), then its energy terms summed.
     double dmp[kPartBlock], kin[kPartBlock], dsq[kPartBlock];
+    if (applied) add_applied(lo, hi, pid, afx, afy, pfx, pfy);
     leapfrog_block(lo, hi, gx, gy, alpha, dt, pbody, pfix, pim, pii, pm, phi, pfx, pfy, ptq, xb, yb,
                    pvx, pvy, pom, px, py, pth, dmp, kin, dsq);
     sum_block_terms(lo, hi, pbody, dmp, kin, dsq, damp, ke, disp2);
@@ -704,6 +719,38 @@ void Simulation::integrate_share(int t, int nt) {
   part_balance_.finish(t, nt);
 }
 
+void Simulation::set_applied_forces(std::vector<double> fx_by_id, std::vector<double> fy_by_id) {
+  if (fx_by_id.size() != fy_by_id.size())
+    throw std::invalid_argument("applied forces: the x and y arrays differ in size");
+  for (size_t i = 0; i < particles.size(); ++i)
+    if (static_cast<size_t>(particles.id[i]) >= fx_by_id.size())
+      throw std::invalid_argument("applied forces: a particle id beyond the arrays");
+  applied_fx_ = std::move(fx_by_id);
+  applied_fy_ = std::move(fy_by_id);
+}
+
+void Simulation::clear_applied_forces() {
+  applied_fx_.clear();
+  applied_fy_.clear();
+}
+
+// The applied forces' work over the step just taken, F . v_new dt (v_new dt: the step's
+// displacement), per block of particles in order, then the blocks in order.
+static double applied_work_of(const core::Particles& p, const std::vector<double>& afx,
+                              const std::vector<double>& afy, double dt) {
+  double work = 0.0;
+  const int64_t n = static_cast<int64_t>(p.size());
+  for (int64_t lo = 0; lo < n; lo += kPartBlock) {
+    double w = 0.0;
+    for (int64_t i = lo, hi = std::min(n, lo + kPartBlock); i < hi; ++i) {
+      const auto id = static_cast<size_t>(p.id[i]);
+      w += (afx[id] * p.vx[i] + afy[id] * p.vy[i]) * dt;
+    }
+    work += w;
+  }
+  return work;
+}
+
 void Simulation::integrate_finish(int threads_used) {
   const int64_t n = static_cast<int64_t>(particles.size());
   const int64_t nb = (n + kPartBlock - 1) / kPartBlock;
@@ -715,7 +762,11 @@ void Simulation::integrate_finish(int threads_used) {
   kinetic_ = sum_blocks(part_ke_, nb);
   max_disp2_ = 0.0;
   for (int64_t b = 0; b < nb; ++b) max_disp2_ = std::max(max_disp2_, part_disp_[b]);
-  if (nbody == 0) return;
+  if (nbody == 0) {
+    if (!applied_fx_.empty())
+      applied_work_ += applied_work_of(particles, applied_fx_, applied_fy_, settings.dt);
+    return;
+  }
   for (int t = 0; t < threads_used; ++t) {
     step_cluster_list(cs, straddle_[t].data(), straddle_[t].size());
     clusters_late_ += static_cast<int64_t>(straddle_[t].size());
@@ -742,6 +793,8 @@ void Simulation::integrate_finish(int threads_used) {
   max_disp2_ = std::max(max_disp2_, std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3])));
   damping_work_ += damp_sum;
   kinetic_ += ke_sum;
+  if (!applied_fx_.empty())
+    applied_work_ += applied_work_of(particles, applied_fx_, applied_fy_, settings.dt);
 }
 
 void Simulation::integrate() {

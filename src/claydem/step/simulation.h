@@ -63,6 +63,7 @@ struct Energies {
   double wall_work = 0.0;      // cumulative work done by walls on particles, J/m
   double bond_strain = 0.0;    // the part of `strain` held by intact bonds, J/m
   double bond_released = 0.0;  // cumulative elastic energy of bonds lost as they broke, J/m
+  double applied_work = 0.0;   // cumulative work of the applied forces on particles, J/m
 };
 
 // What a sample generation did (reported in summary.json).
@@ -145,6 +146,15 @@ class Simulation {
   double unbalanced_ratio() const;
   // Energies at the end of the last step (kinetic from synchronised velocities).
   Energies energies() const;
+  // Forces applied to particles beyond their contacts and gravity (the water pressure in a
+  // barrier's cracks, field/water_load.h), N/m, indexed by particle id and held until set
+  // again; empty: none, and the step does no more than before. Their work is
+  // Energies::applied_work (each step F . (x_new - x_old), the order fixed by the blocks).
+  void set_applied_forces(std::vector<double> fx_by_id, std::vector<double> fy_by_id);
+  void clear_applied_forces();
+  bool has_applied_forces() const { return !applied_fx_.empty(); }
+  const std::vector<double>& applied_fx() const { return applied_fx_; }
+  const std::vector<double>& applied_fy() const { return applied_fy_; }
   // FNV-1a hash of the bits of positions, velocities, rotations and contact history (the
   // extended laws' rows included, where the model has them).
   uint64_t state_hash() const;
@@ -226,6 +236,8 @@ class Simulation {
   size_t mass_cache_n_ = static_cast<size_t>(-1);
   double kinetic_ = 0.0, damping_work_ = 0.0, friction_work_ = 0.0, wall_work_ = 0.0;
   double bond_released_ = 0.0;
+  std::vector<double> applied_fx_, applied_fy_;  // by particle id (empty: none)
+  double applied_work_ = 0.0;
 };
 
 }  // namespace claydem::step

@@ -334,6 +334,9 @@ void Simulation::save_state(core::ByteWriter& w) const {
   w.pod(dirty_);
   w.pod(pending_events_);
   for (double d : {kinetic_, damping_work_, friction_work_, wall_work_, bond_released_}) w.pod(d);
+  w.vec(applied_fx_);  // (format version 5)
+  w.vec(applied_fy_);
+  w.pod(applied_work_);
   w.tag("end");
 }
 
@@ -408,6 +411,14 @@ void Simulation::load_state(core::ByteReader& r) {
   r.pod(pending_events_);
   for (double* d : {&kinetic_, &damping_work_, &friction_work_, &wall_work_, &bond_released_})
     r.pod(*d);
+  r.vec(applied_fx_);
+  r.vec(applied_fy_);
+  r.pod(applied_work_);
+  if (applied_fx_.size() != applied_fy_.size())
+    throw core::TruncatedError("inconsistent state: the applied forces' arrays");
+  for (size_t i = 0; i < particles.size() && !applied_fx_.empty(); ++i)
+    if (static_cast<size_t>(particles.id[i]) >= applied_fx_.size())
+      throw core::TruncatedError("inconsistent state: an applied force beyond the ids");
   r.tag("end");
   validate_indices();
   mass_cache_n_ = static_cast<size_t>(-1);  // rebuilt from inv_mass at the next step

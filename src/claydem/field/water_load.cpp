@@ -1,0 +1,228 @@
+#include "claydem/field/water_load.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <unordered_map>
+
+namespace claydem::field {
+
+namespace {
+
+// The highest top (y + r) of the chosen particles in columns `width` wide.
+struct Columns {
+  double x0 = 0.0, width = 1.0;
+  std::vector<double> top;
+  double at(double x) const {
+    if (top.empty()) return -1e300;
+    const auto k = static_cast<int64_t>(std::floor((x - x0) / width));
+    double t = -1e300;  // the column and its two neighbours (an end near a column's edge)
+    for (int64_t q = k - 1; q <= k + 1; ++q)
+      if (q >= 0 && q < static_cast<int64_t>(top.size())) t = std::max(t, top[q]);
+    return t;
+  }
+};
+
+Columns columns_of(const core::Particles& p, double width, int32_t material) {
+  Columns c;
+  c.width = width;
+  double lo = 1e300, hi = -1e300;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (material >= 0 && p.material[i] != material) continue;
+    lo = std::min(lo, p.x[i]);
+    hi = std::max(hi, p.x[i]);
+  }
+  if (!(hi >= lo)) return c;
+  c.x0 = lo;
+  c.top.assign(static_cast<size_t>((hi - lo) / width) + 1, -1e300);
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (material >= 0 && p.material[i] != material) continue;
+    const auto k = static_cast<size_t>((p.x[i] - lo) / width);
+    c.top[k] = std::max(c.top[k], p.y[i] + p.r[i]);
+  }
+  return c;
+}
+
+int32_t root(std::vector<int32_t>& parent, int32_t a) {
+  while (parent[a] != a) a = parent[a] = parent[parent[a]];
+  return a;
+}
+
+}  // namespace
+
+WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double head_m, double density,
+                           double join_diameters) {
+  WaterLoading out;
+  const auto& p = sim.particles;
+  int32_t max_id = -1;
+  for (size_t i = 0; i < p.size(); ++i) max_id = std::max(max_id, p.id[i]);
+  std::vector<int32_t> index(static_cast<size_t>(max_id + 1), -1);
+  for (size_t i = 0; i < p.size(); ++i) index[p.id[i]] = static_cast<int32_t>(i);
+  out.fx.assign(index.size(), 0.0);
+  out.fy.assign(index.size(), 0.0);
+  double dsum = 0.0;
+  int64_t nclay = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.material[i] == clay) dsum += 2.0 * p.r[i], ++nclay;
+  if (nclay == 0) return out;
+  const double d = dsum / static_cast<double>(nclay), join = join_diameters * d;
+  // the open faces
+  for (const auto& e : sim.events) {
+    if (e.material_i != clay || e.material_j != clay) continue;
+    if (e.id_i < 0 || e.id_j < 0 || e.id_i > max_id || e.id_j > max_id) continue;
+    const int32_t i = index[e.id_i], j = index[e.id_j];
+    if (i < 0 || j < 0) continue;
+    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dist = std::hypot(dx, dy);
+    const double gap = dist - p.r[i] - p.r[j];
+    if (!(gap > 0.0) || !(dist > 0.0)) continue;
+    CrackFace f;
+    f.id_i = e.id_i;
+    f.id_j = e.id_j;
+    f.nx = dx / dist;
+    f.ny = dy / dist;
+    f.cx = p.x[i] + f.nx * (p.r[i] + 0.5 * gap);
+    f.cy = p.y[i] + f.ny * (p.r[i] + 0.5 * gap);
+    f.length = (p.r[i] + p.r[j]) / std::sqrt(3.0);
+    out.faces.push_back(f);
+  }
+  const size_t nf = out.faces.size();
+  if (nf == 0) return out;
+  // cracks: faces whose ends come within the join distance (a grid of cells of two
+  // diameters over the faces' centres)
+  std::vector<int32_t> parent(nf);
+  std::iota(parent.begin(), parent.end(), 0);
+  const double cell = 2.0 * d + join;
+  std::unordered_map<int64_t, std::vector<int32_t>> grid;
+  auto key = [&](int64_t a, int64_t b) { return a * 2000003 + b; };
+  for (size_t k = 0; k < nf; ++k)
+    grid[key(static_cast<int64_t>(std::floor(out.faces[k].cx / cell)),
+             static_cast<int64_t>(std::floor(out.faces[k].cy / cell)))]
+        .push_back(static_cast<int32_t>(k));
+  auto ends = [](const CrackFace& f, double s) {
+    return std::pair<double, double>{f.cx - s * 0.5 * f.length * f.ny,
+                                     f.cy + s * 0.5 * f.length * f.nx};
+  };
+  for (size_t k = 0; k < nf; ++k) {
+    const CrackFace& a = out.faces[k];
+    const auto gx = static_cast<int64_t>(std::floor(a.cx / cell));
+    const auto gy = static_cast<int64_t>(std::floor(a.cy / cell));
+    for (int64_t qx = gx - 1; qx <= gx + 1; ++qx)
+      for (int64_t qy = gy - 1; qy <= gy + 1; ++qy) {
+        const auto it = grid.find(key(qx, qy));
+        if (it == grid.end()) continue;
+        for (int32_t m : it->second) {
+          if (static_cast<size_t>(m) <= k) continue;
+          const CrackFace& b = out.faces[m];
+          bool near = false;
+          for (double sa : {-1.0, 1.0})
+            for (double sb : {-1.0, 1.0}) {
+              const auto [ax, ay] = ends(a, sa);
+              const auto [bx, by] = ends(b, sb);
+              near = near || std::hypot(ax - bx, ay - by) <= join;
+            }
+          if (near) parent[root(parent, static_cast<int32_t>(k))] = root(parent, m);
+        }
+      }
+  }
+  // the cracks that reach the barrier's top surface
+  const Columns clay_top = columns_of(p, 2.0 * d, clay), surface = columns_of(p, 2.0 * d, -1);
+  std::vector<uint8_t> wet_root(nf, 0);
+  for (size_t k = 0; k < nf; ++k) {
+    const CrackFace& f = out.faces[k];
+    for (double s : {-1.0, 1.0}) {
+      const auto [ex, ey] = ends(f, s);
+      if (ey >= clay_top.at(ex) - join - 0.5 * d)
+        wet_root[root(parent, static_cast<int32_t>(k))] = 1;
+    }
+  }
+  const double g = std::hypot(sim.settings.gravity.x, sim.settings.gravity.y);
+  for (size_t k = 0; k < nf; ++k) {
+    CrackFace& f = out.faces[k];
+    f.crack = root(parent, static_cast<int32_t>(k));
+    f.wet = wet_root[f.crack] != 0;
+    if (!f.wet) continue;
+    f.pressure = std::max(0.0, density * g * (surface.at(f.cx) + head_m - f.cy));
+    const double F = f.pressure * f.length;
+    // the water pushes the two discs apart
+    out.fx[f.id_i] -= F * f.nx;
+    out.fy[f.id_i] -= F * f.ny;
+    out.fx[f.id_j] += F * f.nx;
+    out.fy[f.id_j] += F * f.ny;
+    ++out.wet_faces;
+    out.wet_length += f.length;
+    out.force += F;
+  }
+  return out;
+}
+
+WaterLoadPart::WaterLoadPart(const scenario::Scenario& sc)
+    : water_(sc.water), spec_(sc.cap_cover) {}
+
+void WaterLoadPart::stage_begins(run::StageView& v) {
+  moving_ = v.name == spec_.lift_stage;
+  if (moving_) update(v.sim);
+}
+
+void WaterLoadPart::before_step(run::StageView& v) {
+  // (v.n: the steps of the stage done; an update every update_every of them)
+  if (moving_ && v.n > 0 && v.n % water_.update_every == 0) update(v.sim);
+}
+
+void WaterLoadPart::update(step::Simulation& sim) {
+  if (!water_.load_cracks) return;
+  WaterLoading w =
+      water_loading(sim, spec_.clay, water_.head, water_.density, spec_.crack_join_diameters);
+  ++updates_;
+  wet_faces_ = w.wet_faces;
+  force_ = w.force;
+  wet_faces_max_ = std::max(wet_faces_max_, w.wet_faces);
+  force_max_ = std::max(force_max_, w.force);
+  wet_length_max_ = std::max(wet_length_max_, w.wet_length);
+  sim.set_applied_forces(std::move(w.fx), std::move(w.fy));
+}
+
+void WaterLoadPart::history_header(std::ostream& out) const {
+  out << ",water_wet_faces,water_force_N_per_m";
+}
+
+void WaterLoadPart::history_row(std::ostream& out, const step::Simulation&) const {
+  out << "," << wet_faces_ << "," << force_;
+}
+
+void WaterLoadPart::save_state(core::ByteWriter& w) const {
+  w.pod<uint8_t>(moving_);
+  w.pod(updates_);
+  w.pod(wet_faces_);
+  w.pod(wet_faces_max_);
+  for (double d : {force_, force_max_, wet_length_max_}) w.pod(d);
+}
+
+void WaterLoadPart::load_state(core::ByteReader& r, const step::Simulation&, const std::string&,
+                               std::string&) {
+  moving_ = r.pod<uint8_t>() != 0;
+  updates_ = r.pod<int64_t>();
+  wet_faces_ = r.pod<int>();
+  wet_faces_max_ = r.pod<int>();
+  for (double* d : {&force_, &force_max_, &wet_length_max_}) *d = r.pod<double>();
+}
+
+void WaterLoadPart::finish(const step::Simulation& sim, run::RunEnd& end) {
+  auto& s = end.summary;
+  s["water_head_m"] = water_.head;
+  s["water_loads_cracks"] = water_.load_cracks;
+  s["water_updates"] = updates_;
+  s["water_wet_faces_max"] = wet_faces_max_;
+  s["water_wet_length_max_m"] = wet_length_max_;
+  s["water_force_max_N_per_m"] = force_max_;
+  s["water_work_J"] = sim.energies().applied_work;
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "water: %.2f m ponded%s; at most %d open faces in water (%.3f m), pushing with "
+                "%.3g N/m; its work %.3g J/m\n",
+                water_.head, water_.load_cracks ? ", loading the open cracks" : "", wet_faces_max_,
+                wet_length_max_, force_max_, sim.energies().applied_work);
+  end.report_text += line;
+}
+
+}  // namespace claydem::field

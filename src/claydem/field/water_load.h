@@ -1,0 +1,81 @@
+// claydem::field water in the cracks -- a ponded head of water on a cover loading the open
+// cracks of its barrier ([water], docs/cover.md, "Water in the cracks").
+//
+// An open face is a clay-clay bond that broke whose two discs no longer touch: it lies
+// between the two disc surfaces, across the line of their centres, (r_i + r_j) / sqrt(3)
+// long (the face of two touching discs of a hexagonal packing, as the barrier's flow model
+// takes it). Faces whose ends come closer than the join distance (crack_join_diameters
+// mean clay diameters) are one crack; a crack reaches the water when one of its faces ends
+// within the join distance and half a grain of the barrier's top surface (the highest clay
+// disc of the column, two mean diameters wide, around that end). The water stands
+// hydrostatic in such a crack (the first step of a coupling: the crack fills at once, the
+// flow network's head losses neglected): p = rho_w g (y_s + h - y), y_s the cover's surface
+// (its highest particle in the column), h the ponded head, y the face's centre. Each open
+// face of a crack that reaches the water pushes its two discs apart with p times its
+// length, along the line of their centres; a crack that does not reach it carries nothing.
+// The forces are held on the model (Simulation::set_applied_forces) and updated every
+// update_every steps of the movement; their work enters the energy balance
+// (Energies::applied_work).
+#pragma once
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "claydem/run/run_history.h"
+#include "claydem/run/run_part.h"
+#include "claydem/scenario/scenario.h"
+#include "claydem/step/simulation.h"
+
+namespace claydem::field {
+
+struct CrackFace {
+  int32_t id_i = -1, id_j = -1;  // the two discs (stable ids)
+  double cx = 0.0, cy = 0.0;     // centre, m
+  double nx = 0.0, ny = 0.0;     // unit normal, from disc i to disc j
+  double length = 0.0;           // m
+  int32_t crack = -1;            // the faces joined into one crack share this
+  bool wet = false;              // its crack reaches the water
+  double pressure = 0.0;         // Pa (0 when dry)
+};
+
+struct WaterLoading {
+  std::vector<CrackFace> faces;  // every open clay face
+  std::vector<double> fx, fy;    // the forces by particle id, N/m
+  int wet_faces = 0;
+  double wet_length = 0.0;  // m of open faces in water
+  double force = 0.0;       // sum of p x length over the wet faces, N/m
+};
+
+// The open faces of the clay (material `clay`) and, with the water at head `head_m` over
+// the cover's surface, their pressures and the forces on their discs.
+WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double head_m, double density,
+                           double join_diameters);
+
+class WaterLoadPart : public run::RunPart, public run::HistoryColumns {
+ public:
+  explicit WaterLoadPart(const scenario::Scenario& sc);
+  std::string_view name() const override { return "water"; }
+  const run::HistoryColumns* history_columns() const override { return this; }
+  void stage_begins(run::StageView& v) override;
+  void before_step(run::StageView& v) override;
+  void history_header(std::ostream& out) const override;
+  void history_row(std::ostream& out, const step::Simulation& sim) const override;
+  void save_state(core::ByteWriter& w) const override;
+  void load_state(core::ByteReader& r, const step::Simulation& sim, const std::string& from_dir,
+                  std::string& missing) override;
+  void finish(const step::Simulation& sim, run::RunEnd& end) override;
+
+ private:
+  void update(step::Simulation& sim);
+
+  const scenario::WaterSpec& water_;
+  const scenario::CapCoverSpec& spec_;
+  bool moving_ = false;
+  int64_t updates_ = 0;
+  int wet_faces_ = 0, wet_faces_max_ = 0;
+  double force_ = 0.0, force_max_ = 0.0, wet_length_max_ = 0.0;
+};
+
+}  // namespace claydem::field

@@ -1,0 +1,115 @@
+// Water in a barrier's cracks (field/water_load.h) against hydrostatics: the faces of a
+// straight vertical crack cut down from the top of a hexagonal block of discs are all in
+// water, their pressure is rho_w g (surface + head - y), the forces pushing the two sides
+// apart sum to the closed form of the water's thrust on a crack of depth D,
+// rho_w g (h D + D^2 / 2) (in a hexagonal packing the faces across a vertical line project
+// onto it without gap or overlap: the thrust over the faces' extent from y_low to y_high is
+// rho_w g [(s + h - y_low)^2 - (s + h - y_high)^2] / 2), and the forces on all discs sum to
+// zero; a crack that
+// does not reach the top surface carries nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "claydem/field/water_load.h"
+#include "claydem/generate/lattice.h"
+#include "test_util.h"
+
+namespace claydem {
+namespace {
+
+constexpr double kR = 0.01;
+constexpr int kNx = 20, kNy = 12;
+
+// The block, its discs right of x_cut moved apart by a small gap, and the bonds across the
+// cut in rows [row_lo, row_hi) recorded as broken (the crack).
+step::Simulation cracked_block(double x_cut, int row_lo, int row_hi) {
+  auto s = test::make_sim(1e8, 1e8, 0.5, 2000.0);
+  s.settings.gravity = {0.0, -9.81};
+  const auto discs = generate::hex_block({0.0, 0.0}, kNx, kNy, kR, 0.0, 1);
+  const double dy = std::sqrt(3.0) * kR;
+  for (const auto& d : discs)
+    s.particles.add_disc(d.centre.x + (d.centre.x > x_cut ? 1e-4 : 0.0), d.centre.y, d.r, 2000.0,
+                         0);
+  s.rebuild();
+  const auto& p = s.particles;
+  for (size_t i = 0; i < p.size(); ++i)
+    for (size_t j = 0; j < p.size(); ++j) {
+      if (!(p.x[i] < x_cut && p.x[j] > x_cut)) continue;
+      if (std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]) > 2.0 * kR + 2e-4) continue;
+      const int row = static_cast<int>(std::lround((std::min(p.y[i], p.y[j]) - kR) / dy));
+      if (row < row_lo || row >= row_hi || std::max(p.y[i], p.y[j]) > (row_hi - 1) * dy + kR + 1e-9)
+        continue;
+      step::BondEvent e{};
+      e.id_i = p.id[i];
+      e.id_j = p.id[j];
+      e.material_i = e.material_j = 0;
+      s.events.push_back(e);
+    }
+  return s;
+}
+
+TEST(WaterLoad, ACrackFromTheTopCarriesTheHydrostaticThrust) {
+  const double x_cut = 10.25 * 2.0 * kR;  // between two columns of the block
+  const int rows = 6;                     // the top six rows (five row spacings and more)
+  auto s = cracked_block(x_cut, kNy - rows, kNy);
+  ASSERT_GT(s.events.size(), 10u);
+  const double head = 0.4, rho = 1000.0, g = 9.81;
+  const field::WaterLoading w = field::water_loading(s, 0, head, rho, 0.35);
+  ASSERT_EQ(w.faces.size(), s.events.size()) << "every broken bond is open";
+  EXPECT_EQ(w.wet_faces, static_cast<int>(w.faces.size())) << "the crack reaches the top";
+  const auto& p = s.particles;
+  double top = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) top = std::max(top, p.y[i] + p.r[i]);
+  for (const auto& f : w.faces) EXPECT_NEAR(f.pressure, rho * g * (top + head - f.cy), 1e-9);
+  // the thrust on the left side, against the closed form over the faces' extent
+  double fx_left = 0.0, fx_all = 0.0, fy_all = 0.0, low = top, high = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const auto id = static_cast<size_t>(p.id[i]);
+    if (p.x[i] < x_cut) fx_left += w.fx[id];
+    fx_all += w.fx[id];
+    fy_all += w.fy[id];
+  }
+  for (const auto& f : w.faces) {
+    low = std::min(low, f.cy - 0.5 * f.length * std::abs(f.nx));
+    high = std::max(high, f.cy + 0.5 * f.length * std::abs(f.nx));
+  }
+  const double a = top + head - low, b = top + head - high;
+  const double thrust = 0.5 * rho * g * (a * a - b * b);
+  EXPECT_NEAR(-fx_left, thrust, 0.01 * thrust) << "faces from " << low << " to " << high << " m";
+  EXPECT_GT(high - low, 5 * std::sqrt(3.0) * kR) << "six rows of the block";
+  EXPECT_NEAR(fx_all, 0.0, 1e-9 * thrust);
+  EXPECT_NEAR(fy_all, 0.0, 1e-9 * thrust);
+  EXPECT_NEAR(
+      w.force,
+      [&] {
+        double f = 0.0;
+        for (const auto& x : w.faces) f += x.pressure * x.length;
+        return f;
+      }(),
+      1e-9 * w.force);
+}
+
+TEST(WaterLoad, ABuriedCrackCarriesNothing) {
+  auto s = cracked_block(10.25 * 2.0 * kR, 2, 6);  // rows 2-5 of 12: far below the top
+  ASSERT_GT(s.events.size(), 5u);
+  const field::WaterLoading w = field::water_loading(s, 0, 0.4, 1000.0, 0.35);
+  EXPECT_EQ(w.faces.size(), s.events.size());
+  EXPECT_EQ(w.wet_faces, 0);
+  for (double f : w.fx) EXPECT_EQ(f, 0.0);
+  for (double f : w.fy) EXPECT_EQ(f, 0.0);
+}
+
+TEST(WaterLoad, ClosedFacesCarryNothing) {
+  auto s = cracked_block(1e9, 0, 0);  // no cut: nothing moved apart
+  const auto& p = s.particles;
+  step::BondEvent e{};  // a "broken" bond whose discs still touch
+  e.id_i = p.id[0];
+  e.id_j = p.id[1];
+  s.events.push_back(e);
+  const field::WaterLoading w = field::water_loading(s, 0, 1.0, 1000.0, 0.35);
+  EXPECT_TRUE(w.faces.empty());
+}
+
+}  // namespace
+}  // namespace claydem
