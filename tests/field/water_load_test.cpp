@@ -6,7 +6,8 @@
 // onto it without gap or overlap: the thrust over the faces' extent from y_low to y_high is
 // rho_w g [(s + h - y_low)^2 - (s + h - y_high)^2] / 2), and the forces on all discs sum to
 // zero; a crack that
-// does not reach the top surface carries nothing.
+// does not reach the top surface carries nothing, and a broken bond whose discs still touch
+// takes water only when the water pushes on it harder than they press on each other.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -100,15 +101,42 @@ TEST(WaterLoad, ABuriedCrackCarriesNothing) {
   for (double f : w.fy) EXPECT_EQ(f, 0.0);
 }
 
-TEST(WaterLoad, ClosedFacesCarryNothing) {
-  auto s = cracked_block(1e9, 0, 0);  // no cut: nothing moved apart
+TEST(WaterLoad, WaterPartsAClosedFaceOnlyWhenItPushesHarderThanTheContact) {
+  auto s = cracked_block(1e9, 0, 0);  // no cut: every disc touches its neighbours
   const auto& p = s.particles;
-  step::BondEvent e{};  // a "broken" bond whose discs still touch
-  e.id_i = p.id[0];
-  e.id_j = p.id[1];
+  // a broken bond in the top row, its discs still touching
+  size_t a = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.y[i] > p.y[a] || (p.y[i] == p.y[a] && p.x[i] < p.x[a])) a = i;
+  size_t b = a;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (i != a && std::abs(p.y[i] - p.y[a]) < 1e-9 && std::abs(p.x[i] - p.x[a] - 2 * kR) < 1e-9)
+      b = i;
+  ASSERT_NE(a, b);
+  step::BondEvent e{};
+  e.id_i = p.id[a];
+  e.id_j = p.id[b];
   s.events.push_back(e);
-  const field::WaterLoading w = field::water_loading(s, 0, 1.0, 1000.0, 0.35);
-  EXPECT_TRUE(w.faces.empty());
+  size_t k = 0;
+  for (; k < s.contacts.i.size(); ++k)
+    if ((s.contacts.i[k] == static_cast<int32_t>(a) &&
+         s.contacts.j[k] == static_cast<int32_t>(b)) ||
+        (s.contacts.i[k] == static_cast<int32_t>(b) && s.contacts.j[k] == static_cast<int32_t>(a)))
+      break;
+  ASSERT_LT(k, s.contacts.i.size()) << "the two discs are in contact";
+  const double head = 1.0, length = 2 * kR / std::sqrt(3.0);
+  // pressed together by more than the water's push on the face: dry
+  s.contacts.fn[k] = 1e6;
+  field::WaterLoading w = field::water_loading(s, 0, head, 1000.0, 0.35);
+  ASSERT_EQ(w.faces.size(), 1u);
+  EXPECT_FALSE(w.faces[0].open);
+  EXPECT_EQ(w.wet_faces, 0);
+  // by less: the water parts them, with its pressure times the face's length
+  s.contacts.fn[k] = 10.0;
+  w = field::water_loading(s, 0, head, 1000.0, 0.35);
+  ASSERT_EQ(w.wet_faces, 1);
+  EXPECT_GT(w.faces[0].pressure * length, 10.0);
+  EXPECT_NEAR(w.force, w.faces[0].pressure * length, 1e-9);
 }
 
 }  // namespace

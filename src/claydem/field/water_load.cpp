@@ -44,11 +44,6 @@ Columns columns_of(const core::Particles& p, double width, int32_t material) {
   return c;
 }
 
-int32_t root(std::vector<int32_t>& parent, int32_t a) {
-  while (parent[a] != a) a = parent[a] = parent[parent[a]];
-  return a;
-}
-
 }  // namespace
 
 WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double head_m, double density,
@@ -67,31 +62,45 @@ WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double hea
     if (p.material[i] == clay) dsum += 2.0 * p.r[i], ++nclay;
   if (nclay == 0) return out;
   const double d = dsum / static_cast<double>(nclay), join = join_diameters * d;
-  // the open faces
+  // the broken clay bonds' contact forces (a face whose discs still touch)
+  auto pair_key = [](int32_t a, int32_t b) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(std::min(a, b))) << 32) |
+           static_cast<uint32_t>(std::max(a, b));
+  };
+  std::unordered_map<uint64_t, double> fn_of;
+  for (const auto& e : sim.events)
+    if (e.material_i == clay && e.material_j == clay) fn_of[pair_key(e.id_i, e.id_j)] = 0.0;
+  const auto& c = sim.contacts;
+  for (size_t k = 0; k < c.i.size(); ++k) {
+    const auto it = fn_of.find(pair_key(p.id[c.i[k]], p.id[c.j[k]]));
+    if (it != fn_of.end()) it->second = std::max(0.0, c.fn[k]);
+  }
+  // the faces of the broken bonds: open (a gap) or closed (touching, the contact force)
   for (const auto& e : sim.events) {
     if (e.material_i != clay || e.material_j != clay) continue;
     if (e.id_i < 0 || e.id_j < 0 || e.id_i > max_id || e.id_j > max_id) continue;
     const int32_t i = index[e.id_i], j = index[e.id_j];
     if (i < 0 || j < 0) continue;
     const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dist = std::hypot(dx, dy);
+    if (!(dist > 0.0)) continue;
     const double gap = dist - p.r[i] - p.r[j];
-    if (!(gap > 0.0) || !(dist > 0.0)) continue;
     CrackFace f;
+    f.open = gap > 0.0;
+    if (!f.open) f.contact_force = fn_of[pair_key(e.id_i, e.id_j)];
     f.id_i = e.id_i;
     f.id_j = e.id_j;
     f.nx = dx / dist;
     f.ny = dy / dist;
-    f.cx = p.x[i] + f.nx * (p.r[i] + 0.5 * gap);
-    f.cy = p.y[i] + f.ny * (p.r[i] + 0.5 * gap);
+    f.cx = p.x[i] + f.nx * (p.r[i] + 0.5 * std::max(gap, 0.0));
+    f.cy = p.y[i] + f.ny * (p.r[i] + 0.5 * std::max(gap, 0.0));
     f.length = (p.r[i] + p.r[j]) / std::sqrt(3.0);
     out.faces.push_back(f);
   }
   const size_t nf = out.faces.size();
   if (nf == 0) return out;
-  // cracks: faces whose ends come within the join distance (a grid of cells of two
-  // diameters over the faces' centres)
-  std::vector<int32_t> parent(nf);
-  std::iota(parent.begin(), parent.end(), 0);
+  // faces whose ends come within the join distance are neighbours in a crack (a grid of
+  // cells of two diameters over the faces' centres)
+  std::vector<std::vector<int32_t>> next(nf);
   const double cell = 2.0 * d + join;
   std::unordered_map<int64_t, std::vector<int32_t>> grid;
   auto key = [&](int64_t a, int64_t b) { return a * 2000003 + b; };
@@ -121,28 +130,51 @@ WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double hea
               const auto [bx, by] = ends(b, sb);
               near = near || std::hypot(ax - bx, ay - by) <= join;
             }
-          if (near) parent[root(parent, static_cast<int32_t>(k))] = root(parent, m);
+          if (near) {
+            next[k].push_back(m);
+            next[m].push_back(static_cast<int32_t>(k));
+          }
         }
       }
   }
-  // the cracks that reach the barrier's top surface
+  // the water's pressure at each face, were it to reach it, and whether it gets in: an open
+  // face, or a closed one whose discs it pushes apart harder than they press on each other
   const Columns clay_top = columns_of(p, 2.0 * d, clay), surface = columns_of(p, 2.0 * d, -1);
-  std::vector<uint8_t> wet_root(nf, 0);
-  for (size_t k = 0; k < nf; ++k) {
-    const CrackFace& f = out.faces[k];
-    for (double s : {-1.0, 1.0}) {
-      const auto [ex, ey] = ends(f, s);
-      if (ey >= clay_top.at(ex) - join - 0.5 * d)
-        wet_root[root(parent, static_cast<int32_t>(k))] = 1;
-    }
-  }
   const double g = std::hypot(sim.settings.gravity.x, sim.settings.gravity.y);
+  std::vector<uint8_t> enters(nf, 0);
   for (size_t k = 0; k < nf; ++k) {
     CrackFace& f = out.faces[k];
-    f.crack = root(parent, static_cast<int32_t>(k));
-    f.wet = wet_root[f.crack] != 0;
-    if (!f.wet) continue;
     f.pressure = std::max(0.0, density * g * (surface.at(f.cx) + head_m - f.cy));
+    enters[k] = f.open || f.pressure * f.length > f.contact_force;
+  }
+  // the water fills, from the faces at the barrier's top surface, every face it gets into
+  // that joins one it has filled
+  std::vector<int32_t> todo;
+  for (size_t k = 0; k < nf; ++k) {
+    if (!enters[k]) continue;
+    for (double s : {-1.0, 1.0}) {
+      const auto [ex, ey] = ends(out.faces[k], s);
+      if (ey >= clay_top.at(ex) - join - 0.5 * d && !out.faces[k].wet) {
+        out.faces[k].wet = true;
+        todo.push_back(static_cast<int32_t>(k));
+      }
+    }
+  }
+  while (!todo.empty()) {
+    const int32_t k = todo.back();
+    todo.pop_back();
+    for (int32_t m : next[k])
+      if (enters[m] && !out.faces[m].wet) {
+        out.faces[m].wet = true;
+        todo.push_back(m);
+      }
+  }
+  for (size_t k = 0; k < nf; ++k) {
+    CrackFace& f = out.faces[k];
+    if (!f.wet) {
+      f.pressure = 0.0;
+      continue;
+    }
     const double F = f.pressure * f.length;
     // the water pushes the two discs apart
     out.fx[f.id_i] -= F * f.nx;

@@ -1,18 +1,20 @@
 // claydem::field water in the cracks -- a ponded head of water on a cover loading the open
 // cracks of its barrier ([water], docs/cover.md, "Water in the cracks").
 //
-// An open face is a clay-clay bond that broke whose two discs no longer touch: it lies
-// between the two disc surfaces, across the line of their centres, (r_i + r_j) / sqrt(3)
-// long (the face of two touching discs of a hexagonal packing, as the barrier's flow model
-// takes it). Faces whose ends come closer than the join distance (crack_join_diameters
-// mean clay diameters) are one crack; a crack reaches the water when one of its faces ends
-// within the join distance and half a grain of the barrier's top surface (the highest clay
-// disc of the column, two mean diameters wide, around that end). The water stands
-// hydrostatic in such a crack (the first step of a coupling: the crack fills at once, the
-// flow network's head losses neglected): p = rho_w g (y_s + h - y), y_s the cover's surface
-// (its highest particle in the column), h the ponded head, y the face's centre. Each open
-// face of a crack that reaches the water pushes its two discs apart with p times its
-// length, along the line of their centres; a crack that does not reach it carries nothing.
+// A face is a clay-clay bond that broke: it lies between the two disc surfaces, across the
+// line of their centres, (r_i + r_j) / sqrt(3) long (the face of two touching discs of a
+// hexagonal packing, as the barrier's flow model takes it). Faces whose ends come closer
+// than the join distance (crack_join_diameters mean clay diameters) join. The water stands
+// hydrostatic (the first step of a coupling: a crack fills at once, the flow network's head
+// losses neglected): p = rho_w g (y_s + h - y), y_s the cover's surface (its highest
+// particle in the column two mean diameters wide around the face), h the ponded head, y the
+// face's centre. It gets into a face that is open (its discs no longer touch), or closed
+// with p times the face's length above the normal force of its discs' contact (hydraulic
+// fracturing: the water parts what presses together less than it pushes). It fills every
+// face it gets into, from those that end within the join distance and half a grain of the
+// barrier's top surface (the highest clay disc of the column) along the joins. Each face in
+// water pushes its two discs apart with p times its length, along the line of their
+// centres; a crack the water does not reach carries nothing.
 // The forces are held on the model (Simulation::set_applied_forces) and updated every
 // update_every steps of the movement; their work enters the energy balance
 // (Energies::applied_work).
@@ -35,8 +37,9 @@ struct CrackFace {
   double cx = 0.0, cy = 0.0;     // centre, m
   double nx = 0.0, ny = 0.0;     // unit normal, from disc i to disc j
   double length = 0.0;           // m
-  int32_t crack = -1;            // the faces joined into one crack share this
-  bool wet = false;              // its crack reaches the water
+  bool open = false;             // its discs no longer touch
+  double contact_force = 0.0;    // closed: their contact's normal force, N/m
+  bool wet = false;              // the water has got in
   double pressure = 0.0;         // Pa (0 when dry)
 };
 
