@@ -25,6 +25,7 @@
 #include "check_command.h"
 #include "claydem/calibrate/distributed.h"
 #include "claydem/calibrate/run_calibration.h"
+#include "claydem/contact/pair_kernel.h"
 #include "claydem/core/version.h"
 #include "claydem/field/scenario_run.h"
 #include "claydem/io/keys.h"
@@ -55,6 +56,7 @@ struct CommandLine {
   // run
   std::string scenario_path, out_dir, resume_path;
   int threads = 0;
+  std::string vector_path;  // --vector-path (empty: CLAYDEM_VECTOR_PATH, else auto)
   bool quiet = false;
   uint64_t seed = 0;
   CLI::Option* seed_opt = nullptr;
@@ -87,6 +89,10 @@ void define_run(CLI::App& app, CommandLine& c) {
   run->add_option("--out", c.out_dir, "results folder (default results/<scenario name>)");
   run->add_option("--threads", c.threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
+  run->add_option("--vector-path", c.vector_path,
+                  "the contact kernels' vector path, to compare them on one machine (the same "
+                  "bits on each; also CLAYDEM_VECTOR_PATH for every command)")
+      ->check(CLI::IsMember({"auto", "scalar", "avx2", "avx512"}));
   run->add_flag("--quiet", c.quiet, "no progress line");
   c.seed_opt = run->add_option("--seed", c.seed,
                                "replaces the scenario's [simulation] seed (another sample)");
@@ -297,6 +303,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  // the vector path: CLAYDEM_VECTOR_PATH, then run's --vector-path
+  if (const char* v = std::getenv("CLAYDEM_VECTOR_PATH"); v && !contact::set_vector_path(v)) {
+    std::fprintf(stderr, "claydem: error: CLAYDEM_VECTOR_PATH = \"%s\": allowed %s\n", v,
+                 std::string(contact::kVectorPathNames).c_str());
+    return 2;
+  }
+  if (!c.vector_path.empty()) contact::set_vector_path(c.vector_path);
   try {
     return dispatch(c, &argc, &argv);
   } catch (const run::Interrupted& e) {

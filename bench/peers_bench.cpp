@@ -3,6 +3,7 @@
 //
 //   claydem_peers_bench --problem p1|p2|p3 [--n N] [--steps S] [--threads T] [--reps R]
 //                       [--json FILE] [--data DIR] [--file XYR] [--damping local|viscous]
+//                       [--vector-path auto|scalar|avx2|avx512]
 //
 // State files: P1 <data>/p1_N<N>.xyr (make it with 'python3 gen.py p1 N' in a copy of the
 // peers folder), P2 <data>/p2_100x100.xyr, P3 <data>/p3_N<N>.xyr; --file overrides.
@@ -24,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "claydem/contact/pair_kernel.h"
 #include "peers_problems.h"
 
 using namespace claydem;
@@ -79,6 +81,7 @@ int main(int argc, char** argv) {
   std::string problem, json_path, data_dir = CLAYDEM_PEERS_DIR, file, damping_name = "local";
   int64_t n = -1, steps = -1;
   int threads = 1, reps = 1;
+  bool vector_path_given = false;
   for (int a = 1; a < argc; ++a) {
     const std::string k = argv[a];
     auto val = [&]() -> std::string {
@@ -103,12 +106,22 @@ int main(int argc, char** argv) {
       file = val();
     else if (k == "--damping")
       damping_name = val();
-    else if (k == "-h" || k == "--help")
+    else if (k == "--vector-path") {
+      const std::string v = val();
+      vector_path_given = true;
+      if (!claydem::contact::set_vector_path(v))
+        usage("--vector-path " + v + ": allowed " +
+              std::string(claydem::contact::kVectorPathNames));
+    } else if (k == "-h" || k == "--help")
       usage("help");
     else
       usage("unknown argument " + k);
   }
   if (problem != "p1" && problem != "p2" && problem != "p3") usage("--problem p1|p2|p3");
+  if (const char* v = std::getenv("CLAYDEM_VECTOR_PATH");
+      v && !vector_path_given && !claydem::contact::set_vector_path(v))
+    usage(std::string("CLAYDEM_VECTOR_PATH = ") + v + ": allowed " +
+          std::string(claydem::contact::kVectorPathNames));
   if (damping_name != "local" && damping_name != "viscous") usage("--damping local|viscous");
   if (threads < 1 || reps < 1) usage("--threads and --reps must be >= 1");
   const bench::Damping damping =
@@ -199,6 +212,7 @@ int main(int argc, char** argv) {
   out["n"] = N;
   out["steps"] = steps;
   out["threads"] = threads;
+  out["vector_path"] = std::string(claydem::contact::vector_path());
   out["reps"] = reps;
   out["damping"] = damping_name == "local"
                        ? "local 0.2 (gravity damped too)"

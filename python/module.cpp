@@ -10,7 +10,10 @@
 // rows may change after a step (reordering by cell): `id` gives each row's identity.
 // Contacts, events and walls are returned as copies (their arrays are rebuilt as contacts
 // come and go).
+#include <cstdlib>
+
 #include "bindings.h"
+#include "claydem/contact/pair_kernel.h"
 #include "claydem/core/version.h"
 #include "claydem/run/run_types.h"
 #include "claydem/scenario/input_error.h"
@@ -28,4 +31,7 @@ PYBIND11_MODULE(claydem, m) {
   python::bind_runs(m);
   python::bind_flow(m);
   python::bind_model(m);
+  if (const char* v = std::getenv("CLAYDEM_VECTOR_PATH"); v && !contact::set_vector_path(v))
+    throw scenario::InputError(std::string("CLAYDEM_VECTOR_PATH = \"") + v + "\": allowed " +
+                               std::string(contact::kVectorPathNames));
 }

@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include "claydem/contact/pair_kernel.h"
 #include "claydem/field/scenario_run.h"
 #include "claydem/io/scenario_reader.h"
 #include "claydem/io/study_reader.h"
@@ -107,6 +108,17 @@ void bind_runs(py::module_& m) {
   m.def(
       "set_threads", [](int n) { omp_set_num_threads(n); }, py::arg("n"),
       "OpenMP threads for the following runs and steps.");
+  m.def(
+      "set_vector_path",
+      [](const std::string& name) {
+        if (!contact::set_vector_path(name))
+          throw scenario::InputError("vector path \"" + name + "\": allowed " +
+                                     std::string(contact::kVectorPathNames));
+        return std::string(contact::vector_path());
+      },
+      py::arg("name"),
+      "The contact kernels' vector path for what follows (auto, scalar, avx2, avx512; the same "
+      "bits on each); returns the one that runs. CLAYDEM_VECTOR_PATH sets it at import.");
 }
 
 }  // namespace claydem::python

@@ -73,11 +73,13 @@ struct Result {
   std::string out, err;
 };
 
-// Runs `claydem ARGS` with stdout and stderr captured into files of `tmp`.
-Result claydem(const std::string& args, const TempDir& tmp) {
+// Runs `claydem ARGS` with stdout and stderr captured into files of `tmp` (with
+// CLAYDEM_VECTOR_PATH set to `vector_path` when given).
+Result claydem(const std::string& args, const TempDir& tmp, const std::string& vector_path = "") {
   const fs::path out = tmp.path() / "stdout.txt", err = tmp.path() / "stderr.txt";
-  const std::string cmd = quote(CLAYDEM_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" +
-                          quote(err.string()) + " </dev/null";
+  const std::string env = vector_path.empty() ? "" : "CLAYDEM_VECTOR_PATH=" + vector_path + " ";
+  const std::string cmd = env + quote(CLAYDEM_BINARY) + " " + args + " >" + quote(out.string()) +
+                          " 2>" + quote(err.string()) + " </dev/null";
   const int rc = std::system(cmd.c_str());
   Result r;
   r.status = (rc != -1 && WIFEXITED(rc)) ? WEXITSTATUS(rc) : -1;
@@ -628,6 +630,37 @@ TEST(CliMessages, UnitWarningAndTheScenariosOfAMissingSection) {
 
 // With no --out, a run's folder names the seed and the overrides, so another seed does not
 // replace seed 1's results; a run into a folder that holds results says so.
+// --vector-path and CLAYDEM_VECTOR_PATH choose the contact kernels' vector path: the same
+// bits on each (the pair kernels' own test compares them contact by contact), the one that
+// ran named in summary.json; a bad name is refused with the allowed ones, status 2.
+TEST(CliRun, EveryVectorPathGivesTheSameBits) {
+  TempDir tmp;
+  const std::string demo = quote((kSource / "scenarios" / "demo.toml").string());
+  std::string hash;
+  for (const char* path : {"scalar", "avx2", "avx512"}) {
+    const fs::path out = tmp.path() / path;
+    const Result r = claydem(
+        "run " + demo + " --out " + quote(out.string()) + " --quiet --vector-path " + path, tmp);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json s = read_json(out / "summary.json");
+    const std::string ran = s.at("vector_path").get<std::string>();
+    if (std::string(path) == "scalar") EXPECT_EQ(ran, "scalar");
+    EXPECT_TRUE(ran == path || ran == "scalar" || ran == "avx2") << path << " ran as " << ran;
+    if (hash.empty()) hash = s.at("state_hash").get<std::string>();
+    EXPECT_EQ(s.at("state_hash").get<std::string>(), hash) << path;
+  }
+  const Result bad = claydem("run " + demo + " --vector-path sse2", tmp);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("sse2"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("avx512"), std::string::npos) << bad.err;
+  const fs::path out = tmp.path() / "env";
+  const Result bad_env =
+      claydem("run " + demo + " --out " + quote(out.string()) + " --quiet", tmp, "neon");
+  EXPECT_EQ(bad_env.status, 2);
+  EXPECT_NE(bad_env.err.find("CLAYDEM_VECTOR_PATH = \"neon\""), std::string::npos) << bad_env.err;
+  EXPECT_FALSE(fs::exists(out)) << "nothing written";
+}
+
 TEST(CliRun, TheDefaultFolderNamesTheSeedAndOverridesAndAReplacementIsSaid) {
   TempDir tmp;
   const std::string demo = quote((kSource / "scenarios" / "demo.toml").string());

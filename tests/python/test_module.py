@@ -269,3 +269,18 @@ def test_a_cover_is_built_in_python_by_the_readers_own_builder(src):
     with pytest.raises(claydem.InputError, match="needs a cover scenario"):
         claydem.build_cover(demo(src), c)
     assert demo(src).cover_spec() is None
+
+
+def test_every_vector_path_gives_the_same_bits(src):
+    hashes = set()
+    for path in ("scalar", "avx2", "auto"):
+        ran = claydem.set_vector_path(path)
+        assert ran in ("scalar", "avx2", "avx512")
+        if path == "scalar":
+            assert ran == "scalar"
+        model = claydem.Model(demo(src))
+        model.run_stage("settle")
+        hashes.add(model.state_hash())
+    assert len(hashes) == 1
+    with pytest.raises(claydem.InputError, match="allowed auto, scalar, avx2, avx512"):
+        claydem.set_vector_path("sse2")

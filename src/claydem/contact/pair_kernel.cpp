@@ -648,6 +648,23 @@ void set_vector_kernels(bool on) {
   set_vector_lanes(on ? 8 : 0);
 }
 
+bool set_vector_path(std::string_view name) {
+  if (name == "auto" || name == "avx512")
+    set_vector_lanes(8);
+  else if (name == "avx2")
+    set_vector_lanes(4);
+  else if (name == "scalar")
+    set_vector_lanes(0);
+  else
+    return false;
+  return true;
+}
+
+std::string_view vector_path() {
+  const int lanes = vector_lanes();
+  return lanes >= 8 ? "avx512" : lanes >= 4 ? "avx2" : "scalar";
+}
+
 void pair_block(const PairArgs& a, int64_t lo, int64_t hi, PairSums& s) {
 #if CLAYDEM_PAIR_AVX2
   if (const int lanes = vector_lanes(); lanes >= 4) {

@@ -17,6 +17,7 @@
 // states (every bond rule, several materials, viscous damping) and compares every bit.
 #pragma once
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "claydem/contact/contacts.h"
@@ -90,5 +91,14 @@ void set_vector_lanes(int max_lanes);
 // scalar code everywhere, set_vector_kernels(true) lifts the cap.
 bool vector_kernels();
 void set_vector_kernels(bool on);
+// The vector path by name, as the command's --vector-path and the CLAYDEM_VECTOR_PATH
+// environment variable give it: "avx512" (8 lanes), "avx2" (4), "scalar" (0) or "auto"
+// (the widest the processor has); false for another name. A path wider than the
+// processor's runs the widest it has; vector_path() names the one that runs. The results
+// are the same bits on every path: the switch is for measuring them on one machine.
+bool set_vector_path(std::string_view name);
+std::string_view vector_path();
+// "auto, scalar, avx2, avx512": the names set_vector_path takes.
+inline constexpr std::string_view kVectorPathNames = "auto, scalar, avx2, avx512";
 
 }  // namespace claydem::contact

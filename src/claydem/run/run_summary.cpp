@@ -1,4 +1,5 @@
 #include "claydem/run/run_summary.h"
+#include "claydem/contact/pair_kernel.h"
 
 #include <omp.h>
 
@@ -35,6 +36,7 @@ nlohmann::json run_summary(const RunFacts& f, const nlohmann::json& stages) {
       {"seed", f.sc.seed},
       {"overrides", f.sc.overrides},
       {"threads", omp_get_max_threads()},
+      {"vector_path", std::string(contact::vector_path())},
       {"particles", sim.particles.size()},
       {"clusters", sim.clusters.size()},
       {"steps", f.steps},

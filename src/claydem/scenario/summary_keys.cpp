@@ -12,6 +12,7 @@ std::vector<std::string> names_of(const Scenario& sc) {
                                 "seed",
                                 "overrides",
                                 "threads",
+                                "vector_path",
                                 "particles",
                                 "clusters",
                                 "steps",
@@ -86,7 +87,8 @@ std::vector<SummaryKey> summary_keys(const Scenario& sc) {
   static const std::set<std::string> text = {
       "claydem_version",   "scenario",         "title",        "first_crack_mode",
       "first_crack_place", "first_crack_face", "movement",     "lift_stage",
-      "verdict",           "state_hash",       "resumed_from", "water_loads_cracks"};
+      "verdict",           "state_hash",       "resumed_from", "water_loads_cracks",
+      "vector_path"};
   static const std::set<std::string> containers = {"overrides",
                                                    "energies_J",
                                                    "generation",
