@@ -65,8 +65,7 @@ std::pair<double, double> QuasiStaticWatch::Readings::largest_window() const {
   return {best, at};
 }
 
-void QuasiStaticWatch::sample(const run::StageView& cv) {
-  auto& v = const_cast<run::StageView&>(cv);  // (the view caches the step's energies)
+void QuasiStaticWatch::sample(run::StageView& v) {
   if (!(weight_ > 0.0)) return;
   const step::Energies& e = v.energies();
   last_force_error_ = std::abs(walls_reaction(v.sim) - weight_) / weight_;

@@ -68,7 +68,7 @@ class QuasiStaticWatch : public run::RunPart, public run::HistoryColumns {
   const Readings& readings() const { return r_; }
 
  private:
-  void sample(const run::StageView& v);
+  void sample(run::StageView& v);
   double displacement(const step::Simulation& sim) const;
 
   const scenario::CapCoverSpec& spec_;
