@@ -1,10 +1,13 @@
 // claydem.Model: a built scenario stepped from Python, stage by stage, with the command's
-// observers (the sanity watch, the energy balance's blow-up check) and Python's own hook.
+// observers that move the model or check it (the [water] loading, the sanity watch, the
+// energy balance's blow-up check) and Python's own hook; Model.step(n) steps with none.
 #pragma once
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "bindings.h"
+#include "claydem/field/water_load.h"
 #include "claydem/run/build.h"
 #include "claydem/run/run_history.h"
 #include "claydem/run/sanity.h"
@@ -89,6 +92,9 @@ class Model {
     // the energy balance's blow-up check, as the command's runs have it (no history.csv)
     history_.set_stage(st.history_every, st.check_every, stable_dt);
     run::StageLoop loop(sim_, st.name, sc_.file, quiet_);
+    // the scenario's controllers first, as the command's run parts ([water]: the cracks'
+    // pressures), then the checks and Python's hooks
+    if (water_) loop.observe(*water_);
     loop.observe(sanity).observe(history_).observe(hooks).stop_when(run::stage_stop_rule(st, t0_));
     loop.budget(st.max_steps, st.max_time, st.stop_unbalanced_ratio > 0.0);
     py::gil_scoped_release release;
@@ -101,6 +107,9 @@ class Model {
   step::Simulation sim_;
   run::Region region_{};
   run::History history_{sc_.file, {}};
+  // [water]: the part that loads the barrier's cracks (field/water_load.h), as in a command run
+  std::unique_ptr<field::WaterLoadPart> water_ =
+      sc_.water.enabled ? std::make_unique<field::WaterLoadPart>(sc_) : nullptr;
   int current_ = -1;
   int64_t step0_ = 0;
   double t0_ = 0.0;

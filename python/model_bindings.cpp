@@ -204,6 +204,7 @@ void bind_model_events(py::class_<Model>& model) {
              d["wall_work"] = e.wall_work;
              d["bond_strain"] = e.bond_strain;
              d["bond_released"] = e.bond_released;
+             d["applied_work"] = e.applied_work;
              return d;
            })
       .def("unbalanced_ratio", [](Model& s) { return s.sim().unbalanced_ratio(); })
