@@ -202,6 +202,22 @@ TEST(Cover, SurchargeIsABallastThatWeighsIt) {
   EXPECT_EQ(read(kCover).erdf.size(), 2u);  // none without a surcharge
 }
 
+// The bonded layers are bonded when the base starts to move (on the settled, loaded layers),
+// or, with bonds_installed = "before_settling", before the settle stage.
+TEST(Cover, BondsAreInstalledAtTheMovementOrBeforeSettling) {
+  const scenario::Scenario k0 = read(kCover);
+  ASSERT_EQ(k0.stages.size(), 2u);
+  EXPECT_TRUE(k0.stages[0].bonds.empty());
+  ASSERT_EQ(k0.stages[1].bonds.size(), 1u);
+  const scenario::Scenario pre = read(kCover, {"cover.bonds_installed=\"before_settling\""});
+  ASSERT_EQ(pre.stages[0].bonds.size(), 1u);
+  EXPECT_EQ(pre.stages[0].bonds[0].a, k0.stages[1].bonds[0].a);
+  EXPECT_TRUE(pre.stages[1].bonds.empty());
+  const std::string e = error_of(kCover, {"cover.bonds_installed=\"never\""});
+  EXPECT_NE(e.find("cover.bonds_installed"), std::string::npos) << e;
+  EXPECT_NE(e.find("\"before_settling\""), std::string::npos) << e;
+}
+
 TEST(Cover, BadInputNamesTheKeyAndTheRange) {
   auto has = [](const std::string& e, const std::string& part) {
     return e.find(part) != std::string::npos;

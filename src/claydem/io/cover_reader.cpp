@@ -73,6 +73,12 @@ void read_cover(Scenario& sc, Section& s, const toml::table& t) {
     for (const char* k : {"profile", "segments"})
       if (s.has(k)) s.fail(k, "applies to mode = \"trough\" or \"heave\" only");
   c.local_damping = s.number("local_damping");
+  {
+    const std::string when = s.string("bonds_installed", "at_movement");
+    if (when != "at_movement" && when != "before_settling")
+      s.fail("bonds_installed", "allowed values: \"at_movement\", \"before_settling\"");
+    c.bond_before_settling = when == "before_settling";
+  }
   c.settle_max_steps = s.integer("settle_max_steps");
   c.settle_min_steps = s.integer("settle_min_steps");
   c.settle_unbalanced_ratio = s.number("settle_unbalanced_ratio");

@@ -292,6 +292,10 @@ constexpr KeySpec kKeys[] = {
   {"cover", "surcharge_kPa", T::kNumber, false, 0, 1e4, false, false, 0, "0",
    "Overburden on the top face (kPa), carried by a ballast layer of loose grains (three top-layer "
    "diameters thick, density set to give this pressure) generated on the top layer."},
+  {"cover", "bonds_installed", T::kString, false, 0, 0, false, false, 0, "\"at_movement\"",
+   "When the bonded layers are bonded: \"at_movement\" (on the settled layers under their "
+   "weight and the surcharge, the K0 state, when the base starts to move) or "
+   "\"before_settling\" (the layers as generated, then loaded)."},
   {"cover", "local_damping", T::kNumber, false, 0, 1, false, true, 0.7, "0.7",
    "Local damping of both stages."},
   {"cover", "settle_max_steps", T::kInteger, false, 1, 1e10, false, false, 60000, "60000",

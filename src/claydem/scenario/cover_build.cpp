@@ -202,7 +202,7 @@ void add_stages(Scenario& sc, const std::vector<std::pair<int32_t, double>>& mov
   std::set<int32_t> bonded;
   for (const auto& l : c.layers)
     if (l.bonded && bonded.insert(l.material).second)
-      move.bonds.push_back({l.material, l.material, 0.0});
+      (c.bond_before_settling ? settle : move).bonds.push_back({l.material, l.material, 0.0});
   for (const auto& [wall, factor] : moving) {
     WallControlSpec wc;
     wc.wall = wall;

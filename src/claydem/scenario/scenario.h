@@ -192,6 +192,10 @@ struct CoverSpec {
   double ramp = 0.0;   // s, the base's speed ramp
   double skirt = 0.0;  // m, the plate's skirts or the trapdoor's pit walls
   double local_damping = 0.0;
+  // the bonded layers' bonds installed before the settle stage (the layers as generated,
+  // then loaded by their weight and the surcharge) instead of at the movement's start (on
+  // the settled, loaded layers: the K0 state)
+  bool bond_before_settling = false;
   int64_t settle_max_steps = 0, settle_min_steps = 0, history_every = 0;
   double settle_unbalanced_ratio = 0.0;
   std::string where;  // "FILE:LINE" of the [cover] table, for messages
