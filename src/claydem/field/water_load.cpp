@@ -46,23 +46,19 @@ Columns columns_of(const core::Particles& p, double width, int32_t material) {
 
 }  // namespace
 
-WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double head_m, double density,
-                           double join_diameters) {
-  WaterLoading out;
+namespace {
+
+// A face's two ends (s = -1, +1).
+std::pair<double, double> face_end(const CrackFace& f, double s) {
+  return {f.cx - s * 0.5 * f.length * f.ny, f.cy + s * 0.5 * f.length * f.nx};
+}
+
+// The faces of the broken clay bonds: open (a gap) or closed (touching: their contact's
+// normal force). `index`: particle index by id.
+std::vector<CrackFace> broken_faces(const step::Simulation& sim, int32_t clay,
+                                    const std::vector<int32_t>& index) {
   const auto& p = sim.particles;
-  int32_t max_id = -1;
-  for (size_t i = 0; i < p.size(); ++i) max_id = std::max(max_id, p.id[i]);
-  std::vector<int32_t> index(static_cast<size_t>(max_id + 1), -1);
-  for (size_t i = 0; i < p.size(); ++i) index[p.id[i]] = static_cast<int32_t>(i);
-  out.fx.assign(index.size(), 0.0);
-  out.fy.assign(index.size(), 0.0);
-  double dsum = 0.0;
-  int64_t nclay = 0;
-  for (size_t i = 0; i < p.size(); ++i)
-    if (p.material[i] == clay) dsum += 2.0 * p.r[i], ++nclay;
-  if (nclay == 0) return out;
-  const double d = dsum / static_cast<double>(nclay), join = join_diameters * d;
-  // the broken clay bonds' contact forces (a face whose discs still touch)
+  const auto max_id = static_cast<int32_t>(index.size()) - 1;
   auto pair_key = [](int32_t a, int32_t b) {
     return (static_cast<uint64_t>(static_cast<uint32_t>(std::min(a, b))) << 32) |
            static_cast<uint32_t>(std::max(a, b));
@@ -75,7 +71,7 @@ WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double hea
     const auto it = fn_of.find(pair_key(p.id[c.i[k]], p.id[c.j[k]]));
     if (it != fn_of.end()) it->second = std::max(0.0, c.fn[k]);
   }
-  // the faces of the broken bonds: open (a gap) or closed (touching, the contact force)
+  std::vector<CrackFace> faces;
   for (const auto& e : sim.events) {
     if (e.material_i != clay || e.material_j != clay) continue;
     if (e.id_i < 0 || e.id_j < 0 || e.id_i > max_id || e.id_j > max_id) continue;
@@ -94,26 +90,26 @@ WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double hea
     f.cx = p.x[i] + f.nx * (p.r[i] + 0.5 * std::max(gap, 0.0));
     f.cy = p.y[i] + f.ny * (p.r[i] + 0.5 * std::max(gap, 0.0));
     f.length = (p.r[i] + p.r[j]) / std::sqrt(3.0);
-    out.faces.push_back(f);
+    faces.push_back(f);
   }
-  const size_t nf = out.faces.size();
-  if (nf == 0) return out;
-  // faces whose ends come within the join distance are neighbours in a crack (a grid of
-  // cells of two diameters over the faces' centres)
+  return faces;
+}
+
+// Each face's neighbours: the faces with an end within `join` of one of its ends (a grid of
+// cells of two diameters d over the faces' centres).
+std::vector<std::vector<int32_t>> face_joins(const std::vector<CrackFace>& faces, double d,
+                                             double join) {
+  const size_t nf = faces.size();
   std::vector<std::vector<int32_t>> next(nf);
   const double cell = 2.0 * d + join;
   std::unordered_map<int64_t, std::vector<int32_t>> grid;
   auto key = [&](int64_t a, int64_t b) { return a * 2000003 + b; };
   for (size_t k = 0; k < nf; ++k)
-    grid[key(static_cast<int64_t>(std::floor(out.faces[k].cx / cell)),
-             static_cast<int64_t>(std::floor(out.faces[k].cy / cell)))]
+    grid[key(static_cast<int64_t>(std::floor(faces[k].cx / cell)),
+             static_cast<int64_t>(std::floor(faces[k].cy / cell)))]
         .push_back(static_cast<int32_t>(k));
-  auto ends = [](const CrackFace& f, double s) {
-    return std::pair<double, double>{f.cx - s * 0.5 * f.length * f.ny,
-                                     f.cy + s * 0.5 * f.length * f.nx};
-  };
   for (size_t k = 0; k < nf; ++k) {
-    const CrackFace& a = out.faces[k];
+    const CrackFace& a = faces[k];
     const auto gx = static_cast<int64_t>(std::floor(a.cx / cell));
     const auto gy = static_cast<int64_t>(std::floor(a.cy / cell));
     for (int64_t qx = gx - 1; qx <= gx + 1; ++qx)
@@ -122,12 +118,11 @@ WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double hea
         if (it == grid.end()) continue;
         for (int32_t m : it->second) {
           if (static_cast<size_t>(m) <= k) continue;
-          const CrackFace& b = out.faces[m];
           bool near = false;
           for (double sa : {-1.0, 1.0})
             for (double sb : {-1.0, 1.0}) {
-              const auto [ax, ay] = ends(a, sa);
-              const auto [bx, by] = ends(b, sb);
+              const auto [ax, ay] = face_end(a, sa);
+              const auto [bx, by] = face_end(faces[m], sb);
               near = near || std::hypot(ax - bx, ay - by) <= join;
             }
           if (near) {
@@ -137,25 +132,32 @@ WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double hea
         }
       }
   }
-  // the water's pressure at each face, were it to reach it, and whether it gets in: an open
-  // face, or a closed one whose discs it pushes apart harder than they press on each other
+  return next;
+}
+
+// The water's pressure at each face, were it to reach it, whether it gets in (an open face,
+// or a closed one whose discs it pushes apart harder than they press on each other), and
+// the filling: from the faces at the barrier's top surface along the joins.
+void fill_faces(const step::Simulation& sim, int32_t clay, double head_m, double density, double d,
+                double join, std::vector<CrackFace>& faces) {
+  const auto& p = sim.particles;
+  const size_t nf = faces.size();
+  const std::vector<std::vector<int32_t>> next = face_joins(faces, d, join);
   const Columns clay_top = columns_of(p, 2.0 * d, clay), surface = columns_of(p, 2.0 * d, -1);
   const double g = std::hypot(sim.settings.gravity.x, sim.settings.gravity.y);
   std::vector<uint8_t> enters(nf, 0);
   for (size_t k = 0; k < nf; ++k) {
-    CrackFace& f = out.faces[k];
+    CrackFace& f = faces[k];
     f.pressure = std::max(0.0, density * g * (surface.at(f.cx) + head_m - f.cy));
     enters[k] = f.open || f.pressure * f.length > f.contact_force;
   }
-  // the water fills, from the faces at the barrier's top surface, every face it gets into
-  // that joins one it has filled
   std::vector<int32_t> todo;
   for (size_t k = 0; k < nf; ++k) {
     if (!enters[k]) continue;
     for (double s : {-1.0, 1.0}) {
-      const auto [ex, ey] = ends(out.faces[k], s);
-      if (ey >= clay_top.at(ex) - join - 0.5 * d && !out.faces[k].wet) {
-        out.faces[k].wet = true;
+      const auto [ex, ey] = face_end(faces[k], s);
+      if (ey >= clay_top.at(ex) - join - 0.5 * d && !faces[k].wet) {
+        faces[k].wet = true;
         todo.push_back(static_cast<int32_t>(k));
       }
     }
@@ -164,17 +166,41 @@ WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double hea
     const int32_t k = todo.back();
     todo.pop_back();
     for (int32_t m : next[k])
-      if (enters[m] && !out.faces[m].wet) {
-        out.faces[m].wet = true;
+      if (enters[m] && !faces[m].wet) {
+        faces[m].wet = true;
         todo.push_back(m);
       }
   }
-  for (size_t k = 0; k < nf; ++k) {
-    CrackFace& f = out.faces[k];
-    if (!f.wet) {
-      f.pressure = 0.0;
-      continue;
-    }
+  for (CrackFace& f : faces)
+    if (!f.wet) f.pressure = 0.0;
+}
+
+}  // namespace
+
+WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double head_m, double density,
+                           double join_diameters) {
+  WaterLoading out;
+  const auto& p = sim.particles;
+  int32_t max_id = -1;
+  for (size_t i = 0; i < p.size(); ++i) max_id = std::max(max_id, p.id[i]);
+  std::vector<int32_t> index(static_cast<size_t>(max_id + 1), -1);
+  for (size_t i = 0; i < p.size(); ++i) index[p.id[i]] = static_cast<int32_t>(i);
+  out.fx.assign(index.size(), 0.0);
+  out.fy.assign(index.size(), 0.0);
+  double dsum = 0.0;
+  int64_t nclay = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.material[i] != clay) continue;
+    dsum += 2.0 * p.r[i];
+    ++nclay;
+  }
+  if (nclay == 0) return out;
+  const double d = dsum / static_cast<double>(nclay);
+  out.faces = broken_faces(sim, clay, index);
+  if (out.faces.empty()) return out;
+  fill_faces(sim, clay, head_m, density, d, join_diameters * d, out.faces);
+  for (const CrackFace& f : out.faces) {
+    if (!f.wet) continue;
     const double F = f.pressure * f.length;
     // the water pushes the two discs apart
     out.fx[f.id_i] -= F * f.nx;
