@@ -23,7 +23,11 @@ double walls_reaction(const step::Simulation& sim) {
 }
 
 QuasiStaticWatch::QuasiStaticWatch(const scenario::Scenario& sc)
-    : spec_(sc.cap_cover), tolerance_(sc.cap_cover.quasi_static_tolerance) {
+    : spec_(sc.cap_cover),
+      tolerance_(sc.cap_cover.quasi_static_tolerance),
+      slow_down_(sc.cover.enabled ? "cover.speed_m_per_s"
+                                  : "the moving walls' velocity_m_per_s in stage." +
+                                        sc.cap_cover.lift_stage + "'s [[stage.wall]]") {
   for (const auto& st : sc.stages)
     if (st.name == spec_.lift_stage) every_ = st.history_every;
 }
@@ -157,8 +161,8 @@ void QuasiStaticWatch::finish(const step::Simulation&, run::RunEnd& end) {
         "the movement is not quasi-static: the walls' reactions depart from the weight by " +
         io::human(100.0 * worst) + " % over a " + io::human(100.0 * kWindow_m) +
         " cm window (tolerance " + io::human(100.0 * tolerance_) +
-        " %, cap_cover.quasi_static_tolerance): slow the base (cover.speed_m_per_s) or read "
-        "the loads as dynamic");
+        " %, cap_cover.quasi_static_tolerance): slow the base (" + slow_down_ +
+        ") or read the loads as dynamic");
 }
 
 }  // namespace claydem::field

@@ -73,7 +73,8 @@ class QuasiStaticWatch : public run::RunPart, public run::HistoryColumns {
 
   const scenario::CapCoverSpec& spec_;
   double tolerance_;
-  int64_t every_ = 0;  // the movement stage's history interval
+  std::string slow_down_;  // how to slow this scenario's base, for the warning
+  int64_t every_ = 0;      // the movement stage's history interval
   bool moving_ = false;
   double weight_ = 0.0, y0_ = 0.0;
   double last_force_error_ = 0.0, last_kinetic_ratio_ = 0.0;
