@@ -5,8 +5,10 @@ centrifuge tests on compacted clay barriers, from the runs of the validation stu
     claydem study scenarios/validation/centrifuge_0.6m_dry.toml --out results/validation_dry
     claydem study scenarios/validation/centrifuge_0.6m_water.toml --out results/validation_water
     claydem study scenarios/validation/centrifuge_1.2m.toml --out results/validation_1.2m
+    claydem study scenarios/validation/centrifuge_0.6m_seepage.toml --out results/validation_seepage
     python3 docs/scripts/centrifuge_doc.py results/validation_dry results/validation_water \
-        results/validation_1.2m [results/centrifuge_softening] [results/centrifuge_confinement]
+        results/validation_1.2m [results/validation_seepage] [results/centrifuge_softening] \
+        [results/centrifuge_confinement]
 
 Each row is one case over its seeds: mean ± sample standard deviation over the seeds that
 reached the figure, their number in brackets when not all did, "none" when none did.
@@ -17,12 +19,14 @@ import statistics
 import sys
 
 # what the experiments report for each case (thickness m, surcharge kPa, water)
+WET = "sealing lost at a distortion of 0.068 (Rajesh & Viswanadham 2010); " \
+      "catastrophic breakthrough (Viswanadham & Rajesh 2009)"
 EXPERIMENT = {
-    (0.6, 12.5, False): "-",
-    (0.6, 12.5, True): "sealing lost at a distortion of 0.068 (Rajesh & Viswanadham 2010); "
-                       "catastrophic breakthrough (Viswanadham & Rajesh 2009)",
-    (1.2, 12.5, False): "several cracks through the full depth (Viswanadham & Rajesh 2009)",
-    (1.2, 25.0, False): "cracks suppressed (Viswanadham & Rajesh 2009)",
+    (0.6, 12.5, "no"): "-",
+    (0.6, 12.5, "hydrostatic"): WET,
+    (0.6, 12.5, "seepage"): WET,
+    (1.2, 12.5, "no"): "several cracks through the full depth (Viswanadham & Rajesh 2009)",
+    (1.2, 25.0, "no"): "cracks suppressed (Viswanadham & Rajesh 2009)",
 }
 
 
@@ -52,7 +56,8 @@ def case_of(s):
     c = s["cover"]
     clay = [l for l in c["layers"] if l.get("bonded")]
     thickness = round(clay[0]["thickness_m"], 3) if clay else None
-    water = bool(s.get("water_loads_cracks", False))
+    # the water in the cracks: "no", or its pressure ("hydrostatic", "seepage")
+    water = s.get("water_pressure", "hydrostatic") if s.get("water_loads_cracks") else "no"
     return (thickness, round(c["surcharge_kPa"], 3), water, bond_of(s))
 
 
@@ -84,14 +89,14 @@ def main():
     for key in sorted(cases):
         runs = sorted(cases[key], key=lambda s: s["seed"])
         t, q, w, bond = key
-        print(f"| {t:g} m | {q:g} kPa | {'yes' if w else 'no'} | {bond} | "
+        print(f"| {t:g} m | {q:g} kPa | {w} | {bond} | "
               f"{', '.join(str(s['seed']) for s in runs)} | "
               f"{stat(runs, 'distortion_at_first_crack')} | "
               f"{stat(runs, 'distortion_at_through_crack')} | "
               f"{stat(runs, 'distortion_at_loss_of_tightness')} | "
               f"{stat(runs, 'crack_depth_ratio', 2)} | "
               f"{stat(runs, 'broken_bonds_tensile', 0)}, {stat(runs, 'broken_bonds_shear', 0)} | "
-              f"{stat(runs, 'water_wet_faces_max', 1) if w else '-'} | "
+              f"{stat(runs, 'water_wet_faces_max', 1) if w != 'no' else '-'} | "
               f"{stat(runs, 'quasi_static_error_max', 2, 100.0)} | "
               f"{EXPERIMENT.get(key[:3], '-') if bond == 'brittle' else '-'} |")
 

@@ -187,6 +187,7 @@ const std::vector<BadCase> kBadCases = {
   {"confinement_with_flat_joint.toml", "pair[0].bond_confinement_gain", false, {"flat joint"}},
   {"water_without_analysis.toml", "water", false, {"[cover] or a [cap_cover]"}},
   {"water_head_negative.toml", "water.head_m", true, {"-0.3"}},
+  {"water_pressure_unknown.toml", "water.pressure", false, {"\"darcy\"", "seepage"}},
   // walls
   {"segment_zero_length.toml", "wall[0].p1_m", false, {"0.5", "zero length"}},
   {"line_zero_normal.toml", "wall[0].normal", false, {"= [0", "zero normal"}},

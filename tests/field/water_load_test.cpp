@@ -24,20 +24,19 @@ constexpr int kNx = 20, kNy = 12;
 
 // The block, its discs right of x_cut moved apart by a small gap, and the bonds across the
 // cut in rows [row_lo, row_hi) recorded as broken (the crack).
-step::Simulation cracked_block(double x_cut, int row_lo, int row_hi) {
+step::Simulation cracked_block(double x_cut, int row_lo, int row_hi, double gap = 1e-4) {
   auto s = test::make_sim(1e8, 1e8, 0.5, 2000.0);
   s.settings.gravity = {0.0, -9.81};
   const auto discs = generate::hex_block({0.0, 0.0}, kNx, kNy, kR, 0.0, 1);
   const double dy = std::sqrt(3.0) * kR;
   for (const auto& d : discs)
-    s.particles.add_disc(d.centre.x + (d.centre.x > x_cut ? 1e-4 : 0.0), d.centre.y, d.r, 2000.0,
-                         0);
+    s.particles.add_disc(d.centre.x + (d.centre.x > x_cut ? gap : 0.0), d.centre.y, d.r, 2000.0, 0);
   s.rebuild();
   const auto& p = s.particles;
   for (size_t i = 0; i < p.size(); ++i)
     for (size_t j = 0; j < p.size(); ++j) {
       if (!(p.x[i] < x_cut && p.x[j] > x_cut)) continue;
-      if (std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]) > 2.0 * kR + 2e-4) continue;
+      if (std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]) > 2.0 * kR + 2.0 * gap) continue;
       const int row = static_cast<int>(std::lround((std::min(p.y[i], p.y[j]) - kR) / dy));
       if (row < row_lo || row >= row_hi || std::max(p.y[i], p.y[j]) > (row_hi - 1) * dy + kR + 1e-9)
         continue;
@@ -89,6 +88,29 @@ TEST(WaterLoad, ACrackFromTheTopCarriesTheHydrostaticThrust) {
         return f;
       }(),
       1e-9 * w.force);
+}
+
+// A crack opened wider than its faces are long: its discs no longer bound one crack, the
+// water (which still fills it) pushes none of them.
+TEST(WaterLoad, ACrackOpenWiderThanItsFacesCarriesNothing) {
+  const double length = 2.0 * kR / std::sqrt(3.0);
+  for (const double gap :
+       {0.5 * length, 3.0 * length}) {  // (the row pairs' gap: the diagonal ones' is less)
+    auto s = cracked_block(10.25 * 2.0 * kR, kNy - 6, kNy, gap);
+    ASSERT_GT(s.events.size(), 5u);
+    const field::WaterLoading w = field::water_loading(s, 0, 0.4, 1000.0, 0.35);
+    bool all_wet = true;
+    for (const auto& f : w.faces) all_wet = all_wet && f.wet;
+    EXPECT_TRUE(all_wet) << "the water fills the crack";
+    if (gap < length) {
+      EXPECT_EQ(w.wet_faces, static_cast<int>(w.faces.size()));
+      EXPECT_GT(w.force, 0.0);
+    } else {
+      EXPECT_EQ(w.wet_faces, 0);
+      EXPECT_EQ(w.force, 0.0);
+      for (double f : w.fx) EXPECT_EQ(f, 0.0);
+    }
+  }
 }
 
 TEST(WaterLoad, ABuriedCrackCarriesNothing) {

@@ -191,6 +191,35 @@ TEST(Restart, SigintWritesACheckpointAndTheResumedCapCoverMatches) {
   fs::remove_all(resumed.dir);
 }
 
+// The water at the seepage's pressure ([water] pressure = "seepage") carries its flow
+// model's reference through a checkpoint: stopped mid-movement once the water pushes on the
+// cracks, resumed on other threads, the run ends bitwise as the one uninterrupted.
+TEST(Restart, TheSeepagesWaterLoadingResumesBitwise) {
+  const std::string sc = kSrc + "/scenarios/cover_plate_small.toml" +
+                         " --set water.head_m=0.3 --set water.load_cracks=true" +
+                         " --set water.pressure='\"seepage\"' --set cap_cover.frame_every_m=0";
+  const auto full = run_claydem("run " + sc + " --quiet --threads 2", "restart_seep_full");
+  ASSERT_EQ(full.status, 0) << full.err;
+  ASSERT_GT(full.summary.at("water_work_J").get<double>(), 0.0);
+  // about two thirds of the way: the water has been pushing since about a third
+  const auto part =
+      run_claydem("run " + sc + " --quiet --threads 1 --stop-after 150000", "restart_seep");
+  ASSERT_EQ(WEXITSTATUS(part.status), 0) << part.err;
+  const fs::path staging = partial_of(part.dir);
+  ASSERT_FALSE(staging.empty());
+  const auto resumed =
+      run_claydem("run --resume " + (staging / "checkpoint.bin").string() + " --quiet --threads 2",
+                  "restart_seep");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  for (const char* f : {"history.csv", "events.csv"})
+    expect_same_file(full.dir / f, resumed.dir / f);
+  for (const char* k : {"state_hash", "water_work_J", "water_wet_faces_max",
+                        "water_wet_depth_ratio_max", "water_force_max_N_per_m"})
+    EXPECT_EQ(full.summary[k], resumed.summary[k]) << k;
+  fs::remove_all(full.dir);
+  fs::remove_all(resumed.dir);
+}
+
 TEST(Restart, SigtermStopsWithExitStatus143AndACheckpoint) {
   const std::string sc = kSrc + "/scenarios/cap_cover_small.toml";
   const fs::path out =

@@ -286,12 +286,16 @@ def test_every_vector_path_gives_the_same_bits(src):
         claydem.set_vector_path("sse2")
 
 
-def test_water_in_the_cracks_moves_a_python_model_as_it_moves_the_command(src, tmp_path):
-    over = {"water.head_m": 0.3, "water.load_cracks": True, "cap_cover.frame_every_m": 0.0}
+@pytest.mark.parametrize("pressure", ["hydrostatic", "seepage"])
+def test_water_in_the_cracks_moves_a_python_model_as_it_moves_the_command(src, tmp_path,
+                                                                           pressure):
+    over = {"water.head_m": 0.3, "water.load_cracks": True, "water.pressure": pressure,
+            "cap_cover.frame_every_m": 0.0}
     sc = claydem.read_scenario(os.path.join(src, "scenarios", "cover_plate_small.toml"),
                                overrides=over)
     summary = claydem.run(sc, out=str(tmp_path / "run"), threads=2)
     assert summary["water_work_J"] > 0.0, "the water did push on the cracks"
+    assert summary["water_pressure"] == pressure
     model = claydem.Model(sc)
     for stage in sc.stages:
         model.run_stage(stage)

@@ -193,6 +193,22 @@ std::vector<analysis::CrackSegment> BarrierTightness::with_law(
 
 BarrierTightness::Reading BarrierTightness::read(const step::Simulation& sim, bool without,
                                                  bool stresses) const {
+  Reading out = flow_of(sim, stresses);
+  std::vector<analysis::CrackSegment> all = out.segments;
+  all.insert(all.end(), out.interface.begin(), out.interface.end());
+  for (size_t k = out.segments.size(); k < all.size(); ++k)
+    all[k].aperture = spec_.aperture(all[k].aperture, 0.0);
+  out.seal = analysis::seal_ligament(out.flow, grid_, spec_.clay_conductivity, all, options_,
+                                     without, kLigamentSearchGrains * dmean_);
+  return out;
+}
+
+BarrierTightness::Reading BarrierTightness::read_flow(const step::Simulation& sim) const {
+  return flow_of(sim, false);
+}
+
+BarrierTightness::Reading BarrierTightness::flow_of(const step::Simulation& sim,
+                                                    bool stresses) const {
   Reading out;
   const auto& p = sim.particles;
   std::vector<int32_t> index(p.size());
@@ -219,6 +235,7 @@ BarrierTightness::Reading BarrierTightness::read(const step::Simulation& sim, bo
     if (grid_.y1 - s.y < dmean_) out.max_aperture_top = std::max(out.max_aperture_top, gap);
     if (s.y - grid_.y0 < dmean_) out.max_aperture_bottom = std::max(out.max_aperture_bottom, gap);
     out.gap.push_back(gap);
+    out.ids.emplace_back(p.id[i], p.id[j]);
     out.failure.push_back(failure);
     out.segments.push_back(s);
   };
@@ -282,8 +299,6 @@ BarrierTightness::Reading BarrierTightness::read(const step::Simulation& sim, bo
     out.max_hydraulic_aperture = std::max(out.max_hydraulic_aperture, all[k].aperture);
   }
   out.flow = analysis::solve_barrier_flow(grid_, spec_.clay_conductivity, all, options_);
-  out.seal = analysis::seal_ligament(out.flow, grid_, spec_.clay_conductivity, all, options_,
-                                     without, kLigamentSearchGrains * dmean_);
   return out;
 }
 

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "claydem/analysis/barrier_flow.h"
@@ -48,6 +49,7 @@ class BarrierTightness {
     std::vector<double> gap;                       // and its mechanical gap, m
     std::vector<int32_t> failure;       // and its clay failure (in the events' order; -1: unbonded)
     std::vector<double> normal_stress;  // and the clay's stress across it, Pa (compression > 0)
+    std::vector<std::pair<int32_t, int32_t>> ids;   // and its two discs' ids
     std::vector<analysis::CrackSegment> interface;  // channels along the bottom face (gaps)
     int open = 0;                                   // segments with a gap > 0
     int opened_unbonded = 0;                        // of them, faces that were not bonded
@@ -59,6 +61,11 @@ class BarrierTightness {
   // solved again without the seal's ligament (seal.k_eq_without); `stresses`: the clay's
   // stress across each segment (always with a closure law).
   Reading read(const step::Simulation& sim, bool without = true, bool stresses = false) const;
+  // The cracks and the flow alone (seal left empty).
+  Reading read_flow(const step::Simulation& sim) const;
+  // The drained base's reference height (the bottom of the layer under the barrier, or the
+  // barrier's bottom face where none lies under it), m.
+  double drained_base_y() const { return grid_.y0 - options_.below.thickness_m; }
   // The flow of the same cracks under another aperture law (the verdict's sensitivity).
   double k_eq_with(const Reading& r, const analysis::HydraulicApertureLaw& law) const;
   double grain() const { return dmean_; }
@@ -91,6 +98,8 @@ class BarrierTightness {
   nlohmann::json aperture_law_sensitivity(const Reading& final) const;
 
  private:
+  // the cracks, the interface's channels and the flow (read's and read_flow's common part)
+  Reading flow_of(const step::Simulation& sim, bool stresses) const;
   // set_reference's parts
   void set_interface(const step::Simulation& sim, const std::vector<int32_t>& by_id,
                      const std::vector<double>& ref_x, const std::vector<double>& ref_y,

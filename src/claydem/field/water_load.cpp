@@ -10,7 +10,8 @@ namespace claydem::field {
 
 namespace {
 
-// The highest top (y + r) of the chosen particles in columns `width` wide.
+// The highest top (y + r) of the chosen particles in columns `width` wide (lowest: the
+// highest -(y - r), minus the lowest bottom).
 struct Columns {
   double x0 = 0.0, width = 1.0;
   std::vector<double> top;
@@ -24,7 +25,7 @@ struct Columns {
   }
 };
 
-Columns columns_of(const core::Particles& p, double width, int32_t material) {
+Columns columns_of(const core::Particles& p, double width, int32_t material, bool lowest = false) {
   Columns c;
   c.width = width;
   double lo = 1e300, hi = -1e300;
@@ -39,7 +40,7 @@ Columns columns_of(const core::Particles& p, double width, int32_t material) {
   for (size_t i = 0; i < p.size(); ++i) {
     if (material >= 0 && p.material[i] != material) continue;
     const auto k = static_cast<size_t>((p.x[i] - lo) / width);
-    c.top[k] = std::max(c.top[k], p.y[i] + p.r[i]);
+    c.top[k] = std::max(c.top[k], lowest ? p.r[i] - p.y[i] : p.y[i] + p.r[i]);
   }
   return c;
 }
@@ -82,6 +83,7 @@ std::vector<CrackFace> broken_faces(const step::Simulation& sim, int32_t clay,
     const double gap = dist - p.r[i] - p.r[j];
     CrackFace f;
     f.open = gap > 0.0;
+    f.gap = gap;
     if (!f.open) f.contact_force = fn_of[pair_key(e.id_i, e.id_j)];
     f.id_i = e.id_i;
     f.id_j = e.id_j;
@@ -175,10 +177,39 @@ void fill_faces(const step::Simulation& sim, int32_t clay, double head_m, double
     if (!f.wet) f.pressure = 0.0;
 }
 
+// The water's pressure at each face from the barrier's steady seepage
+// (field/crack_seepage.h): phi P - (1 - phi) D in metres of water, where it is positive and
+// the water gets in (an open face, or a closed one it pushes apart harder than its discs
+// press on each other); a face without a reading is dry.
+void seep_faces(const step::Simulation& sim, double head_m, double density, double d,
+                const std::vector<FaceSeepage>& seepage, std::vector<CrackFace>& faces) {
+  const Columns surface = columns_of(sim.particles, 2.0 * d, -1);
+  const double g = std::hypot(sim.settings.gravity.x, sim.settings.gravity.y);
+  auto pair_key = [](int32_t a, int32_t b) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(std::min(a, b))) << 32) |
+           static_cast<uint32_t>(std::max(a, b));
+  };
+  std::unordered_map<uint64_t, const FaceSeepage*> at;
+  for (const FaceSeepage& s : seepage) at.emplace(pair_key(s.id_i, s.id_j), &s);
+  for (CrackFace& f : faces) {
+    const auto it = at.find(pair_key(f.id_i, f.id_j));
+    f.pressure = 0.0;
+    f.wet = false;
+    if (it == at.end()) continue;
+    const double phi = it->second->phi, D = it->second->height;
+    const double P = surface.at(f.cx) + head_m - f.cy;
+    const double p = density * g * (phi * P - (1.0 - phi) * D);
+    // (below a nanometre of water, the solve's round-off of a zero pressure: none)
+    if (!(p > density * g * 1e-9) || !(f.open || p * f.length > f.contact_force)) continue;
+    f.pressure = p;
+    f.wet = true;
+  }
+}
+
 }  // namespace
 
 WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double head_m, double density,
-                           double join_diameters) {
+                           double join_diameters, const std::vector<FaceSeepage>* seepage) {
   WaterLoading out;
   const auto& p = sim.particles;
   int32_t max_id = -1;
@@ -198,9 +229,20 @@ WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double hea
   const double d = dsum / static_cast<double>(nclay);
   out.faces = broken_faces(sim, clay, index);
   if (out.faces.empty()) return out;
-  fill_faces(sim, clay, head_m, density, d, join_diameters * d, out.faces);
+  if (seepage != nullptr)
+    seep_faces(sim, head_m, density, d, *seepage, out.faces);
+  else
+    fill_faces(sim, clay, head_m, density, d, join_diameters * d, out.faces);
+  const Columns clay_top = columns_of(p, 2.0 * d, clay);
+  const Columns clay_bottom = columns_of(p, 2.0 * d, clay, true);
   for (const CrackFace& f : out.faces) {
-    if (!f.wet) continue;
+    // (a face open wider than it is long no longer bounds one crack between its two discs:
+    // the water surrounds each, and its pressure on each sums to nothing)
+    if (!f.wet || f.gap > f.length) continue;
+    const double top = clay_top.at(f.cx), bottom = -clay_bottom.at(f.cx);
+    const double depth = top > bottom ? std::clamp((top - f.cy) / (top - bottom), 0.0, 1.0) : 0.0;
+    out.wet_depth_min = out.wet_faces == 0 ? depth : std::min(out.wet_depth_min, depth);
+    out.wet_depth_max = std::max(out.wet_depth_max, depth);
     const double F = f.pressure * f.length;
     // the water pushes the two discs apart
     out.fx[f.id_i] -= F * f.nx;
@@ -215,10 +257,25 @@ WaterLoading water_loading(const step::Simulation& sim, int32_t clay, double hea
 }
 
 WaterLoadPart::WaterLoadPart(const scenario::Scenario& sc)
-    : water_(sc.water), spec_(sc.cap_cover) {}
+    : water_(sc.water), spec_(sc.cap_cover), tightness_(sc.cap_cover) {}
+
+bool WaterLoadPart::seepage() const {
+  return water_.pressure == scenario::WaterPressure::kSeepage;
+}
+
+void WaterLoadPart::take_reference(const step::Simulation& sim) {
+  const auto& p = sim.particles;
+  ref_x_.assign(p.size(), 0.0);
+  ref_y_.assign(p.size(), 0.0);
+  for (size_t i = 0; i < p.size(); ++i) {
+    ref_x_[p.id[i]] = p.x[i];
+    ref_y_[p.id[i]] = p.y[i];
+  }
+}
 
 void WaterLoadPart::stage_begins(run::StageView& v) {
   moving_ = v.name == spec_.lift_stage;
+  if (moving_ && seepage() && water_.load_cracks) take_reference(v.sim);
   if (moving_) update(v.sim);
 }
 
@@ -229,14 +286,23 @@ void WaterLoadPart::before_step(run::StageView& v) {
 
 void WaterLoadPart::update(step::Simulation& sim) {
   if (!water_.load_cracks) return;
-  WaterLoading w =
-      water_loading(sim, spec_.clay, water_.head, water_.density, spec_.crack_join_diameters);
+  std::vector<FaceSeepage> seep;
+  if (seepage()) {
+    if (!tightness_.ready()) tightness_.set_reference(sim, ref_x_, ref_y_);
+    seep = face_seepage(tightness_, tightness_.read_flow(sim));
+  }
+  WaterLoading w = water_loading(sim, spec_.clay, water_.head, water_.density,
+                                 spec_.crack_join_diameters, seepage() ? &seep : nullptr);
   ++updates_;
   wet_faces_ = w.wet_faces;
   force_ = w.force;
   wet_faces_max_ = std::max(wet_faces_max_, w.wet_faces);
   force_max_ = std::max(force_max_, w.force);
   wet_length_max_ = std::max(wet_length_max_, w.wet_length);
+  if (w.wet_faces > 0) {
+    depth_min_ = depth_min_ < 0.0 ? w.wet_depth_min : std::min(depth_min_, w.wet_depth_min);
+    depth_max_ = std::max(depth_max_, w.wet_depth_max);
+  }
   sim.set_applied_forces(std::move(w.fx), std::move(w.fy));
 }
 
@@ -253,7 +319,11 @@ void WaterLoadPart::save_state(core::ByteWriter& w) const {
   w.pod(updates_);
   w.pod(wet_faces_);
   w.pod(wet_faces_max_);
-  for (double d : {force_, force_max_, wet_length_max_}) w.pod(d);
+  for (double d : {force_, force_max_, wet_length_max_, depth_min_, depth_max_}) w.pod(d);
+  if (seepage()) {
+    w.vec(ref_x_);
+    w.vec(ref_y_);
+  }
 }
 
 void WaterLoadPart::load_state(core::ByteReader& r, const step::Simulation&, const std::string&,
@@ -262,24 +332,42 @@ void WaterLoadPart::load_state(core::ByteReader& r, const step::Simulation&, con
   updates_ = r.pod<int64_t>();
   wet_faces_ = r.pod<int>();
   wet_faces_max_ = r.pod<int>();
-  for (double* d : {&force_, &force_max_, &wet_length_max_}) *d = r.pod<double>();
+  for (double* d : {&force_, &force_max_, &wet_length_max_, &depth_min_, &depth_max_})
+    *d = r.pod<double>();
+  if (seepage()) {  // (the flow model's reference is rebuilt from them at the next update)
+    r.vec(ref_x_);
+    r.vec(ref_y_);
+  }
 }
 
 void WaterLoadPart::finish(const step::Simulation& sim, run::RunEnd& end) {
   auto& s = end.summary;
   s["water_head_m"] = water_.head;
   s["water_loads_cracks"] = water_.load_cracks;
+  s["water_pressure"] = seepage() ? "seepage" : "hydrostatic";
   s["water_updates"] = updates_;
   s["water_wet_faces_max"] = wet_faces_max_;
   s["water_wet_length_max_m"] = wet_length_max_;
+  // (null: no face was ever in water)
+  s["water_wet_depth_ratio_min"] =
+      depth_min_ < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(depth_min_);
+  s["water_wet_depth_ratio_max"] =
+      depth_max_ < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(depth_max_);
   s["water_force_max_N_per_m"] = force_max_;
   s["water_work_J"] = sim.energies().applied_work;
-  char line[240];
+  char depths[96] = "";
+  if (depth_max_ >= 0.0)
+    std::snprintf(depths, sizeof depths, ", from %.0f to %.0f %% of the clay's depth",
+                  100.0 * depth_min_, 100.0 * depth_max_);
+  char line[320];
   std::snprintf(line, sizeof line,
-                "water: %.2f m ponded%s; at most %d open faces in water (%.3f m), pushing with "
+                "water: %.2f m ponded%s; at most %d open faces in water (%.3f m%s), pushing with "
                 "%.3g N/m; its work %.3g J/m\n",
-                water_.head, water_.load_cracks ? ", loading the open cracks" : "", wet_faces_max_,
-                wet_length_max_, force_max_, sim.energies().applied_work);
+                water_.head,
+                !water_.load_cracks ? ""
+                : seepage()         ? ", loading the cracks at the barrier's seepage pressure"
+                                    : ", loading the cracks hydrostatically",
+                wet_faces_max_, wet_length_max_, depths, force_max_, sim.energies().applied_work);
   end.report_text += line;
 }
 

@@ -20,10 +20,11 @@ namespace claydem::io {
 // of extended state to the model state; version 4 writes each law term's state as the
 // term declares it (contact/law_term.h), a double a field; version 5 the applied forces
 // and their work; version 6 the bond softening term; version 7 the local damping's running
-// means (step::Settings::damping_mean_time) and the bond confinement term. Older files are refused
-// with that message.
-constexpr uint32_t kCheckpointVersion = 7;
-constexpr uint32_t kCheckpointOldestVersion = 7;
+// means (step::Settings::damping_mean_time) and the bond confinement term; version 8 the water
+// loading's reference for its seepage pressure and the depths its faces in water reached.
+// Older files are refused with that message.
+constexpr uint32_t kCheckpointVersion = 8;
+constexpr uint32_t kCheckpointOldestVersion = 8;
 
 class CheckpointError : public scenario::InputError {
  public:

@@ -342,8 +342,13 @@ constexpr KeySpec kKeys[] = {
   {"water", "head_m", T::kNumber, false, 0, 100, false, false, 0, "0",
    "Depth of the water ponded over the cover's surface (m)."},
   {"water", "load_cracks", T::kBool, false, 0, 0, false, false, 0, "false",
-   "The barrier's open cracks that reach its top surface fill with the water and carry its "
-   "pressure rho_w g (surface + head - y) on their faces."},
+   "The water gets into the barrier's cracks and pushes their faces apart with its pressure "
+   "(water.pressure)."},
+  {"water", "pressure", T::kString, false, 0, 0, false, false, 0, "\"hydrostatic\"",
+   "The water's pressure in the cracks: \"hydrostatic\" (from the cover's surface, in the "
+   "cracks joined to the barrier's top) or \"seepage\" (the steady seepage through the "
+   "barrier, its cracks and the layer under it, solved at every update; docs/cover.md, "
+   "\"Water in the cracks\")."},
   {"water", "update_every", T::kInteger, false, 1, 1e9, false, false, 100, "100",
    "Steps between two updates of the cracks' pressures during the movement."},
   {"water", "density_kg_per_m3", T::kNumber, false, 0, 1e5, true, false, 1000, "1000",

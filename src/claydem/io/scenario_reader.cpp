@@ -539,6 +539,13 @@ Scenario parse(const toml::table& root, const std::string& file, const std::stri
     sc.water.enabled = true;
     sc.water.head = s.number("head_m");
     sc.water.load_cracks = s.boolean("load_cracks");
+    const std::string pressure = s.string("pressure", "hydrostatic");
+    if (pressure == "seepage")
+      sc.water.pressure = scenario::WaterPressure::kSeepage;
+    else if (pressure != "hydrostatic")
+      s.fail("pressure", "\"" + pressure +
+                             "\" is not allowed; allowed values: \"hydrostatic\", "
+                             "\"seepage\"");
     sc.water.update_every = s.integer("update_every");
     sc.water.density = s.number("density_kg_per_m3");
     s.finish();

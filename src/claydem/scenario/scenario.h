@@ -124,10 +124,16 @@ struct CapCoverSpec {
 
 // Water ponded on a cover ([water], field/water_load.h): its head over the cover's surface
 // and whether it loads the barrier's open cracks.
+enum class WaterPressure : uint8_t {
+  kHydrostatic,  // from the surface down, in the cracks joined to the barrier's top
+  kSeepage,      // the steady seepage through the barrier and its cracks at each face
+};
+
 struct WaterSpec {
   bool enabled = false;
   double head = 0.0;  // m of water over the surface
   bool load_cracks = false;
+  WaterPressure pressure = WaterPressure::kHydrostatic;
   int64_t update_every = 100;  // steps between updates of the cracks' pressures
   double density = 1000.0;     // kg/m^3
 };
