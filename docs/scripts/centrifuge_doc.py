@@ -86,7 +86,8 @@ def main():
           "| clay bonds broken (tensile, shear) | faces in water (most) "
           "| quasi-static departure % | the experiment |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for key in sorted(cases):
+    order = {"no": 0, "hydrostatic": 1, "seepage": 2}
+    for key in sorted(cases, key=lambda k: (k[0], k[1], order[k[2]], k[3])):
         runs = sorted(cases[key], key=lambda s: s["seed"])
         t, q, w, bond = key
         print(f"| {t:g} m | {q:g} kPa | {w} | {bond} | "
