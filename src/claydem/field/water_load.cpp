@@ -49,6 +49,12 @@ Columns columns_of(const core::Particles& p, double width, int32_t material, boo
 
 namespace {
 
+// The key of the pair of discs with ids a and b, in either order.
+uint64_t pair_key(int32_t a, int32_t b) {
+  return (static_cast<uint64_t>(static_cast<uint32_t>(std::min(a, b))) << 32) |
+         static_cast<uint32_t>(std::max(a, b));
+}
+
 // A face's two ends (s = -1, +1).
 std::pair<double, double> face_end(const CrackFace& f, double s) {
   return {f.cx - s * 0.5 * f.length * f.ny, f.cy + s * 0.5 * f.length * f.nx};
@@ -60,10 +66,6 @@ std::vector<CrackFace> broken_faces(const step::Simulation& sim, int32_t clay,
                                     const std::vector<int32_t>& index) {
   const auto& p = sim.particles;
   const auto max_id = static_cast<int32_t>(index.size()) - 1;
-  auto pair_key = [](int32_t a, int32_t b) {
-    return (static_cast<uint64_t>(static_cast<uint32_t>(std::min(a, b))) << 32) |
-           static_cast<uint32_t>(std::max(a, b));
-  };
   std::unordered_map<uint64_t, double> fn_of;
   for (const auto& e : sim.events)
     if (e.material_i == clay && e.material_j == clay) fn_of[pair_key(e.id_i, e.id_j)] = 0.0;
@@ -185,10 +187,6 @@ void seep_faces(const step::Simulation& sim, double head_m, double density, doub
                 const std::vector<FaceSeepage>& seepage, std::vector<CrackFace>& faces) {
   const Columns surface = columns_of(sim.particles, 2.0 * d, -1);
   const double g = std::hypot(sim.settings.gravity.x, sim.settings.gravity.y);
-  auto pair_key = [](int32_t a, int32_t b) {
-    return (static_cast<uint64_t>(static_cast<uint32_t>(std::min(a, b))) << 32) |
-           static_cast<uint32_t>(std::max(a, b));
-  };
   std::unordered_map<uint64_t, const FaceSeepage*> at;
   for (const FaceSeepage& s : seepage) at.emplace(pair_key(s.id_i, s.id_j), &s);
   for (CrackFace& f : faces) {

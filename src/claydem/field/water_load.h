@@ -94,7 +94,7 @@ class WaterLoadPart : public run::RunPart, public run::HistoryColumns {
   const scenario::CapCoverSpec& spec_;
   // pressure = "seepage": the barrier's flow model, on the positions (by id) at the
   // movement's start
-  mutable BarrierTightness tightness_;
+  BarrierTightness tightness_;
   std::vector<double> ref_x_, ref_y_;
   bool moving_ = false;
   int64_t updates_ = 0;
