@@ -1,6 +1,7 @@
 // claydem::study::estimated_work: a run's work against the closed form of its scaling,
 // particles x duration / grain size (particles as D^-2 at a fixed thickness, the stable
-// timestep as D: the D^-3 of docs/validation.md, "Grain size").
+// timestep as D: the D^-3 of docs/validation.md, "Grain size"); time_left against its own
+// closed form.
 #include "claydem/study/run_cost.h"
 
 #include <gtest/gtest.h>
@@ -49,3 +50,16 @@ TEST(RunCost, ScenariosWithoutAMovingBaseWeighOne) {
 }
 
 }  // namespace
+
+// The time left against its closed form: at a pace of 10 s per unit of work, a run of work 3
+// not started (30 s), one of work 2 that has run 5 s (15 s more) and one of work 1 that has
+// run past its estimate (0 s, not below): 45 s shared by the two under way side by side.
+TEST(RunCost, TheTimeLeftCreditsTheRunsUnderWay) {
+  using claydem::study::RunClock;
+  using claydem::study::time_left;
+  EXPECT_DOUBLE_EQ(time_left({{3.0, -1.0}, {2.0, 5.0}, {1.0, 12.0}}, 10.0), 45.0 / 2.0);
+  // one run at a time: the sum; a run just begun counts whole
+  EXPECT_DOUBLE_EQ(time_left({{3.0, -1.0}, {2.0, 0.0}}, 10.0), 50.0);
+  EXPECT_DOUBLE_EQ(time_left({{2.0, 19.0}}, 10.0), 1.0);
+  EXPECT_DOUBLE_EQ(time_left({}, 10.0), 0.0);
+}

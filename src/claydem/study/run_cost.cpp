@@ -28,4 +28,19 @@ double estimated_work(const scenario::Scenario& sc) {
   return discs * (c.movement_end / c.speed + c.ramp) / dmin;
 }
 
+double time_left(const std::vector<RunClock>& runs, double pace) {
+  double left = 0.0;
+  int going = 0;
+  for (const RunClock& r : runs) {
+    const double t = r.work * pace;
+    if (r.elapsed_s < 0.0) {
+      left += t;
+    } else {
+      left += std::max(0.0, t - r.elapsed_s);
+      ++going;
+    }
+  }
+  return left / std::max(1, going);
+}
+
 }  // namespace claydem::study

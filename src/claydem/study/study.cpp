@@ -93,8 +93,15 @@ Share run_share(const scenario::StudySpec& st, const fs::path& out, const StudyO
     }
   }
   std::mutex done_mutex;
-  double work_done = 0.0, work_reused = 0.0;  // of the runs that ran, and of the others
+  // the runs' clocks (under done_mutex): when each began (< 0: not yet), whether it ended,
+  // and the wall time and work of those that ran, for the pace of the time left
   const auto start = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::vector<double> began(mine.size(), -1.0);
+  std::vector<uint8_t> ended(mine.size(), 0);
+  double wall_ran = 0.0, work_ran = 0.0;
   const std::string who =
       rk.size > 1 ? " [rank " + std::to_string(rk.rank) + "/" + std::to_string(rk.size) + "]" : "";
   auto one = [&](size_t m) {
@@ -116,6 +123,10 @@ Share run_share(const scenario::StudySpec& st, const fs::path& out, const StudyO
         r.status = "reused";
         r.wall_s = summary.value("wall_time_s", kNaN);
       } else {
+        {
+          const std::lock_guard<std::mutex> lock(done_mutex);
+          began[m] = seconds();
+        }
         const scenario::Scenario sc = io::read_scenario_file(st.scenario, r.seed, ov);
         run::RunOptions ro;
         ro.out_dir = dir.string();
@@ -147,28 +158,32 @@ Share run_share(const scenario::StudySpec& st, const fs::path& out, const StudyO
       stop = true;
     }
     const size_t n = ++finished;
-    double done = 0.0, reused = 0.0;
+    // the time left at the pace of the runs that ran, the runs still to come weighed by their
+    // estimated work, those under way less the time they have run (study/run_cost.h)
+    double left = -1.0;
     {
       const std::lock_guard<std::mutex> lock(done_mutex);
-      (r.status == "ran" ? work_done : work_reused) += work[m];  // (the others took no time)
-      done = work_done;
-      reused = work_reused;
+      ended[m] = 1;
+      if (r.status == "ran" && std::isfinite(r.wall_s)) {
+        wall_ran += r.wall_s;
+        work_ran += work[m];
+      }
+      if (work_ran > 0.0) {
+        std::vector<RunClock> clocks;
+        const double now = seconds();
+        for (size_t q = 0; q < mine.size(); ++q)
+          if (!ended[q]) clocks.push_back({work[q], began[q] < 0.0 ? -1.0 : now - began[q]});
+        left = time_left(clocks, wall_ran / work_ran);
+      }
     }
     if (!opt.quiet) {
       char wall[32] = "";
       if (std::isfinite(r.wall_s)) std::snprintf(wall, sizeof wall, ", %.2f s", r.wall_s);
-      // the time left at the pace so far (the runs side by side included), the runs still
-      // to come weighed by their estimated work (a reused run took none)
-      const double spent =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      double total = 0.0;
-      for (double w : work) total += w;
-      const double todo = total - done - reused;
-      char left[48] = "";
-      if (n < mine.size() && done > 0.0)
-        std::snprintf(left, sizeof left, "; about %.0f s left", spent / done * todo);
+      char left_text[48] = "";
+      if (n < mine.size() && left >= 0.0)
+        std::snprintf(left_text, sizeof left_text, "; about %.0f s left", left);
       std::fprintf(stderr, "claydem study%s: %zu/%zu done: %s (%s%s)%s\n", who.c_str(), n,
-                   mine.size(), r.name.c_str(), r.status.c_str(), wall, left);
+                   mine.size(), r.name.c_str(), r.status.c_str(), wall, left_text);
     }
   };
   // The runs whose folders are complete are reused first, one after the other; the others
