@@ -195,12 +195,16 @@ TEST(Restart, SigintWritesACheckpointAndTheResumedCapCoverMatches) {
 // model's reference through a checkpoint: stopped mid-movement once the water pushes on the
 // cracks, resumed on other threads, the run ends bitwise as the one uninterrupted.
 TEST(Restart, TheSeepagesWaterLoadingResumesBitwise) {
-  const std::string sc = kSrc + "/scenarios/cover_plate_small.toml" +
-                         " --set water.head_m=0.3 --set water.load_cracks=true" +
-                         " --set water.pressure='\"seepage\"' --set cap_cover.frame_every_m=0";
+  const std::string file = kSrc + "/scenarios/cover_plate_small.toml";
+  const std::string sets =
+      " --set water.head_m=0.3 --set water.load_cracks=true"
+      " --set water.pressure='\"seepage\"' --set cap_cover.frame_every_m=0";
+  const std::string sc = file + sets;
   const auto full = run_claydem("run " + sc + " --quiet --threads 2", "restart_seep_full");
   ASSERT_EQ(full.status, 0) << full.err;
   ASSERT_GT(full.summary.at("water_work_J").get<double>(), 0.0);
+  // the water's summary keys are those `claydem keys --summary` lists
+  claydem_test::expect_summary_keys_listed(full.summary, file, sets);
   // about two thirds of the way: the water has been pushing since about a third
   const auto part =
       run_claydem("run " + sc + " --quiet --threads 1 --stop-after 150000", "restart_seep");

@@ -72,8 +72,9 @@ std::vector<std::string> names_of(const Scenario& sc) {
   if (sc.cover.enabled) k.emplace_back(std::string("cover"));
   if (sc.water.enabled)
     for (const char* c :
-         {"water_head_m", "water_loads_cracks", "water_updates", "water_wet_faces_max",
-          "water_wet_length_max_m", "water_force_max_N_per_m", "water_work_J"})
+         {"water_head_m", "water_loads_cracks", "water_pressure", "water_updates",
+          "water_wet_faces_max", "water_wet_length_max_m", "water_wet_depth_ratio_min",
+          "water_wet_depth_ratio_max", "water_force_max_N_per_m", "water_work_J"})
       k.emplace_back(c);
   return k;
 }
@@ -88,7 +89,7 @@ std::vector<SummaryKey> summary_keys(const Scenario& sc) {
       "claydem_version",   "scenario",         "title",        "first_crack_mode",
       "first_crack_place", "first_crack_face", "movement",     "lift_stage",
       "verdict",           "state_hash",       "resumed_from", "water_loads_cracks",
-      "vector_path"};
+      "vector_path",       "water_pressure"};
   static const std::set<std::string> containers = {"overrides",
                                                    "energies_J",
                                                    "generation",
