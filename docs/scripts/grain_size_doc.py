@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
-"""The grain-size convergence table of docs/validation.md ("Grain size") from a study's folder.
+"""The grain-size convergence tables of docs/validation.md ("Grain size") from a study's
+folder: the bursting test's or the trough cover's.
 
     claydem study scenarios/studies/cap_cover_grain_size.toml --threads 2
     python3 docs/scripts/grain_size_doc.py results/cap_cover_grain_size [figure.png]
+    claydem study scenarios/studies/cover_trough_grain_size.toml --threads 2
+    python3 docs/scripts/grain_size_doc.py results/cover_trough_grain_size [figure.png]
 
 Prints, per grain scale f (the study's axis cover.grain_scale), the mean +- sample sd over
 the seeds of each figure, the first cracks' faces and places (from each run's summary.json),
@@ -21,6 +24,8 @@ import sys
 FIGURES = [
     ("first_crack_displacement_m", "first crack (cm)", 100.0),
     ("first_crack_offset_ratio", "first crack's distance from the axis / half plate", 1.0),
+    ("first_crack_depth_ratio", "first crack's depth / clay", 1.0),
+    ("weight_load_kPa", "load at rest (kN/m2)", 1.0),
     ("load_at_19_cm_kPa", "load at 19 cm (kN/m2)", 1.0),
     ("final_load_kPa", "load at the end (kN/m2)", 1.0),
     ("max_load_kPa", "largest load (kN/m2)", 1.0),
@@ -129,8 +134,10 @@ def main(folder):
                   f"{s.get('first_crack_face', '-')} |")
 
 
+# (the first six the study's runs have)
 CHART = [("first_crack_displacement_m", "first crack (cm)", 100.0),
          ("load_at_19_cm_kPa", "load at 19 cm (kN/m2)", 1.0),
+         ("weight_load_kPa", "load at rest (kN/m2)", 1.0),
          ("final_load_kPa", "load at the end (kN/m2)", 1.0),
          ("crack_depth_ratio", "deepest crack / clay", 1.0),
          ("seal_ligament_m", "seal ligament (cm)", 100.0),
@@ -152,8 +159,12 @@ def chart(folder, path):
         r["_s"] = s
     for r in rows:
         r["_d"] = statistics.mean(diam[float(r[axis])])
+    plate = any("load_at_19_cm_kPa" in r["_s"] for r in rows)
+    # (the plate's: its load at 19 cm; the trough's: its load at rest)
+    skip = "weight_load_kPa" if plate else "load_at_19_cm_kPa"
+    present = [c for c in CHART if c[0] != skip][:6]
     fig, axes = plt.subplots(2, 3, figsize=(13, 7.5))
-    for ax, (key, label, scale) in zip(axes.flat, CHART):
+    for ax, (key, label, scale) in zip(axes.flat, present):
         groups = {}
         for r in rows:
             v = r["_s"].get(key)
@@ -168,7 +179,8 @@ def chart(folder, path):
         ax.set_xlabel("clay mean diameter (mm)")
         ax.set_title(label)
         ax.grid(alpha=0.3)
-    fig.suptitle("The default bursting test against the grain size (each seed a dot; mean ± sd)")
+    what = "The default bursting test" if plate else "The trough cover"
+    fig.suptitle(f"{what} against the grain size (each seed a dot; mean ± sd)")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
 
