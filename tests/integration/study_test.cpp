@@ -150,6 +150,33 @@ TEST(StudyCommand, RunsTheGridReusesItAndDoesNotDependOnThreads) {
   }
 }
 
+// A run is reused only for the scenario's text it ran: the study's scenario edited, even by
+// a comment, every run is run again; unedited, every run is reused.
+TEST(StudyCommand, AnEditedScenarioIsRunAgain) {
+  const fs::path dir = temp("edited");
+  fs::create_directories(dir);
+  fs::copy_file(fs::path(CLAYDEM_SOURCE_DIR) / "scenarios" / "demo.toml", dir / "demo.toml");
+  std::string grid = slurp(kStudy / "demo_grid.toml");
+  const std::string from = "../../../scenarios/demo.toml";
+  ASSERT_NE(grid.find(from), std::string::npos);
+  grid.replace(grid.find(from), from.size(), "demo.toml");
+  std::ofstream(dir / "grid.toml") << grid;
+  const fs::path out = dir / "out";
+  const std::string file = (dir / "grid.toml").string();
+  ASSERT_EQ(study(file, out, "--threads 2 --quiet"), 0) << slurp(out.string() + ".err");
+  EXPECT_EQ(json::parse(slurp(out / "summary.json"))["runs_ran"], 8);
+  ASSERT_EQ(study(file, out, "--threads 2 --quiet"), 0) << slurp(out.string() + ".err");
+  EXPECT_EQ(json::parse(slurp(out / "summary.json"))["runs_reused"], 8);
+  std::ofstream(dir / "demo.toml", std::ios::app) << "# edited\n";
+  ASSERT_EQ(study(file, out, "--threads 2 --quiet"), 0) << slurp(out.string() + ".err");
+  const json s = json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["runs_ran"], 8);
+  EXPECT_EQ(s["runs_reused"], 0);
+  ASSERT_EQ(study(file, out, "--threads 2 --quiet"), 0) << slurp(out.string() + ".err");
+  EXPECT_EQ(json::parse(slurp(out / "summary.json"))["runs_reused"], 8);
+  fs::remove_all(dir);
+}
+
 TEST(StudyCommand, AFailedRunIsRecordedTheOthersGoOnAndTheStatusIsOne) {
   const fs::path out = temp("fail");
   fs::create_directories(out);

@@ -204,6 +204,21 @@ std::string scenario_as_run(const std::string& file, const std::string& source_t
   return o.str();
 }
 
+std::string scenario_text_as_run(const std::string& as_run) {
+  size_t at = 0;
+  bool first = true;
+  while (at < as_run.size()) {
+    const size_t end = as_run.find('\n', at);
+    const std::string line = as_run.substr(at, end == std::string::npos ? end : end - at);
+    const bool header = first ? line.rfind("# the scenario as run: ", 0) == 0
+                              : line == "# no overrides" || line.rfind("# override: ", 0) == 0;
+    if (!header) break;
+    first = false;
+    at = end == std::string::npos ? as_run.size() : end + 1;
+  }
+  return as_run.substr(at);
+}
+
 int write_report_html(const std::string& folder, const json& summary, const std::string& heading,
                       bool nested_pictures) {
   const fs::path dir(folder);

@@ -32,5 +32,8 @@ int write_report_html(const std::string& folder, const nlohmann::json& summary,
 // file and the overrides applied to it (--set, a study's or a calibration's).
 std::string scenario_as_run(const std::string& file, const std::string& source_text,
                             const std::vector<std::string>& overrides);
+// The scenario's text in a folder's "scenario.toml" (scenario_as_run's), its header left out:
+// source_text, ended by a newline.
+std::string scenario_text_as_run(const std::string& as_run);
 
 }  // namespace claydem::report

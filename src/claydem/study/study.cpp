@@ -11,6 +11,7 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "claydem/calibrate/distributed.h"
 #include "claydem/core/version.h"
@@ -53,14 +54,31 @@ std::string run_name(const scenario::StudySpec& st, size_t k) {
 }
 
 // The summary.json of a complete earlier run of the same seed and overrides, or null.
-json finished_summary(const fs::path& dir, uint64_t seed, const std::vector<std::string>& ov) {
+json finished_summary(const fs::path& dir, uint64_t seed, const std::vector<std::string>& ov,
+                      const std::string& text) {
   std::ifstream in(dir / "summary.json");
   if (!in) return nullptr;
   json j = json::parse(in, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("state_hash")) return nullptr;
   if (j.value("seed", uint64_t{0}) != seed || j.value("overrides", json()) != json(ov))
     return nullptr;
+  // (the scenario's text as the run read it: a run of a file edited since is run again)
+  std::ifstream as_run(dir / "scenario.toml", std::ios::binary);
+  if (!as_run) return nullptr;
+  std::ostringstream saved;
+  saved << as_run.rdbuf();
+  if (report::scenario_text_as_run(saved.str()) != text) return nullptr;
   return j;
+}
+
+// The scenario file's text as a run's scenario.toml holds it (ended by a newline).
+std::string scenario_text(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream o;
+  o << in.rdbuf();
+  std::string t = o.str();
+  if (!t.empty() && t.back() != '\n') t += '\n';
+  return t;
 }
 
 struct Share {
@@ -76,6 +94,7 @@ Share run_share(const scenario::StudySpec& st, const fs::path& out, const StudyO
     if (static_cast<int>(k % rk.size) == rk.rank) mine.push_back(k);
   Share sh;
   sh.results.resize(mine.size());
+  const std::string text = scenario_text(st.scenario);
   std::vector<std::exception_ptr> errors(mine.size());
   std::atomic<bool> stop{false};
   std::atomic<int> signal{0};
@@ -117,7 +136,7 @@ Share run_share(const scenario::StudySpec& st, const fs::path& out, const StudyO
       r.status = "skipped";
       return;
     }
-    json summary = finished_summary(dir, r.seed, ov);
+    json summary = finished_summary(dir, r.seed, ov, text);
     try {
       if (!summary.is_null()) {
         r.status = "reused";
@@ -192,7 +211,8 @@ Share run_share(const scenario::StudySpec& st, const fs::path& out, const StudyO
   for (size_t m = 0; m < mine.size(); ++m) {
     const size_t k = mine[m];
     const fs::path dir = out / "runs" / run_name(st, k);
-    if (finished_summary(dir, st.seeds[k % st.seeds.size()], st.run_overrides(k / st.seeds.size()))
+    if (finished_summary(dir, st.seeds[k % st.seeds.size()], st.run_overrides(k / st.seeds.size()),
+                         text)
             .is_null())
       todo.push_back(m);
     else
