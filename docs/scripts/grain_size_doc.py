@@ -88,6 +88,13 @@ def main(folder):
     path = os.path.join(folder, "study.csv")
     rows = list(csv.DictReader(open(path))) if os.path.exists(path) else rows_of_runs(folder)
     axis = next(k for k in rows[0] if k.endswith("grain_scale"))
+    # (a figure the study did not collect is read from each run's summary.json)
+    for r in rows:
+        if r.get("folder") and r["status"] in ("ran", "reused"):
+            s = json.load(open(os.path.join(folder, r["folder"], "summary.json")))
+            for key, _, _ in FIGURES:
+                if key not in r and isinstance(s.get(key), (int, float)):
+                    r[key] = str(s[key])
     scales = sorted({float(r[axis]) for r in rows}, reverse=True)
     by = {f: [r for r in rows if float(r[axis]) == f and r["status"] in ("ran", "reused")]
           for f in scales}
@@ -99,9 +106,9 @@ def main(folder):
     particles = [f"{number(by[f][0].get('particles')):,.0f}" if by[f] else "-" for f in scales]
     print("| particles | " + " | ".join(particles) + " | |")
     for key, label, scale in FIGURES:
-        if key not in rows[0]:
+        if not any(key in r for r in rows):
             continue
-        vals = {f: [number(r[key]) * scale for r in by[f] if number(r[key]) is not None]
+        vals = {f: [number(r.get(key)) * scale for r in by[f] if number(r.get(key)) is not None]
                 for f in scales}
         cells = [fmt(vals[f]) for f in scales]
         verdict = ""
