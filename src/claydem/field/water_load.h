@@ -53,7 +53,7 @@ struct CrackFace {
 };
 
 struct WaterLoading {
-  std::vector<CrackFace> faces;  // every open clay face
+  std::vector<CrackFace> faces;  // every broken clay face, open or closed
   std::vector<double> fx, fy;    // the forces by particle id, N/m
   int wet_faces = 0;             // faces in water that push their discs apart
   double wet_length = 0.0;       // m of them
