@@ -34,6 +34,18 @@ namespace claydem::field {
 // (analysis::seal_ligament: exact below it, an upper bound above).
 inline constexpr double kLigamentSearchGrains = 6.0;
 
+// The particles' positions now, by id (the reference a movement's analysis takes at its start).
+inline void positions_by_id(const step::Simulation& sim, std::vector<double>& x,
+                            std::vector<double>& y) {
+  const auto& p = sim.particles;
+  x.assign(p.size(), 0.0);
+  y.assign(p.size(), 0.0);
+  for (size_t i = 0; i < p.size(); ++i) {
+    x[p.id[i]] = p.x[i];
+    y[p.id[i]] = p.y[i];
+  }
+}
+
 class BarrierTightness {
  public:
   explicit BarrierTightness(const scenario::CapCoverSpec& spec) : spec_(spec) {}

@@ -68,13 +68,7 @@ void CapCoverReport::stage_started(const step::Simulation& sim, const std::strin
   lifted_ = true;
   y0_plate_ = sim.walls[spec_.plate_wall].displacement.y;
   weight_kPa_ = load_kPa(sim);
-  const auto& p = sim.particles;
-  ref_x_.assign(p.size(), 0.0);
-  ref_y_.assign(p.size(), 0.0);
-  for (size_t i = 0; i < p.size(); ++i) {
-    ref_x_[p.id[i]] = p.x[i];
-    ref_y_[p.id[i]] = p.y[i];
-  }
+  positions_by_id(sim, ref_x_, ref_y_);
   flow_.set_reference(sim, ref_x_, ref_y_);
   curve_d_ = {0.0};
   curve_load_ = {weight_kPa_};

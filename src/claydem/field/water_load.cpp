@@ -261,19 +261,9 @@ bool WaterLoadPart::seepage() const {
   return water_.pressure == scenario::WaterPressure::kSeepage;
 }
 
-void WaterLoadPart::take_reference(const step::Simulation& sim) {
-  const auto& p = sim.particles;
-  ref_x_.assign(p.size(), 0.0);
-  ref_y_.assign(p.size(), 0.0);
-  for (size_t i = 0; i < p.size(); ++i) {
-    ref_x_[p.id[i]] = p.x[i];
-    ref_y_[p.id[i]] = p.y[i];
-  }
-}
-
 void WaterLoadPart::stage_begins(run::StageView& v) {
   moving_ = v.name == spec_.lift_stage;
-  if (moving_ && seepage() && water_.load_cracks) take_reference(v.sim);
+  if (moving_ && seepage() && water_.load_cracks) positions_by_id(v.sim, ref_x_, ref_y_);
   if (moving_) update(v.sim);
 }
 

@@ -87,7 +87,6 @@ class WaterLoadPart : public run::RunPart, public run::HistoryColumns {
 
  private:
   void update(step::Simulation& sim);
-  void take_reference(const step::Simulation& sim);
   bool seepage() const;
 
   const scenario::WaterSpec& water_;
