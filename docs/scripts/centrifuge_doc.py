@@ -80,17 +80,18 @@ def main():
     for folder in sys.argv[1:]:
         for s in runs_of(folder):
             cases.setdefault(case_of(s), []).append(s)
-    print("| clay | overburden | water in the cracks | clay bond | seeds "
+    print("| clay | overburden | water in the cracks | clay bond | base speed (m/s) | seeds "
           "| distortion at the first crack "
           "| at a crack through the clay | at the loss of sealing | deepest crack / clay "
           "| clay bonds broken (tensile, shear) | faces in water (most) "
           "| quasi-static departure % | the experiment |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     order = {"no": 0, "hydrostatic": 1, "seepage": 2}
     for key in sorted(cases, key=lambda k: (k[0], k[1], order[k[2]], k[3])):
         runs = sorted(cases[key], key=lambda s: s["seed"])
         t, q, w, bond = key
-        print(f"| {t:g} m | {q:g} kPa | {w} | {bond} | "
+        speeds = sorted({s["cover"]["speed_m_per_s"] for s in runs})
+        print(f"| {t:g} m | {q:g} kPa | {w} | {bond} | {', '.join(f'{v:g}' for v in speeds)} | "
               f"{', '.join(str(s['seed']) for s in runs)} | "
               f"{stat(runs, 'distortion_at_first_crack')} | "
               f"{stat(runs, 'distortion_at_through_crack')} | "

@@ -278,8 +278,9 @@ constexpr KeySpec kKeys[] = {
    "Lift of the plate, or the largest settlement (trapdoor, trough centre), at the end (m)."},
   {"cover", "speed_m_per_s", T::kNumber, false, 0, 10, true, false, 0.01, "0.01",
    "Speed of the plate, the trapdoor or the trough's centre once ramped up (m/s); with "
-   "local_damping 0.3 the movement stays within 1 % of equilibrium (docs/cover.md, "
-   "\"Quasi-static movement\")."},
+   "local_damping 0.3 the reduced covers and the bursting test stay within 1 % of "
+   "equilibrium, a 6 m trough cover at half of it, a collapsing barrier at a quarter "
+   "(docs/cover.md, \"Quasi-static movement\"; each run reports its departure)."},
   {"cover", "ramp_s", T::kNumber, false, 0, 100, false, false, 0.2, "0.2",
    "Time over which the speed grows from 0 (s)."},
   {"cover", "skirt_m", T::kNumber, false, 0, 100, true, false, 0, "movement_m + 0.05",
