@@ -20,13 +20,14 @@
 #     median), the builds alternated three times (floor 1 only: its bed, without a Coulomb
 #     limit, loosens within a few thousand steps; floor 2 has no contact forces at all);
 #   * LAMMPS on the same problem when `lmp` is installed (scripts/setup.sh --peers).
-# Needs valgrind (cg_annotate), git, cmake, ninja, python3.
+# Needs valgrind (cg_annotate; Debian's valgrind, not installed by scripts/setup.sh), git,
+# cmake, ninja, python3.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 base=$root/build/bench/claydem_peers_bench
 [ -x "$base" ] || { echo "kernel_floor: build the checkout first (cmake --build build)" >&2; exit 2; }
-command -v valgrind > /dev/null || { echo "kernel_floor: valgrind is not installed" >&2; exit 2; }
+command -v valgrind > /dev/null || { echo "kernel_floor: valgrind is not installed (apt-get install valgrind)" >&2; exit 2; }
 peers=$(cd "$root/../shared/peers" 2> /dev/null && pwd) ||
   { echo "kernel_floor: ../shared/peers (the peers' problems) not found" >&2; exit 2; }
 out=${1:-$root/bench/results/kernel_floor_$(date +%Y%m%d_%H%M%S).txt}
