@@ -1,15 +1,25 @@
 #!/usr/bin/env bash
 # The floor of the step on P3 10k (docs/performance.md, "The roofline of the step"): how much
-# of the step the pair law's logic costs, measured by cutting it out.
+# of the step the pair law's logic and the force gather's passes cost, measured by cutting
+# them out, and what adding each block's records into the particles' sums right after the
+# block (a scatter, instead of the gather) costs.
 #
 #   bash bench/kernel_floor.sh [OUT.txt]     (default bench/results/kernel_floor_DATE.txt)
 #
-# Builds claydem_peers_bench twice more from this checkout's HEAD with
-# bench/kernel_floor.patch applied (in a temporary git worktree):
-#   floor 1  the law cut to its linear springs: fn = kn overlap, fs += ks vs dt, no Coulomb
-#            limit, no bond, no flag logic, no energy sums; the pair's loads, its geometry
-#            and its stores as they are;
-#   floor 2  no law: each pair's geometry and zero records only.
+# Builds claydem_peers_bench five more times from this checkout's HEAD with
+# bench/kernel_floor.patch applied (in a temporary git worktree), CLAYDEM_KERNEL_FLOOR =
+#   1  the law cut to its linear springs: fn = kn overlap, fs += ks vs dt, no Coulomb
+#      limit, no bond, no flag logic, no energy sums; the pair's loads, its geometry and
+#      its stores as they are;
+#   2  no law: each pair's geometry and zero records only;
+#   3  the law as it is, the gather without its passes over the contacts' and the walls'
+#      records (each block's sums zeroed and written out) and no gravity: no force reaches
+#      the discs, and the bed holds still at its initial state (its pairs, its live ones);
+#   4  floors 1 and 3 together: the springs alone, no gather passes;
+#   5  the law and the physics as they are, each block of 1024 pairs' records added into
+#      the particles' sums (n x 4 doubles) right after the block, in pair order, and the
+#      gather's passes replaced by taking those sums: another order of each particle's sum
+#      (other bits), one thread only.
 # Then, beside the checkout's own build/bench/claydem_peers_bench (built first: cmake --build
 # build), on P3 10k, 1 thread:
 #   * instructions per particle-step by function, AVX2 path: cachegrind at 300 and 600 steps,
@@ -17,8 +27,9 @@
 #     counts each byte of a `rep stosb` as an instruction: glibc's memset of the gather's
 #     block sums, listed apart);
 #   * particle-steps/s on each vector path the machine has, 800 steps x 5 repetitions (the
-#     median), the builds alternated three times (floor 1 only: its bed, without a Coulomb
-#     limit, loosens within a few thousand steps; floor 2 has no contact forces at all);
+#     median), the builds alternated three times (not floor 2, which has no contact forces
+#     and whose bed falls; floor 1's bed, without a Coulomb limit, loosens within a few
+#     thousand steps);
 #   * LAMMPS on the same problem when `lmp` is installed (scripts/setup.sh --peers).
 # Needs valgrind (cg_annotate; Debian's valgrind, not installed by scripts/setup.sh), git,
 # cmake, ninja, python3.
@@ -39,18 +50,18 @@ cleanup() {
 trap cleanup EXIT
 git -C "$root" worktree add -q --detach "$tmp/src" HEAD
 git -C "$tmp/src" apply "$root/bench/kernel_floor.patch"
-for v in 1 2; do
+for v in 1 2 3 4 5; do
   cmake -S "$tmp/src" -B "$tmp/b$v" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_FLAGS="-DCLAYDEM_KERNEL_FLOOR=$v" -DCLAYDEM_PEERS_DIR="$peers" > /dev/null
   cmake --build "$tmp/b$v" -j "$(nproc)" --target claydem_peers_bench > "$tmp/build$v.log"
 done
-declare -A exe=([law]=$base [floor1]=$tmp/b1/bench/claydem_peers_bench
-                [floor2]=$tmp/b2/bench/claydem_peers_bench)
+declare -A exe=([law]=$base)
+for v in 1 2 3 4 5; do exe[floor$v]=$tmp/b$v/bench/claydem_peers_bench; done
 {
   echo "# bench/kernel_floor.sh, $(date -u +%Y-%m-%dT%H:%M:%SZ), $(git -C "$root" describe --always --dirty)"
   echo "# $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'), nproc $(nproc)"
   echo "## instructions per particle-step (cachegrind, AVX2 path, steps 300 -> 600)"
-  for b in law floor1 floor2; do
+  for b in law floor1 floor2 floor3 floor4 floor5; do
     for s in 300 600; do
       valgrind --tool=cachegrind --cache-sim=no --cachegrind-out-file="$tmp/cg_${b}_$s.out" \
         "${exe[$b]}" --problem p3 --n 10000 --steps $s --threads 1 --vector-path avx2 \
@@ -62,7 +73,7 @@ import re, sys
 name, a, b = sys.argv[1:4]
 parts = [("pair kernel", "pair_groups"), ("gather", "gather_block"), ("memset (rep stosb bytes)", "memset"),
          ("leapfrog", "leapfrog_block"), ("integrate_share", "integrate_share"),
-         ("walls", "wall_contact"), ("clusters", "step_clusters")]
+         ("walls", "wall_contact"), ("clusters", "step_clusters"), ("scatter", "floor_scatter")]
 def read(path):
     total, by = 0, {}
     for line in open(path):
@@ -89,7 +100,7 @@ EOF
   grep -q avx512f /proc/cpuinfo && paths="avx512 avx2"
   for p in $paths; do
     for round in 1 2 3; do
-      for b in law floor1; do
+      for b in law floor1 floor3 floor4 floor5; do
         r=$("${exe[$b]}" --problem p3 --n 10000 --steps 800 --reps 5 --threads 1 \
           --vector-path "$p" 2>&1 | grep median | sed 's/.*median loop *//')
         echo "$p $b round $round: $r"
