@@ -167,7 +167,7 @@ size_t public_state_bytes(const step::Simulation& s) {
   b += cap(p.material) + cap(p.body) + cap(p.fixity) + cap(p.id);
   const auto& c = s.contacts;
   b += cap(c.i) + cap(c.j) + cap(c.fs) + cap(c.fn) + cap(c.flags) + cap(c.force) + cap(c.start) +
-       cap(c.jstart) + cap(c.jlist);
+       cap(c.jstart) + cap(c.jlist) + cap(c.jlow);
   const auto& w = s.wall_contacts;
   b += cap(w.p) + cap(w.w) + cap(w.fs) + cap(w.fn) + cap(w.flags) + cap(w.fx) + cap(w.fy) +
        cap(w.tq) + cap(w.start);

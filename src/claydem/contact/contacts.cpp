@@ -20,10 +20,15 @@ void ContactList::index(size_t n_particles) {
     jstart[k + 1] += jstart[k];
   }
   jlist.resize(nc);
+  jlow.resize(nc);
   // Contacts are visited in (i, j) order, so each j's list comes out sorted by i.
   std::vector<int32_t>& fill = scratch_fill_;
   fill.assign(jstart.begin(), jstart.end() - 1);
-  for (size_t c = 0; c < nc; ++c) jlist[fill[j[c]]++] = static_cast<int32_t>(c);
+  for (size_t c = 0; c < nc; ++c) {
+    const int32_t s = fill[j[c]]++;
+    jlist[s] = static_cast<int32_t>(c);
+    jlow[s] = static_cast<uint8_t>(j[c] & 0xFF);
+  }
 }
 
 void WallContactList::index(size_t n_particles) {

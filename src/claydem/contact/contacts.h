@@ -7,7 +7,8 @@
 // start[i]..start[i+1] are i's contacts as first member; jlist[jstart[j]..jstart[j+1]]
 // are the contacts where j is the second member, in increasing i: together they give
 // each particle a fixed order in which to sum its contact forces (no atomics, the same
-// bits for any thread count).
+// bits for any thread count); jlow[s] is the low byte of the j of contact jlist[s] (its
+// place within a block of 256 particles, without a load through the contact).
 // Per-contact outputs of the force pass (PairForce): force on i (fx, fy; j gets the
 // opposite) and the torques on i and j, side by side in one 32-byte record, so that the
 // integration's gather of a contact's outputs touches one cache line, not four.
@@ -31,6 +32,7 @@ struct ContactList {
   std::vector<uint8_t> flags;  // ContactFlag bits
   std::vector<PairForce> force;
   std::vector<int32_t> start, jstart, jlist;
+  std::vector<uint8_t> jlow;
   // Each pair's law, material(i) * nm + material(j), where the model has several
   // materials (else empty): derived from the pairs and the particles' materials at each
   // neighbour rebuild (Simulation::refresh_pair_laws), not part of the history.
@@ -83,7 +85,7 @@ struct ContactList {
     }
     force.assign(n, PairForce{});
   }
-  // Rebuilds start/jstart/jlist for n_particles (i, j must be sorted).
+  // Rebuilds start/jstart/jlist/jlow for n_particles (i, j must be sorted).
   void index(size_t n_particles);
 
  private:

@@ -144,15 +144,17 @@ inline double pick(uint64_t mask, double a, double b) {
 }
 
 #if CLAYDEM_GATHER_AVX2
-// The force gather of particles [lo, hi) (one block) with AVX2: each particle's sum as one
-// 256-bit accumulator (fx, fy, torque, unused), a contact's record (fx, fy, ti, tj) added
-// in one instruction (as j: fx and fy subtracted, tj added, from the record's lanes
-// permuted), in the order of the scalar loops (its contacts as i, as j, its walls), each
-// lane the same IEEE operations: the same bits. Half the instructions of three scalar
-// read-modify-writes per contact.
+// The force gather of particles [lo, hi) (one block, lo a multiple of 256) with AVX2: each
+// particle's sum as one 256-bit accumulator (fx, fy, torque, unused), a contact's record
+// (fx, fy, ti, tj) added in one instruction (as j: its lanes permuted and the signs of fx
+// and fy flipped, (-fx, -fy, tj, ti), v + (-w) being v - w in IEEE arithmetic), in the
+// order of the scalar loops (its contacts as i, as j, its walls), each lane the same IEEE
+// operations: the same bits. A particle's accumulator is found from the low byte of its
+// index (ContactList::jlow as j), without a load through the contact.
+static_assert(kPartBlock == 256, "the gather places a particle in its block by its low byte");
 [[gnu::target("avx2")]] void gather_block_avx2(
     int64_t lo, int64_t hi, const int32_t* __restrict cstart, const int32_t* __restrict jstart,
-    const int32_t* __restrict jlist, const int32_t* __restrict ci, const int32_t* __restrict cj,
+    const int32_t* __restrict jlist, const uint8_t* __restrict jlow, const int32_t* __restrict ci,
     const contact::PairForce* __restrict cforce, const int32_t* __restrict wstart,
     const int32_t* __restrict wp, const double* __restrict wfx, const double* __restrict wfy,
     const double* __restrict wtq, double* __restrict pfx, double* __restrict pfy,
@@ -163,16 +165,15 @@ inline double pick(uint64_t mask, double a, double b) {
   for (int64_t q = 0; q < m; ++q) _mm256_store_pd(acc[q], zero);
   const double* f = &cforce[0].fx;
   for (int32_t k = cstart[lo], e = cstart[hi]; k < e; ++k) {
-    double* a = acc[ci[k] - lo];
+    double* a = acc[static_cast<uint8_t>(ci[k])];
     _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), _mm256_loadu_pd(f + 4 * k)));
   }
+  const __m256d flip = _mm256_setr_pd(-0.0, -0.0, 0.0, 0.0);
   for (int32_t s = jstart[lo], e = jstart[hi]; s < e; ++s) {
-    const int32_t k = jlist[s];
-    double* a = acc[cj[k] - lo];
-    // (fx, fy, ti, tj) -> (fx, fy, tj, ti); lanes 0, 1 subtracted, 2 added
-    const __m256d w = _mm256_permute4x64_pd(_mm256_loadu_pd(f + 4 * k), 0xB4);
-    const __m256d v = _mm256_load_pd(a);
-    _mm256_store_pd(a, _mm256_blend_pd(_mm256_sub_pd(v, w), _mm256_add_pd(v, w), 0xC));
+    double* a = acc[jlow[s]];
+    const __m256d w =
+        _mm256_xor_pd(_mm256_permute4x64_pd(_mm256_loadu_pd(f + 4 * jlist[s]), 0xB4), flip);
+    _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), w));
   }
   for (int32_t k = wstart[lo], e = wstart[hi]; k < e; ++k) {
     double* a = acc[wp[k] - lo];
@@ -207,7 +208,8 @@ inline double pick(uint64_t mask, double a, double b) {
 // with one vector per particle's sum.
 [[gnu::always_inline]] inline void gather_block(
     int64_t lo, int64_t hi, [[maybe_unused]] bool vector_gather, const int32_t* __restrict cstart,
-    const int32_t* __restrict jstart, const int32_t* __restrict jlist, const int32_t* __restrict ci,
+    const int32_t* __restrict jstart, const int32_t* __restrict jlist,
+    [[maybe_unused]] const uint8_t* __restrict jlow, const int32_t* __restrict ci,
     const int32_t* __restrict cj, const contact::PairForce* __restrict cforce,
     const int32_t* __restrict wstart, const int32_t* __restrict wp, const double* __restrict wfx,
     const double* __restrict wfy, const double* __restrict wtq, double* __restrict pfx,
@@ -217,8 +219,8 @@ inline double pick(uint64_t mask, double a, double b) {
   // deposition's, zeroing and copying out the accumulators costs more than it saves)
   const int64_t entries = (cstart[hi] - cstart[lo]) + (jstart[hi] - jstart[lo]);
   if (vector_gather && entries >= 2 * (hi - lo)) {
-    gather_block_avx2(lo, hi, cstart, jstart, jlist, ci, cj, cforce, wstart, wp, wfx, wfy, wtq, pfx,
-                      pfy, ptq);
+    gather_block_avx2(lo, hi, cstart, jstart, jlist, jlow, ci, cforce, wstart, wp, wfx, wfy, wtq,
+                      pfx, pfy, ptq);
     return;
   }
 #endif
@@ -388,6 +390,7 @@ void Simulation::integrate_share(int t, int nt) {
   const int32_t* __restrict cstart = c.start.data();
   const int32_t* __restrict jstart = c.jstart.data();
   const int32_t* __restrict jlist = c.jlist.data();
+  const uint8_t* __restrict jlow = c.jlow.data();
   const int32_t* __restrict ci = c.i.data();
   const int32_t* __restrict cj = c.j.data();
   const contact::PairForce* __restrict cforce = c.force.data();
@@ -430,8 +433,8 @@ void Simulation::integrate_share(int t, int nt) {
     const int64_t hi = std::min(n, (b + 1) * kPartBlock);
     // The block's forces first (then, from L1, the leapfrog).
     const int64_t lo = b * kPartBlock;
-    gather_block(lo, hi, vector_gather, cstart, jstart, jlist, ci, cj, cforce, wstart, wp, wfx, wfy,
-                 wtq, pfx, pfy, ptq);
+    gather_block(lo, hi, vector_gather, cstart, jstart, jlist, jlow, ci, cj, cforce, wstart, wp,
+                 wfx, wfy, wtq, pfx, pfy, ptq);
     // The leapfrog (leapfrog_block), then its energy terms summed.
     double dmp[kPartBlock], kin[kPartBlock], dsq[kPartBlock];
     if (applied) add_applied(lo, hi, pid, afx, afy, pfx, pfy);
